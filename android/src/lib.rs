@@ -1,0 +1,1 @@
+//! The phone app around the runtime (see the android issue).

@@ -1,0 +1,1 @@
+//! signpack: builds signrt dictionary archives from motion sources.

@@ -1,0 +1,1 @@
+//! signrt: the on-device half of the sign-language synthesis system.
