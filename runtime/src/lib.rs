@@ -1,1 +1,8 @@
 //! signrt: the on-device half of the sign-language synthesis system.
+//!
+//! Data flows one way: archive bytes → [`format`] → [`clip`] (decoded by [`codec`]) → sampled
+//! poses → forward kinematics on the [`skeleton`] → skinning palette.
+
+pub mod skeleton;
+
+pub use skeleton::{Skeleton, Transform, MAX_JOINTS};
