@@ -1,0 +1,2 @@
+//! Quantisation and entropy coding of clip tracks.
+pub mod binary;
