@@ -3,6 +3,7 @@
 //! Data flows one way: archive bytes → [`format`] → [`clip`] (decoded by [`codec`]) → sampled
 //! poses → forward kinematics on the [`skeleton`] → skinning palette.
 
+pub mod clip;
 pub mod codec;
 pub mod mesh;
 pub mod skeleton;

@@ -8,9 +8,9 @@
 use core::borrow::Borrow;
 use core::num::NonZeroU16;
 
-use constriction::stream::model::{DecoderModel, EntropyModel};
 #[cfg(feature = "write")]
 use constriction::stream::model::EncoderModel;
+use constriction::stream::model::{DecoderModel, EntropyModel};
 
 /// Probabilities are 12-bit fixed point: the small range coder (16-bit words) allows at most 16,
 /// and 12 leaves room for the adaptation shift without ever reaching 0 or 1.

@@ -1,2 +1,435 @@
 //! Quantisation and entropy coding of clip tracks.
+//!
+//! A clip stream is one range-coded bit stream (see [`binary`]). What it holds, in order:
+//! 1. frame count − 1 and the frame time in microseconds (unsigned integers);
+//! 2. the kept-frame mask: one bit per inner frame (first and last are always kept);
+//! 3. per joint, the kind of its rotation track and of its translation track
+//!    (0 = rest pose, 1 = constant, 2 = animated);
+//! 4. per non-rest track: its quantisation step exponent, and for animated tracks the order of the
+//!    time predictor (0: none, 1: previous key, 2: linear extrapolation);
+//! 5. the values, track by track, component by component: a constant's integer triple, or each
+//!    kept key's prediction residual.
+//!
+//! Rotations are stored as the rotation vector (log map) of `rest⁻¹ · q`, quantised per component
+//! with the track's step: accurate at any angle (no w = 0 trouble), and smooth along time so that
+//! prediction leaves small residuals. Translations are stored as the offset from the rest
+//! translation. A track's step is `2^(−exponent/4)` radians or metres.
+
 pub mod binary;
+#[cfg(feature = "write")]
+mod encode;
+
+#[cfg(feature = "write")]
+pub use encode::{encode_clip, quantize_rotation, quantize_translation, QuantTrack, QuantizedClip};
+
+use glam::{Quat, Vec3};
+
+use crate::clip::{Clip, MAX_CLIP_FRAMES};
+use crate::skeleton::Skeleton;
+use binary::{code_int, code_uint, Bit, BitIo, Decoder, IntContext, UintContext};
+
+/// Largest step exponent: 2^(−128/4) = 2^−32, far below f32 resolution of any value we store.
+pub const MAX_STEP_EXPONENT: u8 = 128;
+/// Largest magnitude of a quantised value, chosen so that a second-order prediction residual
+/// (at most 4 × MAX_QUANT) stays inside the integer coder's range of 2^30.
+pub const MAX_QUANT: i32 = 1 << 26;
+
+/// The step of a track with this exponent.
+#[inline]
+pub fn step(exponent: u8) -> f64 {
+    (2.0f64).powf(-(exponent as f64) / 4.0)
+}
+
+/// Shortest-arc rotation vector (axis × angle) of a unit quaternion, in f64 for the encoder's
+/// precision; atan2 keeps small angles exact where acos would lose half the digits.
+pub fn log_map(q: [f64; 4]) -> [f64; 3] {
+    let [mut w, mut x, mut y, mut z] = q;
+    if w < 0.0 {
+        (w, x, y, z) = (-w, -x, -y, -z);
+    }
+    let s = (x * x + y * y + z * z).sqrt();
+    if s < 1e-300 {
+        return [0.0; 3];
+    }
+    let angle = 2.0 * s.atan2(w);
+    let k = angle / s;
+    [x * k, y * k, z * k]
+}
+
+/// Unit quaternion of a rotation vector.
+#[inline]
+pub fn exp_map(v: Vec3) -> Quat {
+    let angle = v.length();
+    let half = 0.5 * angle;
+    // sin(h)/angle by series near zero: the plain division loses precision there.
+    let k = if angle < 1e-4 {
+        0.5 - angle * angle / 48.0
+    } else {
+        half.sin() / angle
+    };
+    Quat::from_xyzw(v.x * k, v.y * k, v.z * k, half.cos())
+}
+
+/// Track kinds as coded in the stream.
+const REST: u32 = 0;
+const CONSTANT: u32 = 1;
+const ANIMATED: u32 = 2;
+
+/// The contexts of one clip stream, reset at the start of every clip.
+#[derive(Default)]
+struct Contexts {
+    header: UintContext,
+    keep: [Bit; 2],
+    kind: [UintContext; 2],
+    step: [UintContext; 2],
+    order: UintContext,
+    constant: [IntContext; 2],
+    first: [IntContext; 2],
+    residual: [[IntContext; 3]; 2],
+}
+
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum CodecError {
+    #[error("clip stream is not whole 16-bit words")]
+    OddLength,
+    #[error("clip stream is corrupt: {0}")]
+    Corrupt(&'static str),
+}
+
+/// Apply a decoded step to an integer triple.
+fn dequantize(k: [i32; 3], step: f64) -> Vec3 {
+    Vec3::new(
+        (k[0] as f64 * step) as f32,
+        (k[1] as f64 * step) as f32,
+        (k[2] as f64 * step) as f32,
+    )
+}
+
+/// The rotation a quantised triple stands for, given the joint's rest rotation. Shared by the
+/// decoder and the packer's error estimates, so both see exactly the same values.
+pub fn dequantize_rotation(rest: Quat, k: [i32; 3], step: f64) -> Quat {
+    (rest * exp_map(dequantize(k, step))).normalize()
+}
+
+pub fn dequantize_translation(rest: Vec3, k: [i32; 3], step: f64) -> Vec3 {
+    rest + dequantize(k, step)
+}
+
+/// Predicts a key's value from the two before it.
+#[inline]
+fn predict(order: u32, prev1: i64, prev2: i64, index: usize) -> i64 {
+    match (order, index) {
+        (_, 0) | (0, _) => 0,
+        (1, _) | (_, 1) => prev1,
+        _ => 2 * prev1 - prev2,
+    }
+}
+
+/// Decodes one clip stream on `skeleton`.
+pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError> {
+    let mut io = Decoder::new(bytes).ok_or(CodecError::OddLength)?;
+    let mut cx = Contexts::default();
+    let frame_count = code_uint(&mut io, &mut cx.header, 0).saturating_add(1);
+    if frame_count > MAX_CLIP_FRAMES {
+        return Err(CodecError::Corrupt("frame count out of range"));
+    }
+    let frame_time_us = code_uint(&mut io, &mut cx.header, 0);
+    if frame_time_us == 0 || frame_time_us > 1_000_000 {
+        return Err(CodecError::Corrupt("frame time out of range"));
+    }
+    let mut keys = Vec::with_capacity(frame_count as usize);
+    keys.push(0u16);
+    let mut kept = true;
+    for f in 1..frame_count {
+        kept = f == frame_count - 1 || io.bit(&mut cx.keep[kept as usize], false);
+        if kept {
+            keys.push(f as u16);
+        }
+    }
+    let n = skeleton.len();
+    let mut kinds = [[REST; 2]; crate::MAX_JOINTS];
+    for kind in kinds.iter_mut().take(n) {
+        for (c, k) in kind.iter_mut().enumerate() {
+            *k = code_uint(&mut io, &mut cx.kind[c], 0);
+            if *k > ANIMATED {
+                return Err(CodecError::Corrupt("track kind out of range"));
+            }
+        }
+    }
+    let mut steps = [[0f64; 2]; crate::MAX_JOINTS];
+    let mut orders = [[0u32; 2]; crate::MAX_JOINTS];
+    for j in 0..n {
+        for c in 0..2 {
+            if kinds[j][c] == REST {
+                continue;
+            }
+            let e = code_uint(&mut io, &mut cx.step[c], 0);
+            if e > MAX_STEP_EXPONENT as u32 {
+                return Err(CodecError::Corrupt("step out of range"));
+            }
+            steps[j][c] = step(e as u8);
+            if kinds[j][c] == ANIMATED {
+                orders[j][c] = code_uint(&mut io, &mut cx.order, 0);
+                if orders[j][c] > 2 {
+                    return Err(CodecError::Corrupt("predictor order out of range"));
+                }
+            }
+        }
+    }
+
+    let mut base = skeleton.rest().to_vec();
+    let animated = |c: usize| (0..n).filter(move |&j| kinds[j][c] == ANIMATED);
+    let rot_joints: Vec<u8> = animated(0).map(|j| j as u8).collect();
+    let trans_joints: Vec<u8> = animated(1).map(|j| j as u8).collect();
+    let nk = keys.len();
+    let mut rot = vec![Quat::IDENTITY; nk * rot_joints.len()];
+    let mut trans = vec![Vec3::ZERO; nk * trans_joints.len()];
+    let mut values = vec![[0i32; 3]; nk];
+    let (mut ri, mut ti) = (0, 0);
+    for j in 0..n {
+        let rest = skeleton.rest()[j];
+        for c in 0..2 {
+            match kinds[j][c] {
+                REST => {}
+                CONSTANT => {
+                    let mut k = [0i32; 3];
+                    for v in k.iter_mut() {
+                        *v = code_int(&mut io, &mut cx.constant[c], 0, 0);
+                        check_range(*v)?;
+                    }
+                    if c == 0 {
+                        base[j].rotation = dequantize_rotation(rest.rotation, k, steps[j][c]);
+                    } else {
+                        base[j].translation =
+                            dequantize_translation(rest.translation, k, steps[j][c]);
+                    }
+                }
+                _ => {
+                    decode_track(&mut io, &mut cx, c, orders[j][c], &mut values)?;
+                    for (key, k) in values.iter().enumerate() {
+                        if c == 0 {
+                            rot[key * rot_joints.len() + ri] =
+                                dequantize_rotation(rest.rotation, *k, steps[j][c]);
+                        } else {
+                            trans[key * trans_joints.len() + ti] =
+                                dequantize_translation(rest.translation, *k, steps[j][c]);
+                        }
+                    }
+                    if c == 0 {
+                        ri += 1;
+                    } else {
+                        ti += 1;
+                    }
+                }
+            }
+        }
+    }
+    if io.failed() {
+        return Err(CodecError::Corrupt("range coder out of sync"));
+    }
+    Ok(Clip {
+        frame_time: frame_time_us as f32 * 1e-6,
+        frame_count,
+        keys,
+        base,
+        rot_joints,
+        rot,
+        trans_joints,
+        trans,
+    })
+}
+
+fn check_range(v: i32) -> Result<(), CodecError> {
+    if v.unsigned_abs() > MAX_QUANT as u32 {
+        Err(CodecError::Corrupt("quantised value out of range"))
+    } else {
+        Ok(())
+    }
+}
+
+fn decode_track(
+    io: &mut impl BitIo,
+    cx: &mut Contexts,
+    c: usize,
+    order: u32,
+    values: &mut [[i32; 3]],
+) -> Result<(), CodecError> {
+    for axis in 0..3 {
+        let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
+        for i in 0..values.len() {
+            let ctx = if i == 0 {
+                &mut cx.first[c]
+            } else {
+                &mut cx.residual[c][axis]
+            };
+            let r = code_int(io, ctx, 0, prev_r);
+            let v = predict(order, p1, p2, i) + r as i64;
+            if v.unsigned_abs() > MAX_QUANT as u64 {
+                return Err(CodecError::Corrupt("quantised value out of range"));
+            }
+            values[i][axis] = v as i32;
+            if i > 0 {
+                prev_r = r;
+            }
+            p2 = p1;
+            p1 = v;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(all(test, feature = "write"))]
+mod tests {
+    use super::*;
+    use crate::skeleton::Transform;
+
+    fn skeleton(n: usize) -> Skeleton {
+        let names = (0..n).map(|i| format!("j{i}")).collect();
+        let parents = (0..n).map(|i| i.checked_sub(1)).collect();
+        let rest = (0..n)
+            .map(|i| Transform {
+                rotation: Quat::from_rotation_z(0.1 * i as f32),
+                translation: Vec3::new(0.1, 0.02 * i as f32, 0.0),
+            })
+            .collect();
+        Skeleton::new(names, parents, rest).unwrap()
+    }
+
+    /// A smooth synthetic motion: every joint swings, the root also moves.
+    fn quantized(frames: usize, n: usize, drop_every: usize) -> QuantizedClip {
+        let rot_e = 40u8; // 2^-10 rad
+        let tr_e = 52u8; // 2^-13 m
+        let rotations = (0..n)
+            .map(|j| QuantTrack {
+                step_exponent: rot_e,
+                values: if j == 2 {
+                    Vec::new()
+                } else if j == 3 {
+                    vec![[5, -3, 1]; frames]
+                } else {
+                    (0..frames)
+                        .map(|f| {
+                            let t = f as f64 * 0.05 + j as f64;
+                            let v = [t.sin() * 0.8, (1.3 * t).cos() * 0.5, 0.2 * t.sin()];
+                            v.map(|x| (x / step(rot_e)).round() as i32)
+                        })
+                        .collect()
+                },
+            })
+            .collect();
+        let translations = (0..n)
+            .map(|j| QuantTrack {
+                step_exponent: tr_e,
+                values: if j == 0 {
+                    (0..frames)
+                        .map(|f| [f as i32 * 3, (f as i32 % 7) - 3, 100])
+                        .collect()
+                } else {
+                    Vec::new()
+                },
+            })
+            .collect();
+        QuantizedClip {
+            frame_time: 1.0 / 30.0,
+            kept: (0..frames)
+                .map(|f| drop_every == 0 || f % drop_every != 1)
+                .collect(),
+            rotations,
+            translations,
+        }
+    }
+
+    #[test]
+    fn clip_round_trips_exactly_at_kept_frames() {
+        let n = 6;
+        let s = skeleton(n);
+        for drop_every in [0, 3] {
+            let q = quantized(90, n, drop_every);
+            let bytes = encode_clip(&q);
+            let clip = decode_clip(&bytes, &s).unwrap();
+            assert_eq!(clip.frame_count(), 90);
+            assert!((clip.frame_time() - 1.0 / 30.0).abs() < 1e-6);
+            let keys: Vec<u16> = (0..90u16)
+                .filter(|&f| f == 0 || f == 89 || q.kept[f as usize])
+                .collect();
+            assert_eq!(clip.key_frames(), &keys[..]);
+            let mut pose = vec![Transform::IDENTITY; n];
+            for &f in &keys {
+                clip.sample_frame(f as f32, &mut pose);
+                for j in 0..n {
+                    let rest = s.rest()[j];
+                    let tr = &q.rotations[j];
+                    let want = if tr.values.is_empty() {
+                        rest.rotation
+                    } else {
+                        dequantize_rotation(
+                            rest.rotation,
+                            tr.values[f as usize],
+                            step(tr.step_exponent),
+                        )
+                    };
+                    assert!(
+                        crate::clip::rotation_angle(pose[j].rotation, want) < 1e-5,
+                        "joint {j} frame {f}"
+                    );
+                    let tt = &q.translations[j];
+                    let want_t = if tt.values.is_empty() {
+                        rest.translation
+                    } else {
+                        dequantize_translation(
+                            rest.translation,
+                            tt.values[f as usize],
+                            step(tt.step_exponent),
+                        )
+                    };
+                    assert!((pose[j].translation - want_t).length() < 1e-6);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn quantisation_error_is_bounded_by_the_step() {
+        let rest = Quat::from_rotation_y(0.7);
+        let mut s = 1u64;
+        for _ in 0..2000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let a = (s >> 11) as f64 / (1u64 << 53) as f64;
+            let axis = glam::DVec3::new(a - 0.5, (a * 7.0).fract() - 0.5, (a * 13.0).fract() - 0.5)
+                .normalize();
+            let angle = a * 6.2; // up to nearly a full turn, through w = 0
+            let q = glam::DQuat::from_axis_angle(axis, angle);
+            let st = step(36);
+            let k = quantize_rotation(rest, [q.w, q.x, q.y, q.z], st).unwrap();
+            let back = dequantize_rotation(rest, k, st);
+            let want = Quat::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32);
+            // Half a step per component: at most √3/2 steps of angle, plus f32 rounding.
+            let err = crate::clip::rotation_angle(back, want) as f64;
+            assert!(err <= st * 0.87 + 2e-6, "angle {angle}: error {err}");
+        }
+    }
+
+    #[test]
+    fn corrupt_streams_are_errors_not_panics() {
+        let n = 6;
+        let s = skeleton(n);
+        let bytes = encode_clip(&quantized(60, n, 3));
+        let mut seed = 99u64;
+        for i in 0..3000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let mut b = bytes.clone();
+            if i % 3 == 0 {
+                b.truncate((seed as usize % bytes.len()) & !1);
+            } else {
+                let k = seed as usize % b.len();
+                b[k] ^= 1 << (seed >> 40) % 8;
+            }
+            let _ = decode_clip(&b, &s);
+        }
+        assert_eq!(decode_clip(&bytes[..3], &s), Err(CodecError::OddLength));
+    }
+}
