@@ -5,6 +5,7 @@
 
 pub mod clip;
 pub mod codec;
+pub mod format;
 pub mod mesh;
 pub mod skeleton;
 

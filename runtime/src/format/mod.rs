@@ -1,0 +1,424 @@
+//! The archive: the only code that knows its bytes (see `runtime/FORMAT.md`).
+//!
+//! An archive is a zip file. Its entries, each with the zip CRC-32 that [`Archive::open`] checks:
+//! `header` (magic and version), `skeleton`, `index` (one record per clip), `clips` (the clip
+//! streams back to back, stored uncompressed so they are read in place), and optionally `lexicon`
+//! and `avatar`.
+
+mod bytes;
+mod skeleton;
+#[cfg(feature = "write")]
+mod write;
+
+#[cfg(feature = "write")]
+pub use write::{ArchiveWriter, ClipRecord, WriteError};
+
+use std::borrow::Cow;
+use std::io::{Cursor, Read};
+use std::ops::Range;
+
+use crate::clip::Clip;
+use crate::codec::{decode_clip, CodecError};
+use crate::skeleton::{Skeleton, SkeletonError};
+use bytes::Reader;
+
+/// The first eight bytes of the `header` entry.
+pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
+/// The format version this runtime reads and writes.
+pub const VERSION: u16 = 1;
+
+pub(crate) const ENTRY_HEADER: &str = "header";
+pub(crate) const ENTRY_SKELETON: &str = "skeleton";
+pub(crate) const ENTRY_INDEX: &str = "index";
+pub(crate) const ENTRY_CLIPS: &str = "clips";
+pub(crate) const ENTRY_LEXICON: &str = "lexicon";
+pub(crate) const ENTRY_AVATAR: &str = "avatar";
+
+#[derive(Debug, thiserror::Error)]
+pub enum ArchiveError {
+    #[error("not a signrt archive: {0}")]
+    NotAnArchive(String),
+    #[error("archive entry `{0}` is missing")]
+    MissingEntry(&'static str),
+    #[error("archive entry `{entry}` is corrupt: checksum {found:08x}, expected {expected:08x}")]
+    Checksum {
+        entry: &'static str,
+        expected: u32,
+        found: u32,
+    },
+    #[error(
+        "archive format version {found} is not supported (this runtime reads version {VERSION})"
+    )]
+    Version { found: u16 },
+    #[error("archive entry `{entry}` is malformed at byte {offset}: {what}")]
+    Malformed {
+        entry: &'static str,
+        offset: usize,
+        what: &'static str,
+    },
+    #[error("archive skeleton is invalid: {0}")]
+    Skeleton(#[from] SkeletonError),
+    #[error("clip {index} ({gloss}) is corrupt: {source}")]
+    Clip {
+        index: usize,
+        gloss: String,
+        source: CodecError,
+    },
+}
+
+/// One clip's index record.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ClipInfo {
+    pub gloss: String,
+    /// Part of speech, if the source said (`noun`, `verb`, …); empty otherwise.
+    pub part_of_speech: String,
+    /// The useful span in source frames, both ends included: what a sentence plays.
+    pub span: (u16, u16),
+    pub frame_count: u16,
+    data: Range<usize>,
+}
+
+impl ClipInfo {
+    /// Bytes of this clip's stream.
+    pub fn byte_len(&self) -> usize {
+        self.data.len()
+    }
+}
+
+/// An opened archive over borrowed bytes (a memory map or an asset buffer). Opening reads the
+/// header, skeleton and index; clips are decoded on request.
+pub struct Archive<'a> {
+    bytes: &'a [u8],
+    skeleton: Skeleton,
+    clips: Vec<ClipInfo>,
+    clip_data: &'a [u8],
+    lexicon: Option<Cow<'a, [u8]>>,
+    avatar: Option<Cow<'a, [u8]>>,
+}
+
+impl<'a> Archive<'a> {
+    pub fn open(bytes: &'a [u8]) -> Result<Archive<'a>, ArchiveError> {
+        let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
+            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        // An unknown name is corruption (or a newer writer): a renamed optional entry must not
+        // vanish silently.
+        const KNOWN: [&str; 6] = [
+            ENTRY_HEADER,
+            ENTRY_SKELETON,
+            ENTRY_INDEX,
+            ENTRY_CLIPS,
+            ENTRY_LEXICON,
+            ENTRY_AVATAR,
+        ];
+        if let Some(name) = zip
+            .file_names_raw()
+            .find(|n| !KNOWN.iter().any(|k| k.as_bytes() == *n))
+        {
+            return Err(ArchiveError::NotAnArchive(format!(
+                "unknown entry {:?}",
+                String::from_utf8_lossy(name)
+            )));
+        }
+        let header = entry(&mut zip, bytes, ENTRY_HEADER)?
+            .ok_or(ArchiveError::MissingEntry(ENTRY_HEADER))?;
+        read_header(&header)?;
+        let skel = entry(&mut zip, bytes, ENTRY_SKELETON)?
+            .ok_or(ArchiveError::MissingEntry(ENTRY_SKELETON))?;
+        let skeleton = skeleton::decode(&skel)?;
+        let clip_data = match entry(&mut zip, bytes, ENTRY_CLIPS)? {
+            Some(Cow::Borrowed(b)) => b,
+            Some(Cow::Owned(_)) => {
+                return Err(ArchiveError::Malformed {
+                    entry: ENTRY_CLIPS,
+                    offset: 0,
+                    what: "clips must be stored uncompressed",
+                })
+            }
+            None => return Err(ArchiveError::MissingEntry(ENTRY_CLIPS)),
+        };
+        let index =
+            entry(&mut zip, bytes, ENTRY_INDEX)?.ok_or(ArchiveError::MissingEntry(ENTRY_INDEX))?;
+        let clips = read_index(&index, clip_data.len())?;
+        let lexicon = entry(&mut zip, bytes, ENTRY_LEXICON)?;
+        let avatar = entry(&mut zip, bytes, ENTRY_AVATAR)?;
+        Ok(Archive {
+            bytes,
+            skeleton,
+            clips,
+            clip_data,
+            lexicon,
+            avatar,
+        })
+    }
+
+    /// Total bytes of the archive file.
+    pub fn byte_len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    pub fn skeleton(&self) -> &Skeleton {
+        &self.skeleton
+    }
+
+    pub fn clips(&self) -> &[ClipInfo] {
+        &self.clips
+    }
+
+    pub fn find_clip(&self, gloss: &str) -> Option<usize> {
+        self.clips.iter().position(|c| c.gloss == gloss)
+    }
+
+    /// The coded bytes of clip `index`.
+    pub fn clip_bytes(&self, index: usize) -> &'a [u8] {
+        &self.clip_data[self.clips[index].data.clone()]
+    }
+
+    /// Decodes clip `index` (allocates the clip's key arrays).
+    pub fn decode_clip(&self, index: usize) -> Result<Clip, ArchiveError> {
+        let info = &self.clips[index];
+        let clip = decode_clip(self.clip_bytes(index), &self.skeleton).map_err(|source| {
+            ArchiveError::Clip {
+                index,
+                gloss: info.gloss.clone(),
+                source,
+            }
+        })?;
+        if clip.frame_count() != info.frame_count as u32 {
+            return Err(ArchiveError::Clip {
+                index,
+                gloss: info.gloss.clone(),
+                source: CodecError::Corrupt("frame count differs from the index"),
+            });
+        }
+        Ok(clip)
+    }
+
+    /// The lexicon entry's bytes, if the archive has one.
+    pub fn lexicon_bytes(&self) -> Option<&[u8]> {
+        self.lexicon.as_deref()
+    }
+
+    /// The avatar entry's bytes, if the archive has one.
+    pub fn avatar_bytes(&self) -> Option<&[u8]> {
+        self.avatar.as_deref()
+    }
+}
+
+/// An entry's bytes: borrowed from the archive when stored, inflated otherwise. The CRC-32 is
+/// checked either way.
+fn entry<'a>(
+    zip: &mut zip::ZipArchive<Cursor<&'a [u8]>>,
+    bytes: &'a [u8],
+    name: &'static str,
+) -> Result<Option<Cow<'a, [u8]>>, ArchiveError> {
+    let malformed = |what| ArchiveError::Malformed {
+        entry: name,
+        offset: 0,
+        what,
+    };
+    let mut file = match zip.by_name(name) {
+        Ok(f) => f,
+        Err(zip::result::ZipError::FileNotFound) => return Ok(None),
+        Err(e) => return Err(ArchiveError::NotAnArchive(format!("entry `{name}`: {e}"))),
+    };
+    let expected = file.crc32();
+    if file.compression() == zip::CompressionMethod::Stored {
+        let start = file.data_start().ok_or(malformed("no data offset"))? as usize;
+        let len = file.compressed_size() as usize;
+        let data = start
+            .checked_add(len)
+            .and_then(|end| bytes.get(start..end))
+            .ok_or(malformed("data runs past the end of the archive"))?;
+        let found = crc32fast::hash(data);
+        if found != expected {
+            return Err(ArchiveError::Checksum {
+                entry: name,
+                expected,
+                found,
+            });
+        }
+        Ok(Some(Cow::Borrowed(data)))
+    } else {
+        // Cap the size so a corrupt header cannot make us allocate gigabytes.
+        if file.size() > 64 << 20 {
+            return Err(malformed("entry larger than 64 MiB"));
+        }
+        let mut out = Vec::with_capacity(file.size() as usize);
+        let read = file.read_to_end(&mut out);
+        // zip checks the CRC only when it reaches the size the header claims; a corrupt size
+        // would slip past it, so check the inflated bytes ourselves.
+        let found = crc32fast::hash(&out);
+        if read.is_err() || found != expected {
+            return Err(ArchiveError::Checksum {
+                entry: name,
+                expected,
+                found,
+            });
+        }
+        Ok(Some(Cow::Owned(out)))
+    }
+}
+
+fn read_header(b: &[u8]) -> Result<(), ArchiveError> {
+    let mut r = Reader::new(b, ENTRY_HEADER);
+    if r.bytes(8)? != MAGIC {
+        return Err(ArchiveError::NotAnArchive("bad magic in header".into()));
+    }
+    let version = r.u16()?;
+    if version != VERSION {
+        return Err(ArchiveError::Version { found: version });
+    }
+    Ok(())
+}
+
+fn read_index(b: &[u8], clip_bytes: usize) -> Result<Vec<ClipInfo>, ArchiveError> {
+    let mut r = Reader::new(b, ENTRY_INDEX);
+    let count = r.u32()? as usize;
+    // Each record is at least 15 bytes: reject counts the entry cannot hold before allocating.
+    if count > b.len() / 15 {
+        return Err(r.error("clip count larger than the index"));
+    }
+    let mut clips = Vec::with_capacity(count);
+    let mut offset = 0usize;
+    for _ in 0..count {
+        let gloss = r.str8()?.to_owned();
+        let part_of_speech = r.str8()?.to_owned();
+        let frame_count = r.u16()?;
+        let span = (r.u16()?, r.u16()?);
+        let len = r.u32()? as usize;
+        if frame_count == 0 || span.0 > span.1 || span.1 >= frame_count {
+            return Err(r.error("span outside the clip"));
+        }
+        let end = offset
+            .checked_add(len)
+            .filter(|&e| e <= clip_bytes)
+            .ok_or_else(|| r.error("clip data past the end of `clips`"))?;
+        clips.push(ClipInfo {
+            gloss,
+            part_of_speech,
+            span,
+            frame_count,
+            data: offset..end,
+        });
+        offset = end;
+    }
+    if offset != clip_bytes {
+        return Err(r.error("`clips` holds bytes no clip owns"));
+    }
+    r.finish()?;
+    Ok(clips)
+}
+
+#[cfg(all(test, feature = "write"))]
+mod tests {
+    use super::*;
+    use crate::codec::{encode_clip, QuantTrack, QuantizedClip};
+    use crate::skeleton::Transform;
+    use glam::{Quat, Vec3};
+
+    fn archive() -> (Skeleton, Vec<u8>) {
+        let rest = vec![
+            Transform::IDENTITY,
+            Transform {
+                rotation: Quat::from_rotation_x(0.3),
+                translation: Vec3::new(0.0, 0.5, 0.0),
+            },
+        ];
+        let s =
+            Skeleton::new(vec!["root".into(), "arm".into()], vec![None, Some(0)], rest).unwrap();
+        let mut w = ArchiveWriter::new(s.clone());
+        for (g, frames) in [("hello", 20usize), ("你好", 31)] {
+            let q = QuantizedClip {
+                frame_time: 1.0 / 30.0,
+                kept: vec![true; frames],
+                rotations: vec![
+                    QuantTrack::default(),
+                    QuantTrack {
+                        step_exponent: 40,
+                        values: (0..frames as i32).map(|f| [f, -f, 3]).collect(),
+                    },
+                ],
+                translations: vec![QuantTrack::default(); 2],
+            };
+            w.clips.push(ClipRecord {
+                gloss: g.into(),
+                part_of_speech: "noun".into(),
+                frame_count: frames as u16,
+                span: (2, frames as u16 - 3),
+                data: encode_clip(&q),
+            });
+        }
+        w.lexicon = Some(b"lexicon bytes".to_vec());
+        (s, w.to_bytes().unwrap())
+    }
+
+    #[test]
+    fn round_trip_and_determinism() {
+        let (s, bytes) = archive();
+        assert_eq!(bytes, archive().1, "same input, same bytes");
+        let a = Archive::open(&bytes).unwrap();
+        assert_eq!(a.skeleton(), &s);
+        assert_eq!(a.clips().len(), 2);
+        let i = a.find_clip("你好").unwrap();
+        assert_eq!(a.clips()[i].span, (2, 28));
+        let clip = a.decode_clip(i).unwrap();
+        assert_eq!(clip.frame_count(), 31);
+        assert_eq!(a.lexicon_bytes(), Some(&b"lexicon bytes"[..]));
+        assert!(a.avatar_bytes().is_none());
+    }
+
+    #[test]
+    fn rejects_truncated_corrupt_and_wrong_version() {
+        let (_, bytes) = archive();
+        for len in (0..bytes.len()).step_by(7) {
+            assert!(Archive::open(&bytes[..len]).is_err(), "truncated to {len}");
+        }
+        let original = Archive::open(&bytes).unwrap();
+        let content = |a: &Archive| {
+            let clips: Vec<_> = (0..a.clips().len())
+                .map(|i| a.clip_bytes(i).to_vec())
+                .collect();
+            (
+                a.skeleton().clone(),
+                a.clips().to_vec(),
+                clips,
+                a.lexicon_bytes().map(<[u8]>::to_vec),
+            )
+        };
+        let want = content(&original);
+        let mut seed = 0x2545f4914f6cdd1du64;
+        for _ in 0..4000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let mut b = bytes.clone();
+            let k = seed as usize % b.len();
+            b[k] ^= 1 << ((seed >> 32) % 8);
+            // Either an error, or a flip in zip metadata that does not matter (a timestamp, an
+            // attribute): then every byte we read must be the original. Never different data.
+            if let Ok(a) = Archive::open(&b) {
+                let c = content(&a);
+                assert!(c.0 == want.0, "skeleton {k}");
+                assert!(c.1 == want.1, "index {k} {:?} {:?}", c.1, want.1);
+                assert!(c.2 == want.2, "clips {k}");
+                assert!(c.3 == want.3, "lex {k} {:?} {:?}", c.3, want.3);
+            }
+        }
+
+        // A future version: patch the version field of the stored header and its CRC.
+        let at = bytes.windows(8).position(|w| w == MAGIC).unwrap();
+        let mut b = bytes.clone();
+        b[at + 8] = 2;
+        let new_crc = crc32fast::hash(&b[at..at + 10]);
+        let old_crc = crc32fast::hash(&bytes[at..at + 10]).to_le_bytes();
+        for i in 0..b.len() - 4 {
+            if b[i..i + 4] == old_crc {
+                b[i..i + 4].copy_from_slice(&new_crc.to_le_bytes());
+            }
+        }
+        assert!(matches!(
+            Archive::open(&b),
+            Err(ArchiveError::Version { found: 2 })
+        ));
+    }
+}

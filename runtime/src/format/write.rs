@@ -1,0 +1,116 @@
+//! The archive writer (feature `write`). The same inputs always give the same bytes: entries in a
+//! fixed order, fixed timestamps, fixed compression settings.
+
+use std::io::{Cursor, Write};
+
+use super::bytes::Writer;
+use super::*;
+
+/// One clip to store: its gloss, the coded stream and its index fields.
+#[derive(Clone, Debug)]
+pub struct ClipRecord {
+    pub gloss: String,
+    pub part_of_speech: String,
+    pub frame_count: u16,
+    pub span: (u16, u16),
+    pub data: Vec<u8>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    #[error("gloss {0:?} is longer than 255 bytes")]
+    LongGloss(String),
+    #[error("gloss {0:?} appears twice")]
+    DuplicateGloss(String),
+    #[error("clip {gloss:?}: span {span:?} lies outside its {frame_count} frames")]
+    BadSpan {
+        gloss: String,
+        span: (u16, u16),
+        frame_count: u16,
+    },
+    #[error("zip: {0}")]
+    Zip(#[from] zip::result::ZipError),
+    #[error("io: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// Everything an archive holds, gathered before writing.
+pub struct ArchiveWriter {
+    pub skeleton: Skeleton,
+    pub clips: Vec<ClipRecord>,
+    pub lexicon: Option<Vec<u8>>,
+    pub avatar: Option<Vec<u8>>,
+}
+
+impl ArchiveWriter {
+    pub fn new(skeleton: Skeleton) -> Self {
+        ArchiveWriter {
+            skeleton,
+            clips: Vec::new(),
+            lexicon: None,
+            avatar: None,
+        }
+    }
+
+    pub fn to_bytes(&self) -> Result<Vec<u8>, WriteError> {
+        for (i, c) in self.clips.iter().enumerate() {
+            if c.gloss.len() > 255 || c.part_of_speech.len() > 255 {
+                return Err(WriteError::LongGloss(c.gloss.clone()));
+            }
+            if self.clips[..i].iter().any(|o| o.gloss == c.gloss) {
+                return Err(WriteError::DuplicateGloss(c.gloss.clone()));
+            }
+            if c.frame_count == 0 || c.span.0 > c.span.1 || c.span.1 >= c.frame_count {
+                return Err(WriteError::BadSpan {
+                    gloss: c.gloss.clone(),
+                    span: c.span,
+                    frame_count: c.frame_count,
+                });
+            }
+        }
+        let mut header = Writer::default();
+        header.out.extend_from_slice(&MAGIC);
+        header.u16(VERSION);
+
+        let mut index = Writer::default();
+        index.u32(self.clips.len() as u32);
+        for c in &self.clips {
+            index.str8(&c.gloss);
+            index.str8(&c.part_of_speech);
+            index.u16(c.frame_count);
+            index.u16(c.span.0);
+            index.u16(c.span.1);
+            index.u32(c.data.len() as u32);
+        }
+        let clips: Vec<u8> = self
+            .clips
+            .iter()
+            .flat_map(|c| c.data.iter().copied())
+            .collect();
+
+        let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
+        let stored = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored)
+            .last_modified_time(zip::DateTime::default());
+        let deflated = stored
+            .compression_method(zip::CompressionMethod::Deflated)
+            .compression_level(Some(9));
+        let mut put = |name: &str, data: &[u8], compress: bool| -> Result<(), WriteError> {
+            // Deflate only where it pays: the entropy-coded clips never shrink.
+            zip.start_file(name, if compress { deflated } else { stored })?;
+            zip.write_all(data)?;
+            Ok(())
+        };
+        put(ENTRY_HEADER, &header.out, false)?;
+        put(ENTRY_SKELETON, &skeleton::encode(&self.skeleton), true)?;
+        put(ENTRY_INDEX, &index.out, true)?;
+        put(ENTRY_CLIPS, &clips, false)?;
+        if let Some(l) = &self.lexicon {
+            put(ENTRY_LEXICON, l, true)?;
+        }
+        if let Some(a) = &self.avatar {
+            put(ENTRY_AVATAR, a, true)?;
+        }
+        Ok(zip.finish()?.into_inner())
+    }
+}
