@@ -1,0 +1,1447 @@
+//! BVH (Biovision Hierarchy) reader and writer.
+//!
+//! The parser never panics on malformed input: every problem becomes a [`BvhError`] that
+//! names the file and the 1-based line (and, inside the motion data, the 1-based frame and
+//! column). It is iterative rather than recursive so that a deeply nested hostile file
+//! cannot overflow the stack.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// One channel of a joint, as named in a `CHANNELS` line.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Channel {
+    Xposition,
+    Yposition,
+    Zposition,
+    Xrotation,
+    Yrotation,
+    Zrotation,
+}
+
+impl Channel {
+    const ALL: [Channel; 6] = [
+        Channel::Xposition,
+        Channel::Yposition,
+        Channel::Zposition,
+        Channel::Xrotation,
+        Channel::Yrotation,
+        Channel::Zrotation,
+    ];
+
+    /// The name as written in BVH files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Channel::Xposition => "Xposition",
+            Channel::Yposition => "Yposition",
+            Channel::Zposition => "Zposition",
+            Channel::Xrotation => "Xrotation",
+            Channel::Yrotation => "Yrotation",
+            Channel::Zrotation => "Zrotation",
+        }
+    }
+
+    /// Parses a channel name; case-insensitive because some exporters write `XROTATION`.
+    pub fn from_name(name: &str) -> Option<Channel> {
+        Channel::ALL
+            .into_iter()
+            .find(|c| c.name().eq_ignore_ascii_case(name))
+    }
+
+    pub fn is_rotation(self) -> bool {
+        matches!(
+            self,
+            Channel::Xrotation | Channel::Yrotation | Channel::Zrotation
+        )
+    }
+
+    /// Axis index: 0 = X, 1 = Y, 2 = Z.
+    pub fn axis(self) -> usize {
+        match self {
+            Channel::Xposition | Channel::Xrotation => 0,
+            Channel::Yposition | Channel::Yrotation => 1,
+            Channel::Zposition | Channel::Zrotation => 2,
+        }
+    }
+}
+
+impl fmt::Display for Channel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One `ROOT` or `JOINT` of the hierarchy.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BvhJoint {
+    pub name: String,
+    /// Index into [`Bvh::joints`]; always smaller than the joint's own index.
+    pub parent: Option<usize>,
+    pub offset: [f64; 3],
+    pub channels: Vec<Channel>,
+    /// Offset of the `End Site` block inside this joint, if it has one.
+    pub end_site: Option<[f64; 3]>,
+}
+
+/// A parsed BVH file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bvh {
+    /// Depth-first order as in the file: parents before children.
+    pub joints: Vec<BvhJoint>,
+    /// Seconds per frame; always finite and > 0 after parsing.
+    pub frame_time: f64,
+    /// One row per frame, all channels of all joints in file order
+    /// (see [`Bvh::channel_offset`]).
+    pub frames: Vec<Vec<f64>>,
+}
+
+/// A place in a BVH file: `path:line` (1-based line).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Location {
+    pub path: PathBuf,
+    pub line: usize,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.path.display(), self.line)
+    }
+}
+
+/// A value in the motion data: 1-based frame and 1-based column within the frame row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Cell {
+    pub frame: usize,
+    pub column: usize,
+}
+
+/// Displays ` in frame F, column C` for data values and nothing for hierarchy values.
+struct InCell<'a>(&'a Option<Cell>);
+
+impl fmt::Display for InCell<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(c) => write!(f, " in frame {}, column {}", c.frame, c.column),
+            None => Ok(()),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum BvhError {
+    #[error("{}: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{at}: not valid UTF-8 (byte {column} of the line)")]
+    NotUtf8 { at: Location, column: usize },
+    #[error("{at}: expected {expected}, found `{found}`")]
+    Unexpected {
+        at: Location,
+        expected: &'static str,
+        found: String,
+    },
+    #[error("{at}: unexpected end of file, expected {expected} (truncated?)")]
+    Truncated {
+        at: Location,
+        expected: &'static str,
+    },
+    #[error("{at}: bad number `{text}`{}", InCell(.cell))]
+    BadNumber {
+        at: Location,
+        text: String,
+        cell: Option<Cell>,
+    },
+    #[error("{at}: non-finite number `{text}`{}", InCell(.cell))]
+    NonFinite {
+        at: Location,
+        text: String,
+        cell: Option<Cell>,
+    },
+    #[error("{at}: expected {expected} values in frame {frame}, found {found}")]
+    ValueCount {
+        at: Location,
+        frame: usize,
+        expected: usize,
+        found: usize,
+    },
+    #[error("{at}: file ends after {found} of {declared} frames (truncated?)")]
+    TooFewFrames {
+        at: Location,
+        declared: usize,
+        found: usize,
+    },
+    #[error("{at}: more frame rows than the {declared} declared by `Frames:`")]
+    TooManyFrames { at: Location, declared: usize },
+    #[error("{at}: bad CHANNELS: {reason}")]
+    BadChannels { at: Location, reason: String },
+    #[error("{at}: no MOTION section after the hierarchy")]
+    MissingMotion { at: Location },
+    #[error("{at}: frame time must be > 0, found {value}")]
+    BadFrameTime { at: Location, value: f64 },
+    #[error("{at}: duplicate joint name `{name}` (first at line {first_line})")]
+    DuplicateJoint {
+        at: Location,
+        name: String,
+        first_line: usize,
+    },
+}
+
+impl BvhError {
+    /// The 1-based line of the problem; `None` for I/O errors.
+    pub fn line(&self) -> Option<usize> {
+        match self {
+            BvhError::Io { .. } => None,
+            BvhError::NotUtf8 { at, .. }
+            | BvhError::Unexpected { at, .. }
+            | BvhError::Truncated { at, .. }
+            | BvhError::BadNumber { at, .. }
+            | BvhError::NonFinite { at, .. }
+            | BvhError::ValueCount { at, .. }
+            | BvhError::TooFewFrames { at, .. }
+            | BvhError::TooManyFrames { at, .. }
+            | BvhError::BadChannels { at, .. }
+            | BvhError::MissingMotion { at }
+            | BvhError::BadFrameTime { at, .. }
+            | BvhError::DuplicateJoint { at, .. } => Some(at.line),
+        }
+    }
+}
+
+/// Whitespace-separated tokens with their 1-based line numbers.
+struct Tokens<'a> {
+    path: &'a Path,
+    lines: Vec<&'a str>,
+    /// 0-based index of the line `words` comes from.
+    index: usize,
+    words: std::str::SplitAsciiWhitespace<'a>,
+}
+
+impl<'a> Tokens<'a> {
+    fn new(text: &'a str, path: &'a Path) -> Self {
+        // Split on '\n' only; a trailing '\r' (CRLF) is ASCII whitespace and vanishes below.
+        let lines: Vec<&str> = text.split('\n').collect();
+        let words = lines[0].split_ascii_whitespace();
+        Tokens {
+            path,
+            lines,
+            index: 0,
+            words,
+        }
+    }
+
+    fn at(&self, line: usize) -> Location {
+        Location {
+            path: self.path.to_path_buf(),
+            line,
+        }
+    }
+
+    /// Line reported for errors at the end of the file: the last line with any content.
+    fn last_line(&self) -> usize {
+        self.lines
+            .iter()
+            .rposition(|l| !l.trim_ascii().is_empty())
+            .map_or(1, |i| i + 1)
+    }
+
+    fn next(&mut self) -> Option<(&'a str, usize)> {
+        loop {
+            if let Some(w) = self.words.next() {
+                return Some((w, self.index + 1));
+            }
+            if self.index + 1 >= self.lines.len() {
+                return None;
+            }
+            self.index += 1;
+            self.words = self.lines[self.index].split_ascii_whitespace();
+        }
+    }
+
+    /// The next token without consuming it.
+    fn peek(&self) -> Option<&'a str> {
+        self.words.clone().next().or_else(|| {
+            self.lines[self.index + 1..]
+                .iter()
+                .find_map(|l| l.split_ascii_whitespace().next())
+        })
+    }
+
+    fn expect_any(&mut self, expected: &'static str) -> Result<(&'a str, usize), BvhError> {
+        self.next().ok_or_else(|| BvhError::Truncated {
+            at: self.at(self.last_line()),
+            expected,
+        })
+    }
+
+    /// Next token, which must be `keyword` (ASCII case-insensitive).
+    fn expect(&mut self, keyword: &'static str) -> Result<usize, BvhError> {
+        let (word, line) = self.expect_any(keyword)?;
+        if word.eq_ignore_ascii_case(keyword) {
+            Ok(line)
+        } else {
+            Err(BvhError::Unexpected {
+                at: self.at(line),
+                expected: keyword,
+                found: word.to_string(),
+            })
+        }
+    }
+
+    fn number(&mut self, expected: &'static str) -> Result<f64, BvhError> {
+        let (word, line) = self.expect_any(expected)?;
+        parse_number(word, self.path, line, None)
+    }
+
+    fn offset(&mut self) -> Result<[f64; 3], BvhError> {
+        self.expect("OFFSET")?;
+        Ok([
+            self.number("an OFFSET value")?,
+            self.number("an OFFSET value")?,
+            self.number("an OFFSET value")?,
+        ])
+    }
+}
+
+fn parse_number(word: &str, path: &Path, line: usize, cell: Option<Cell>) -> Result<f64, BvhError> {
+    let at = || Location {
+        path: path.to_path_buf(),
+        line,
+    };
+    match word.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        // Rust accepts "NaN", "inf", "infinity" and overflowing literals like 1e999.
+        Ok(_) => Err(BvhError::NonFinite {
+            at: at(),
+            text: word.to_string(),
+            cell,
+        }),
+        Err(_) => Err(BvhError::BadNumber {
+            at: at(),
+            text: word.to_string(),
+            cell,
+        }),
+    }
+}
+
+impl Bvh {
+    /// Reads and parses a BVH file.
+    pub fn read(path: &Path) -> Result<Bvh, BvhError> {
+        let bytes = std::fs::read(path).map_err(|source| BvhError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Bvh::parse(&bytes, path)
+    }
+
+    /// Parses BVH text; `path` is used only in error messages.
+    pub fn parse(text: &[u8], path: &Path) -> Result<Bvh, BvhError> {
+        let text = std::str::from_utf8(text).map_err(|e| {
+            let good = &text[..e.valid_up_to()];
+            let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            BvhError::NotUtf8 {
+                at: Location {
+                    path: path.to_path_buf(),
+                    line: good.iter().filter(|&&b| b == b'\n').count() + 1,
+                },
+                column: good.len() - line_start + 1,
+            }
+        })?;
+        let mut t = Tokens::new(text, path);
+        let joints = parse_hierarchy(&mut t)?;
+        let (frame_count, frame_time) = parse_motion_header(&mut t)?;
+        let channel_count = joints.iter().map(|j| j.channels.len()).sum();
+        let frames = parse_frames(&t, frame_count, channel_count)?;
+        Ok(Bvh {
+            joints,
+            frame_time,
+            frames,
+        })
+    }
+
+    /// Values per frame row.
+    pub fn channel_count(&self) -> usize {
+        self.joints.iter().map(|j| j.channels.len()).sum()
+    }
+
+    /// Index of `joint`'s first channel in a frame row.
+    pub fn channel_offset(&self, joint: usize) -> usize {
+        self.joints[..joint].iter().map(|j| j.channels.len()).sum()
+    }
+
+    /// Writes the clip as BVH text that parses back to the same structure and values.
+    ///
+    /// Joints are written depth-first from the roots; if `joints` is not already in that
+    /// order the frame columns are permuted to match, so the output is always consistent.
+    /// Joints whose `parent` is not an earlier index are treated as roots. Values must be
+    /// finite (as after [`Bvh::parse`]).
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write;
+
+        let n = self.joints.len();
+        let mut children = vec![Vec::new(); n];
+        let mut roots = Vec::new();
+        for (i, j) in self.joints.iter().enumerate() {
+            match j.parent {
+                Some(p) if p < i => children[p].push(i),
+                _ => roots.push(i),
+            }
+        }
+
+        enum Step {
+            Open(usize, usize),
+            Close(usize, usize),
+        }
+        let mut out = String::from("HIERARCHY\n");
+        let mut order = Vec::with_capacity(n);
+        let mut stack: Vec<Step> = roots.iter().rev().map(|&r| Step::Open(r, 0)).collect();
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Open(i, depth) => {
+                    let j = &self.joints[i];
+                    let pad = "\t".repeat(depth);
+                    let kind = if depth == 0 { "ROOT" } else { "JOINT" };
+                    let _ = writeln!(out, "{pad}{kind} {}\n{pad}{{", j.name);
+                    let _ = writeln!(out, "{pad}\tOFFSET {}", fmt_vec3(j.offset));
+                    let _ = write!(out, "{pad}\tCHANNELS {}", j.channels.len());
+                    for c in &j.channels {
+                        let _ = write!(out, " {c}");
+                    }
+                    out.push('\n');
+                    order.push(i);
+                    stack.push(Step::Close(i, depth));
+                    stack.extend(children[i].iter().rev().map(|&c| Step::Open(c, depth + 1)));
+                }
+                Step::Close(i, depth) => {
+                    let pad = "\t".repeat(depth);
+                    if let Some(e) = self.joints[i].end_site {
+                        let _ = writeln!(out, "{pad}\tEnd Site\n{pad}\t{{");
+                        let _ = writeln!(out, "{pad}\t\tOFFSET {}\n{pad}\t}}", fmt_vec3(e));
+                    }
+                    let _ = writeln!(out, "{pad}}}");
+                }
+            }
+        }
+
+        let _ = writeln!(out, "MOTION\nFrames: {}", self.frames.len());
+        let _ = writeln!(out, "Frame Time: {}", fmt_num(self.frame_time));
+        let ranges: Vec<_> = order
+            .iter()
+            .map(|&i| {
+                let start = self.channel_offset(i);
+                start..start + self.joints[i].channels.len()
+            })
+            .collect();
+        for row in &self.frames {
+            let mut first = true;
+            for v in ranges.iter().flat_map(|r| &row[r.clone()]) {
+                if !first {
+                    out.push(' ');
+                }
+                first = false;
+                out.push_str(&fmt_num(*v));
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// Shortest text that parses back to exactly `v`; exponent form only for very large or
+/// small magnitudes, where plain `{}` would write hundreds of digits.
+fn fmt_num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+fn fmt_vec3(v: [f64; 3]) -> String {
+    format!("{} {} {}", fmt_num(v[0]), fmt_num(v[1]), fmt_num(v[2]))
+}
+
+fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
+    t.expect("HIERARCHY")?;
+    let mut joints: Vec<BvhJoint> = Vec::new();
+    // Line of each joint's name, for duplicate-name errors.
+    let mut lines: Vec<usize> = Vec::new();
+    // Joints whose `{` is open, innermost last.
+    let mut open: Vec<usize> = Vec::new();
+    loop {
+        let expected = if open.is_empty() {
+            "ROOT or MOTION"
+        } else {
+            "JOINT, End Site or `}`"
+        };
+        let Some((word, line)) = t.next() else {
+            return Err(if open.is_empty() && !joints.is_empty() {
+                BvhError::MissingMotion {
+                    at: t.at(t.last_line()),
+                }
+            } else {
+                BvhError::Truncated {
+                    at: t.at(t.last_line()),
+                    expected,
+                }
+            });
+        };
+        let keyword = |k: &str| word.eq_ignore_ascii_case(k);
+        let is_joint = if open.is_empty() {
+            keyword("ROOT")
+        } else {
+            keyword("JOINT")
+        };
+        if is_joint {
+            let (name, name_line) = t.expect_any("a joint name")?;
+            if name == "{" || name == "}" {
+                return Err(BvhError::Unexpected {
+                    at: t.at(name_line),
+                    expected: "a joint name",
+                    found: name.to_string(),
+                });
+            }
+            if let Some(k) = joints.iter().position(|j| j.name == name) {
+                return Err(BvhError::DuplicateJoint {
+                    at: t.at(name_line),
+                    name: name.to_string(),
+                    first_line: lines[k],
+                });
+            }
+            t.expect("{")?;
+            let offset = t.offset()?;
+            let channels = parse_channels(t)?;
+            joints.push(BvhJoint {
+                name: name.to_string(),
+                parent: open.last().copied(),
+                offset,
+                channels,
+                end_site: None,
+            });
+            lines.push(name_line);
+            open.push(joints.len() - 1);
+        } else if keyword("End") && !open.is_empty() {
+            t.expect("Site")?;
+            t.expect("{")?;
+            let offset = t.offset()?;
+            t.expect("}")?;
+            let joint = &mut joints[*open.last().expect("checked non-empty")];
+            if joint.end_site.is_some() {
+                return Err(BvhError::Unexpected {
+                    at: t.at(line),
+                    expected: "at most one End Site per joint",
+                    found: word.to_string(),
+                });
+            }
+            joint.end_site = Some(offset);
+        } else if word == "}" && !open.is_empty() {
+            open.pop();
+        } else if keyword("MOTION") && open.is_empty() && !joints.is_empty() {
+            return Ok(joints);
+        } else {
+            return Err(BvhError::Unexpected {
+                at: t.at(line),
+                expected,
+                found: word.to_string(),
+            });
+        }
+    }
+}
+
+/// An optional `CHANNELS n name...`; a joint without the line has no channels.
+fn parse_channels(t: &mut Tokens) -> Result<Vec<Channel>, BvhError> {
+    if !t.peek().is_some_and(|w| w.eq_ignore_ascii_case("CHANNELS")) {
+        return Ok(Vec::new());
+    }
+    let line = t.expect("CHANNELS")?;
+    let (word, count_line) = t.expect_any("a channel count")?;
+    let count: usize = word.parse().map_err(|_| BvhError::BadChannels {
+        at: t.at(count_line),
+        reason: format!("`{word}` is not a channel count"),
+    })?;
+    if count > Channel::ALL.len() {
+        return Err(BvhError::BadChannels {
+            at: t.at(line),
+            reason: format!("{count} channels, at most 6 are possible"),
+        });
+    }
+    let mut channels = Vec::with_capacity(count);
+    for _ in 0..count {
+        let (name, name_line) = t.expect_any("a channel name")?;
+        let Some(c) = Channel::from_name(name) else {
+            return Err(BvhError::BadChannels {
+                at: t.at(name_line),
+                reason: format!(
+                    "{count} declared but {} named before `{name}`",
+                    channels.len()
+                ),
+            });
+        };
+        if channels.contains(&c) {
+            return Err(BvhError::BadChannels {
+                at: t.at(name_line),
+                reason: format!("{c} listed twice"),
+            });
+        }
+        channels.push(c);
+    }
+    Ok(channels)
+}
+
+/// `Frames: N` and `Frame Time: T`, after `MOTION`.
+fn parse_motion_header(t: &mut Tokens) -> Result<(usize, f64), BvhError> {
+    t.expect("Frames:")?;
+    let (word, line) = t.expect_any("a frame count")?;
+    let count = word.parse::<usize>().map_err(|_| BvhError::Unexpected {
+        at: t.at(line),
+        expected: "a frame count",
+        found: word.to_string(),
+    })?;
+    t.expect("Frame")?;
+    t.expect("Time:")?;
+    let (word, line) = t.expect_any("a frame time")?;
+    let time = parse_number(word, t.path, line, None)?;
+    if time <= 0.0 {
+        return Err(BvhError::BadFrameTime {
+            at: t.at(line),
+            value: time,
+        });
+    }
+    // The data is line-oriented from here on: nothing may follow the frame time on its line.
+    if let Some(extra) = t.words.next() {
+        return Err(BvhError::Unexpected {
+            at: t.at(line),
+            expected: "end of line after the frame time",
+            found: extra.to_string(),
+        });
+    }
+    Ok((count, time))
+}
+
+/// One frame per non-blank line after the `Frame Time:` line.
+fn parse_frames(t: &Tokens, declared: usize, channels: usize) -> Result<Vec<Vec<f64>>, BvhError> {
+    let first = t.index + 1;
+    let rest = t.lines.get(first..).unwrap_or(&[]);
+    if channels == 0 {
+        // Rows would be blank lines, indistinguishable from trailing blank lines: accept
+        // any blank lines, but bound the declared count by the input size.
+        if let Some(i) = rest.iter().position(|l| !l.trim_ascii().is_empty()) {
+            return Err(BvhError::ValueCount {
+                at: t.at(first + i + 1),
+                frame: i + 1,
+                expected: 0,
+                found: rest[i].split_ascii_whitespace().count(),
+            });
+        }
+        if declared > rest.len() {
+            return Err(BvhError::TooFewFrames {
+                at: t.at(t.last_line()),
+                declared,
+                found: rest.len(),
+            });
+        }
+        return Ok(vec![Vec::new(); declared]);
+    }
+    // Capacity from the input, not from the (untrusted) declared count.
+    let mut frames: Vec<Vec<f64>> = Vec::with_capacity(declared.min(rest.len()));
+    for (i, text) in rest.iter().enumerate() {
+        let line = first + i + 1;
+        if text.trim_ascii().is_empty() {
+            continue;
+        }
+        if frames.len() == declared {
+            return Err(BvhError::TooManyFrames {
+                at: t.at(line),
+                declared,
+            });
+        }
+        let frame = frames.len() + 1;
+        let found = text.split_ascii_whitespace().count();
+        // Count first: a short last row is a truncation, not a bad number.
+        if found != channels {
+            return Err(BvhError::ValueCount {
+                at: t.at(line),
+                frame,
+                expected: channels,
+                found,
+            });
+        }
+        let mut row = Vec::with_capacity(channels);
+        for (c, word) in text.split_ascii_whitespace().enumerate() {
+            let cell = Cell {
+                frame,
+                column: c + 1,
+            };
+            row.push(parse_number(word, t.path, line, Some(cell))?);
+        }
+        frames.push(row);
+    }
+    if frames.len() < declared {
+        return Err(BvhError::TooFewFrames {
+            at: t.at(t.last_line()),
+            declared,
+            found: frames.len(),
+        });
+    }
+    Ok(frames)
+}
+
+type Quat = [f64; 4];
+type Mat3 = [[f64; 3]; 3];
+
+fn quat_mul(a: Quat, b: Quat) -> Quat {
+    let [aw, ax, ay, az] = a;
+    let [bw, bx, by, bz] = b;
+    [
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    ]
+}
+
+/// Local rotation of a joint from its rotation channels in file order: R = R_c1 * R_c2 *
+/// R_c3 (column vectors, v_parent = R v_local), angles in degrees. Position channels in
+/// `order` are ignored, so a joint's whole channel list can be passed. Returns (w, x, y, z).
+pub fn euler_to_quat(order: &[(Channel, f64)]) -> [f64; 4] {
+    let mut q = [1.0, 0.0, 0.0, 0.0];
+    for &(c, deg) in order.iter().filter(|(c, _)| c.is_rotation()) {
+        let (s, w) = (deg.to_radians() * 0.5).sin_cos();
+        let mut r = [w, 0.0, 0.0, 0.0];
+        r[1 + c.axis()] = s;
+        q = quat_mul(q, r);
+    }
+    q
+}
+
+/// Rotation matrix of a (not necessarily unit, but non-zero) quaternion.
+fn quat_to_mat(q: Quat) -> Mat3 {
+    let [w, x, y, z] = q;
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    [
+        [
+            1.0 - s * (y * y + z * z),
+            s * (x * y - w * z),
+            s * (x * z + w * y),
+        ],
+        [
+            s * (x * y + w * z),
+            1.0 - s * (x * x + z * z),
+            s * (y * z - w * x),
+        ],
+        [
+            s * (x * z - w * y),
+            s * (y * z + w * x),
+            1.0 - s * (x * x + y * y),
+        ],
+    ]
+}
+
+fn axis_mat(axis: usize, rad: f64) -> Mat3 {
+    let (s, c) = rad.sin_cos();
+    let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut m = [[0.0; 3]; 3];
+    m[axis][axis] = 1.0;
+    m[j][j] = c;
+    m[k][k] = c;
+    m[j][k] = -s;
+    m[k][j] = s;
+    m
+}
+
+fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut m = [[0.0; 3]; 3];
+    for (r, row) in m.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = (0..3).map(|k| a[r][k] * b[k][c]).sum();
+        }
+    }
+    m
+}
+
+/// Euler angles in degrees for `order` (three distinct rotation channels) such that
+/// `euler_to_quat` of them gives the rotation `q` (w, x, y, z; need not be unit, must be
+/// non-zero). The middle angle is in [-90, 90], the others in (-180, 180].
+///
+/// Panics if `order` is not three distinct rotation channels.
+pub fn quat_to_euler(q: [f64; 4], order: [Channel; 3]) -> [f64; 3] {
+    let [i, j, k] = order.map(Channel::axis);
+    assert!(
+        order.iter().all(|c| c.is_rotation()) && i != j && j != k && i != k,
+        "quat_to_euler needs three distinct rotation channels, got {order:?}"
+    );
+    // s = +1 for cyclic orders (XYZ, YZX, ZXY); it flips the sign of the off-diagonal terms.
+    let s = if j == (i + 1) % 3 { 1.0 } else { -1.0 };
+    let r = quat_to_mat(q);
+    // Column k of R = Ri(a) Rj(b) e_k gives a (well defined unless cos b ~ 0).
+    let a = (-s * r[j][k]).atan2(r[k][k]);
+    // Peel a off and read b and c from M = Ri(-a) R = Rj(b) Rk(c). Near gimbal lock `a`
+    // is noisy, but M then still has this form to rounding error, so b and c absorb the
+    // noise and the rotation stays exact even though the angles are not unique.
+    let m = mat_mul(&axis_mat(i, -a), &r);
+    let b = (s * m[i][k]).atan2(m[k][k]);
+    let c = (s * m[j][i]).atan2(m[j][j]);
+    [a.to_degrees(), b.to_degrees(), c.to_degrees()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const P: &str = "test.bvh";
+
+    fn parse(text: &str) -> Result<Bvh, BvhError> {
+        Bvh::parse(text.as_bytes(), Path::new(P))
+    }
+
+    /// A two-joint clip exercising mixed channel orders, counts and an End Site.
+    const SMALL: &str = "HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 90 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Spine
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Xrotation Yrotation Zrotation
+    JOINT Head
+    {
+      OFFSET 0 20 0.5
+      CHANNELS 0
+      End Site
+      {
+        OFFSET 0 5 0
+      }
+    }
+  }
+  JOINT Leg
+  {
+    OFFSET 5 -3 0
+    CHANNELS 6 Zrotation Yposition Xrotation Zposition Xposition Yrotation
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.04
+1 2 3 4 5 6 7 8 9 10 11 12 13 14 15
+-1 -2 -3 -4 -5 -6 -7 -8 -9 -10 -11 -12 -13 -14 1.5e-7
+";
+
+    fn err(text: &str) -> BvhError {
+        match parse(text) {
+            Ok(_) => panic!("expected an error for:\n{text}"),
+            Err(e) => e,
+        }
+    }
+
+    fn err_line(text: &str) -> (BvhError, usize) {
+        let e = err(text);
+        let line = e.line().expect("parse errors have a line");
+        (e, line)
+    }
+
+    #[test]
+    fn parses_small_clip() {
+        let b = parse(SMALL).unwrap();
+        assert_eq!(b.joints.len(), 4);
+        let names: Vec<_> = b.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names, ["Hips", "Spine", "Head", "Leg"]);
+        let parents: Vec<_> = b.joints.iter().map(|j| j.parent).collect();
+        assert_eq!(parents, [None, Some(0), Some(1), Some(0)]);
+        assert_eq!(b.joints[2].offset, [0.0, 20.0, 0.5]);
+        assert_eq!(b.joints[2].end_site, Some([0.0, 5.0, 0.0]));
+        assert_eq!(b.joints[1].end_site, None);
+        assert!(b.joints[2].channels.is_empty());
+        use Channel::*;
+        assert_eq!(
+            b.joints[0].channels,
+            [Xposition, Yposition, Zposition, Zrotation, Xrotation, Yrotation]
+        );
+        assert_eq!(b.joints[1].channels, [Xrotation, Yrotation, Zrotation]);
+        assert_eq!(
+            b.joints[3].channels,
+            [Zrotation, Yposition, Xrotation, Zposition, Xposition, Yrotation]
+        );
+        assert_eq!(b.channel_count(), 15);
+        assert_eq!(
+            (0..4).map(|j| b.channel_offset(j)).collect::<Vec<_>>(),
+            [0, 6, 9, 9]
+        );
+        assert_eq!(b.frame_time, 0.04);
+        assert_eq!(b.frames.len(), 2);
+        assert_eq!(b.frames[0], (1..=15).map(f64::from).collect::<Vec<_>>());
+        assert_eq!(b.frames[1][14], 1.5e-7);
+    }
+
+    #[test]
+    fn joint_without_channels_line() {
+        let text = SMALL.replace("      CHANNELS 0\n", "");
+        let b = parse(&text).unwrap();
+        assert!(b.joints[2].channels.is_empty());
+        assert_eq!(b, parse(SMALL).unwrap());
+    }
+
+    #[test]
+    fn crlf_tabs_spaces_and_trailing_blank_lines() {
+        let text = SMALL
+            .replace("  ", "\t \t")
+            .replace("Frame Time: ", "Frame\tTime:\t\t")
+            .replace("Frames: ", "Frames:\t")
+            .replace(' ', "   ")
+            .replace('\n', " \t\r\n")
+            + "\r\n\t \r\n\n   ";
+        assert_eq!(parse(&text).unwrap(), parse(SMALL).unwrap());
+    }
+
+    #[test]
+    fn no_trailing_newline_and_zero_frames() {
+        let b = parse(SMALL.trim_end()).unwrap();
+        assert_eq!(b.frames.len(), 2);
+        let cut = SMALL.find("Frames: 2").unwrap();
+        let b = parse(&format!("{}Frames: 0\nFrame Time: 0.1\n", &SMALL[..cut])).unwrap();
+        assert!(b.frames.is_empty());
+    }
+
+    #[test]
+    fn no_channels_at_all() {
+        let text = "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 2\nFrame Time: 1\n\n\n";
+        let b = parse(text).unwrap();
+        assert_eq!(b.frames, vec![Vec::<f64>::new(); 2]);
+        let (e, line) = err_line(&text.replace("Frames: 2", "Frames: 99"));
+        assert!(matches!(e, BvhError::TooFewFrames { .. }), "{e}");
+        assert_eq!(line, 9);
+    }
+
+    #[test]
+    fn position_channels_on_every_joint_and_multiple_roots() {
+        let text = "HIERARCHY
+ROOT a
+{
+OFFSET 1 2 3
+CHANNELS 3 Zrotation Xrotation Yrotation
+}
+ROOT b
+{
+OFFSET 0 0 0
+CHANNELS 3 Yposition Xposition Zposition
+}
+MOTION
+Frames: 1
+Frame Time: 0.5
+1 2 3 4 5 6
+";
+        let b = parse(text).unwrap();
+        assert_eq!(b.joints[1].parent, None);
+        assert_eq!(b.channel_offset(1), 3);
+        assert_eq!(parse(&b.to_text()).unwrap(), b);
+    }
+
+    #[test]
+    fn to_text_round_trips() {
+        let b = parse(SMALL).unwrap();
+        let text = b.to_text();
+        assert_eq!(parse(&text).unwrap(), b, "{text}");
+        // f32 values and extreme magnitudes survive exactly.
+        let mut b2 = b.clone();
+        let mut x = 0x1234_5678_u64;
+        for row in &mut b2.frames {
+            for v in row.iter_mut() {
+                *v = ((xorshift(&mut x) as f64 / u64::MAX as f64 - 0.5) * 720.0) as f32 as f64;
+            }
+        }
+        b2.frames[0][0] = 1e-300;
+        b2.frames[0][1] = -3.5e200;
+        b2.frames[0][2] = -0.0;
+        b2.frame_time = 1.0 / 30.0;
+        let back = parse(&b2.to_text()).unwrap();
+        assert_eq!(back, b2);
+        assert!(back.frames[0][2].is_sign_negative());
+    }
+
+    #[test]
+    fn to_text_reorders_columns_of_non_dfs_joint_order() {
+        // Parents-first but not depth-first: D (child of B) comes after C (child of A).
+        let joint = |name: &str, parent| BvhJoint {
+            name: name.to_string(),
+            parent,
+            offset: [0.0; 3],
+            channels: vec![Channel::Yrotation],
+            end_site: None,
+        };
+        let b = Bvh {
+            joints: vec![
+                joint("A", None),
+                joint("B", Some(0)),
+                joint("C", Some(0)),
+                joint("D", Some(1)),
+            ],
+            frame_time: 0.5,
+            frames: vec![vec![1.0, 2.0, 3.0, 4.0]],
+        };
+        let back = parse(&b.to_text()).unwrap();
+        let names: Vec<_> = back.joints.iter().map(|j| j.name.as_str()).collect();
+        assert_eq!(names, ["A", "B", "D", "C"]);
+        assert_eq!(back.joints[2].parent, Some(1));
+        assert_eq!(back.joints[3].parent, Some(0));
+        assert_eq!(back.frames, [[1.0, 2.0, 4.0, 3.0]]);
+    }
+
+    #[test]
+    fn truncated_in_hierarchy() {
+        let cut = SMALL.find("      End Site").unwrap();
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert!(matches!(e, BvhError::Truncated { .. }), "{e}");
+        assert_eq!(line, 13);
+        // Cut in the middle of an OFFSET.
+        let cut = SMALL.find("20 0.5").unwrap() + 2;
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert!(matches!(e, BvhError::Truncated { .. }), "{e}");
+        assert_eq!(line, 12);
+        assert_eq!(
+            e.to_string(),
+            "test.bvh:12: unexpected end of file, expected an OFFSET value (truncated?)"
+        );
+        let (e, _) = err_line("");
+        assert!(matches!(e, BvhError::Truncated { .. }), "{e}");
+    }
+
+    #[test]
+    fn missing_motion() {
+        let cut = SMALL.find("MOTION").unwrap();
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert!(matches!(e, BvhError::MissingMotion { .. }), "{e}");
+        assert_eq!(line, 25);
+        let (e, line) = err_line(&SMALL.replace("MOTION", "MOTIONS"));
+        assert!(matches!(e, BvhError::Unexpected { .. }), "{e}");
+        assert_eq!(line, 26);
+    }
+
+    #[test]
+    fn truncated_in_motion_data() {
+        // Missing values on the last line.
+        let cut = SMALL.rfind(" -14").unwrap();
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert_eq!(line, 30);
+        assert_eq!(
+            e.to_string(),
+            "test.bvh:30: expected 15 values in frame 2, found 13"
+        );
+        // Missing whole lines.
+        let cut = SMALL.find("-1 -2").unwrap();
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert!(
+            matches!(
+                e,
+                BvhError::TooFewFrames {
+                    declared: 2,
+                    found: 1,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert_eq!(line, 29);
+        // Cut inside the motion header.
+        let cut = SMALL.find("0.04").unwrap();
+        let (e, line) = err_line(&SMALL[..cut]);
+        assert!(matches!(e, BvhError::Truncated { .. }), "{e}");
+        assert_eq!(line, 28);
+    }
+
+    #[test]
+    fn too_many_frames() {
+        let (e, line) = err_line(&format!("{SMALL}\n{}\n", "0 ".repeat(15)));
+        assert!(
+            matches!(e, BvhError::TooManyFrames { declared: 2, .. }),
+            "{e}"
+        );
+        assert_eq!(line, 32);
+    }
+
+    #[test]
+    fn wrong_channel_count() {
+        let text = SMALL.replace(
+            "CHANNELS 6 Xposition Yposition Zposition ",
+            "CHANNELS 6 Yposition Zposition ",
+        );
+        let (e, line) = err_line(&text);
+        assert!(matches!(e, BvhError::BadChannels { .. }), "{e}");
+        assert_eq!(line, 6);
+        assert!(
+            e.to_string()
+                .contains("6 declared but 5 named before `JOINT`"),
+            "{e}"
+        );
+        for (bad, line) in [
+            ("CHANNELS 7 Xposition", 5),
+            ("CHANNELS -1 Xposition", 5),
+            ("CHANNELS 6 Xposition Xposition", 5),
+            ("CHANNELS 6 Wposition", 5),
+        ] {
+            let (e, l) = err_line(&SMALL.replacen("CHANNELS 6 Xposition", bad, 1));
+            assert!(matches!(e, BvhError::BadChannels { .. }), "{bad}: {e}");
+            assert_eq!(l, line, "{bad}");
+        }
+    }
+
+    #[test]
+    fn non_finite_numbers() {
+        for bad in ["NaN", "nan", "inf", "-inf", "infinity", "1e999"] {
+            let (e, line) = err_line(&SMALL.replace("-1 -2 -3 -4", &format!("-1 -2 {bad} -4")));
+            assert!(matches!(e, BvhError::NonFinite { .. }), "{bad}: {e}");
+            assert_eq!(line, 30);
+            assert_eq!(
+                e.to_string(),
+                format!("test.bvh:30: non-finite number `{bad}` in frame 2, column 3")
+            );
+            let (e, line) = err_line(&SMALL.replace("OFFSET 5 -3 0", &format!("OFFSET 5 {bad} 0")));
+            assert!(
+                matches!(e, BvhError::NonFinite { cell: None, .. }),
+                "{bad}: {e}"
+            );
+            assert_eq!(line, 22);
+        }
+    }
+
+    #[test]
+    fn bad_numbers() {
+        for bad in ["1.2.3", "abc", "1,5", "--1", "0x10", "1e"] {
+            let (e, line) = err_line(&SMALL.replace(" 7 8 ", &format!(" 7 {bad} ")));
+            assert!(
+                matches!(
+                    e,
+                    BvhError::BadNumber {
+                        cell: Some(Cell {
+                            frame: 1,
+                            column: 8
+                        }),
+                        ..
+                    }
+                ),
+                "{bad}: {e}"
+            );
+            assert_eq!(line, 29);
+            let (e, line) = err_line(&SMALL.replace("OFFSET 0 10 0", &format!("OFFSET 0 {bad} 0")));
+            assert!(
+                matches!(e, BvhError::BadNumber { cell: None, .. }),
+                "{bad}: {e}"
+            );
+            assert_eq!(line, 8);
+        }
+        let (e, line) = err_line(&SMALL.replace("Frames: 2", "Frames: 2.5"));
+        assert!(matches!(e, BvhError::Unexpected { .. }), "{e}");
+        assert_eq!(line, 27);
+    }
+
+    #[test]
+    fn bad_frame_time() {
+        for bad in ["0", "-0.1", "-0"] {
+            let (e, line) =
+                err_line(&SMALL.replace("Frame Time: 0.04", &format!("Frame Time: {bad}")));
+            assert!(matches!(e, BvhError::BadFrameTime { .. }), "{bad}: {e}");
+            assert_eq!(line, 28);
+        }
+        let (e, _) = err_line(&SMALL.replace("Frame Time: 0.04", "Frame Time: NaN"));
+        assert!(matches!(e, BvhError::NonFinite { .. }), "{e}");
+        let (e, line) = err_line(&SMALL.replace("Frame Time: 0.04", "Frame Time: 0.04 1"));
+        assert!(matches!(e, BvhError::Unexpected { .. }), "{e}");
+        assert_eq!(line, 28);
+    }
+
+    #[test]
+    fn duplicate_joint_name() {
+        let (e, line) = err_line(&SMALL.replace("JOINT Leg", "JOINT Spine"));
+        assert!(
+            matches!(e, BvhError::DuplicateJoint { first_line: 6, .. }),
+            "{e}"
+        );
+        assert_eq!(line, 20);
+    }
+
+    #[test]
+    fn structural_errors() {
+        for (from, to, line) in [
+            ("HIERARCHY", "HIERARCHX", 1),
+            ("ROOT Hips", "JOINT Hips", 2),
+            ("JOINT Spine", "ROOT Spine", 6),
+            ("  OFFSET 0 90 0", "  OFFSET 0 90", 5),
+            ("End Site", "End Sight", 14),
+            ("JOINT Head\n    {", "JOINT Head\n    ", 12),
+            ("ROOT Hips\n{", "ROOT {\n{", 2),
+        ] {
+            let (e, l) = err_line(&SMALL.replacen(from, to, 1));
+            assert!(!matches!(e, BvhError::Io { .. }), "{from}: {e}");
+            assert_eq!(l, line, "{from} -> {to}: {e}");
+        }
+        // A second End Site in the same joint.
+        let twice = "End Site\n{\nOFFSET 0 1 0\n}\nEnd Site\n{\nOFFSET 0 1 0\n}";
+        let text = SMALL.replacen("End Site\n      {\n        OFFSET 0 5 0\n      }", twice, 1);
+        assert!(matches!(err(&text), BvhError::Unexpected { .. }));
+        // Unbalanced braces.
+        let (e, _) = err_line(&SMALL.replacen("}\nMOTION", "}\n}\nMOTION", 1));
+        assert!(matches!(e, BvhError::Unexpected { .. }), "{e}");
+    }
+
+    #[test]
+    fn non_utf8() {
+        let mut bytes = SMALL.as_bytes().to_vec();
+        let at = SMALL.find("Spine").unwrap() + 2;
+        bytes[at] = 0xFF;
+        let e = Bvh::parse(&bytes, Path::new(P)).unwrap_err();
+        assert!(matches!(e, BvhError::NotUtf8 { column: 11, .. }), "{e}");
+        assert_eq!(e.line(), Some(6));
+        assert_eq!(
+            e.to_string(),
+            "test.bvh:6: not valid UTF-8 (byte 11 of the line)"
+        );
+        // Invalid byte in the motion data.
+        let mut bytes = SMALL.as_bytes().to_vec();
+        let at = SMALL.rfind("-5").unwrap();
+        bytes[at] = 0xC3;
+        assert_eq!(
+            Bvh::parse(&bytes, Path::new(P)).unwrap_err().line(),
+            Some(30)
+        );
+    }
+
+    #[test]
+    fn io_error_names_the_path() {
+        let e = Bvh::read(Path::new("/nonexistent/dir/x.bvh")).unwrap_err();
+        assert!(matches!(e, BvhError::Io { .. }));
+        assert!(e.to_string().starts_with("/nonexistent/dir/x.bvh: "), "{e}");
+        assert_eq!(e.line(), None);
+    }
+
+    fn xorshift(state: &mut u64) -> u64 {
+        let mut x = *state;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        *state = x;
+        x
+    }
+
+    #[test]
+    fn fuzz_never_panics() {
+        let base = SMALL.as_bytes();
+        let mut rng = 0x9E37_79B9_7F4A_7C15_u64;
+        let special = b" \t\r\n{}-.e0123456789\xff\xc3";
+        let mut oks = 0;
+        for round in 0..4000 {
+            let mut bytes = base.to_vec();
+            let edits = 1 + (xorshift(&mut rng) % 4) as usize;
+            for _ in 0..edits {
+                let r = xorshift(&mut rng);
+                let pos = (r >> 8) as usize % (bytes.len() + 1);
+                match r % 5 {
+                    0 => bytes.truncate(pos),
+                    1 if pos < bytes.len() => bytes[pos] ^= 1 << ((r >> 40) % 8),
+                    2 if pos < bytes.len() => {
+                        bytes[pos] = special[(r >> 40) as usize % special.len()]
+                    }
+                    3 => bytes.insert(pos, special[(r >> 40) as usize % special.len()]),
+                    _ if pos < bytes.len() => {
+                        bytes.remove(pos);
+                    }
+                    _ => {}
+                }
+            }
+            let result = std::panic::catch_unwind(|| Bvh::parse(&bytes, Path::new(P)));
+            match result {
+                Ok(Ok(b)) => {
+                    oks += 1;
+                    // Whatever parses must also survive a write/parse round trip.
+                    assert_eq!(parse(&b.to_text()).unwrap(), b, "round {round}");
+                }
+                Ok(Err(e)) => assert!(e.line().is_some(), "round {round}: {e}"),
+                Err(_) => panic!(
+                    "parse panicked in round {round} on:\n{}",
+                    String::from_utf8_lossy(&bytes)
+                ),
+            }
+        }
+        // Sanity: the mutations are not all fatal, so both paths are exercised.
+        assert!(oks > 0 && oks < 4000, "{oks} of 4000 parsed");
+    }
+
+    /// Applies the quaternion to a vector: q v q*.
+    fn rotate(q: Quat, v: [f64; 3]) -> [f64; 3] {
+        let p = quat_mul(
+            quat_mul(q, [0.0, v[0], v[1], v[2]]),
+            [q[0], -q[1], -q[2], -q[3]],
+        );
+        [p[1], p[2], p[3]]
+    }
+
+    /// Angle in radians between two rotations, insensitive to quaternion sign.
+    fn rotation_distance(a: Quat, b: Quat) -> f64 {
+        let d = quat_mul([a[0], -a[1], -a[2], -a[3]], b);
+        2.0 * (d[1] * d[1] + d[2] * d[2] + d[3] * d[3])
+            .sqrt()
+            .atan2(d[0].abs())
+    }
+
+    const ORDERS: [[Channel; 3]; 6] = {
+        use Channel::*;
+        [
+            [Xrotation, Yrotation, Zrotation],
+            [Xrotation, Zrotation, Yrotation],
+            [Yrotation, Xrotation, Zrotation],
+            [Yrotation, Zrotation, Xrotation],
+            [Zrotation, Xrotation, Yrotation],
+            [Zrotation, Yrotation, Xrotation],
+        ]
+    };
+
+    fn uniform(rng: &mut u64, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (xorshift(rng) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn euler_to_quat_matches_matrix_product() {
+        // Explicit textbook matrices, independent of axis_mat.
+        fn m(c: Channel, deg: f64) -> Mat3 {
+            let (s, co) = deg.to_radians().sin_cos();
+            match c.axis() {
+                0 => [[1.0, 0.0, 0.0], [0.0, co, -s], [0.0, s, co]],
+                1 => [[co, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, co]],
+                _ => [[co, -s, 0.0], [s, co, 0.0], [0.0, 0.0, 1.0]],
+            }
+        }
+        let mut rng = 7u64;
+        for order in ORDERS {
+            for _ in 0..200 {
+                let angles = [(); 3].map(|_| uniform(&mut rng, -180.0, 180.0));
+                let q = euler_to_quat(&[
+                    (order[0], angles[0]),
+                    (order[1], angles[1]),
+                    (order[2], angles[2]),
+                ]);
+                let r = mat_mul(
+                    &mat_mul(&m(order[0], angles[0]), &m(order[1], angles[1])),
+                    &m(order[2], angles[2]),
+                );
+                for v in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
+                    let a = rotate(q, v);
+                    let b = [0, 1, 2].map(|row| (0..3).map(|c| r[row][c] * v[c]).sum::<f64>());
+                    for d in 0..3 {
+                        assert!((a[d] - b[d]).abs() < 1e-12, "{order:?} {angles:?}");
+                    }
+                }
+            }
+        }
+        // Position channels are ignored; no rotation channels is the identity.
+        use Channel::*;
+        let with_pos = euler_to_quat(&[(Xposition, 5.0), (Zrotation, 30.0), (Yposition, 1.0)]);
+        assert_eq!(with_pos, euler_to_quat(&[(Zrotation, 30.0)]));
+        assert_eq!(euler_to_quat(&[]), [1.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn quat_to_euler_round_trips() {
+        let mut rng = 0xDEAD_BEEF_u64;
+        for order in ORDERS {
+            for n in 0..1000 {
+                let q = if n % 2 == 0 {
+                    // Random rotation (not unit: quat_to_euler must not care).
+                    let q = [(); 4].map(|_| uniform(&mut rng, -1.0, 1.0));
+                    if q.iter().map(|v| v * v).sum::<f64>() < 1e-3 {
+                        continue;
+                    }
+                    q
+                } else {
+                    // Middle angle at or near ±90°: gimbal lock and its neighbourhood.
+                    let near = [0.0, 1e-12, 1e-9, 1e-6, 1e-3, 0.1, 1.0][n / 2 % 7];
+                    let sign = if n % 4 == 1 { 1.0 } else { -1.0 };
+                    let mid = sign * (90.0 - near * uniform(&mut rng, -1.0, 1.0));
+                    euler_to_quat(&[
+                        (order[0], uniform(&mut rng, -180.0, 180.0)),
+                        (order[1], mid),
+                        (order[2], uniform(&mut rng, -180.0, 180.0)),
+                    ])
+                };
+                let e = quat_to_euler(q, order);
+                assert!(e[1].abs() <= 90.0 && e[0].abs() <= 180.0 && e[2].abs() <= 180.0);
+                let back = euler_to_quat(&[(order[0], e[0]), (order[1], e[1]), (order[2], e[2])]);
+                let d = rotation_distance(q, back);
+                assert!(d < 1e-9, "{order:?} q={q:?} e={e:?} off by {d} rad");
+            }
+        }
+    }
+
+    #[test]
+    fn quat_to_euler_recovers_angles_away_from_gimbal_lock() {
+        let mut rng = 99u64;
+        for order in ORDERS {
+            for _ in 0..200 {
+                let a = [
+                    uniform(&mut rng, -179.0, 179.0),
+                    uniform(&mut rng, -89.0, 89.0),
+                    uniform(&mut rng, -179.0, 179.0),
+                ];
+                let q = euler_to_quat(&[(order[0], a[0]), (order[1], a[1]), (order[2], a[2])]);
+                let e = quat_to_euler(q, order);
+                for d in 0..3 {
+                    assert!((e[d] - a[d]).abs() < 1e-9, "{order:?} {a:?} -> {e:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "three distinct rotation channels")]
+    fn quat_to_euler_rejects_repeated_axes() {
+        use Channel::*;
+        quat_to_euler([1.0, 0.0, 0.0, 0.0], [Xrotation, Yrotation, Xrotation]);
+    }
+
+    #[test]
+    fn real_bandai_data() {
+        let dir = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../shared/data/bvh/bandai-ds1"
+        ));
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            println!("SKIPPED real_bandai_data: {} not found", dir.display());
+            return;
+        };
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "bvh"))
+            .collect();
+        files.sort();
+        assert_eq!(files.len(), 40);
+        use Channel::*;
+        let zxy = [
+            Xposition, Yposition, Zposition, Zrotation, Xrotation, Yrotation,
+        ];
+        let mut total = 0;
+        for f in &files {
+            let b = Bvh::read(f).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(b.joints.len(), 22, "{}", f.display());
+            assert!(
+                b.joints.iter().all(|j| j.channels == zxy),
+                "{}",
+                f.display()
+            );
+            assert_eq!(b.channel_count(), 132);
+            assert!((b.frame_time - 1.0 / 30.0).abs() < 1e-6, "{}", f.display());
+            total += b.frames.len();
+        }
+        assert_eq!(total, 9018);
+
+        let b = Bvh::read(&files[0]).unwrap();
+        let back = parse(&b.to_text()).unwrap();
+        assert_eq!(back.joints, b.joints);
+        assert_eq!(back.frame_time, b.frame_time);
+        assert_eq!(back.frames.len(), b.frames.len());
+        for (r0, r1) in b.frames.iter().zip(&back.frames) {
+            for (x, y) in r0.iter().zip(r1) {
+                assert!((x - y).abs() <= 1e-6 * x.abs().max(1e-300), "{x} vs {y}");
+            }
+        }
+    }
+}
