@@ -5,6 +5,7 @@
 //! column). It is iterative rather than recursive so that a deeply nested hostile file
 //! cannot overflow the stack.
 
+use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -285,7 +286,7 @@ impl<'a> Tokens<'a> {
             Err(BvhError::Unexpected {
                 at: self.at(line),
                 expected: keyword,
-                found: word.to_string(),
+                found: clip(word),
             })
         }
     }
@@ -305,6 +306,15 @@ impl<'a> Tokens<'a> {
     }
 }
 
+/// A token for an error message, shortened so a garbage file cannot make a huge one.
+fn clip(word: &str) -> String {
+    const MAX: usize = 40;
+    match word.char_indices().nth(MAX) {
+        Some((end, _)) => format!("{}...", &word[..end]),
+        None => word.to_string(),
+    }
+}
+
 fn parse_number(word: &str, path: &Path, line: usize, cell: Option<Cell>) -> Result<f64, BvhError> {
     let at = || Location {
         path: path.to_path_buf(),
@@ -315,12 +325,12 @@ fn parse_number(word: &str, path: &Path, line: usize, cell: Option<Cell>) -> Res
         // Rust accepts "NaN", "inf", "infinity" and overflowing literals like 1e999.
         Ok(_) => Err(BvhError::NonFinite {
             at: at(),
-            text: word.to_string(),
+            text: clip(word),
             cell,
         }),
         Err(_) => Err(BvhError::BadNumber {
             at: at(),
-            text: word.to_string(),
+            text: clip(word),
             cell,
         }),
     }
@@ -377,6 +387,9 @@ impl Bvh {
     /// order the frame columns are permuted to match, so the output is always consistent.
     /// Joints whose `parent` is not an earlier index are treated as roots. Values must be
     /// finite (as after [`Bvh::parse`]).
+    ///
+    /// # Panics
+    /// If a frame row is shorter than [`Bvh::channel_count`].
     pub fn to_text(&self) -> String {
         use std::fmt::Write;
 
@@ -467,8 +480,8 @@ fn fmt_vec3(v: [f64; 3]) -> String {
 fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
     t.expect("HIERARCHY")?;
     let mut joints: Vec<BvhJoint> = Vec::new();
-    // Line of each joint's name, for duplicate-name errors.
-    let mut lines: Vec<usize> = Vec::new();
+    // Name -> line of its declaration; a map so hostile files with many joints stay linear.
+    let mut seen: HashMap<&str, usize> = HashMap::new();
     // Joints whose `{` is open, innermost last.
     let mut open: Vec<usize> = Vec::new();
     loop {
@@ -501,16 +514,17 @@ fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
                 return Err(BvhError::Unexpected {
                     at: t.at(name_line),
                     expected: "a joint name",
-                    found: name.to_string(),
+                    found: clip(name),
                 });
             }
-            if let Some(k) = joints.iter().position(|j| j.name == name) {
+            if let Some(&first_line) = seen.get(name) {
                 return Err(BvhError::DuplicateJoint {
                     at: t.at(name_line),
-                    name: name.to_string(),
-                    first_line: lines[k],
+                    name: clip(name),
+                    first_line,
                 });
             }
+            seen.insert(name, name_line);
             t.expect("{")?;
             let offset = t.offset()?;
             let channels = parse_channels(t)?;
@@ -521,7 +535,6 @@ fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
                 channels,
                 end_site: None,
             });
-            lines.push(name_line);
             open.push(joints.len() - 1);
         } else if keyword("End") && !open.is_empty() {
             t.expect("Site")?;
@@ -533,7 +546,7 @@ fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
                 return Err(BvhError::Unexpected {
                     at: t.at(line),
                     expected: "at most one End Site per joint",
-                    found: word.to_string(),
+                    found: clip(word),
                 });
             }
             joint.end_site = Some(offset);
@@ -545,7 +558,7 @@ fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
             return Err(BvhError::Unexpected {
                 at: t.at(line),
                 expected,
-                found: word.to_string(),
+                found: clip(word),
             });
         }
     }
@@ -598,7 +611,7 @@ fn parse_motion_header(t: &mut Tokens) -> Result<(usize, f64), BvhError> {
     let count = word.parse::<usize>().map_err(|_| BvhError::Unexpected {
         at: t.at(line),
         expected: "a frame count",
-        found: word.to_string(),
+        found: clip(word),
     })?;
     t.expect("Frame")?;
     t.expect("Time:")?;
@@ -615,7 +628,7 @@ fn parse_motion_header(t: &mut Tokens) -> Result<(usize, f64), BvhError> {
         return Err(BvhError::Unexpected {
             at: t.at(line),
             expected: "end of line after the frame time",
-            found: extra.to_string(),
+            found: clip(extra),
         });
     }
     Ok((count, time))
@@ -1152,6 +1165,16 @@ Frame Time: 0.5
     }
 
     #[test]
+    fn long_tokens_are_clipped_in_messages() {
+        let long = "x".repeat(10_000);
+        let e = err(&SMALL.replace("HIERARCHY", &long));
+        assert!(e.to_string().len() < 120, "{e}");
+        // Clipping respects UTF-8 boundaries.
+        let e = err(&SMALL.replace("HIERARCHY", &"é".repeat(100)));
+        assert!(e.to_string().ends_with("...`"), "{e}");
+    }
+
+    #[test]
     fn duplicate_joint_name() {
         let (e, line) = err_line(&SMALL.replace("JOINT Leg", "JOINT Spine"));
         assert!(
@@ -1205,6 +1228,23 @@ Frame Time: 0.5
             Bvh::parse(&bytes, Path::new(P)).unwrap_err().line(),
             Some(30)
         );
+    }
+
+    #[test]
+    fn deep_nesting_does_not_overflow_the_stack() {
+        let deep = |n: usize| {
+            let mut text = String::from("HIERARCHY\n");
+            for i in 0..n {
+                let kind = if i == 0 { "ROOT" } else { "JOINT" };
+                text += &format!("{kind} j{i} {{ OFFSET 0 1 0 CHANNELS 1 Zrotation\n");
+            }
+            text += &"} ".repeat(n);
+            text + "\nMOTION\nFrames: 1\nFrame Time: 1\n" + &"0 ".repeat(n) + "\n"
+        };
+        let b = parse(&deep(100_000)).unwrap();
+        assert_eq!(b.joints[99_999].parent, Some(99_998));
+        let b = parse(&deep(2_000)).unwrap();
+        assert_eq!(parse(&b.to_text()).unwrap(), b);
     }
 
     #[test]
