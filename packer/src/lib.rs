@@ -1,3 +1,11 @@
 //! signpack: builds signrt dictionary archives from motion sources.
+//!
+//! import (BVH) → [`source`] clip → [`quantize`] steps + [`reduce`] kept frames, judged by the
+//! [`metric`] → the runtime's clip encoder → archive.
 
+pub mod compress;
 pub mod import;
+pub mod metric;
+pub mod quantize;
+pub mod reduce;
+pub mod source;

@@ -1,0 +1,182 @@
+//! A source clip: the motion as imported, in f64, before any reduction or quantisation. It is the
+//! reference every error is measured against.
+
+use std::path::Path;
+
+use glam::{DQuat, DVec3, Quat, Vec3};
+use signrt::{Skeleton, Transform};
+
+use crate::import::bvh::{euler_to_quat, Bvh, BvhError, Channel};
+
+/// BVH files are in centimetres; the runtime works in metres.
+const BVH_UNIT_M: f64 = 0.01;
+
+#[derive(Clone, Debug)]
+pub struct SourceClip {
+    pub frame_time: f64,
+    /// `[frame][joint]` local rotations, unit, sign-continuous along each track.
+    pub rotations: Vec<Vec<DQuat>>,
+    /// `[frame][joint]` local translations in metres.
+    pub translations: Vec<Vec<DVec3>>,
+    /// `[frame]` every rotational channel's angle in degrees, as the file stored it: the
+    /// reference method's keyframe weight is defined on these.
+    pub rotation_dofs: Vec<Vec<f64>>,
+}
+
+impl SourceClip {
+    pub fn frame_count(&self) -> usize {
+        self.rotations.len()
+    }
+
+    pub fn duration(&self) -> f64 {
+        self.frame_count().saturating_sub(1) as f64 * self.frame_time
+    }
+
+    /// The local pose of one frame in the runtime's f32 transforms.
+    pub fn local_pose(&self, frame: usize, out: &mut [Transform]) {
+        for (j, o) in out.iter_mut().enumerate().take(self.rotations[frame].len()) {
+            let q = self.rotations[frame][j];
+            let t = self.translations[frame][j];
+            *o = Transform {
+                rotation: Quat::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32),
+                translation: Vec3::new(t.x as f32, t.y as f32, t.z as f32),
+            };
+        }
+    }
+
+    /// The frames `first..=last` only.
+    pub fn span(&self, first: usize, last: usize) -> SourceClip {
+        SourceClip {
+            frame_time: self.frame_time,
+            rotations: self.rotations[first..=last].to_vec(),
+            translations: self.translations[first..=last].to_vec(),
+            rotation_dofs: self.rotation_dofs[first..=last].to_vec(),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum SourceError {
+    #[error(transparent)]
+    Bvh(#[from] BvhError),
+    #[error("{path}: {what}")]
+    Unsupported { path: String, what: String },
+    #[error("{path}: skeleton differs from the dictionary's at joint {joint:?}: {what}")]
+    SkeletonMismatch {
+        path: String,
+        joint: String,
+        what: String,
+    },
+}
+
+/// The skeleton a BVH file describes: joints with their offsets as rest translations (metres) and
+/// identity rest rotations. End sites carry no motion and are left out.
+pub fn bvh_skeleton(bvh: &Bvh, path: &Path) -> Result<Skeleton, SourceError> {
+    let names = bvh.joints.iter().map(|j| j.name.clone()).collect();
+    let parents = bvh.joints.iter().map(|j| j.parent).collect();
+    let rest = bvh
+        .joints
+        .iter()
+        .map(|j| Transform {
+            rotation: Quat::IDENTITY,
+            translation: Vec3::new(
+                (j.offset[0] * BVH_UNIT_M) as f32,
+                (j.offset[1] * BVH_UNIT_M) as f32,
+                (j.offset[2] * BVH_UNIT_M) as f32,
+            ),
+        })
+        .collect();
+    Skeleton::new(names, parents, rest).map_err(|e| SourceError::Unsupported {
+        path: path.display().to_string(),
+        what: e.to_string(),
+    })
+}
+
+/// The first joint where `other` differs from `reference` (names, parents, rest offsets to 0.01 mm).
+pub fn check_same_skeleton(reference: &Skeleton, other: &Skeleton, path: &Path) -> Result<(), SourceError> {
+    let mismatch = |joint: &str, what: String| SourceError::SkeletonMismatch {
+        path: path.display().to_string(),
+        joint: joint.to_string(),
+        what,
+    };
+    for j in 0..reference.len().max(other.len()) {
+        let (Some(a), Some(b)) = (reference.names().get(j), other.names().get(j)) else {
+            let name = reference.names().get(j).or(other.names().get(j)).cloned().unwrap_or_default();
+            return Err(mismatch(
+                &name,
+                format!("{} joints here, {} in the dictionary", other.len(), reference.len()),
+            ));
+        };
+        if a != b {
+            return Err(mismatch(a, format!("named {b:?} here")));
+        }
+        if reference.parent(j) != other.parent(j) {
+            return Err(mismatch(a, "different parent".into()));
+        }
+        let d = (reference.rest()[j].translation - other.rest()[j].translation).length();
+        if d > 1e-5 {
+            return Err(mismatch(a, format!("offset differs by {:.3} mm", d * 1000.0)));
+        }
+    }
+    Ok(())
+}
+
+/// Converts BVH motion into a source clip on its own skeleton.
+pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
+    let n = bvh.joints.len();
+    let mut rotations = Vec::with_capacity(bvh.frames.len());
+    let mut translations = Vec::with_capacity(bvh.frames.len());
+    let mut rotation_dofs = Vec::with_capacity(bvh.frames.len());
+    let mut previous: Vec<DQuat> = Vec::new();
+    for row in &bvh.frames {
+        let mut rot = Vec::with_capacity(n);
+        let mut tr = Vec::with_capacity(n);
+        let mut dofs = Vec::new();
+        for (j, joint) in bvh.joints.iter().enumerate() {
+            let base = bvh.channel_offset(j);
+            let values = &row[base..base + joint.channels.len()];
+            let mut t = joint.offset;
+            let mut order: Vec<(Channel, f64)> = Vec::with_capacity(3);
+            for (&c, &v) in joint.channels.iter().zip(values) {
+                if c.is_rotation() {
+                    order.push((c, v));
+                    dofs.push(v);
+                } else {
+                    t[c.axis()] = v;
+                }
+            }
+            let [w, x, y, z] = euler_to_quat(&order);
+            let mut q = DQuat::from_xyzw(x, y, z, w).normalize();
+            // Keep each track on one hemisphere so interpolation never takes the long way.
+            if let Some(p) = previous.get(j) {
+                if p.dot(q) < 0.0 {
+                    q = -q;
+                }
+            }
+            rot.push(q);
+            tr.push(DVec3::from_array(t) * BVH_UNIT_M);
+        }
+        previous.clone_from(&rot);
+        rotations.push(rot);
+        translations.push(tr);
+        rotation_dofs.push(dofs);
+    }
+    if rotations.is_empty() {
+        return Err(SourceError::Unsupported {
+            path: path.display().to_string(),
+            what: "the motion has no frames".into(),
+        });
+    }
+    Ok(SourceClip {
+        frame_time: bvh.frame_time,
+        rotations,
+        translations,
+        rotation_dofs,
+    })
+}
+
+/// Reads a BVH file into its skeleton and clip.
+pub fn read_bvh(path: &Path) -> Result<(Skeleton, SourceClip), SourceError> {
+    let bvh = Bvh::read(path)?;
+    Ok((bvh_skeleton(&bvh, path)?, bvh_clip(&bvh, path)?))
+}
