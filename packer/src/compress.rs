@@ -51,7 +51,11 @@ pub enum CompressError {
     TooLong(usize),
 }
 
-pub fn compress_clip(skeleton: &Skeleton, source: &SourceClip, options: &CompressOptions) -> Result<Compressed, CompressError> {
+pub fn compress_clip(
+    skeleton: &Skeleton,
+    source: &SourceClip,
+    options: &CompressOptions,
+) -> Result<Compressed, CompressError> {
     let frames = source.frame_count();
     if frames > signrt::clip::MAX_CLIP_FRAMES as usize {
         return Err(CompressError::TooLong(frames));
@@ -74,7 +78,9 @@ pub fn compress_clip(skeleton: &Skeleton, source: &SourceClip, options: &Compres
     };
     let bytes = encode_clip(&clip);
     let decoded = decode_clip(&bytes, skeleton)?;
-    let errors = clip_errors(skeleton, &world, frames, |f, out: &mut [Transform]| decoded.sample_frame(f as f32, out));
+    let errors = clip_errors(skeleton, &world, frames, |f, out: &mut [Transform]| {
+        decoded.sample_frame(f as f32, out)
+    });
     Ok(Compressed {
         bytes,
         kept_frames: decoded.key_frames().len(),

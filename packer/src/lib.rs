@@ -3,9 +3,13 @@
 //! import (BVH) → [`source`] clip → [`quantize`] steps + [`reduce`] kept frames, judged by the
 //! [`metric`] → the runtime's clip encoder → archive.
 
+pub mod build;
 pub mod compress;
+pub mod dictionary;
+pub mod export;
 pub mod import;
 pub mod metric;
 pub mod quantize;
 pub mod reduce;
 pub mod source;
+pub mod stats;

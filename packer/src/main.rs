@@ -1,1 +1,156 @@
-fn main() {}
+//! `signpack`: build, inspect and export signrt dictionary archives.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use signpack::build::{build, BuildOptions};
+use signpack::compress::{CompressOptions, Reduction};
+use signpack::stats::{stats, StatsOptions};
+
+#[derive(Parser)]
+#[command(
+    name = "signpack",
+    version,
+    about = "Builds signrt sign-dictionary archives from motion capture"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ReductionArg {
+    /// Drop frames while the SLERP reconstruction stays within the tolerance (default).
+    Error,
+    /// The reference method: drop the fraction --drop of frames with the smallest weight Q_i.
+    Weight,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Build an archive from a dictionary file (TOML) or a folder of .bvh files (one word per file).
+    Build {
+        /// Dictionary TOML file, or a folder of .bvh files named by word.
+        source: PathBuf,
+        /// Archive to write (replaced atomically).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Max error of any joint's virtual vertices (3 cm out along X and Y), millimetres.
+        #[arg(long, default_value_t = 1.0)]
+        tolerance_mm: f32,
+        /// How keyframes are chosen.
+        #[arg(long, value_enum, default_value_t = ReductionArg::Error)]
+        reduction: ReductionArg,
+        /// With --reduction weight: the fraction of frames to drop (0 to 1).
+        #[arg(long, default_value_t = 0.5)]
+        drop: f64,
+        /// No per-clip progress lines.
+        #[arg(short, long)]
+        quiet: bool,
+    },
+    /// Per clip and in total: frames kept, bytes, bytes per second, ratio against raw, and the
+    /// error against the source when --source is given.
+    Stats {
+        archive: PathBuf,
+        /// The dictionary the archive was built from, to measure errors against.
+        #[arg(long)]
+        source: Option<PathBuf>,
+        /// One JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write one word's decoded clip as BVH, with the source's frame count and frame time.
+    Export {
+        archive: PathBuf,
+        word: String,
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("signpack: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    match cli.command {
+        Command::Build {
+            source,
+            output,
+            tolerance_mm,
+            reduction,
+            drop,
+            quiet,
+        } => {
+            if !(tolerance_mm.is_finite() && tolerance_mm > 0.0) {
+                return Err("--tolerance-mm must be a positive number".into());
+            }
+            if !(0.0..=1.0).contains(&drop) {
+                return Err("--drop must lie between 0 and 1".into());
+            }
+            let options = BuildOptions {
+                compress: CompressOptions {
+                    tolerance_m: tolerance_mm / 1000.0,
+                    reduction: match reduction {
+                        ReductionArg::Error => Reduction::ErrorBounded,
+                        ReductionArg::Weight => Reduction::Weight { drop },
+                    },
+                    ..Default::default()
+                },
+                progress: !quiet,
+            };
+            let report = build(&source, &output, &options)?;
+            let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
+            let max = report
+                .clips
+                .iter()
+                .map(|c| c.max_error_m)
+                .fold(0.0, f32::max);
+            eprintln!(
+                "wrote {}: {} words, {} B ({:.0} B/s of motion), max error {:.3} mm",
+                output.display(),
+                report.clips.len(),
+                report.archive_bytes,
+                report.archive_bytes as f64 / seconds.max(1e-9),
+                max * 1000.0
+            );
+        }
+        Command::Stats {
+            archive,
+            source,
+            json,
+        } => {
+            let bytes =
+                std::fs::read(&archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+            let report = stats(&bytes, &StatsOptions { source })?;
+            if json {
+                println!("{}", report.to_json());
+            } else {
+                print!("{}", report.to_table());
+            }
+        }
+        Command::Export {
+            archive,
+            word,
+            output,
+        } => {
+            let bytes =
+                std::fs::read(&archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+            let a = signrt::format::Archive::open(&bytes)?;
+            let i = a
+                .find_clip(&word)
+                .ok_or_else(|| format!("{}: no word {word:?}", archive.display()))?;
+            let clip = a.decode_clip(i)?;
+            let bvh = signpack::export::clip_to_bvh(a.skeleton(), &clip);
+            signpack::build::write_atomic(&output, bvh.to_text().as_bytes())?;
+        }
+    }
+    Ok(())
+}

@@ -18,8 +18,12 @@ pub const SHELL_M: f32 = 0.03;
 pub fn joint_error(source: &Transform, decoded: &Transform) -> f32 {
     let x = Vec3::X * SHELL_M;
     let y = Vec3::Y * SHELL_M;
-    let ex = source.transform_point(x).distance(decoded.transform_point(x));
-    let ey = source.transform_point(y).distance(decoded.transform_point(y));
+    let ex = source
+        .transform_point(x)
+        .distance(decoded.transform_point(x));
+    let ey = source
+        .transform_point(y)
+        .distance(decoded.transform_point(y));
     ex.max(ey)
 }
 
@@ -36,7 +40,12 @@ pub fn source_world(skeleton: &Skeleton, clip: &SourceClip) -> Vec<Transform> {
 }
 
 /// Largest error of one frame's pose against the source world pose of that frame.
-pub fn frame_error(skeleton: &Skeleton, source_world: &[Transform], local: &[Transform], scratch: &mut [Transform]) -> f32 {
+pub fn frame_error(
+    skeleton: &Skeleton,
+    source_world: &[Transform],
+    local: &[Transform],
+    scratch: &mut [Transform],
+) -> f32 {
     skeleton.local_to_world(local, scratch);
     source_world
         .iter()

@@ -6,8 +6,8 @@
 
 use glam::{DQuat, Quat, Vec3};
 use signrt::codec::{
-    dequantize_rotation, dequantize_translation, quantize_rotation, quantize_translation, step, QuantTrack,
-    MAX_STEP_EXPONENT,
+    dequantize_rotation, dequantize_translation, quantize_rotation, quantize_translation, step,
+    QuantTrack, MAX_STEP_EXPONENT,
 };
 use signrt::{Skeleton, Transform};
 
@@ -49,7 +49,12 @@ struct Problem<'a> {
 impl Problem<'_> {
     /// The integer values and decoded locals of one track at one exponent, or `None` when the step
     /// is too fine to represent.
-    fn quantize(&self, joint: usize, part: Part, exponent: u8) -> Option<(Vec<[i32; 3]>, Vec<Quat>, Vec<Vec3>)> {
+    fn quantize(
+        &self,
+        joint: usize,
+        part: Part,
+        exponent: u8,
+    ) -> Option<(Vec<[i32; 3]>, Vec<Quat>, Vec<Vec3>)> {
         let st = step(exponent);
         let rest = self.skeleton.rest()[joint];
         let mut values = Vec::with_capacity(self.frames);
@@ -79,7 +84,8 @@ impl Problem<'_> {
         let mut world = vec![Transform::IDENTITY; n];
         let mut worst = 0.0f32;
         for f in 0..self.frames {
-            self.skeleton.local_to_world(&local[f * n..(f + 1) * n], &mut world);
+            self.skeleton
+                .local_to_world(&local[f * n..(f + 1) * n], &mut world);
             for (s, d) in self.source_world[f * n..(f + 1) * n].iter().zip(&world) {
                 worst = worst.max(joint_error(s, d));
             }
@@ -98,13 +104,17 @@ fn is_rest(source: &SourceClip, skeleton: &Skeleton, joint: usize, part: Part) -
         Part::Rotation => {
             let r = rest.rotation;
             let q = source.rotations[f][joint];
-            let d = DQuat::from_xyzw(r.x as f64, r.y as f64, r.z as f64, r.w as f64).dot(q).abs();
+            let d = DQuat::from_xyzw(r.x as f64, r.y as f64, r.z as f64, r.w as f64)
+                .dot(q)
+                .abs();
             d > 1.0 - 1e-12
         }
         Part::Translation => {
             let t = source.translations[f][joint];
             let r = rest.translation;
-            (t.x - r.x as f64).abs() < 1e-7 && (t.y - r.y as f64).abs() < 1e-7 && (t.z - r.z as f64).abs() < 1e-7
+            (t.x - r.x as f64).abs() < 1e-7
+                && (t.y - r.y as f64).abs() < 1e-7
+                && (t.z - r.z as f64).abs() < 1e-7
         }
     })
 }
@@ -128,7 +138,12 @@ fn levers(skeleton: &Skeleton, source_world: &[Transform], frames: usize) -> Vec
 }
 
 /// Chooses steps so that the decoded clip (every frame kept) stays within `budget_m` of the source.
-pub fn quantize(skeleton: &Skeleton, source: &SourceClip, source_world: &[Transform], budget_m: f32) -> Quantized {
+pub fn quantize(
+    skeleton: &Skeleton,
+    source: &SourceClip,
+    source_world: &[Transform],
+    budget_m: f32,
+) -> Quantized {
     let n = skeleton.len();
     let frames = source.frame_count();
     let p = Problem {
@@ -143,12 +158,18 @@ pub fn quantize(skeleton: &Skeleton, source: &SourceClip, source_world: &[Transf
     for j in 0..n {
         for part in [Part::Rotation, Part::Translation] {
             if !is_rest(source, skeleton, j, part) {
-                tracks.push(Track { joint: j, part, exponent: 0 });
+                tracks.push(Track {
+                    joint: j,
+                    part,
+                    exponent: 0,
+                });
             }
         }
     }
     // Chain depth in animated tracks: errors along a chain add up.
-    let per_joint: Vec<usize> = (0..n).map(|j| tracks.iter().filter(|t| t.joint == j).count()).collect();
+    let per_joint: Vec<usize> = (0..n)
+        .map(|j| tracks.iter().filter(|t| t.joint == j).count())
+        .collect();
     let depth = |j: usize| {
         let mut d = 0;
         let mut a = Some(j);
@@ -192,7 +213,9 @@ pub fn quantize(skeleton: &Skeleton, source: &SourceClip, source_world: &[Transf
     };
 
     // One shift for every track: the coarsest that meets the budget.
-    let feasible = |local: &mut [Transform], shift: i32| set_all(local, &tracks, shift) && p.max_error(local, budget_m) <= budget_m;
+    let feasible = |local: &mut [Transform], shift: i32| {
+        set_all(local, &tracks, shift) && p.max_error(local, budget_m) <= budget_m
+    };
     let (mut lo, mut hi) = (-24i32, 24i32); // lo: coarser, maybe infeasible; hi: finer
     while !feasible(&mut local, hi) && hi < FINEST as i32 {
         hi += 8;
@@ -247,7 +270,9 @@ pub fn quantize(skeleton: &Skeleton, source: &SourceClip, source_world: &[Transf
     let mut translations = vec![QuantTrack::default(); n];
     for t in &tracks {
         debug_assert!(t.exponent <= MAX_STEP_EXPONENT);
-        let (values, _, _) = p.quantize(t.joint, t.part, t.exponent).expect("exponent checked above");
+        let (values, _, _) = p
+            .quantize(t.joint, t.part, t.exponent)
+            .expect("exponent checked above");
         let q = QuantTrack {
             step_exponent: t.exponent,
             values,

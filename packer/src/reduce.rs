@@ -11,7 +11,14 @@ use crate::metric::joint_error;
 
 /// The local pose at frame `g` rebuilt from kept frames `a < g < b` of `local` (`[frame * n + joint]`),
 /// the same interpolation the runtime's `Clip::sample_frame` performs.
-pub fn reconstruct(local: &[Transform], n: usize, a: usize, b: usize, g: usize, out: &mut [Transform]) {
+pub fn reconstruct(
+    local: &[Transform],
+    n: usize,
+    a: usize,
+    b: usize,
+    g: usize,
+    out: &mut [Transform],
+) {
     let w = (g - a) as f32 / (b - a) as f32;
     for j in 0..n {
         let p = local[a * n + j];
@@ -24,7 +31,13 @@ pub fn reconstruct(local: &[Transform], n: usize, a: usize, b: usize, g: usize, 
 }
 
 /// Largest error over the frames strictly between `a` and `b` when both are kept and all between dropped.
-fn span_error(skeleton: &Skeleton, source_world: &[Transform], local: &[Transform], a: usize, b: usize) -> f32 {
+fn span_error(
+    skeleton: &Skeleton,
+    source_world: &[Transform],
+    local: &[Transform],
+    a: usize,
+    b: usize,
+) -> f32 {
     let n = skeleton.len();
     let mut pose = vec![Transform::IDENTITY; n];
     let mut world = vec![Transform::IDENTITY; n];
@@ -42,7 +55,12 @@ fn span_error(skeleton: &Skeleton, source_world: &[Transform], local: &[Transfor
 /// Error-bounded reduction: drop whole frames, cheapest first, while the SLERP reconstruction from
 /// the kept neighbours stays within `tolerance_m` of the source. `local` holds the decoded
 /// (quantised) pose of every frame, so the bound covers quantisation and dropping together.
-pub fn error_bounded(skeleton: &Skeleton, source_world: &[Transform], local: &[Transform], tolerance_m: f32) -> Vec<bool> {
+pub fn error_bounded(
+    skeleton: &Skeleton,
+    source_world: &[Transform],
+    local: &[Transform],
+    tolerance_m: f32,
+) -> Vec<bool> {
     let n = skeleton.len();
     let frames = local.len() / n.max(1);
     let mut kept = vec![true; frames];
@@ -51,7 +69,9 @@ pub fn error_bounded(skeleton: &Skeleton, source_world: &[Transform], local: &[T
     }
     let mut prev: Vec<usize> = (0..frames).map(|f| f.saturating_sub(1)).collect();
     let mut next: Vec<usize> = (0..frames).map(|f| (f + 1).min(frames - 1)).collect();
-    let cost = |prev: &[usize], next: &[usize], f: usize| span_error(skeleton, source_world, local, prev[f], next[f]);
+    let cost = |prev: &[usize], next: &[usize], f: usize| {
+        span_error(skeleton, source_world, local, prev[f], next[f])
+    };
     // Costs as ordered integers (nanometres) so the heap is deterministic; stale entries are skipped.
     let key = |c: f32| (c as f64 * 1e9) as u64;
     let mut current = vec![u64::MAX; frames];
@@ -127,7 +147,12 @@ mod tests {
 
     #[test]
     fn weights_follow_the_definition() {
-        let dofs = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 2.0], vec![1.0, 2.0]];
+        let dofs = vec![
+            vec![0.0, 0.0],
+            vec![1.0, 0.0],
+            vec![1.0, 2.0],
+            vec![1.0, 2.0],
+        ];
         // δ(0,1) = 1, δ(1,2) = 4, δ(2,3) = 0.
         assert_eq!(keyframe_weights(&dofs), vec![1.0, 5.0, 4.0, 0.0]);
         let kept = weight_drop(&dofs, 0.25);

@@ -21,6 +21,9 @@ pub struct SourceClip {
     /// `[frame]` every rotational channel's angle in degrees, as the file stored it: the
     /// reference method's keyframe weight is defined on these.
     pub rotation_dofs: Vec<Vec<f64>>,
+    /// Per joint: whether position channels drive its translation (then its rest offset is only
+    /// a default, and clips may differ there).
+    pub translation_channels: Vec<bool>,
 }
 
 impl SourceClip {
@@ -51,6 +54,7 @@ impl SourceClip {
             rotations: self.rotations[first..=last].to_vec(),
             translations: self.translations[first..=last].to_vec(),
             rotation_dofs: self.rotation_dofs[first..=last].to_vec(),
+            translation_channels: self.translation_channels.clone(),
         }
     }
 }
@@ -92,8 +96,14 @@ pub fn bvh_skeleton(bvh: &Bvh, path: &Path) -> Result<Skeleton, SourceError> {
     })
 }
 
-/// The first joint where `other` differs from `reference` (names, parents, rest offsets to 0.01 mm).
-pub fn check_same_skeleton(reference: &Skeleton, other: &Skeleton, path: &Path) -> Result<(), SourceError> {
+/// The first joint where `other` differs from `reference`: names, parents, and rest offsets to
+/// 0.01 mm where no position channel overrides them (`free_offsets[j]`).
+pub fn check_same_skeleton(
+    reference: &Skeleton,
+    other: &Skeleton,
+    free_offsets: &[bool],
+    path: &Path,
+) -> Result<(), SourceError> {
     let mismatch = |joint: &str, what: String| SourceError::SkeletonMismatch {
         path: path.display().to_string(),
         joint: joint.to_string(),
@@ -101,10 +111,19 @@ pub fn check_same_skeleton(reference: &Skeleton, other: &Skeleton, path: &Path) 
     };
     for j in 0..reference.len().max(other.len()) {
         let (Some(a), Some(b)) = (reference.names().get(j), other.names().get(j)) else {
-            let name = reference.names().get(j).or(other.names().get(j)).cloned().unwrap_or_default();
+            let name = reference
+                .names()
+                .get(j)
+                .or(other.names().get(j))
+                .cloned()
+                .unwrap_or_default();
             return Err(mismatch(
                 &name,
-                format!("{} joints here, {} in the dictionary", other.len(), reference.len()),
+                format!(
+                    "{} joints here, {} in the dictionary",
+                    other.len(),
+                    reference.len()
+                ),
             ));
         };
         if a != b {
@@ -114,8 +133,11 @@ pub fn check_same_skeleton(reference: &Skeleton, other: &Skeleton, path: &Path) 
             return Err(mismatch(a, "different parent".into()));
         }
         let d = (reference.rest()[j].translation - other.rest()[j].translation).length();
-        if d > 1e-5 {
-            return Err(mismatch(a, format!("offset differs by {:.3} mm", d * 1000.0)));
+        if d > 1e-5 && !free_offsets.get(j).copied().unwrap_or(false) {
+            return Err(mismatch(
+                a,
+                format!("offset differs by {:.3} mm", d * 1000.0),
+            ));
         }
     }
     Ok(())
@@ -167,11 +189,17 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
             what: "the motion has no frames".into(),
         });
     }
+    let translation_channels = bvh
+        .joints
+        .iter()
+        .map(|j| j.channels.iter().any(|c| !c.is_rotation()))
+        .collect();
     Ok(SourceClip {
         frame_time: bvh.frame_time,
         rotations,
         translations,
         rotation_dofs,
+        translation_channels,
     })
 }
 

@@ -1,0 +1,177 @@
+//! Orchestration: dictionary source → compressed clips → archive file, with progress and an atomic write.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use signrt::format::{ArchiveWriter, ClipRecord};
+use signrt::Skeleton;
+
+use crate::compress::{compress_clip, CompressError, CompressOptions};
+use crate::dictionary::{Dictionary, DictionaryError};
+use crate::source::{check_same_skeleton, read_bvh, SourceError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    #[error(transparent)]
+    Dictionary(#[from] DictionaryError),
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    #[error("{path}: span {start}..={end} is outside the clip's {frames} frames")]
+    Span {
+        path: String,
+        start: u32,
+        end: u32,
+        frames: usize,
+    },
+    #[error("{path}: {source}")]
+    Compress { path: String, source: CompressError },
+    #[error("writing the archive: {0}")]
+    Write(#[from] signrt::format::WriteError),
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+}
+
+#[derive(Clone, Debug)]
+pub struct BuildOptions {
+    pub compress: CompressOptions,
+    /// Print one line per clip on standard error.
+    pub progress: bool,
+}
+
+/// What was built, clip by clip.
+#[derive(Clone, Debug)]
+pub struct ClipReport {
+    pub gloss: String,
+    pub frames: usize,
+    pub kept_frames: usize,
+    pub bytes: usize,
+    pub seconds: f64,
+    pub max_error_m: f32,
+    pub p99_error_m: f32,
+}
+
+#[derive(Clone, Debug)]
+pub struct BuildReport {
+    pub clips: Vec<ClipReport>,
+    pub archive_bytes: usize,
+    pub joints: usize,
+}
+
+/// Builds the archive bytes for a dictionary.
+pub fn build_archive(
+    dict: &Dictionary,
+    options: &BuildOptions,
+) -> Result<(Vec<u8>, BuildReport), BuildError> {
+    let started = Instant::now();
+    let mut skeleton: Option<Skeleton> = None;
+    let mut records = Vec::new();
+    let mut reports = Vec::new();
+    let total = dict.entries.len();
+    for (i, entry) in dict.entries.iter().enumerate() {
+        let (s, clip) = read_bvh(&entry.bvh)?;
+        let skel = match &skeleton {
+            Some(k) => {
+                check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
+                k
+            }
+            None => skeleton.insert(s),
+        };
+        let frames = clip.frame_count();
+        let start = entry.start.unwrap_or(0);
+        let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
+        if start > end || end as usize >= frames {
+            return Err(BuildError::Span {
+                path: entry.bvh.display().to_string(),
+                start,
+                end,
+                frames,
+            });
+        }
+        let out = compress_clip(skel, &clip, &options.compress).map_err(|source| {
+            BuildError::Compress {
+                path: entry.bvh.display().to_string(),
+                source,
+            }
+        })?;
+        let report = ClipReport {
+            gloss: entry.gloss.clone(),
+            frames,
+            kept_frames: out.kept_frames,
+            bytes: out.bytes.len(),
+            seconds: clip.frame_count() as f64 * clip.frame_time,
+            max_error_m: out.errors.max(),
+            p99_error_m: out.errors.p99(),
+        };
+        if options.progress {
+            eprintln!(
+                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm ({:.1} s)",
+                i + 1,
+                report.gloss,
+                report.frames,
+                report.kept_frames,
+                report.bytes,
+                report.max_error_m * 1000.0,
+                started.elapsed().as_secs_f64(),
+                width = total.to_string().len(),
+            );
+        }
+        records.push(ClipRecord {
+            gloss: entry.gloss.clone(),
+            part_of_speech: entry.part_of_speech.clone(),
+            frame_count: frames as u16,
+            span: (start as u16, end as u16),
+            data: out.bytes,
+        });
+        reports.push(report);
+    }
+    let skeleton = skeleton.expect("a loaded dictionary has at least one word");
+    let joints = skeleton.len();
+    let mut writer = ArchiveWriter::new(skeleton);
+    writer.clips = records;
+    let bytes = writer.to_bytes()?;
+    let report = BuildReport {
+        clips: reports,
+        archive_bytes: bytes.len(),
+        joints,
+    };
+    Ok((bytes, report))
+}
+
+/// Builds `source` into the archive file `out`. The bytes go to a temporary file beside `out`
+/// that is renamed over it only when complete, so a failed build never leaves a partial archive.
+pub fn build(source: &Path, out: &Path, options: &BuildOptions) -> Result<BuildReport, BuildError> {
+    let dict = Dictionary::load(source)?;
+    let (bytes, report) = build_archive(&dict, options)?;
+    write_atomic(out, &bytes)?;
+    Ok(report)
+}
+
+pub fn write_atomic(out: &Path, bytes: &[u8]) -> Result<(), BuildError> {
+    let io = |path: &Path| {
+        let path = path.display().to_string();
+        move |source| BuildError::Io { path, source }
+    };
+    let mut tmp_name = out
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    tmp_name.push(format!(".tmp-{}", std::process::id()));
+    let tmp: PathBuf = out.with_file_name(tmp_name);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(out)(e));
+    }
+    std::fs::rename(&tmp, out).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(out)(e)
+    })
+}

@@ -1,0 +1,181 @@
+//! The dictionary source: a TOML file naming each word's motion, or a folder of `.bvh` files.
+//!
+//! ```toml
+//! # paths are relative to this file
+//! [words.hello]
+//! bvh = "motions/hello.bvh"
+//! start = 12          # optional: first frame of the useful span (0-based)
+//! end = 80            # optional: last frame of the useful span, inclusive
+//! pos = "interjection" # optional part of speech
+//! synonyms = ["hi"]   # optional
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+#[derive(Debug, thiserror::Error)]
+pub enum DictionaryError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Toml { path: String, message: String },
+    #[error("{path}: word {word:?}: {what}")]
+    Entry {
+        path: String,
+        word: String,
+        what: String,
+    },
+    #[error("{path}: no words (expected `[words.NAME]` tables, or .bvh files in a folder)")]
+    Empty { path: String },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    words: BTreeMap<String, RawEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEntry {
+    bvh: PathBuf,
+    start: Option<u32>,
+    end: Option<u32>,
+    pos: Option<String>,
+    #[serde(default)]
+    synonyms: Vec<String>,
+}
+
+/// One word of the dictionary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entry {
+    pub gloss: String,
+    pub bvh: PathBuf,
+    /// Useful span, frames, both ends included; `None` ends mean the clip's own ends.
+    pub start: Option<u32>,
+    pub end: Option<u32>,
+    pub part_of_speech: String,
+    pub synonyms: Vec<String>,
+}
+
+/// The words in a stable order (sorted by gloss), whatever order the source listed them in.
+#[derive(Clone, Debug)]
+pub struct Dictionary {
+    pub entries: Vec<Entry>,
+}
+
+impl Dictionary {
+    /// Reads a TOML dictionary file, or every `.bvh` file of a folder (one word per file, named by
+    /// the file stem).
+    pub fn load(path: &Path) -> Result<Dictionary, DictionaryError> {
+        let io = |source| DictionaryError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        let dict = if path.is_dir() {
+            let mut entries = Vec::new();
+            for e in std::fs::read_dir(path).map_err(io)? {
+                let p = e.map_err(io)?.path();
+                if p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bvh")) {
+                    let gloss = p
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default();
+                    entries.push(Entry {
+                        gloss,
+                        bvh: p,
+                        start: None,
+                        end: None,
+                        part_of_speech: String::new(),
+                        synonyms: Vec::new(),
+                    });
+                }
+            }
+            entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
+            Dictionary { entries }
+        } else {
+            let text = std::fs::read_to_string(path).map_err(io)?;
+            Self::parse(&text, path)?
+        };
+        if dict.entries.is_empty() {
+            return Err(DictionaryError::Empty {
+                path: path.display().to_string(),
+            });
+        }
+        Ok(dict)
+    }
+
+    /// Parses TOML text; BVH paths are resolved against the file's folder.
+    pub fn parse(text: &str, path: &Path) -> Result<Dictionary, DictionaryError> {
+        let file: File = toml::from_str(text).map_err(|e| DictionaryError::Toml {
+            path: path.display().to_string(),
+            message: e.to_string().trim_end().replace('\n', " "),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        let mut entries = Vec::new();
+        for (gloss, raw) in file.words {
+            let bad = |what: &str| DictionaryError::Entry {
+                path: path.display().to_string(),
+                word: gloss.clone(),
+                what: what.to_string(),
+            };
+            if gloss.trim().is_empty() || gloss.len() > 255 {
+                return Err(bad("a word must have 1 to 255 bytes"));
+            }
+            if let (Some(s), Some(e)) = (raw.start, raw.end) {
+                if s > e {
+                    return Err(bad("start is after end"));
+                }
+            }
+            entries.push(Entry {
+                bvh: base.join(&raw.bvh),
+                start: raw.start,
+                end: raw.end,
+                part_of_speech: raw.pos.unwrap_or_default(),
+                synonyms: raw.synonyms,
+                gloss,
+            });
+        }
+        Ok(Dictionary { entries })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_entries_and_resolves_paths() {
+        let d = Dictionary::parse(
+            "[words.hello]\nbvh = \"m/hello.bvh\"\nstart = 3\nend = 9\npos = \"interjection\"\nsynonyms = [\"hi\"]\n\n[words.\"你好\"]\nbvh = \"n.bvh\"\n",
+            Path::new("/d/dict.toml"),
+        )
+        .unwrap();
+        assert_eq!(d.entries.len(), 2);
+        assert_eq!(d.entries[0].gloss, "hello");
+        assert_eq!(d.entries[0].bvh, PathBuf::from("/d/m/hello.bvh"));
+        assert_eq!((d.entries[0].start, d.entries[0].end), (Some(3), Some(9)));
+        assert_eq!(d.entries[0].synonyms, vec!["hi".to_string()]);
+        assert_eq!(d.entries[1].gloss, "你好");
+    }
+
+    #[test]
+    fn bad_files_name_the_problem() {
+        let e = Dictionary::parse(
+            "[words.a]\nbvh = \"x.bvh\"\nstart = 9\nend = 3\n",
+            Path::new("d.toml"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("start is after end"), "{e}");
+        let e =
+            Dictionary::parse("[words.a]\nbvhh = \"x.bvh\"\n", Path::new("d.toml")).unwrap_err();
+        assert!(e.to_string().starts_with("d.toml:"), "{e}");
+        let e = Dictionary::parse("[words.a\n", Path::new("d.toml")).unwrap_err();
+        assert!(matches!(e, DictionaryError::Toml { .. }));
+    }
+}
