@@ -1,1 +1,3 @@
 //! signpack: builds signrt dictionary archives from motion sources.
+
+pub mod import;

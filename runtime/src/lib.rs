@@ -3,7 +3,9 @@
 //! Data flows one way: archive bytes → [`format`] → [`clip`] (decoded by [`codec`]) → sampled
 //! poses → forward kinematics on the [`skeleton`] → skinning palette.
 
+pub mod avatar;
 pub mod mesh;
 pub mod skeleton;
 
+pub use avatar::Avatar;
 pub use skeleton::{Skeleton, Transform, MAX_JOINTS};

@@ -1,0 +1,714 @@
+//! Converts the MakeHuman / MPFB2 CC0 base body (`shared/data/avatar/mpfb2`) into the runtime's
+//! [`Avatar`]: skeleton (the 53-bone game-engine rig), inverse bind pose and a decimated,
+//! recoloured skinned mesh.
+//!
+//! # Frames
+//! `base.obj` is Y-up in decimetres and faces +Z (its toes and nose have the largest z). The rig's
+//! `default_position`s are in Blender's Z-up frame in metres (`blender = (x, -z, y) / 10` of the
+//! OBJ). Joint positions come from the OBJ's vertices (MEAN of listed vertices, or the mean of a
+//! `joint-*` cube for CUBE), so they are in OBJ space; everything is then scaled to metres and
+//! shifted so the soles lie at y = 0. The runtime frame is the OBJ frame: Y up, facing +Z, the
+//! avatar's left (`*_l` bones) on +X.
+//!
+//! # Bone frames
+//! As Blender builds them (`vec_roll_to_mat3`): the bone's Y axis runs head → tail, the frame is
+//! the shortest-arc rotation of Blender's Y axis onto that direction followed by `roll` about it,
+//! all in Blender's frame; the result is then carried into the runtime frame (−90° about X). So a
+//! bone's local axes are the ones Blender (and motion retargeted in Blender) uses.
+//!
+//! # Mesh
+//! The OBJ group `body` plus the two eyeball helpers (`helper-l-eye`, `helper-r-eye`, weighted to
+//! `head` in the weights file): without them the eye sockets are see-through holes, and the face
+//! carries meaning in signing. All other `helper-*` and `joint-*` groups are dropped. Quads are
+//! split into triangles; vertices are welded by position (UVs are dropped) and get smooth,
+//! area-weighted normals computed on the full-resolution mesh.
+//!
+//! # Decimation
+//! The kept groups have 27,036 triangles (the body 13,378 quads); the phone budget is
+//! [`AvatarOptions::max_triangles`] (12,000). Hands and face carry the meaning of a sign, so
+//! the decimation runs in two passes of meshoptimizer's quadric simplifier:
+//! 1. hands (dominant bone on the hand or a finger), eyes and the face (head vertices less than
+//!    [`FACE_DEPTH`] behind the eyes and below the hairline) are *locked*, and the rest (torso,
+//!    limbs, feet, scalp, ears, neck) is simplified down to [`BODY_SHARE`] of its triangles;
+//! 2. everything is unlocked, hands and face marked *priority* (meshopt then adds a strong
+//!    penalty for moving them), and the whole mesh is simplified to the budget.
+//!
+//! Both passes carry the vertex colours as attributes so the part boundaries (cuffs, hairline,
+//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,006 vertices, of
+//! which 9,296 triangles touch a hand or face vertex (14,334 before).
+//!
+//! # Colours
+//! By the dominant bone: skin for hands, head and neck; a dark top for the torso and arms; dark
+//! trousers for pelvis and legs; shoes for feet; hair for head vertices above a hairline plane
+//! (MakeHuman's hair helper is a long-hair shell, no use for a scalp); iris and white on the
+//! eyeballs.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use glam::{Quat, Vec3};
+use meshopt::{SimplifyOptions, SimplifyVertex};
+use serde::Deserialize;
+use signrt::mesh::{SkinnedMesh, MAX_INFLUENCES};
+use signrt::skeleton::SkeletonError;
+use signrt::{Avatar, Skeleton, Transform};
+
+/// Share of the non-hand, non-face triangles kept by the first decimation pass.
+pub const BODY_SHARE: f32 = 0.22;
+
+/// Options for [`convert`]: the triangle budget and the colour scheme.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AvatarOptions {
+    /// Most triangles in the output mesh.
+    pub max_triangles: usize,
+    /// Hands, face, neck (sRGB, alpha 255).
+    pub skin: [u8; 4],
+    /// Torso and arms: a plain long-sleeved top.
+    pub top: [u8; 4],
+    /// Pelvis and legs.
+    pub trousers: [u8; 4],
+    /// Feet.
+    pub shoes: [u8; 4],
+    /// Scalp (head vertices above a sloping hairline).
+    pub hair: [u8; 4],
+    /// Front of the eyeballs, and the rest of them.
+    pub iris: [u8; 4],
+    pub eye_white: [u8; 4],
+}
+
+impl Default for AvatarOptions {
+    fn default() -> Self {
+        AvatarOptions {
+            max_triangles: 12_000,
+            skin: [224, 172, 140, 255],
+            top: [40, 44, 52, 255],
+            trousers: [34, 40, 66, 255],
+            shoes: [22, 22, 24, 255],
+            hair: [58, 40, 30, 255],
+            iris: [50, 36, 28, 255],
+            eye_white: [230, 228, 220, 255],
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum AvatarError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {source}")]
+    Json {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    #[error("{path}:{line}: {what}")]
+    Obj {
+        path: PathBuf,
+        line: usize,
+        what: String,
+    },
+    #[error("rig bone {bone:?}: {what}")]
+    Rig { bone: String, what: String },
+    #[error("weights: {0}")]
+    Weights(String),
+    #[error("skeleton: {0}")]
+    Skeleton(#[from] SkeletonError),
+    #[error("mesh: {0}")]
+    Mesh(String),
+}
+
+/// What the conversion did, for the log and the tests.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ConvertReport {
+    /// Vertices and triangles of the `body` group after triangulation.
+    pub source_vertices: usize,
+    pub source_triangles: usize,
+    pub vertices: usize,
+    pub triangles: usize,
+    /// Triangles with a hand or face vertex, before and after decimation.
+    pub detail_triangles_before: usize,
+    pub detail_triangles_after: usize,
+    /// Vertices that had no weight and were bound to the nearest joint head.
+    pub unweighted_vertices: usize,
+    /// Vertices that had more than four influences (the smallest were dropped).
+    pub truncated_influences: usize,
+    /// meshopt's relative error of the final pass.
+    pub simplify_error: f32,
+}
+
+#[derive(Deserialize)]
+struct RigPoint {
+    strategy: String,
+    default_position: [f32; 3],
+    #[serde(default)]
+    vertex_indices: Vec<usize>,
+    #[serde(default)]
+    cube_name: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RigBone {
+    head: RigPoint,
+    tail: RigPoint,
+    parent: String,
+    roll: f32,
+}
+
+#[derive(Deserialize)]
+struct WeightsFile {
+    weights: BTreeMap<String, Vec<(usize, f32)>>,
+}
+
+fn read(path: &Path) -> Result<String, AvatarError> {
+    std::fs::read_to_string(path).map_err(|source| AvatarError::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, AvatarError> {
+    serde_json::from_str(&read(path)?).map_err(|source| AvatarError::Json {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+/// The OBJ groups kept: the body and the two eyeballs (without them the eye sockets are holes).
+const KEPT_GROUPS: [&str; 3] = ["body", "helper-l-eye", "helper-r-eye"];
+
+/// The OBJ's vertices (all groups) and the kept groups' faces (quads and triangles, 0-based
+/// position indices; UVs are dropped), each with the index of its group in [`KEPT_GROUPS`].
+struct Obj {
+    vertices: Vec<Vec3>,
+    faces: Vec<(usize, Vec<u32>)>,
+}
+
+fn parse_obj(path: &Path) -> Result<Obj, AvatarError> {
+    let text = read(path)?;
+    let mut vertices = Vec::new();
+    let mut faces = Vec::new();
+    let mut group = None;
+    let err = |line: usize, what: String| AvatarError::Obj {
+        path: path.to_owned(),
+        line: line + 1,
+        what,
+    };
+    for (ln, line) in text.lines().enumerate() {
+        let mut it = line.split_ascii_whitespace();
+        match it.next() {
+            Some("v") => {
+                let mut c = [0f32; 3];
+                for v in &mut c {
+                    *v = it
+                        .next()
+                        .and_then(|s| s.parse().ok())
+                        .ok_or_else(|| err(ln, "bad vertex".into()))?;
+                }
+                vertices.push(Vec3::from(c));
+            }
+            Some("g") => {
+                let name = it.next();
+                group = KEPT_GROUPS.iter().position(|g| Some(*g) == name);
+            }
+            Some("f") if group.is_some() => {
+                let face = it
+                    .map(|t| {
+                        t.split('/')
+                            .next()
+                            .and_then(|s| s.parse::<u32>().ok())
+                            .filter(|&i| i >= 1)
+                            .map(|i| i - 1)
+                            .ok_or_else(|| err(ln, format!("bad face corner {t:?}")))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                if face.len() < 3 {
+                    return Err(err(ln, "face with fewer than 3 corners".into()));
+                }
+                if face.iter().any(|&i| i as usize >= vertices.len()) {
+                    return Err(err(ln, "face refers to a later vertex".into()));
+                }
+                faces.push((group.unwrap_or(0), face));
+            }
+            _ => {}
+        }
+    }
+    if !faces.iter().any(|f| f.0 == 0) {
+        return Err(err(0, "no faces in group \"body\"".into()));
+    }
+    Ok(Obj {
+        vertices,
+        faces,
+    })
+}
+
+/// Blender's `vec_roll_to_mat3`: shortest arc from +Y to `dir` (with Blender's special case
+/// near −Y), then `roll` about `dir`. Both in Blender's frame.
+fn blender_bone_rotation(dir: Vec3, roll: f32) -> Quat {
+    let arc = if 1.0 + dir.y > 6.1e-3 || dir.x * dir.x + dir.z * dir.z > 2.5e-4 * 2.5e-4 {
+        Quat::from_rotation_arc(Vec3::Y, dir)
+    } else {
+        Quat::from_rotation_z(std::f32::consts::PI)
+    };
+    (Quat::from_axis_angle(dir, roll) * arc).normalize()
+}
+
+/// Blender (Z up, −Y forward) → runtime (Y up, +Z forward): (x, y, z) ↦ (x, z, −y).
+fn blender_to_runtime() -> Quat {
+    Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2)
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Part {
+    Hand,
+    Face,
+    Scalp,
+    Neck,
+    Torso,
+    Legs,
+    Feet,
+    Iris,
+    EyeWhite,
+}
+
+fn bone_part(name: &str) -> Part {
+    let fingers = ["hand_", "thumb_", "index_", "middle_", "ring_", "pinky_"];
+    if fingers.iter().any(|f| name.starts_with(f)) {
+        Part::Hand
+    } else if name == "head" {
+        Part::Face
+    } else if name == "neck_01" {
+        Part::Neck
+    } else if ["pelvis", "thigh_", "calf_"]
+        .iter()
+        .any(|f| name.starts_with(f))
+    {
+        Part::Legs
+    } else if name.starts_with("foot_") || name.starts_with("ball_") {
+        Part::Feet
+    } else {
+        Part::Torso
+    }
+}
+
+/// Converts the MPFB2 directory (`base.obj`, `rig.game_engine.json`, `weights.game_engine.json`,
+/// `basemesh_vertex_groups.json`) into an avatar.
+pub fn convert(dir: &Path, options: &AvatarOptions) -> Result<Avatar, AvatarError> {
+    convert_with_report(dir, options).map(|(a, _)| a)
+}
+
+/// [`convert`], also telling what it did.
+pub fn convert_with_report(
+    dir: &Path,
+    options: &AvatarOptions,
+) -> Result<(Avatar, ConvertReport), AvatarError> {
+    let obj = parse_obj(&dir.join("base.obj"))?;
+    let rig: BTreeMap<String, RigBone> = read_json(&dir.join("rig.game_engine.json"))?;
+    let weights: WeightsFile = read_json(&dir.join("weights.game_engine.json"))?;
+    let groups: BTreeMap<String, Vec<[usize; 2]>> =
+        read_json(&dir.join("basemesh_vertex_groups.json"))?;
+    let mut report = ConvertReport::default();
+
+    // --- Frame: decimetres → metres, soles at y = 0.
+    // `used[v]`: the kept group (index into KEPT_GROUPS) of the faces using vertex v.
+    let mut used: Vec<Option<usize>> = vec![None; obj.vertices.len()];
+    for (g, f) in &obj.faces {
+        for &i in f {
+            used[i as usize] = Some(*g);
+        }
+    }
+    let floor = obj
+        .vertices
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| **u == Some(0))
+        .map(|(v, _)| v.y)
+        .fold(f32::MAX, f32::min);
+    let to_metres = |v: Vec3| Vec3::new(v.x, v.y - floor, v.z) * 0.1;
+    let b2r = blender_to_runtime();
+
+    // --- Joints: parents first (depth first from the roots, children by name).
+    let mut order: Vec<&str> = Vec::new();
+    let mut stack: Vec<&str> = rig
+        .iter()
+        .filter(|(_, b)| b.parent.is_empty())
+        .map(|(n, _)| n.as_str())
+        .rev()
+        .collect();
+    while let Some(n) = stack.pop() {
+        order.push(n);
+        stack.extend(
+            rig.iter()
+                .filter(|(_, b)| b.parent == n)
+                .map(|(c, _)| c.as_str())
+                .rev(),
+        );
+    }
+    if order.len() != rig.len() {
+        let lost = rig.keys().find(|k| !order.contains(&k.as_str()));
+        return Err(AvatarError::Rig {
+            bone: lost.cloned().unwrap_or_default(),
+            what: "parent missing or cyclic".into(),
+        });
+    }
+    let index_of: BTreeMap<&str, usize> = order.iter().enumerate().map(|(i, n)| (*n, i)).collect();
+
+    let point = |bone: &str, p: &RigPoint| -> Result<Vec3, AvatarError> {
+        let mean = |ix: &[usize]| -> Option<Vec3> {
+            if ix.is_empty() || ix.iter().any(|&i| i >= obj.vertices.len()) {
+                return None;
+            }
+            Some(ix.iter().map(|&i| obj.vertices[i]).sum::<Vec3>() / ix.len() as f32)
+        };
+        let found = match p.strategy.as_str() {
+            "MEAN" => mean(&p.vertex_indices),
+            "CUBE" => p.cube_name.as_ref().and_then(|c| groups.get(c)).and_then(|r| {
+                let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
+                mean(&ix)
+            }),
+            _ => None,
+        };
+        let v = match found {
+            Some(v) => to_metres(v),
+            None => {
+                let d = Vec3::from(p.default_position);
+                let r = Vec3::new(d.x, d.z, -d.y) - Vec3::new(0.0, floor * 0.1, 0.0);
+                if !r.is_finite() {
+                    return Err(AvatarError::Rig {
+                        bone: bone.into(),
+                        what: "no usable position".into(),
+                    });
+                }
+                r
+            }
+        };
+        Ok(v)
+    };
+    let mut names = Vec::new();
+    let mut parents = Vec::new();
+    let mut world = Vec::new();
+    let mut heads = Vec::new();
+    for &name in &order {
+        let b = &rig[name];
+        let head = point(name, &b.head)?;
+        let tail = point(name, &b.tail)?;
+        let dir_rt = (tail - head).normalize_or_zero();
+        if dir_rt == Vec3::ZERO {
+            return Err(AvatarError::Rig {
+                bone: name.into(),
+                what: "head and tail coincide".into(),
+            });
+        }
+        let rot = (b2r * blender_bone_rotation(b2r.inverse() * dir_rt, b.roll)).normalize();
+        world.push(Transform {
+            rotation: rot,
+            translation: head,
+        });
+        heads.push(head);
+        names.push(name.to_owned());
+        parents.push(if b.parent.is_empty() {
+            None
+        } else {
+            Some(index_of[b.parent.as_str()])
+        });
+    }
+    let local: Vec<Transform> = world
+        .iter()
+        .zip(&parents)
+        .map(|(w, p)| match p {
+            Some(p) => {
+                let mut t = world[*p].inverse().mul(w);
+                t.rotation = t.rotation.normalize();
+                t
+            }
+            None => *w,
+        })
+        .collect();
+    let skeleton = Skeleton::new(names, parents, local)?;
+    let mut fk = vec![Transform::IDENTITY; skeleton.len()];
+    skeleton.rest_world(&mut fk);
+    let inverse_bind: Vec<Transform> = fk.iter().map(Transform::inverse).collect();
+
+    // --- Body vertices, compacted in OBJ order; triangles (quads split a-b-c, a-c-d).
+    let mut remap = vec![u32::MAX; obj.vertices.len()];
+    let mut positions: Vec<[f32; 3]> = Vec::new();
+    let mut is_eye: Vec<bool> = Vec::new();
+    for (i, v) in obj.vertices.iter().enumerate() {
+        if let Some(g) = used[i] {
+            remap[i] = positions.len() as u32;
+            positions.push(to_metres(*v).into());
+            is_eye.push(g != 0);
+        }
+    }
+    let mut indices: Vec<u32> = Vec::new();
+    for (_, f) in &obj.faces {
+        for k in 1..f.len() - 1 {
+            indices.extend([f[0], f[k], f[k + 1]].map(|i| remap[i as usize]));
+        }
+    }
+    let nv = positions.len();
+    report.source_vertices = nv;
+    report.source_triangles = indices.len() / 3;
+
+    // --- Smooth normals on the full-resolution mesh (area weighted, seams ignored).
+    let mut normals = vec![Vec3::ZERO; nv];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from(positions[i as usize]));
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    let normals: Vec<[f32; 3]> = normals
+        .iter()
+        .map(|n| n.normalize_or(Vec3::Y).into())
+        .collect();
+
+    // --- Skin weights: ≤ 4 largest, renormalised, u8 summing to 255.
+    let mut influences: Vec<Vec<(usize, f32)>> = vec![Vec::new(); nv];
+    for (bone, list) in &weights.weights {
+        let j = *index_of
+            .get(bone.as_str())
+            .ok_or_else(|| AvatarError::Weights(format!("bone {bone:?} is not in the rig")))?;
+        for &(vi, w) in list {
+            if vi < remap.len() && remap[vi] != u32::MAX && w > 0.0 && w.is_finite() {
+                influences[remap[vi] as usize].push((j, w));
+            }
+        }
+    }
+    let mut joints = Vec::with_capacity(nv);
+    let mut skin_weights = Vec::with_capacity(nv);
+    for (v, inf) in influences.iter_mut().enumerate() {
+        if inf.is_empty() {
+            report.unweighted_vertices += 1;
+            let p = Vec3::from(positions[v]);
+            let nearest = (0..heads.len())
+                .min_by(|&a, &b| {
+                    p.distance_squared(heads[a])
+                        .total_cmp(&p.distance_squared(heads[b]))
+                })
+                .unwrap_or(0);
+            inf.push((nearest, 1.0));
+        }
+        inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        if inf.len() > MAX_INFLUENCES {
+            report.truncated_influences += 1;
+            inf.truncate(MAX_INFLUENCES);
+        }
+        let (j, w) = quantize_weights(inf);
+        joints.push(j);
+        skin_weights.push(w);
+    }
+
+    // --- Body parts and colours.
+    let mut part: Vec<Part> = joints
+        .iter()
+        .map(|j| bone_part(skeleton.name(j[0] as usize)))
+        .collect();
+    // Eyes: the helper spheres, dark iris and pupil at the front. Hairline: a plane through the
+    // eyes' centre line, HAIRLINE_FRONT above it at the eyes and sloping down towards the back.
+    let eye_centres: Vec<Vec3> = ["helper-l-eye", "helper-r-eye"]
+        .iter()
+        .filter_map(|g| groups.get(*g))
+        .map(|r| {
+            let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
+            ix.iter()
+                .filter(|&&i| i < obj.vertices.len())
+                .map(|&i| to_metres(obj.vertices[i]))
+                .sum::<Vec3>()
+                / ix.len().max(1) as f32
+        })
+        .collect();
+    let eye_mid = eye_centres.iter().sum::<Vec3>() / eye_centres.len().max(1) as f32;
+    for (v, p) in part.iter_mut().enumerate() {
+        let pos = Vec3::from(positions[v]);
+        if is_eye[v] {
+            let c = eye_centres
+                .iter()
+                .min_by(|a, b| a.distance_squared(pos).total_cmp(&b.distance_squared(pos)))
+                .copied()
+                .unwrap_or(pos);
+            let front = (pos - c).normalize_or_zero().z;
+            *p = if front > IRIS_COS { Part::Iris } else { Part::EyeWhite };
+            continue;
+        }
+        if !matches!(*p, Part::Face | Part::Neck) || eye_centres.is_empty() {
+            continue;
+        }
+        let hairline = eye_mid.y + HAIRLINE_FRONT + HAIRLINE_SLOPE * (pos.z - eye_mid.z);
+        if pos.y > hairline {
+            *p = Part::Scalp;
+        } else if *p == Part::Face && pos.z < eye_mid.z - FACE_DEPTH {
+            // Behind the face (ears, back of the head) is decimated like the body.
+            *p = Part::Neck;
+        }
+    }
+    let colors: Vec<[u8; 4]> = part
+        .iter()
+        .map(|p| match p {
+            Part::Hand | Part::Face | Part::Neck => options.skin,
+            Part::Scalp => options.hair,
+            Part::Torso => options.top,
+            Part::Legs => options.trousers,
+            Part::Feet => options.shoes,
+            Part::Iris => options.iris,
+            Part::EyeWhite => options.eye_white,
+        })
+        .collect();
+
+    // --- Decimation (see the module docs).
+    let detail: Vec<bool> = part
+        .iter()
+        .map(|p| matches!(p, Part::Hand | Part::Face | Part::Iris | Part::EyeWhite))
+        .collect();
+    let count_detail = |ix: &[u32]| {
+        ix.chunks_exact(3)
+            .filter(|t| t.iter().any(|&i| detail[i as usize]))
+            .count()
+    };
+    report.detail_triangles_before = count_detail(&indices);
+    // Colours as simplifier attributes keep the part boundaries (cuffs, neckline) crisp.
+    let color_attr: Vec<f32> = colors
+        .iter()
+        .flat_map(|c| [c[0], c[1], c[2]].map(|v| v as f32 / 255.0))
+        .collect();
+    let locks: Vec<SimplifyVertex> = detail
+        .iter()
+        .map(|&d| {
+            if d {
+                SimplifyVertex::Lock
+            } else {
+                SimplifyVertex::None
+            }
+        })
+        .collect();
+    let rest_tris = report.source_triangles - report.detail_triangles_before;
+    let pass1_target =
+        report.detail_triangles_before + (rest_tris as f32 * BODY_SHARE).round() as usize;
+    let mut indices = if pass1_target < report.source_triangles {
+        meshopt::simplify_with_attributes_and_locks_decoder(
+            &indices,
+            &positions,
+            &color_attr,
+            &[COLOR_WEIGHT; 3],
+            12,
+            &locks,
+            pass1_target * 3,
+            1.0,
+            SimplifyOptions::None,
+            None,
+        )
+    } else {
+        indices
+    };
+    let priority: Vec<SimplifyVertex> = detail
+        .iter()
+        .map(|&d| {
+            if d {
+                SimplifyVertex::Priority
+            } else {
+                SimplifyVertex::None
+            }
+        })
+        .collect();
+    let mut error = 0.0;
+    if indices.len() / 3 > options.max_triangles {
+        indices = meshopt::simplify_with_attributes_and_locks_decoder(
+            &indices,
+            &positions,
+            &color_attr,
+            &[COLOR_WEIGHT; 3],
+            12,
+            &priority,
+            options.max_triangles * 3,
+            1.0,
+            SimplifyOptions::None,
+            Some(&mut error),
+        );
+    }
+    if indices.len() / 3 > options.max_triangles {
+        return Err(AvatarError::Mesh(format!(
+            "could not simplify below {} triangles ({} left)",
+            options.max_triangles,
+            indices.len() / 3
+        )));
+    }
+    report.simplify_error = error;
+    report.detail_triangles_after = count_detail(&indices);
+
+    // --- Vertex cache then fetch order: also drops the vertices no triangle uses.
+    let indices = meshopt::optimize_vertex_cache(&indices, nv);
+    // Vertices in order of first use (what meshopt_optimizeVertexFetch does; the crate's remap
+    // wrapper truncates its table, so it is done here).
+    let mut order = vec![u32::MAX; nv];
+    let mut kept = 0usize;
+    for &i in &indices {
+        if order[i as usize] == u32::MAX {
+            order[i as usize] = kept as u32;
+            kept += 1;
+        }
+    }
+    if kept > signrt::avatar::MAX_VERTICES {
+        return Err(AvatarError::Mesh(format!("{kept} vertices do not fit u16 indices")));
+    }
+    let mut slot = vec![usize::MAX; kept];
+    for (old, &new) in order.iter().enumerate() {
+        if new != u32::MAX {
+            slot[new as usize] = old;
+        }
+    }
+    let pick = |v: &[[u8; 4]]| slot.iter().map(|&o| v[o]).collect::<Vec<_>>();
+    let mesh = SkinnedMesh {
+        positions: slot.iter().map(|&o| positions[o]).collect(),
+        normals: slot.iter().map(|&o| normals[o]).collect(),
+        colors: pick(&colors),
+        joints: pick(&joints),
+        weights: pick(&skin_weights),
+        indices: indices.iter().map(|&i| order[i as usize] as u16).collect(),
+    };
+    report.vertices = mesh.vertex_count();
+    report.triangles = mesh.triangle_count();
+    Ok((
+        Avatar {
+            skeleton,
+            inverse_bind,
+            mesh,
+        },
+        report,
+    ))
+}
+
+/// Weight of the colour attributes against meshopt's (relative) position error.
+const COLOR_WEIGHT: f32 = 0.5;
+
+/// Hairline height above the eyes' centre at the eyes (metres), and its slope down towards the
+/// back of the head (metres of height per metre of depth).
+pub const HAIRLINE_FRONT: f32 = 0.05;
+pub const HAIRLINE_SLOPE: f32 = 0.45;
+/// Head vertices more than this behind the eyes' centre are not "face" for the decimation.
+pub const FACE_DEPTH: f32 = 0.1;
+/// Eyeball vertices whose direction from the eye's centre is within acos(IRIS_COS) of +Z.
+const IRIS_COS: f32 = 0.8;
+
+/// Quantises influences sorted largest first (1 to 4 of them) to u8 weights summing to exactly
+/// 255; the rounding remainder goes to the largest. Slots left empty (or rounded to 0) get
+/// joint 0, weight 0.
+pub fn quantize_weights(inf: &[(usize, f32)]) -> ([u8; 4], [u8; 4]) {
+    let sum: f32 = inf.iter().map(|x| x.1).sum();
+    let mut q = [0i32; 4];
+    let mut j = [0u8; 4];
+    for (k, &(joint, w)) in inf.iter().take(MAX_INFLUENCES).enumerate() {
+        q[k] = (w / sum * 255.0).round() as i32;
+        j[k] = joint as u8;
+    }
+    q[0] += 255 - q.iter().sum::<i32>();
+    let mut w = [0u8; 4];
+    for k in 0..4 {
+        w[k] = q[k].clamp(0, 255) as u8;
+        if w[k] == 0 {
+            j[k] = 0;
+        }
+    }
+    (j, w)
+}

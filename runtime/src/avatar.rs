@@ -1,0 +1,704 @@
+//! The avatar: skeleton, inverse bind pose and skinned mesh, with its compact binary encoding
+//! (`avatar-FORMAT.md` beside this file documents every byte) and a CPU reference skinner.
+//!
+//! Decoding validates everything it reads and never panics on corrupt or truncated input.
+
+use glam::{Quat, Vec3};
+
+use crate::mesh::{SkinnedMesh, MAX_INFLUENCES};
+use crate::skeleton::{Skeleton, SkeletonError, Transform, MAX_JOINTS};
+
+/// First bytes of an encoded avatar.
+pub const MAGIC: [u8; 4] = *b"SRAV";
+/// The encoding's version; a decoder refuses any other.
+pub const VERSION: u16 = 1;
+/// Most vertices a mesh may have: indices are u16.
+pub const MAX_VERTICES: usize = u16::MAX as usize;
+/// Unit normals come back within this angle (radians) of the encoded ones (octahedral, 2 × i8;
+/// measured worst case about 1.1°, see `normal_error_bound_holds`).
+pub const NORMAL_MAX_ERROR_RAD: f32 = 1.5 * std::f32::consts::PI / 180.0;
+
+/// Skeleton + inverse bind pose + skinned mesh, everything the renderer needs to draw the signer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Avatar {
+    pub skeleton: Skeleton,
+    /// Per joint: the inverse of its bind (rest) world transform.
+    pub inverse_bind: Vec<Transform>,
+    pub mesh: SkinnedMesh,
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum AvatarError {
+    #[error("not an avatar: magic bytes are not \"SRAV\"")]
+    BadMagic,
+    #[error("avatar format version {0} is not supported (this build reads {VERSION})")]
+    UnsupportedVersion(u16),
+    #[error("avatar truncated at byte {at} while reading {what}")]
+    Truncated { at: usize, what: &'static str },
+    #[error("avatar has {0} trailing bytes")]
+    TrailingBytes(usize),
+    #[error("avatar joint {index}: {what}")]
+    BadJoint { index: usize, what: &'static str },
+    #[error("avatar skeleton: {0}")]
+    Skeleton(#[from] SkeletonError),
+    #[error("avatar mesh: {0}")]
+    BadMesh(&'static str),
+    #[error("avatar vertex {vertex}: {what}")]
+    BadVertex { vertex: usize, what: &'static str },
+    #[error("avatar index {index} is {value}, but there are {vertices} vertices")]
+    IndexOutOfRange {
+        index: usize,
+        value: u16,
+        vertices: usize,
+    },
+}
+
+// ---------------------------------------------------------------------------------------------
+// Quantisation helpers, shared by the encoder and the decoder.
+
+/// Position quantisation: `q = round((p - min) / (max - min) * 65535)`; an axis with zero extent
+/// stores 0.
+#[cfg(feature = "write")]
+fn quantize_axis(p: f32, min: f32, max: f32) -> u16 {
+    let ext = max - min;
+    if ext <= 0.0 {
+        return 0;
+    }
+    (((p - min) / ext * 65535.0).round()).clamp(0.0, 65535.0) as u16
+}
+
+fn dequantize_axis(q: u16, min: f32, max: f32) -> f32 {
+    min + (max - min) * (q as f32 / 65535.0)
+}
+
+/// Octahedral encoding of a unit vector into 2 × i8 (snorm: value / 127).
+#[cfg(feature = "write")]
+pub fn oct_encode(n: [f32; 3]) -> [i8; 2] {
+    let v = Vec3::from(n);
+    let l1 = v.x.abs() + v.y.abs() + v.z.abs();
+    let v = if l1 > 0.0 { v / l1 } else { Vec3::Z };
+    let (mut x, mut y) = (v.x, v.y);
+    if v.z < 0.0 {
+        let (ox, oy) = (x, y);
+        x = (1.0 - oy.abs()) * if ox >= 0.0 { 1.0 } else { -1.0 };
+        y = (1.0 - ox.abs()) * if oy >= 0.0 { 1.0 } else { -1.0 };
+    }
+    // Try the four neighbouring lattice points and keep the most accurate one.
+    let base = [(x * 127.0).floor(), (y * 127.0).floor()];
+    let mut best = [0i8; 2];
+    let mut best_err = f32::MAX;
+    for dx in 0..2 {
+        for dy in 0..2 {
+            let c = [
+                (base[0] + dx as f32).clamp(-127.0, 127.0) as i8,
+                (base[1] + dy as f32).clamp(-127.0, 127.0) as i8,
+            ];
+            let d = Vec3::from(oct_decode(c));
+            let err = 1.0 - d.dot(Vec3::from(n).normalize_or(Vec3::Z));
+            if err < best_err {
+                best_err = err;
+                best = c;
+            }
+        }
+    }
+    best
+}
+
+/// Inverse of [`oct_encode`]; always returns a unit vector.
+pub fn oct_decode(e: [i8; 2]) -> [f32; 3] {
+    let x = (e[0] as f32 / 127.0).clamp(-1.0, 1.0);
+    let y = (e[1] as f32 / 127.0).clamp(-1.0, 1.0);
+    let z = 1.0 - x.abs() - y.abs();
+    let t = (-z).max(0.0);
+    let x = x + if x >= 0.0 { -t } else { t };
+    let y = y + if y >= 0.0 { -t } else { t };
+    Vec3::new(x, y, z).normalize_or(Vec3::Z).into()
+}
+
+fn zigzag(d: i16) -> u16 {
+    ((d << 1) ^ (d >> 15)) as u16
+}
+
+fn unzigzag(z: u16) -> i16 {
+    ((z >> 1) as i16) ^ -((z & 1) as i16)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Encoder.
+
+#[cfg(feature = "write")]
+struct Writer(Vec<u8>);
+
+#[cfg(feature = "write")]
+impl Writer {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn u16(&mut self, v: u16) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f32(&mut self, v: f32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn transform(&mut self, t: &Transform) {
+        for v in t.rotation.to_array() {
+            self.f32(v);
+        }
+        for v in t.translation.to_array() {
+            self.f32(v);
+        }
+    }
+    /// Delta + zigzag coded u16 stream (wrapping arithmetic, so every input round-trips).
+    fn delta_u16(&mut self, values: impl Iterator<Item = u16>) {
+        let mut prev = 0u16;
+        for v in values {
+            self.u16(zigzag(v.wrapping_sub(prev) as i16));
+            prev = v;
+        }
+    }
+}
+
+#[cfg(feature = "write")]
+impl Avatar {
+    /// The compact encoding (see `avatar-FORMAT.md`). Deterministic: equal avatars give equal
+    /// bytes. Panics only on an avatar that breaks the format's limits (more than
+    /// [`MAX_VERTICES`] vertices, a joint name over 255 bytes): those are bugs of the caller.
+    pub fn encode(&self) -> Vec<u8> {
+        let m = &self.mesh;
+        let s = &self.skeleton;
+        let nv = m.vertex_count();
+        assert!(nv <= MAX_VERTICES, "too many vertices for u16 indices");
+        assert!(
+            m.normals.len() == nv
+                && m.colors.len() == nv
+                && m.joints.len() == nv
+                && m.weights.len() == nv,
+            "mesh attribute lengths differ"
+        );
+        assert_eq!(self.inverse_bind.len(), s.len(), "one inverse bind per joint");
+        let mut w = Writer(Vec::with_capacity(32 + nv * 20 + m.indices.len() * 2));
+        w.0.extend_from_slice(&MAGIC);
+        w.u16(VERSION);
+        w.u8(s.len() as u8);
+        w.u16(nv as u16);
+        w.u32(m.indices.len() as u32);
+        for j in 0..s.len() {
+            let name = s.name(j).as_bytes();
+            assert!(name.len() <= 255, "joint name too long");
+            w.u8(name.len() as u8);
+            w.0.extend_from_slice(name);
+            w.u8(s.parent(j).map_or(0xFF, |p| p as u8));
+            w.transform(&s.rest()[j]);
+            w.transform(&self.inverse_bind[j]);
+        }
+        let (min, max) = bounds(&m.positions);
+        for v in min.iter().chain(&max) {
+            w.f32(*v);
+        }
+        for axis in 0..3 {
+            w.delta_u16(
+                m.positions
+                    .iter()
+                    .map(|p| quantize_axis(p[axis], min[axis], max[axis])),
+            );
+        }
+        let oct: Vec<[i8; 2]> = m.normals.iter().map(|n| oct_encode(*n)).collect();
+        for c in 0..2 {
+            w.0.extend(oct.iter().map(|o| o[c] as u8));
+        }
+        for c in 0..4 {
+            w.0.extend(m.colors.iter().map(|v| v[c]));
+        }
+        for c in 0..MAX_INFLUENCES {
+            w.0.extend(m.joints.iter().map(|v| v[c]));
+        }
+        for c in 0..MAX_INFLUENCES {
+            w.0.extend(m.weights.iter().map(|v| v[c]));
+        }
+        w.delta_u16(m.indices.iter().copied());
+        w.0
+    }
+}
+
+/// Axis-aligned bounds of the positions; both zero for an empty mesh.
+pub fn bounds(positions: &[[f32; 3]]) -> ([f32; 3], [f32; 3]) {
+    if positions.is_empty() {
+        return ([0.0; 3], [0.0; 3]);
+    }
+    let mut min = [f32::MAX; 3];
+    let mut max = [f32::MIN; 3];
+    for p in positions {
+        for a in 0..3 {
+            min[a] = min[a].min(p[a]);
+            max[a] = max[a].max(p[a]);
+        }
+    }
+    (min, max)
+}
+
+/// The largest distance (per axis) between a position and its decoded value, for positions
+/// within bounds of extent `extent` on that axis: half a quantisation step plus f32 rounding.
+pub fn position_error_bound(extent: f32) -> f32 {
+    extent / 65535.0 * 0.5 + extent.abs() * 4.0 * f32::EPSILON + 1e-7
+}
+
+// ---------------------------------------------------------------------------------------------
+// Decoder.
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], AvatarError> {
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or(AvatarError::Truncated { at: self.at, what })?;
+        let s = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u8(&mut self, what: &'static str) -> Result<u8, AvatarError> {
+        Ok(self.take(1, what)?[0])
+    }
+    fn u16(&mut self, what: &'static str) -> Result<u16, AvatarError> {
+        let b = self.take(2, what)?;
+        Ok(u16::from_le_bytes([b[0], b[1]]))
+    }
+    fn u32(&mut self, what: &'static str) -> Result<u32, AvatarError> {
+        let b = self.take(4, what)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+    fn f32(&mut self, what: &'static str) -> Result<f32, AvatarError> {
+        let b = self.take(4, what)?;
+        Ok(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+    fn transform(&mut self, what: &'static str) -> Result<Transform, AvatarError> {
+        let mut r = [0f32; 4];
+        for v in &mut r {
+            *v = self.f32(what)?;
+        }
+        let mut t = [0f32; 3];
+        for v in &mut t {
+            *v = self.f32(what)?;
+        }
+        Ok(Transform {
+            rotation: Quat::from_array(r),
+            translation: Vec3::from(t),
+        })
+    }
+    fn delta_u16(&mut self, n: usize, what: &'static str) -> Result<Vec<u16>, AvatarError> {
+        let b = self.take(n * 2, what)?;
+        let mut prev = 0u16;
+        Ok(b.chunks_exact(2)
+            .map(|c| {
+                prev = prev.wrapping_add(unzigzag(u16::from_le_bytes([c[0], c[1]])) as u16);
+                prev
+            })
+            .collect())
+    }
+}
+
+fn transform_ok(t: &Transform) -> bool {
+    t.translation.is_finite() && t.rotation.is_finite() && (t.rotation.length() - 1.0).abs() < 1e-3
+}
+
+impl Avatar {
+    /// Decodes [`Avatar::encode`]'s bytes, checking every count, index, weight and float.
+    pub fn decode(bytes: &[u8]) -> Result<Avatar, AvatarError> {
+        let mut r = Reader { bytes, at: 0 };
+        if r.take(4, "magic")? != MAGIC {
+            return Err(AvatarError::BadMagic);
+        }
+        let version = r.u16("version")?;
+        if version != VERSION {
+            return Err(AvatarError::UnsupportedVersion(version));
+        }
+        let nj = r.u8("joint count")? as usize;
+        if nj == 0 {
+            return Err(SkeletonError::Empty.into());
+        }
+        if nj > MAX_JOINTS {
+            return Err(SkeletonError::TooManyJoints(nj).into());
+        }
+        let nv = r.u16("vertex count")? as usize;
+        let ni = r.u32("index count")? as usize;
+        if ni % 3 != 0 {
+            return Err(AvatarError::BadMesh("index count is not a multiple of 3"));
+        }
+        let mut names = Vec::with_capacity(nj);
+        let mut parents = Vec::with_capacity(nj);
+        let mut rest = Vec::with_capacity(nj);
+        let mut inverse_bind = Vec::with_capacity(nj);
+        for index in 0..nj {
+            let len = r.u8("joint name length")? as usize;
+            let name = std::str::from_utf8(r.take(len, "joint name")?)
+                .map_err(|_| AvatarError::BadJoint {
+                    index,
+                    what: "name is not UTF-8",
+                })?;
+            names.push(name.to_owned());
+            let p = r.u8("joint parent")?;
+            parents.push(if p == 0xFF { None } else { Some(p as usize) });
+            rest.push(r.transform("joint rest transform")?);
+            let ib = r.transform("joint inverse bind")?;
+            if !transform_ok(&ib) {
+                return Err(AvatarError::BadJoint {
+                    index,
+                    what: "inverse bind is not finite or its rotation is not unit",
+                });
+            }
+            inverse_bind.push(ib);
+        }
+        let skeleton = Skeleton::new(names, parents, rest)?;
+
+        let mut bmin = [0f32; 3];
+        let mut bmax = [0f32; 3];
+        for v in &mut bmin {
+            *v = r.f32("bounds")?;
+        }
+        for v in &mut bmax {
+            *v = r.f32("bounds")?;
+        }
+        if (0..3).any(|a| !bmin[a].is_finite() || !bmax[a].is_finite() || bmin[a] > bmax[a]) {
+            return Err(AvatarError::BadMesh("bounds are not finite or min > max"));
+        }
+        // Check the whole size up front so a corrupt count cannot make us allocate much.
+        let need = nv * (6 + 2 + 4 + 2 * MAX_INFLUENCES) + ni * 2;
+        if bytes.len() - r.at < need {
+            return Err(AvatarError::Truncated {
+                at: bytes.len(),
+                what: "vertex and index data",
+            });
+        }
+        let qx = r.delta_u16(nv, "positions")?;
+        let qy = r.delta_u16(nv, "positions")?;
+        let qz = r.delta_u16(nv, "positions")?;
+        let positions = (0..nv)
+            .map(|i| {
+                [
+                    dequantize_axis(qx[i], bmin[0], bmax[0]),
+                    dequantize_axis(qy[i], bmin[1], bmax[1]),
+                    dequantize_axis(qz[i], bmin[2], bmax[2]),
+                ]
+            })
+            .collect();
+        let ox = r.take(nv, "normals")?;
+        let oy = r.take(nv, "normals")?;
+        let normals = ox
+            .iter()
+            .zip(oy)
+            .map(|(&x, &y)| oct_decode([x as i8, y as i8]))
+            .collect();
+        let planes4 = |r: &mut Reader<'_>, what| -> Result<Vec<[u8; 4]>, AvatarError> {
+            let p = [r.take(nv, what)?, r.take(nv, what)?, r.take(nv, what)?, r.take(nv, what)?];
+            Ok((0..nv).map(|i| [p[0][i], p[1][i], p[2][i], p[3][i]]).collect())
+        };
+        let colors = planes4(&mut r, "colours")?;
+        let joints = planes4(&mut r, "joints")?;
+        let weights = planes4(&mut r, "weights")?;
+        for (vertex, (j, w)) in joints.iter().zip(&weights).enumerate() {
+            if w.iter().map(|&w| w as u32).sum::<u32>() != 255 {
+                return Err(AvatarError::BadVertex {
+                    vertex,
+                    what: "weights do not sum to 255",
+                });
+            }
+            if j.iter().any(|&j| j as usize >= nj) {
+                return Err(AvatarError::BadVertex {
+                    vertex,
+                    what: "joint index out of range",
+                });
+            }
+        }
+        let indices = r.delta_u16(ni, "indices")?;
+        if let Some((index, &value)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= nv) {
+            return Err(AvatarError::IndexOutOfRange {
+                index,
+                value,
+                vertices: nv,
+            });
+        }
+        if r.at != bytes.len() {
+            return Err(AvatarError::TrailingBytes(bytes.len() - r.at));
+        }
+        Ok(Avatar {
+            skeleton,
+            inverse_bind,
+            mesh: SkinnedMesh {
+                positions,
+                normals,
+                colors,
+                joints,
+                weights,
+                indices,
+            },
+        })
+    }
+
+    /// The skinning palette of the rest pose (identity transforms up to rounding).
+    pub fn rest_palette(&self) -> Vec<Transform> {
+        let mut world = vec![Transform::IDENTITY; self.skeleton.len()];
+        self.skeleton.rest_world(&mut world);
+        let mut pal = vec![Transform::IDENTITY; self.skeleton.len()];
+        crate::skeleton::skinning_palette(&world, &self.inverse_bind, &mut pal);
+        pal
+    }
+}
+
+/// CPU linear blend skinning, the reference the GPU path is tested against:
+/// `out[v] = Σ_k weight[v][k] / 255 · palette[joint[v][k]] · position[v]`.
+/// Influences with weight 0 are skipped; a joint index past the palette's end counts as identity
+/// (decoded meshes never have one). `out_positions` must hold `mesh.vertex_count()` entries.
+pub fn skin_cpu(mesh: &SkinnedMesh, palette: &[Transform], out_positions: &mut [[f32; 3]]) {
+    for (((out, p), j), w) in out_positions
+        .iter_mut()
+        .zip(&mesh.positions)
+        .zip(&mesh.joints)
+        .zip(&mesh.weights)
+    {
+        let p = Vec3::from(*p);
+        let mut acc = Vec3::ZERO;
+        let mut total = 0.0;
+        for k in 0..MAX_INFLUENCES {
+            if w[k] == 0 {
+                continue;
+            }
+            let wk = w[k] as f32 / 255.0;
+            let q = palette
+                .get(j[k] as usize)
+                .map_or(p, |t| t.transform_point(p));
+            acc += q * wk;
+            total += wk;
+        }
+        *out = if total > 0.0 { (acc / total).into() } else { p.into() };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed avatar asset (built by `signpack`'s `convert_avatar` example).
+    const ASSET: &[u8] = include_bytes!("../../assets/avatar/mpfb2-body.srav");
+
+    /// A small deterministic generator, so the tests need no dependency.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> u32 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 33) as u32
+        }
+        fn unit(&mut self) -> f32 {
+            self.next() as f32 / (1u64 << 31) as f32
+        }
+    }
+
+    #[test]
+    fn zigzag_round_trips() {
+        for d in [i16::MIN, -2, -1, 0, 1, 2, i16::MAX] {
+            assert_eq!(unzigzag(zigzag(d)), d);
+        }
+        assert_eq!(zigzag(-1), 1);
+        assert_eq!(zigzag(1), 2);
+    }
+
+    #[test]
+    fn oct_decode_is_unit_for_every_code() {
+        for x in i8::MIN..=i8::MAX {
+            for y in i8::MIN..=i8::MAX {
+                let n = Vec3::from(oct_decode([x, y]));
+                assert!((n.length() - 1.0).abs() < 1e-5);
+            }
+        }
+    }
+
+    fn load() -> Avatar {
+        Avatar::decode(ASSET).expect("committed avatar decodes")
+    }
+
+    #[test]
+    fn committed_asset_decodes_and_holds_the_budgets() {
+        let a = load();
+        assert_eq!(a.skeleton.len(), 53);
+        assert_eq!(a.inverse_bind.len(), 53);
+        assert!(a.mesh.triangle_count() <= 12_000);
+        assert!(a.mesh.vertex_count() > 1000);
+    }
+
+    #[test]
+    fn committed_asset_rest_pose_skins_to_itself() {
+        let a = load();
+        let pal = a.rest_palette();
+        for p in &pal {
+            assert!(p.translation.length() < 1e-5, "{p:?}");
+            assert!(p.rotation.angle_between(Quat::IDENTITY) < 1e-3, "{p:?}");
+        }
+        let mut out = vec![[0.0; 3]; a.mesh.vertex_count()];
+        skin_cpu(&a.mesh, &pal, &mut out);
+        for (o, p) in out.iter().zip(&a.mesh.positions) {
+            assert!((Vec3::from(*o) - Vec3::from(*p)).length() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn rotating_the_left_forearm_moves_the_left_hand_only() {
+        let a = load();
+        let s = &a.skeleton;
+        let lower = s.find("lowerarm_l").unwrap();
+        let hand_l = s.find("hand_l").unwrap();
+        let hand_r = s.find("hand_r").unwrap();
+        let mut local = s.rest().to_vec();
+        local[lower].rotation = local[lower].rotation * Quat::from_rotation_x(1.2);
+        let mut world = vec![Transform::IDENTITY; s.len()];
+        s.local_to_world(&local, &mut world);
+        let mut pal = vec![Transform::IDENTITY; s.len()];
+        crate::skeleton::skinning_palette(&world, &a.inverse_bind, &mut pal);
+        let mut out = vec![[0.0; 3]; a.mesh.vertex_count()];
+        skin_cpu(&a.mesh, &pal, &mut out);
+        let dominant = |v: usize| {
+            let w = a.mesh.weights[v];
+            let k = (0..4).max_by_key(|&k| w[k]).unwrap();
+            a.mesh.joints[v][k] as usize
+        };
+        let (mut left, mut right) = (0, 0);
+        for v in 0..a.mesh.vertex_count() {
+            let moved = (Vec3::from(out[v]) - Vec3::from(a.mesh.positions[v])).length();
+            let j = dominant(v);
+            if s.is_descendant(j, hand_l) {
+                assert!(moved > 0.02, "left hand vertex {v} moved only {moved} m");
+                left += 1;
+            }
+            if s.is_descendant(j, hand_r) {
+                assert!(moved < 1e-5, "right hand vertex {v} moved {moved} m");
+                right += 1;
+            }
+        }
+        assert!(left > 100 && right > 100, "{left} {right}");
+    }
+
+    #[test]
+    fn corrupt_or_truncated_bytes_never_panic() {
+        let mut rng = Lcg(7);
+        for cut in (0..ASSET.len()).step_by(97).chain([ASSET.len() - 1]) {
+            assert!(Avatar::decode(&ASSET[..cut]).is_err());
+        }
+        let mut bytes = ASSET.to_vec();
+        for _ in 0..300 {
+            let flips = 1 + rng.next() as usize % 4;
+            let saved = bytes.clone();
+            for _ in 0..flips {
+                // Bias towards the header and skeleton, where the structure lives.
+                let n = if rng.next() % 2 == 0 { 4000.min(bytes.len()) } else { bytes.len() };
+                let at = rng.next() as usize % n;
+                bytes[at] ^= 1 << (rng.next() % 8);
+            }
+            let _ = Avatar::decode(&bytes);
+            bytes = saved;
+        }
+        let mut extra = ASSET.to_vec();
+        extra.push(0);
+        assert_eq!(Avatar::decode(&extra), Err(AvatarError::TrailingBytes(1)));
+        assert_eq!(Avatar::decode(b"SRAW\x01\x00"), Err(AvatarError::BadMagic));
+        assert_eq!(
+            Avatar::decode(b"SRAV\x02\x00"),
+            Err(AvatarError::UnsupportedVersion(2))
+        );
+    }
+
+    #[cfg(feature = "write")]
+    mod write {
+        use super::*;
+
+        #[test]
+        fn normal_error_bound_holds() {
+            let mut rng = Lcg(1);
+            let mut worst = 0f32;
+            for _ in 0..200_000 {
+                let z = rng.unit() * 2.0 - 1.0;
+                let phi = rng.unit() * std::f32::consts::TAU;
+                let r = (1.0 - z * z).max(0.0).sqrt();
+                let n = Vec3::new(r * phi.cos(), r * phi.sin(), z).normalize();
+                let d = Vec3::from(oct_decode(oct_encode(n.into())));
+                worst = worst.max(n.angle_between(d));
+            }
+            assert!(worst < NORMAL_MAX_ERROR_RAD, "worst {}°", worst.to_degrees());
+        }
+
+        #[test]
+        fn round_trip_is_within_the_quantisation_bounds() {
+            let mut rng = Lcg(3);
+            let skeleton = Skeleton::new(
+                vec!["root".into(), "a".into(), "b".into()],
+                vec![None, Some(0), Some(1)],
+                vec![
+                    Transform::IDENTITY,
+                    Transform {
+                        rotation: Quat::from_rotation_y(0.3),
+                        translation: Vec3::new(0.0, 1.0, 0.0),
+                    },
+                    Transform {
+                        rotation: Quat::from_rotation_z(-0.7),
+                        translation: Vec3::new(0.1, 0.5, 0.0),
+                    },
+                ],
+            )
+            .unwrap();
+            let mut world = vec![Transform::IDENTITY; 3];
+            skeleton.rest_world(&mut world);
+            let inverse_bind = world.iter().map(Transform::inverse).collect();
+            let nv = 500;
+            let mut mesh = SkinnedMesh::default();
+            for i in 0..nv {
+                mesh.positions.push([
+                    rng.unit() * 0.8 - 0.4,
+                    rng.unit() * 1.8,
+                    rng.unit() * 0.3 - 0.1,
+                ]);
+                let n = Vec3::new(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit() - 0.5)
+                    .normalize_or(Vec3::Y);
+                mesh.normals.push(n.into());
+                mesh.colors.push([i as u8, 2, 3, 255]);
+                let a = (rng.next() % 256) as u8;
+                mesh.joints.push([(i % 3) as u8, ((i + 1) % 3) as u8, 0, 0]);
+                mesh.weights.push([a, 255 - a, 0, 0]);
+            }
+            for _ in 0..900 {
+                mesh.indices.push((rng.next() % nv as u32) as u16);
+            }
+            let avatar = Avatar {
+                skeleton,
+                inverse_bind,
+                mesh,
+            };
+            let bytes = avatar.encode();
+            assert_eq!(bytes, avatar.encode(), "deterministic");
+            assert_eq!(&bytes[..4], b"SRAV");
+            let back = Avatar::decode(&bytes).unwrap();
+            assert_eq!(back.skeleton, avatar.skeleton);
+            assert_eq!(back.inverse_bind, avatar.inverse_bind);
+            assert_eq!(back.mesh.indices, avatar.mesh.indices);
+            assert_eq!(back.mesh.joints, avatar.mesh.joints);
+            assert_eq!(back.mesh.weights, avatar.mesh.weights);
+            assert_eq!(back.mesh.colors, avatar.mesh.colors);
+            let (min, max) = bounds(&avatar.mesh.positions);
+            for (p, q) in avatar.mesh.positions.iter().zip(&back.mesh.positions) {
+                for a in 0..3 {
+                    assert!((p[a] - q[a]).abs() <= position_error_bound(max[a] - min[a]));
+                }
+            }
+            for (n, m) in avatar.mesh.normals.iter().zip(&back.mesh.normals) {
+                assert!(Vec3::from(*n).angle_between(Vec3::from(*m)) < NORMAL_MAX_ERROR_RAD);
+            }
+        }
+    }
+}
