@@ -13,7 +13,8 @@ fn main() {
         eprintln!("usage: convert_avatar MPFB2_DIR OUT.srav");
         std::process::exit(2);
     };
-    let (avatar, report) = match convert_with_report(&PathBuf::from(src), &AvatarOptions::default()) {
+    let (avatar, report) = match convert_with_report(&PathBuf::from(src), &AvatarOptions::default())
+    {
         Ok(r) => r,
         Err(e) => {
             eprintln!("convert_avatar: {e}");

@@ -28,13 +28,26 @@ impl Image {
 /// Draws the mesh seen along −`view` (the camera sits on +`view`), centred on `centre`, with
 /// `scale` pixels per metre, into the viewport starting at column `x0`, of size `vw`×`vh`.
 #[allow(clippy::too_many_arguments)]
-fn draw(img: &mut Image, avatar: &Avatar, positions: &[[f32; 3]], view: Quat, centre: Vec3, scale: f32, x0: usize, vw: usize) {
+fn draw(
+    img: &mut Image,
+    avatar: &Avatar,
+    positions: &[[f32; 3]],
+    view: Quat,
+    centre: Vec3,
+    scale: f32,
+    x0: usize,
+    vw: usize,
+) {
     let vh = img.h;
     let m = &avatar.mesh;
     let light = Vec3::new(0.3, 0.5, 1.0).normalize();
     let project = |p: Vec3| {
         let q = view * (p - centre);
-        Vec3::new(x0 as f32 + vw as f32 / 2.0 + q.x * scale, vh as f32 / 2.0 - q.y * scale, q.z)
+        Vec3::new(
+            x0 as f32 + vw as f32 / 2.0 + q.x * scale,
+            vh as f32 / 2.0 - q.y * scale,
+            q.z,
+        )
     };
     for t in m.indices.chunks_exact(3) {
         let v = [t[0], t[1], t[2]].map(|i| i as usize);
@@ -49,10 +62,30 @@ fn draw(img: &mut Image, avatar: &Avatar, positions: &[[f32; 3]], view: Quat, ce
             let k = 0.35 + 0.65 * n.dot(light).max(0.0);
             Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) * k
         });
-        let minx = p.iter().map(|q| q.x).fold(f32::MAX, f32::min).floor().max(x0 as f32) as usize;
-        let maxx = p.iter().map(|q| q.x).fold(f32::MIN, f32::max).ceil().min((x0 + vw - 1) as f32) as usize;
-        let miny = p.iter().map(|q| q.y).fold(f32::MAX, f32::min).floor().max(0.0) as usize;
-        let maxy = p.iter().map(|q| q.y).fold(f32::MIN, f32::max).ceil().min((vh - 1) as f32) as usize;
+        let minx = p
+            .iter()
+            .map(|q| q.x)
+            .fold(f32::MAX, f32::min)
+            .floor()
+            .max(x0 as f32) as usize;
+        let maxx = p
+            .iter()
+            .map(|q| q.x)
+            .fold(f32::MIN, f32::max)
+            .ceil()
+            .min((x0 + vw - 1) as f32) as usize;
+        let miny = p
+            .iter()
+            .map(|q| q.y)
+            .fold(f32::MAX, f32::min)
+            .floor()
+            .max(0.0) as usize;
+        let maxy = p
+            .iter()
+            .map(|q| q.y)
+            .fold(f32::MIN, f32::max)
+            .ceil()
+            .min((vh - 1) as f32) as usize;
         for y in miny..=maxy {
             for x in minx..=maxx {
                 let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
@@ -89,16 +122,63 @@ fn main() {
     let mut img = Image::new(vw * 4, h);
     let body = Vec3::new(0.0, 0.86, 0.0);
     let s = h as f32 / 1.9;
-    draw(&mut img, &avatar, &positions, Quat::IDENTITY, body, s, 0, vw);
+    draw(
+        &mut img,
+        &avatar,
+        &positions,
+        Quat::IDENTITY,
+        body,
+        s,
+        0,
+        vw,
+    );
     // From the avatar's left (+X): rotate the world −90° about Y so +X faces the camera.
-    draw(&mut img, &avatar, &positions, Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2), body, s, vw, vw);
-    let head = avatar.skeleton.find("head").map(|j| avatar.inverse_bind[j].inverse().translation).unwrap_or(body);
-    draw(&mut img, &avatar, &positions, Quat::IDENTITY, head + Vec3::new(0.0, 0.08, 0.0), 1800.0, 2 * vw, vw);
-    let hand = avatar.skeleton.find("hand_r").map(|j| avatar.inverse_bind[j].inverse().translation).unwrap_or(body);
-    draw(&mut img, &avatar, &positions, Quat::IDENTITY, hand + Vec3::new(0.0, -0.07, 0.0), 1800.0, 3 * vw, vw);
+    draw(
+        &mut img,
+        &avatar,
+        &positions,
+        Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2),
+        body,
+        s,
+        vw,
+        vw,
+    );
+    let head = avatar
+        .skeleton
+        .find("head")
+        .map(|j| avatar.inverse_bind[j].inverse().translation)
+        .unwrap_or(body);
+    draw(
+        &mut img,
+        &avatar,
+        &positions,
+        Quat::IDENTITY,
+        head + Vec3::new(0.0, 0.08, 0.0),
+        1800.0,
+        2 * vw,
+        vw,
+    );
+    let hand = avatar
+        .skeleton
+        .find("hand_r")
+        .map(|j| avatar.inverse_bind[j].inverse().translation)
+        .unwrap_or(body);
+    draw(
+        &mut img,
+        &avatar,
+        &positions,
+        Quat::IDENTITY,
+        hand + Vec3::new(0.0, -0.07, 0.0),
+        1800.0,
+        3 * vw,
+        vw,
+    );
     let file = std::fs::File::create(out).expect("create png");
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.w as u32, img.h as u32);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.write_header().expect("png header").write_image_data(&img.rgb).expect("png data");
+    enc.write_header()
+        .expect("png header")
+        .write_image_data(&img.rgb)
+        .expect("png data");
 }

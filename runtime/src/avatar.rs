@@ -178,7 +178,11 @@ impl Avatar {
                 && m.weights.len() == nv,
             "mesh attribute lengths differ"
         );
-        assert_eq!(self.inverse_bind.len(), s.len(), "one inverse bind per joint");
+        assert_eq!(
+            self.inverse_bind.len(),
+            s.len(),
+            "one inverse bind per joint"
+        );
         let mut w = Writer(Vec::with_capacity(32 + nv * 20 + m.indices.len() * 2));
         w.0.extend_from_slice(&MAGIC);
         w.u16(VERSION);
@@ -329,7 +333,7 @@ impl Avatar {
         }
         let nv = r.u16("vertex count")? as usize;
         let ni = r.u32("index count")? as usize;
-        if ni % 3 != 0 {
+        if !ni.is_multiple_of(3) {
             return Err(AvatarError::BadMesh("index count is not a multiple of 3"));
         }
         let mut names = Vec::with_capacity(nj);
@@ -338,11 +342,12 @@ impl Avatar {
         let mut inverse_bind = Vec::with_capacity(nj);
         for index in 0..nj {
             let len = r.u8("joint name length")? as usize;
-            let name = std::str::from_utf8(r.take(len, "joint name")?)
-                .map_err(|_| AvatarError::BadJoint {
+            let name = std::str::from_utf8(r.take(len, "joint name")?).map_err(|_| {
+                AvatarError::BadJoint {
                     index,
                     what: "name is not UTF-8",
-                })?;
+                }
+            })?;
             names.push(name.to_owned());
             let p = r.u8("joint parent")?;
             parents.push(if p == 0xFF { None } else { Some(p as usize) });
@@ -397,8 +402,15 @@ impl Avatar {
             .map(|(&x, &y)| oct_decode([x as i8, y as i8]))
             .collect();
         let planes4 = |r: &mut Reader<'_>, what| -> Result<Vec<[u8; 4]>, AvatarError> {
-            let p = [r.take(nv, what)?, r.take(nv, what)?, r.take(nv, what)?, r.take(nv, what)?];
-            Ok((0..nv).map(|i| [p[0][i], p[1][i], p[2][i], p[3][i]]).collect())
+            let p = [
+                r.take(nv, what)?,
+                r.take(nv, what)?,
+                r.take(nv, what)?,
+                r.take(nv, what)?,
+            ];
+            Ok((0..nv)
+                .map(|i| [p[0][i], p[1][i], p[2][i], p[3][i]])
+                .collect())
         };
         let colors = planes4(&mut r, "colours")?;
         let joints = planes4(&mut r, "joints")?;
@@ -477,7 +489,11 @@ pub fn skin_cpu(mesh: &SkinnedMesh, palette: &[Transform], out_positions: &mut [
             acc += q * wk;
             total += wk;
         }
-        *out = if total > 0.0 { (acc / total).into() } else { p.into() };
+        *out = if total > 0.0 {
+            (acc / total).into()
+        } else {
+            p.into()
+        };
     }
 }
 
@@ -558,7 +574,7 @@ mod tests {
         let hand_l = s.find("hand_l").unwrap();
         let hand_r = s.find("hand_r").unwrap();
         let mut local = s.rest().to_vec();
-        local[lower].rotation = local[lower].rotation * Quat::from_rotation_x(1.2);
+        local[lower].rotation *= Quat::from_rotation_x(1.2);
         let mut world = vec![Transform::IDENTITY; s.len()];
         s.local_to_world(&local, &mut world);
         let mut pal = vec![Transform::IDENTITY; s.len()];
@@ -571,8 +587,8 @@ mod tests {
             a.mesh.joints[v][k] as usize
         };
         let (mut left, mut right) = (0, 0);
-        for v in 0..a.mesh.vertex_count() {
-            let moved = (Vec3::from(out[v]) - Vec3::from(a.mesh.positions[v])).length();
+        for (v, o) in out.iter().enumerate() {
+            let moved = (Vec3::from(*o) - Vec3::from(a.mesh.positions[v])).length();
             let j = dominant(v);
             if s.is_descendant(j, hand_l) {
                 assert!(moved > 0.02, "left hand vertex {v} moved only {moved} m");
@@ -598,7 +614,11 @@ mod tests {
             let saved = bytes.clone();
             for _ in 0..flips {
                 // Bias towards the header and skeleton, where the structure lives.
-                let n = if rng.next() % 2 == 0 { 4000.min(bytes.len()) } else { bytes.len() };
+                let n = if rng.next().is_multiple_of(2) {
+                    4000.min(bytes.len())
+                } else {
+                    bytes.len()
+                };
                 let at = rng.next() as usize % n;
                 bytes[at] ^= 1 << (rng.next() % 8);
             }
@@ -631,7 +651,11 @@ mod tests {
                 let d = Vec3::from(oct_decode(oct_encode(n.into())));
                 worst = worst.max(n.angle_between(d));
             }
-            assert!(worst < NORMAL_MAX_ERROR_RAD, "worst {}°", worst.to_degrees());
+            assert!(
+                worst < NORMAL_MAX_ERROR_RAD,
+                "worst {}°",
+                worst.to_degrees()
+            );
         }
 
         #[test]

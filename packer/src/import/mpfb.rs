@@ -237,10 +237,7 @@ fn parse_obj(path: &Path) -> Result<Obj, AvatarError> {
     if !faces.iter().any(|f| f.0 == 0) {
         return Err(err(0, "no faces in group \"body\"".into()));
     }
-    Ok(Obj {
-        vertices,
-        faces,
-    })
+    Ok(Obj { vertices, faces })
 }
 
 /// Blender's `vec_roll_to_mat3`: shortest arc from +Y to `dir` (with Blender's special case
@@ -363,10 +360,14 @@ pub fn convert_with_report(
         };
         let found = match p.strategy.as_str() {
             "MEAN" => mean(&p.vertex_indices),
-            "CUBE" => p.cube_name.as_ref().and_then(|c| groups.get(c)).and_then(|r| {
-                let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
-                mean(&ix)
-            }),
+            "CUBE" => p
+                .cube_name
+                .as_ref()
+                .and_then(|c| groups.get(c))
+                .and_then(|r| {
+                    let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
+                    mean(&ix)
+                }),
             _ => None,
         };
         let v = match found {
@@ -530,7 +531,11 @@ pub fn convert_with_report(
                 .copied()
                 .unwrap_or(pos);
             let front = (pos - c).normalize_or_zero().z;
-            *p = if front > IRIS_COS { Part::Iris } else { Part::EyeWhite };
+            *p = if front > IRIS_COS {
+                Part::Iris
+            } else {
+                Part::EyeWhite
+            };
             continue;
         }
         if !matches!(*p, Part::Face | Part::Neck) || eye_centres.is_empty() {
@@ -650,7 +655,9 @@ pub fn convert_with_report(
         }
     }
     if kept > signrt::avatar::MAX_VERTICES {
-        return Err(AvatarError::Mesh(format!("{kept} vertices do not fit u16 indices")));
+        return Err(AvatarError::Mesh(format!(
+            "{kept} vertices do not fit u16 indices"
+        )));
     }
     let mut slot = vec![usize::MAX; kept];
     for (old, &new) in order.iter().enumerate() {
@@ -711,4 +718,215 @@ pub fn quantize_weights(inf: &[(usize, f32)]) -> ([u8; 4], [u8; 4]) {
         }
     }
     (j, w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::OnceLock;
+
+    const SOURCE: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../shared/data/avatar/mpfb2"
+    );
+    const ASSET: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../assets/avatar/mpfb2-body.srav"
+    );
+
+    /// The converted avatar, built once for all tests; `None` (with a message) without the source.
+    fn converted() -> Option<&'static (Avatar, ConvertReport)> {
+        static CELL: OnceLock<Option<(Avatar, ConvertReport)>> = OnceLock::new();
+        CELL.get_or_init(|| {
+            if !Path::new(SOURCE).join("base.obj").exists() {
+                eprintln!("skipped: MPFB2 source not found at {SOURCE}");
+                return None;
+            }
+            Some(convert_with_report(Path::new(SOURCE), &AvatarOptions::default()).unwrap())
+        })
+        .as_ref()
+    }
+
+    #[test]
+    fn rebuilds_the_committed_asset_byte_for_byte() {
+        let Some((avatar, _)) = converted() else {
+            return;
+        };
+        let committed = std::fs::read(ASSET).expect("committed avatar asset");
+        assert!(
+            avatar.encode() == committed,
+            "assets/avatar/mpfb2-body.srav is stale: rerun the convert_avatar example"
+        );
+    }
+
+    #[test]
+    fn skeleton_is_the_game_engine_rig_parents_first() {
+        let Some((a, _)) = converted() else { return };
+        let s = &a.skeleton;
+        assert_eq!(s.len(), 53);
+        assert_eq!(s.name(0), "Root");
+        assert_eq!(s.parent(0), None);
+        for j in 1..s.len() {
+            assert!(s.parent(j).is_some_and(|p| p < j), "{}", s.name(j));
+        }
+        for side in ["l", "r"] {
+            let hand = s.find(&format!("hand_{side}")).unwrap();
+            let mut fingers = 0;
+            for f in ["thumb", "index", "middle", "ring", "pinky"] {
+                for k in 1..=3 {
+                    let j = s.find(&format!("{f}_0{k}_{side}")).unwrap();
+                    assert!(s.is_descendant(j, hand));
+                    fingers += 1;
+                }
+            }
+            assert_eq!(fingers, 15);
+            for n in [
+                "clavicle", "upperarm", "lowerarm", "thigh", "calf", "foot", "ball",
+            ] {
+                assert!(s.find(&format!("{n}_{side}")).is_some(), "{n}_{side}");
+            }
+        }
+        for n in [
+            "pelvis", "spine_01", "spine_02", "spine_03", "neck_01", "head",
+        ] {
+            assert!(s.find(n).is_some(), "{n}");
+        }
+        assert_eq!(
+            s.parent(s.find("lowerarm_l").unwrap()),
+            s.find("upperarm_l")
+        );
+    }
+
+    #[test]
+    fn bones_point_from_head_to_tail_along_their_y_axis() {
+        let Some((a, _)) = converted() else { return };
+        let s = &a.skeleton;
+        let mut world = vec![Transform::IDENTITY; s.len()];
+        s.rest_world(&mut world);
+        // The forearm's Y axis points at the hand's head, the upper spine's at the neck.
+        for (bone, next) in [
+            ("lowerarm_l", "hand_l"),
+            ("upperarm_r", "lowerarm_r"),
+            ("spine_03", "neck_01"),
+        ] {
+            let (b, n) = (s.find(bone).unwrap(), s.find(next).unwrap());
+            let dir = (world[n].translation - world[b].translation).normalize();
+            let y = world[b].rotation * Vec3::Y;
+            assert!(y.dot(dir) > 0.98, "{bone}: {y} vs {dir}");
+        }
+        // The left arm is on +X, the head above the pelvis.
+        assert!(world[s.find("hand_l").unwrap()].translation.x > 0.3);
+        assert!(world[s.find("hand_r").unwrap()].translation.x < -0.3);
+        assert!(world[s.find("head").unwrap()].translation.y > 1.4);
+    }
+
+    #[test]
+    fn rest_pose_palette_is_identity() {
+        let Some((a, _)) = converted() else { return };
+        for p in a.rest_palette() {
+            assert!(p.translation.length() < 1e-5, "{p:?}");
+            assert!(p.rotation.angle_between(Quat::IDENTITY) < 1e-3, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn skin_weights_are_valid() {
+        let Some((a, r)) = converted() else { return };
+        let m = &a.mesh;
+        assert_eq!(r.unweighted_vertices, 0);
+        for (j, w) in m.joints.iter().zip(&m.weights) {
+            assert_eq!(w.iter().map(|&w| w as u32).sum::<u32>(), 255);
+            assert!(j.iter().all(|&j| (j as usize) < a.skeleton.len()));
+        }
+    }
+
+    #[test]
+    fn mesh_fits_the_phone_budget_and_stands_on_the_floor() {
+        let Some((a, r)) = converted() else { return };
+        let m = &a.mesh;
+        assert!(m.triangle_count() <= 12_000, "{}", m.triangle_count());
+        assert_eq!(r.triangles, m.triangle_count());
+        assert!(m.indices.iter().all(|&i| (i as usize) < m.vertex_count()));
+        let (min, max) = signrt::avatar::bounds(&m.positions);
+        let height = max[1] - min[1];
+        assert!((1.6..=1.9).contains(&height), "height {height}");
+        assert!(min[1].abs() < 0.005, "feet at {}", min[1]);
+        assert!((max[0] + min[0]).abs() < 0.01, "centred on x");
+        // The face looks towards +Z: the nose tip is the frontmost point of the head.
+        let head = m
+            .positions
+            .iter()
+            .filter(|p| p[1] > height - 0.25 && p[0].abs() < 0.1)
+            .collect::<Vec<_>>();
+        let nose = head.iter().max_by(|a, b| a[2].total_cmp(&b[2])).unwrap();
+        let back = head.iter().min_by(|a, b| a[2].total_cmp(&b[2])).unwrap();
+        assert!(
+            nose[0].abs() < 0.01 && nose[2] > back[2] + 0.15,
+            "nose {nose:?}"
+        );
+        // Normals point outwards: at the nose tip towards +Z.
+        let k = m.positions.iter().position(|p| p == *nose).unwrap();
+        assert!(m.normals[k][2] > 0.5, "{:?}", m.normals[k]);
+    }
+
+    #[test]
+    fn hands_are_skin_and_the_torso_is_dark() {
+        let Some((a, r)) = converted() else { return };
+        let o = AvatarOptions::default();
+        let s = &a.skeleton;
+        let m = &a.mesh;
+        let (mut hands, mut torso) = (0, 0);
+        for v in 0..m.vertex_count() {
+            let j = m.joints[v][0] as usize;
+            if ["hand_l", "hand_r", "index_02_l", "thumb_03_r"].contains(&s.name(j)) {
+                assert_eq!(m.colors[v], o.skin, "vertex {v} on {}", s.name(j));
+                hands += 1;
+            }
+            if ["spine_02", "spine_03", "upperarm_l"].contains(&s.name(j)) {
+                assert_eq!(m.colors[v], o.top, "vertex {v} on {}", s.name(j));
+                torso += 1;
+            }
+        }
+        assert!(hands > 200 && torso > 200, "{hands} {torso}");
+        // Hands and face keep most of their detail and end up with most of the budget.
+        assert!(
+            r.detail_triangles_after * 100 > r.detail_triangles_before * 60,
+            "{r:?}"
+        );
+        assert!(r.detail_triangles_after * 100 > r.triangles * 70, "{r:?}");
+    }
+
+    #[test]
+    fn weight_quantisation_sums_to_255() {
+        assert_eq!(
+            quantize_weights(&[(3, 1.0)]),
+            ([3, 0, 0, 0], [255, 0, 0, 0])
+        );
+        let (j, w) = quantize_weights(&[(1, 0.5), (2, 0.3), (3, 0.2)]);
+        assert_eq!(j, [1, 2, 3, 0]);
+        assert_eq!(w.iter().map(|&w| w as u32).sum::<u32>(), 255);
+        let (_, w) = quantize_weights(&[(1, 0.334), (2, 0.333), (3, 0.333)]);
+        assert_eq!(w, [85, 85, 85, 0]);
+        let (j, w) = quantize_weights(&[(1, 0.999), (2, 0.001)]);
+        assert_eq!((j, w), ([1, 0, 0, 0], [255, 0, 0, 0]));
+    }
+
+    #[test]
+    fn blender_roll_convention() {
+        // A bone along +Y with no roll keeps the identity frame; along −Y Blender turns it
+        // 180° about Z; roll turns about the bone's own axis.
+        assert!(blender_bone_rotation(Vec3::Y, 0.0).angle_between(Quat::IDENTITY) < 1e-6);
+        let down = blender_bone_rotation(-Vec3::Y, 0.0);
+        assert!((down * Vec3::X + Vec3::X).length() < 1e-6);
+        let r = blender_bone_rotation(Vec3::Z, 0.5);
+        assert!((r * Vec3::Y - Vec3::Z).length() < 1e-6);
+        assert!((blender_to_runtime() * Vec3::Z - Vec3::Y).length() < 1e-6);
+        assert!((blender_to_runtime() * Vec3::Y + Vec3::Z).length() < 1e-6);
+    }
+
+    #[test]
+    fn missing_source_is_a_typed_error() {
+        let e = convert(Path::new("/nonexistent/mpfb2"), &AvatarOptions::default()).unwrap_err();
+        assert!(matches!(e, AvatarError::Io { .. }), "{e}");
+    }
 }
