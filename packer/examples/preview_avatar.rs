@@ -111,13 +111,32 @@ fn draw(
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [src, out] = args.as_slice() else {
-        eprintln!("usage: preview_avatar AVATAR.srav OUT.png");
-        std::process::exit(2);
+    let (src, out, bend) = match args.as_slice() {
+        [src, out] => (src, out, None),
+        [src, out, joint, angle] => (
+            src,
+            out,
+            Some((joint.clone(), angle.parse::<f32>().unwrap_or(0.0))),
+        ),
+        _ => {
+            eprintln!("usage: preview_avatar AVATAR.srav OUT.png [JOINT ANGLE_RAD_ABOUT_LOCAL_X]");
+            std::process::exit(2);
+        }
     };
     let bytes = std::fs::read(src).expect("read avatar");
     let avatar = Avatar::decode(&bytes).expect("decode avatar");
-    let positions = avatar.mesh.positions.clone();
+    let mut positions = avatar.mesh.positions.clone();
+    if let Some((joint, angle)) = bend {
+        let s = &avatar.skeleton;
+        let j = s.find(&joint).expect("joint name");
+        let mut local = s.rest().to_vec();
+        local[j].rotation *= Quat::from_rotation_x(angle);
+        let mut world = vec![signrt::Transform::IDENTITY; s.len()];
+        s.local_to_world(&local, &mut world);
+        let mut pal = world.clone();
+        signrt::skeleton::skinning_palette(&world, &avatar.inverse_bind, &mut pal);
+        signrt::avatar::skin_cpu(&avatar.mesh, &pal, &mut positions);
+    }
     let (vw, h) = (420, 900);
     let mut img = Image::new(vw * 4, h);
     let body = Vec3::new(0.0, 0.86, 0.0);

@@ -897,6 +897,29 @@ mod tests {
     }
 
     #[test]
+    fn encode_decode_round_trip_is_within_the_documented_bounds() {
+        let Some((a, _)) = converted() else { return };
+        let back = Avatar::decode(&a.encode()).unwrap();
+        assert_eq!(back.skeleton, a.skeleton);
+        assert_eq!(back.inverse_bind, a.inverse_bind);
+        assert_eq!(back.mesh.indices, a.mesh.indices);
+        assert_eq!(back.mesh.joints, a.mesh.joints);
+        assert_eq!(back.mesh.weights, a.mesh.weights);
+        assert_eq!(back.mesh.colors, a.mesh.colors);
+        let (min, max) = signrt::avatar::bounds(&a.mesh.positions);
+        for (p, q) in a.mesh.positions.iter().zip(&back.mesh.positions) {
+            for k in 0..3 {
+                let bound = signrt::avatar::position_error_bound(max[k] - min[k]);
+                assert!((p[k] - q[k]).abs() <= bound, "{p:?} {q:?}");
+            }
+        }
+        for (n, m) in a.mesh.normals.iter().zip(&back.mesh.normals) {
+            let angle = Vec3::from(*n).angle_between(Vec3::from(*m));
+            assert!(angle < signrt::avatar::NORMAL_MAX_ERROR_RAD, "{n:?} {m:?}");
+        }
+    }
+
+    #[test]
     fn weight_quantisation_sums_to_255() {
         assert_eq!(
             quantize_weights(&[(3, 1.0)]),
