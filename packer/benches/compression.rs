@@ -45,7 +45,7 @@ fn main() {
         "{:<28} {:>9} {:>8} {:>7} {:>9} {:>9} {:>8}",
         "method", "bytes", "B/s", "ratio", "max mm", "p99 mm", "time s"
     );
-    let mut run = |name: String, options: CompressOptions| {
+    let run = |name: String, options: CompressOptions| {
         let t = Instant::now();
         let mut bytes = 0;
         let mut errors = signpack::metric::ErrorStats::default();
