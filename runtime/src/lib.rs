@@ -4,6 +4,8 @@
 //! poses → forward kinematics on the [`skeleton`] → skinning palette.
 
 pub mod mesh;
+pub mod output;
+pub mod render;
 pub mod skeleton;
 
 pub use skeleton::{Skeleton, Transform, MAX_JOINTS};

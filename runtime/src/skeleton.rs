@@ -168,7 +168,10 @@ impl Skeleton {
     /// least `len()` transforms; nothing is allocated.
     pub fn local_to_world(&self, local: &[Transform], world: &mut [Transform]) {
         let n = self.len();
-        assert!(local.len() >= n && world.len() >= n, "pose buffers too small");
+        assert!(
+            local.len() >= n && world.len() >= n,
+            "pose buffers too small"
+        );
         for i in 0..n {
             world[i] = match self.parents[i] {
                 Some(p) => world[p as usize].mul(&local[i]),
@@ -240,7 +243,9 @@ mod tests {
             Skeleton::new(vec!["a".into(), "a".into()], vec![None, Some(0)], r),
             Err(SkeletonError::DuplicateName(_))
         ));
-        let many = (0..MAX_JOINTS + 1).map(|i| i.to_string()).collect::<Vec<_>>();
+        let many = (0..MAX_JOINTS + 1)
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>();
         let parents = (0..MAX_JOINTS + 1).map(|i| i.checked_sub(1)).collect();
         let rest = vec![Transform::IDENTITY; MAX_JOINTS + 1];
         assert_eq!(

@@ -1,0 +1,539 @@
+//! Headless frame writers: numbered PNG sequence, animated GIF, and YUV4MPEG2 (`.y4m`).
+//! Pure Rust, no GPU. Frames are RGBA8, rows top to bottom, `width × height × 4` bytes.
+//!
+//! `.y4m` needs no dependency and is always built; PNG and GIF need the `export` feature.
+//!
+//! ## YUV4MPEG2 as written here
+//! One ASCII header line, then per frame the line `FRAME` and the raw planes:
+//! ```text
+//! YUV4MPEG2 W<width> H<height> F<num>:<den> Ip A1:1 C<420jpeg|444> XCOLORRANGE=LIMITED\n
+//! FRAME\n <Y plane: width×height bytes> <Cb plane> <Cr plane>
+//! ...
+//! ```
+//! `Ip` = progressive, `A1:1` = square pixels. `C420jpeg` has chroma planes of
+//! ⌈w/2⌉ × ⌈h/2⌉ averaged over each 2×2 block (centred siting, as JPEG/MPEG-1); `C444` has full
+//! chroma planes. Colour is BT.601, limited range (Y 16–235, Cb/Cr 16–240), the range tools
+//! assume for y4m. Alpha is dropped (y4m has none): render over an opaque background.
+//! ffmpeg, mpv and x264 read these files directly.
+
+use std::io::{self, Write};
+
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("i/o: {0}")]
+    Io(#[from] io::Error),
+    #[error("frame has {got} bytes, expected {want} ({width}×{height} RGBA8)")]
+    FrameSize {
+        got: usize,
+        want: usize,
+        width: u32,
+        height: u32,
+    },
+    #[error("{width}×{height} is too large for {format} (at most {max} per side)")]
+    TooLarge {
+        format: &'static str,
+        width: u32,
+        height: u32,
+        max: u32,
+    },
+    #[cfg(feature = "export")]
+    #[error("png: {0}")]
+    Png(#[from] png::EncodingError),
+    #[cfg(feature = "export")]
+    #[error("png: {0}")]
+    PngDecode(#[from] png::DecodingError),
+    #[cfg(feature = "export")]
+    #[error("gif: {0}")]
+    Gif(#[from] gif::EncodingError),
+    #[error("unknown output format for {0:?}: use .y4m, .gif or a directory for PNG frames")]
+    UnknownFormat(String),
+}
+
+fn check_frame(rgba: &[u8], width: u32, height: u32) -> Result<(), OutputError> {
+    let want = width as usize * height as usize * 4;
+    if rgba.len() != want {
+        return Err(OutputError::FrameSize {
+            got: rgba.len(),
+            want,
+            width,
+            height,
+        });
+    }
+    Ok(())
+}
+
+/// Anything that takes a stream of RGBA8 frames.
+pub trait FrameWriter {
+    fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError>;
+    /// Flush and close; returns the number of frames written.
+    fn finish(self: Box<Self>) -> Result<usize, OutputError>;
+}
+
+/// Chroma layout of a y4m stream.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Chroma {
+    C420jpeg,
+    C444,
+}
+
+/// YUV4MPEG2 writer (see the module docs for the format).
+pub struct Y4mWriter<W: Write> {
+    out: W,
+    width: u32,
+    height: u32,
+    chroma: Chroma,
+    frames: usize,
+    planes: Vec<u8>,
+}
+
+/// BT.601 limited range.
+#[inline]
+fn yuv(r: f32, g: f32, b: f32) -> (f32, f32, f32) {
+    let y = 16.0 + (65.481 * r + 128.553 * g + 24.966 * b) / 255.0;
+    let cb = 128.0 + (-37.797 * r - 74.203 * g + 112.0 * b) / 255.0;
+    let cr = 128.0 + (112.0 * r - 93.786 * g - 18.214 * b) / 255.0;
+    (y, cb, cr)
+}
+
+#[inline]
+fn to_u8(v: f32) -> u8 {
+    v.round().clamp(0.0, 255.0) as u8
+}
+
+impl<W: Write> Y4mWriter<W> {
+    /// Write the header. `fps` is a rational `(numerator, denominator)`, e.g. `(30, 1)`.
+    pub fn new(
+        mut out: W,
+        width: u32,
+        height: u32,
+        fps: (u32, u32),
+        chroma: Chroma,
+    ) -> Result<Self, OutputError> {
+        let c = match chroma {
+            Chroma::C420jpeg => "420jpeg",
+            Chroma::C444 => "444",
+        };
+        writeln!(
+            out,
+            "YUV4MPEG2 W{width} H{height} F{}:{} Ip A1:1 C{c} XCOLORRANGE=LIMITED",
+            fps.0,
+            fps.1.max(1)
+        )?;
+        Ok(Y4mWriter {
+            out,
+            width,
+            height,
+            chroma,
+            frames: 0,
+            planes: Vec::new(),
+        })
+    }
+
+    fn chroma_size(&self) -> (usize, usize) {
+        match self.chroma {
+            Chroma::C420jpeg => (
+                (self.width as usize).div_ceil(2),
+                (self.height as usize).div_ceil(2),
+            ),
+            Chroma::C444 => (self.width as usize, self.height as usize),
+        }
+    }
+
+    pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        check_frame(rgba, self.width, self.height)?;
+        let (w, h) = (self.width as usize, self.height as usize);
+        let (cw, ch) = self.chroma_size();
+        self.planes.resize(w * h + 2 * cw * ch, 0);
+        let (yp, rest) = self.planes.split_at_mut(w * h);
+        let (up, vp) = rest.split_at_mut(cw * ch);
+        let px = |x: usize, y: usize| {
+            let o = (y * w + x) * 4;
+            (rgba[o] as f32, rgba[o + 1] as f32, rgba[o + 2] as f32)
+        };
+        for y in 0..h {
+            for x in 0..w {
+                let (r, g, b) = px(x, y);
+                yp[y * w + x] = to_u8(yuv(r, g, b).0);
+            }
+        }
+        let step = if self.chroma == Chroma::C444 { 1 } else { 2 };
+        for cy in 0..ch {
+            for cx in 0..cw {
+                let (mut u, mut v, mut n) = (0.0, 0.0, 0.0);
+                for y in cy * step..((cy + 1) * step).min(h) {
+                    for x in cx * step..((cx + 1) * step).min(w) {
+                        let (r, g, b) = px(x, y);
+                        let (_, cb, cr) = yuv(r, g, b);
+                        u += cb;
+                        v += cr;
+                        n += 1.0;
+                    }
+                }
+                up[cy * cw + cx] = to_u8(u / n);
+                vp[cy * cw + cx] = to_u8(v / n);
+            }
+        }
+        self.out.write_all(b"FRAME\n")?;
+        self.out.write_all(&self.planes)?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    pub fn into_inner(mut self) -> Result<W, OutputError> {
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+impl<W: Write> FrameWriter for Y4mWriter<W> {
+    fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        Y4mWriter::write_frame(self, rgba)
+    }
+    fn finish(self: Box<Self>) -> Result<usize, OutputError> {
+        let n = self.frames;
+        self.into_inner()?;
+        Ok(n)
+    }
+}
+
+/// Encode one RGBA8 image as PNG.
+#[cfg(feature = "export")]
+pub fn write_png<W: Write>(
+    out: W,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<(), OutputError> {
+    check_frame(rgba, width, height)?;
+    let mut enc = png::Encoder::new(out, width, height);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header()?;
+    w.write_image_data(rgba)?;
+    w.finish()?;
+    Ok(())
+}
+
+/// Decode a PNG into `(width, height, RGBA8)`, expanding grey, palette and RGB to RGBA.
+#[cfg(feature = "export")]
+pub fn read_png(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), OutputError> {
+    let mut dec = png::Decoder::new(io::Cursor::new(bytes));
+    dec.set_transformations(png::Transformations::normalize_to_color8());
+    let mut reader = dec.read_info()?;
+    let size = reader.output_buffer_size().ok_or(OutputError::TooLarge {
+        format: "png",
+        width: 0,
+        height: 0,
+        max: u32::MAX,
+    })?;
+    let mut buf = vec![0; size];
+    let info = reader.next_frame(&mut buf)?;
+    buf.truncate(info.buffer_size());
+    let (w, h) = (info.width, info.height);
+    let rgba = match info.color_type {
+        png::ColorType::Rgba => buf,
+        png::ColorType::Rgb => buf
+            .chunks_exact(3)
+            .flat_map(|c| [c[0], c[1], c[2], 255])
+            .collect(),
+        png::ColorType::Grayscale => buf.iter().flat_map(|&g| [g, g, g, 255]).collect(),
+        png::ColorType::GrayscaleAlpha => buf
+            .chunks_exact(2)
+            .flat_map(|c| [c[0], c[0], c[0], c[1]])
+            .collect(),
+        png::ColorType::Indexed => unreachable!("EXPAND turns palettes into RGB(A)"),
+    };
+    Ok((w, h, rgba))
+}
+
+/// Numbered PNG files `<dir>/<prefix>00000.png`, `…00001.png`, ….
+#[cfg(feature = "export")]
+pub struct PngSequence {
+    dir: std::path::PathBuf,
+    prefix: String,
+    width: u32,
+    height: u32,
+    frames: usize,
+}
+
+#[cfg(feature = "export")]
+impl PngSequence {
+    /// Creates `dir` if needed.
+    pub fn new(
+        dir: impl Into<std::path::PathBuf>,
+        prefix: &str,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, OutputError> {
+        let dir = dir.into();
+        std::fs::create_dir_all(&dir)?;
+        Ok(PngSequence {
+            dir,
+            prefix: prefix.to_string(),
+            width,
+            height,
+            frames: 0,
+        })
+    }
+
+    /// The path frame `index` is written to.
+    pub fn path_of(&self, index: usize) -> std::path::PathBuf {
+        self.dir.join(format!("{}{index:05}.png", self.prefix))
+    }
+}
+
+#[cfg(feature = "export")]
+impl FrameWriter for PngSequence {
+    fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        let path = self.path_of(self.frames);
+        let file = io::BufWriter::new(std::fs::File::create(path)?);
+        write_png(file, self.width, self.height, rgba)?;
+        self.frames += 1;
+        Ok(())
+    }
+    fn finish(self: Box<Self>) -> Result<usize, OutputError> {
+        Ok(self.frames)
+    }
+}
+
+/// Animated GIF, looping forever. Each frame gets its own 256-colour palette (exact when the
+/// frame has ≤ 256 colours, else NeuQuant via gif's `color_quant`); alpha 0 becomes the
+/// transparent index, other alpha opaque. GIF delays are in 1/100 s, so frame rates that do not
+/// divide 100 are rounded per frame while keeping the running total exact.
+#[cfg(feature = "export")]
+pub struct GifWriter<W: Write> {
+    enc: gif::Encoder<W>,
+    width: u32,
+    height: u32,
+    fps: (u32, u32),
+    frames: usize,
+    scratch: Vec<u8>,
+}
+
+#[cfg(feature = "export")]
+impl<W: Write> GifWriter<W> {
+    pub fn new(out: W, width: u32, height: u32, fps: (u32, u32)) -> Result<Self, OutputError> {
+        if width > u16::MAX as u32 || height > u16::MAX as u32 {
+            return Err(OutputError::TooLarge {
+                format: "gif",
+                width,
+                height,
+                max: u16::MAX as u32,
+            });
+        }
+        let mut enc = gif::Encoder::new(out, width as u16, height as u16, &[])?;
+        enc.set_repeat(gif::Repeat::Infinite)?;
+        Ok(GifWriter {
+            enc,
+            width,
+            height,
+            fps: (fps.0.max(1), fps.1.max(1)),
+            frames: 0,
+            scratch: Vec::new(),
+        })
+    }
+
+    /// Centiseconds at which frame `i` starts.
+    fn start_cs(&self, i: usize) -> u64 {
+        (i as u64 * 100 * self.fps.1 as u64 + self.fps.0 as u64 / 2) / self.fps.0 as u64
+    }
+
+    pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        check_frame(rgba, self.width, self.height)?;
+        self.scratch.clear();
+        self.scratch.extend_from_slice(rgba);
+        let mut frame = gif::Frame::from_rgba_speed(
+            self.width as u16,
+            self.height as u16,
+            &mut self.scratch,
+            10,
+        );
+        let delay = self.start_cs(self.frames + 1) - self.start_cs(self.frames);
+        frame.delay = delay.clamp(1, u16::MAX as u64) as u16;
+        frame.dispose = gif::DisposalMethod::Background;
+        self.enc.write_frame(&frame)?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    pub fn into_inner(self) -> Result<W, OutputError> {
+        Ok(self.enc.into_inner()?)
+    }
+}
+
+#[cfg(feature = "export")]
+impl<W: Write> FrameWriter for GifWriter<W> {
+    fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        GifWriter::write_frame(self, rgba)
+    }
+    fn finish(self: Box<Self>) -> Result<usize, OutputError> {
+        let n = self.frames;
+        let mut w = self.into_inner()?;
+        w.flush()?;
+        Ok(n)
+    }
+}
+
+/// Pick a writer by the path: `*.y4m` (4:2:0), `*.gif`, anything else a directory of PNGs.
+pub fn open(
+    path: &std::path::Path,
+    width: u32,
+    height: u32,
+    fps: (u32, u32),
+) -> Result<Box<dyn FrameWriter>, OutputError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    let file = || -> Result<io::BufWriter<std::fs::File>, OutputError> {
+        Ok(io::BufWriter::new(std::fs::File::create(path)?))
+    };
+    match ext.as_deref() {
+        Some("y4m") => Ok(Box::new(Y4mWriter::new(
+            file()?,
+            width,
+            height,
+            fps,
+            Chroma::C420jpeg,
+        )?)),
+        #[cfg(feature = "export")]
+        Some("gif") => Ok(Box::new(GifWriter::new(file()?, width, height, fps)?)),
+        #[cfg(feature = "export")]
+        None => Ok(Box::new(PngSequence::new(path, "frame", width, height)?)),
+        _ => Err(OutputError::UnknownFormat(path.display().to_string())),
+    }
+}
+
+/// Count the frames of a y4m stream and return its header line (for tests and checks).
+pub fn y4m_frames(bytes: &[u8]) -> Option<(String, usize)> {
+    let nl = bytes.iter().position(|&b| b == b'\n')?;
+    let header = std::str::from_utf8(&bytes[..nl]).ok()?.to_string();
+    let mut it = header.split(' ');
+    if it.next()? != "YUV4MPEG2" {
+        return None;
+    }
+    let (mut w, mut h, mut c) = (0usize, 0usize, "420jpeg");
+    for tok in it {
+        match tok.as_bytes().first() {
+            Some(b'W') => w = tok[1..].parse().ok()?,
+            Some(b'H') => h = tok[1..].parse().ok()?,
+            Some(b'C') => c = &tok[1..],
+            _ => {}
+        }
+    }
+    let frame = w * h
+        + 2 * match c {
+            "444" => w * h,
+            _ => w.div_ceil(2) * h.div_ceil(2),
+        };
+    let mut at = nl + 1;
+    let mut n = 0;
+    while at < bytes.len() {
+        let line_end = at + bytes[at..].iter().position(|&b| b == b'\n')?;
+        if !bytes[at..line_end].starts_with(b"FRAME") {
+            return None;
+        }
+        at = line_end + 1 + frame;
+        if at > bytes.len() {
+            return None;
+        }
+        n += 1;
+    }
+    Some((header, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(w: u32, h: u32, k: u8) -> Vec<u8> {
+        (0..w * h)
+            .flat_map(|i| [(i as u8).wrapping_mul(7), k.wrapping_mul(40), 200 - k, 255])
+            .collect()
+    }
+
+    #[test]
+    fn y4m_has_header_and_frame_count() {
+        for (chroma, name) in [(Chroma::C420jpeg, "C420jpeg"), (Chroma::C444, "C444")] {
+            let mut w = Y4mWriter::new(Vec::new(), 7, 5, (30, 1), chroma).unwrap();
+            for k in 0..4 {
+                w.write_frame(&frame(7, 5, k)).unwrap();
+            }
+            assert!(w.write_frame(&[0; 3]).is_err());
+            let bytes = w.into_inner().unwrap();
+            let (header, n) = y4m_frames(&bytes).unwrap();
+            assert_eq!(
+                header,
+                format!("YUV4MPEG2 W7 H5 F30:1 Ip A1:1 {name} XCOLORRANGE=LIMITED")
+            );
+            assert_eq!(n, 4);
+            let plane = if chroma == Chroma::C444 { 35 } else { 4 * 3 };
+            assert_eq!(bytes.len(), header.len() + 1 + 4 * (6 + 35 + 2 * plane));
+        }
+    }
+
+    #[test]
+    fn y4m_colours_are_bt601_limited() {
+        let mut w = Y4mWriter::new(Vec::new(), 2, 2, (25, 1), Chroma::C420jpeg).unwrap();
+        let white: Vec<u8> = [255, 255, 255, 255].repeat(4);
+        w.write_frame(&white).unwrap();
+        let b = w.into_inner().unwrap();
+        let data = &b[b.len() - 6..];
+        assert_eq!(data, &[235, 235, 235, 235, 128, 128]);
+    }
+
+    #[cfg(feature = "export")]
+    #[test]
+    fn png_round_trips() {
+        let img = frame(9, 4, 3);
+        let mut bytes = Vec::new();
+        write_png(&mut bytes, 9, 4, &img).unwrap();
+        let (w, h, back) = read_png(&bytes).unwrap();
+        assert_eq!((w, h), (9, 4));
+        assert_eq!(back, img);
+    }
+
+    #[cfg(feature = "export")]
+    #[test]
+    fn gif_decodes_to_n_frames() {
+        let mut g = GifWriter::new(Vec::new(), 16, 8, (30, 1)).unwrap();
+        for k in 0..5 {
+            g.write_frame(&frame(16, 8, k)).unwrap();
+        }
+        let bytes = g.into_inner().unwrap();
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut dec = opts.read_info(std::io::Cursor::new(bytes)).unwrap();
+        let mut n = 0;
+        let mut delays = 0u32;
+        while let Some(f) = dec.read_next_frame().unwrap() {
+            assert_eq!((f.width, f.height), (16, 8));
+            delays += f.delay as u32;
+            n += 1;
+        }
+        assert_eq!(n, 5);
+        // 5 frames at 30 fps = 16.7 cs, rounded per frame but exact in total.
+        assert_eq!(delays, 17);
+    }
+
+    #[cfg(feature = "export")]
+    #[test]
+    fn png_sequence_numbers_files() {
+        let dir = std::env::temp_dir().join(format!("signrt-pngseq-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut w = open(&dir, 4, 4, (30, 1)).unwrap();
+        for k in 0..3 {
+            w.write_frame(&frame(4, 4, k)).unwrap();
+        }
+        assert_eq!(w.finish().unwrap(), 3);
+        for i in 0..3 {
+            assert!(dir.join(format!("frame{i:05}.png")).is_file());
+        }
+        assert!(!dir.join("frame00003.png").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

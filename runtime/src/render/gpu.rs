@@ -1,0 +1,750 @@
+//! The miniquad renderer: mesh upload, GPU dual-quaternion skinning, lighting, subtitle strip,
+//! offscreen targets with read-back, and a vertex-capture path that reads GPU-skinned positions
+//! back for tests.
+//!
+//! Per frame nothing is allocated: uniforms are built on the stack, buffers and pipelines are
+//! made in [`Renderer::new`] (the capture resources on first capture).
+
+use super::batch::{self, BatchError};
+use super::camera::Camera;
+use super::font;
+use super::layout::{
+    fill_palette, identity_palette, CaptureUniforms, Lighting, SkinUniforms, SubtitleUniforms,
+    MAX_GPU_JOINTS,
+};
+use super::shader;
+use crate::mesh::SkinnedMesh;
+use crate::skeleton::Transform;
+use miniquad::{
+    BlendFactor, BlendState, BlendValue, BufferId, BufferLayout, BufferSource, BufferType,
+    BufferUsage, Comparison, CullFace, Equation, FilterMode, FrontFaceOrder, PassAction, Pipeline,
+    PipelineParams, PrimitiveType, RenderPass, RenderingBackend, ShaderSource, TextureFormat,
+    TextureId, TextureParams, UniformsSource, VertexAttribute, VertexFormat,
+};
+
+/// A pixel rectangle in GL convention (origin bottom-left).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Viewport {
+    pub x: i32,
+    pub y: i32,
+    pub width: i32,
+    pub height: i32,
+}
+
+impl Viewport {
+    pub fn full(width: i32, height: i32) -> Viewport {
+        Viewport {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        }
+    }
+
+    fn aspect(&self) -> f32 {
+        self.width.max(1) as f32 / self.height.max(1) as f32
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error("mesh: {0}")]
+    Mesh(#[from] BatchError),
+    #[error("{what} shader: {message}")]
+    Shader { what: &'static str, message: String },
+    #[error("capture buffers hold {got} vertices, the mesh has {need}")]
+    CaptureTooSmall { got: usize, need: usize },
+}
+
+/// The window configuration the renderer is meant for: 4× MSAA when the platform offers it,
+/// GLX with EGL fallback on X11 (EGL/GLES elsewhere).
+pub fn window_conf(title: &str, width: i32, height: i32) -> miniquad::conf::Conf {
+    miniquad::conf::Conf {
+        window_title: title.to_string(),
+        window_width: width,
+        window_height: height,
+        sample_count: 4,
+        ..Default::default()
+    }
+}
+
+/// Subtitle strip appearance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SubtitleStyle {
+    /// Pixel scale of the 5×7 font; 0 picks one from the viewport height.
+    pub scale: u32,
+    pub text: [u8; 4],
+    pub background: [u8; 4],
+}
+
+impl Default for SubtitleStyle {
+    fn default() -> Self {
+        SubtitleStyle {
+            scale: 0,
+            text: [255, 255, 255, 255],
+            background: [0, 0, 0, 170],
+        }
+    }
+}
+
+/// Most characters one subtitle line shows; longer text is cut.
+pub const MAX_SUBTITLE_CHARS: usize = 96;
+
+/// Range (± metres) of the 16-bit fixed point used by [`Renderer::capture_skinned`]:
+/// resolution 8 m / 65535 ≈ 0.12 mm.
+pub const CAPTURE_RANGE: f32 = 4.0;
+const CAPTURE_MAX_WIDTH: usize = 1024;
+
+struct GpuBatch {
+    /// positions, normals, colours, joints, weights
+    buffers: [BufferId; 5],
+    index: BufferId,
+    index_count: i32,
+    vertex_count: usize,
+    joint_map: Vec<u8>,
+    source_vertex: Vec<u16>,
+    /// Capture: per-vertex source index as float, and a 0..n point index buffer.
+    capture: Option<(BufferId, BufferId)>,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct SubVertex {
+    pos: [f32; 2],
+    uv: [f32; 2],
+    color: [u8; 4],
+}
+
+struct Subtitle {
+    pipeline: Pipeline,
+    font: TextureId,
+    vbuf: BufferId,
+    ibuf: BufferId,
+    verts: Vec<SubVertex>,
+}
+
+struct Capture {
+    pipeline: Pipeline,
+    target: TextureId,
+    pass: RenderPass,
+    width: usize,
+    height: usize,
+    bytes: Vec<u8>,
+}
+
+/// Draws one skinned mesh.
+pub struct Renderer {
+    /// cull back (CCW front), cull back (CW front: mirrored camera), no culling
+    pipelines: [Pipeline; 3],
+    batches: Vec<GpuBatch>,
+    vertex_count: usize,
+    subtitle: Subtitle,
+    capture: Option<Capture>,
+    pub lighting: Lighting,
+    /// Back-face culling (on by default; turn off for meshes with inconsistent winding).
+    pub cull: bool,
+}
+
+fn new_program(
+    ctx: &mut dyn RenderingBackend,
+    what: &'static str,
+    vertex: &str,
+    fragment: &str,
+    meta: miniquad::ShaderMeta,
+) -> Result<miniquad::ShaderId, RenderError> {
+    ctx.new_shader(ShaderSource::Glsl { vertex, fragment }, meta)
+        .map_err(|e| RenderError::Shader {
+            what,
+            message: e.to_string(),
+        })
+}
+
+fn vbuf<T>(ctx: &mut dyn RenderingBackend, data: &[T]) -> BufferId {
+    ctx.new_buffer(
+        BufferType::VertexBuffer,
+        BufferUsage::Immutable,
+        BufferSource::slice(data),
+    )
+}
+
+const SKIN_ATTRIBUTES: [VertexAttribute; 5] = [
+    VertexAttribute::with_buffer("in_pos", VertexFormat::Float3, 0),
+    VertexAttribute::with_buffer("in_normal", VertexFormat::Float3, 1),
+    VertexAttribute::with_buffer("in_color", VertexFormat::Byte4, 2),
+    VertexAttribute::with_buffer("in_joints", VertexFormat::Byte4, 3),
+    VertexAttribute::with_buffer("in_weights", VertexFormat::Byte4, 4),
+];
+
+impl Renderer {
+    /// Upload `mesh` (split into draws of ≤ [`MAX_GPU_JOINTS`] joints if needed) and build the
+    /// pipelines. Fails on an inconsistent mesh or a shader the driver rejects.
+    pub fn new(
+        ctx: &mut dyn RenderingBackend,
+        mesh: &SkinnedMesh,
+    ) -> Result<Renderer, RenderError> {
+        let batches = batch::split(mesh, MAX_GPU_JOINTS)?;
+        let shader = new_program(
+            ctx,
+            "avatar",
+            &shader::avatar_vs(),
+            shader::AVATAR_FS,
+            shader::avatar_meta(),
+        )?;
+        let layouts = [
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+        ];
+        let params = |cull_face, front_face_order| PipelineParams {
+            cull_face,
+            front_face_order,
+            depth_test: Comparison::LessOrEqual,
+            depth_write: true,
+            ..Default::default()
+        };
+        let pipelines = [
+            ctx.new_pipeline(
+                &layouts,
+                &SKIN_ATTRIBUTES,
+                shader,
+                params(CullFace::Back, FrontFaceOrder::CounterClockwise),
+            ),
+            ctx.new_pipeline(
+                &layouts,
+                &SKIN_ATTRIBUTES,
+                shader,
+                params(CullFace::Back, FrontFaceOrder::Clockwise),
+            ),
+            ctx.new_pipeline(
+                &layouts,
+                &SKIN_ATTRIBUTES,
+                shader,
+                params(CullFace::Nothing, FrontFaceOrder::CounterClockwise),
+            ),
+        ];
+        let batches = batches
+            .into_iter()
+            .map(|b| {
+                let m = &b.mesh;
+                let buffers = [
+                    vbuf(ctx, &m.positions),
+                    vbuf(ctx, &m.normals),
+                    vbuf(ctx, &m.colors),
+                    vbuf(ctx, &m.joints),
+                    vbuf(ctx, &m.weights),
+                ];
+                // An empty index buffer is not portable; give empty batches one dummy index.
+                let idx: &[u16] = if m.indices.is_empty() {
+                    &[0]
+                } else {
+                    &m.indices
+                };
+                let index = ctx.new_buffer(
+                    BufferType::IndexBuffer,
+                    BufferUsage::Immutable,
+                    BufferSource::slice(idx),
+                );
+                GpuBatch {
+                    buffers,
+                    index,
+                    index_count: m.indices.len() as i32,
+                    vertex_count: m.positions.len(),
+                    joint_map: b.joint_map,
+                    source_vertex: b.source_vertex,
+                    capture: None,
+                }
+            })
+            .collect();
+        let subtitle = Subtitle::new(ctx)?;
+        Ok(Renderer {
+            pipelines,
+            batches,
+            vertex_count: mesh.vertex_count(),
+            subtitle,
+            capture: None,
+            lighting: Lighting::default(),
+            cull: true,
+        })
+    }
+
+    /// How many draws one frame of this mesh takes (1 unless it uses > [`MAX_GPU_JOINTS`] joints).
+    pub fn draw_count(&self) -> usize {
+        self.batches.len()
+    }
+
+    /// Draw the mesh posed by `palette` (skeleton order, world × inverse bind) into the current
+    /// pass, within `viewport`. Call between `begin_pass`/`begin_default_pass` and
+    /// `end_render_pass`; the pass should clear depth.
+    pub fn draw(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        palette: &[Transform],
+        camera: &Camera,
+        viewport: Viewport,
+    ) {
+        ctx.apply_viewport(viewport.x, viewport.y, viewport.width, viewport.height);
+        let mut u = SkinUniforms::new(camera, viewport.aspect(), &self.lighting);
+        let p = match (self.cull, camera.mirror) {
+            (false, _) => 2,
+            (true, false) => 0,
+            (true, true) => 1,
+        };
+        ctx.apply_pipeline(&self.pipelines[p]);
+        for b in &self.batches {
+            if b.index_count == 0 {
+                continue;
+            }
+            fill_palette(&mut u.palette, palette, &b.joint_map);
+            ctx.apply_bindings_from_slice(&b.buffers, b.index, &[]);
+            ctx.apply_uniforms(UniformsSource::table(&u));
+            ctx.draw(0, b.index_count, 1);
+        }
+    }
+
+    /// Draw a one-line subtitle strip across the bottom of `viewport` (5×7 bitmap font, ASCII;
+    /// show Chinese as pinyin or gloss). Call after [`Renderer::draw`], in the same pass.
+    pub fn draw_subtitle(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        text: &str,
+        viewport: Viewport,
+        style: &SubtitleStyle,
+    ) {
+        self.subtitle.draw(ctx, text, viewport, style);
+    }
+
+    /// Skin on the GPU and read the results back: for every source vertex its skinned position
+    /// (m) and normal, decoded from 16-bit fixed point (positions over ±[`CAPTURE_RANGE`]).
+    /// Vertices no triangle uses come back as NaN. Needs its own render pass, so call it
+    /// outside any other pass. Meant for tests and start-up self checks, not per frame.
+    pub fn capture_skinned(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        palette: &[Transform],
+        positions: &mut [[f32; 3]],
+        normals: &mut [[f32; 3]],
+    ) -> Result<(), RenderError> {
+        let n = self.vertex_count;
+        if positions.len() < n || normals.len() < n {
+            return Err(RenderError::CaptureTooSmall {
+                got: positions.len().min(normals.len()),
+                need: n,
+            });
+        }
+        if self.capture.is_none() {
+            self.capture = Some(Capture::new(ctx, n)?);
+        }
+        let cap = self.capture.as_mut().expect("created above");
+        for b in &mut self.batches {
+            if b.capture.is_none() {
+                let idx: Vec<f32> = b.source_vertex.iter().map(|&v| v as f32).collect();
+                let mut points: Vec<u16> = (0..b.vertex_count as u16).collect();
+                if points.is_empty() {
+                    points.push(0);
+                }
+                let idx_buf = vbuf(ctx, if idx.is_empty() { &[0.0f32] } else { &idx });
+                let points = ctx.new_buffer(
+                    BufferType::IndexBuffer,
+                    BufferUsage::Immutable,
+                    BufferSource::slice(&points),
+                );
+                b.capture = Some((idx_buf, points));
+            }
+        }
+        ctx.begin_pass(Some(cap.pass), PassAction::clear_color(0.0, 0.0, 0.0, 0.0));
+        ctx.apply_viewport(0, 0, cap.width as i32, cap.height as i32);
+        ctx.apply_pipeline(&cap.pipeline);
+        let mut u = CaptureUniforms {
+            params: [0.0, cap.width as f32, cap.height as f32, CAPTURE_RANGE],
+            palette: identity_palette(),
+        };
+        for b in &self.batches {
+            let Some((idx_buf, points)) = b.capture else {
+                continue;
+            };
+            if b.vertex_count == 0 {
+                continue;
+            }
+            fill_palette(&mut u.palette, palette, &b.joint_map);
+            let bufs = [
+                b.buffers[0],
+                b.buffers[1],
+                b.buffers[3],
+                b.buffers[4],
+                idx_buf,
+            ];
+            ctx.apply_bindings_from_slice(&bufs, points, &[]);
+            for row in 0..4 {
+                u.params[0] = row as f32;
+                ctx.apply_uniforms(UniformsSource::table(&u));
+                ctx.draw(0, b.vertex_count as i32, 1);
+            }
+        }
+        ctx.end_render_pass();
+        ctx.texture_read_pixels(cap.target, &mut cap.bytes);
+        let (w, bytes) = (cap.width, &cap.bytes);
+        let px = |x: usize, y: usize| {
+            let o = (y * w + x) * 4;
+            [bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]
+        };
+        let un = |hi: u8, lo: u8, range: f32| {
+            let q = hi as f32 * 256.0 + lo as f32;
+            q / 65535.0 * 2.0 * range - range
+        };
+        for i in 0..n {
+            let (x, y) = (i % w, (i / w) * 4);
+            let [a, b, c, d] = px(x, y);
+            let [e, f, g, h] = px(x, y + 1);
+            let [k, l, m, o] = px(x, y + 2);
+            let [p, q, r, s] = px(x, y + 3);
+            if g != 255 || h != 255 || r != 255 || s != 255 {
+                positions[i] = [f32::NAN; 3];
+                normals[i] = [f32::NAN; 3];
+                continue;
+            }
+            let pr = CAPTURE_RANGE;
+            positions[i] = [un(a, b, pr), un(c, d, pr), un(e, f, pr)];
+            normals[i] = [un(k, l, 1.0), un(m, o, 1.0), un(p, q, 1.0)];
+        }
+        Ok(())
+    }
+
+    /// Free the GPU resources.
+    pub fn delete(self, ctx: &mut dyn RenderingBackend) {
+        for b in &self.batches {
+            for buf in b.buffers {
+                ctx.delete_buffer(buf);
+            }
+            ctx.delete_buffer(b.index);
+            if let Some((a, c)) = b.capture {
+                ctx.delete_buffer(a);
+                ctx.delete_buffer(c);
+            }
+        }
+        for p in self.pipelines {
+            ctx.delete_pipeline(p);
+        }
+        ctx.delete_buffer(self.subtitle.vbuf);
+        ctx.delete_buffer(self.subtitle.ibuf);
+        ctx.delete_texture(self.subtitle.font);
+        ctx.delete_pipeline(self.subtitle.pipeline);
+        if let Some(c) = self.capture {
+            ctx.delete_render_pass(c.pass);
+            ctx.delete_texture(c.target);
+            ctx.delete_pipeline(c.pipeline);
+        }
+    }
+}
+
+impl Capture {
+    fn new(ctx: &mut dyn RenderingBackend, n: usize) -> Result<Capture, RenderError> {
+        let shader = new_program(
+            ctx,
+            "capture",
+            &shader::capture_vs(),
+            shader::CAPTURE_FS,
+            shader::capture_meta(),
+        )?;
+        let attrs = [
+            VertexAttribute::with_buffer("in_pos", VertexFormat::Float3, 0),
+            VertexAttribute::with_buffer("in_normal", VertexFormat::Float3, 1),
+            VertexAttribute::with_buffer("in_joints", VertexFormat::Byte4, 2),
+            VertexAttribute::with_buffer("in_weights", VertexFormat::Byte4, 3),
+            VertexAttribute::with_buffer("in_idx", VertexFormat::Float1, 4),
+        ];
+        let layouts = [
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+            BufferLayout::default(),
+        ];
+        let pipeline = ctx.new_pipeline(
+            &layouts,
+            &attrs,
+            shader,
+            PipelineParams {
+                primitive_type: PrimitiveType::Points,
+                ..Default::default()
+            },
+        );
+        // Power-of-two width keeps `idx / width` exact in the shader.
+        let width = n.max(1).next_power_of_two().min(CAPTURE_MAX_WIDTH);
+        let height = 4 * n.max(1).div_ceil(width);
+        let target = ctx.new_render_texture(TextureParams {
+            width: width as u32,
+            height: height as u32,
+            format: TextureFormat::RGBA8,
+            min_filter: FilterMode::Nearest,
+            mag_filter: FilterMode::Nearest,
+            ..Default::default()
+        });
+        let pass = ctx.new_render_pass(target, None);
+        Ok(Capture {
+            pipeline,
+            target,
+            pass,
+            width,
+            height,
+            bytes: vec![0; width * height * 4],
+        })
+    }
+}
+
+impl Subtitle {
+    fn new(ctx: &mut dyn RenderingBackend) -> Result<Subtitle, RenderError> {
+        let shader = new_program(
+            ctx,
+            "subtitle",
+            shader::SUBTITLE_VS,
+            shader::SUBTITLE_FS,
+            shader::subtitle_meta(),
+        )?;
+        let pipeline = ctx.new_pipeline(
+            &[BufferLayout::default()],
+            &[
+                VertexAttribute::new("in_pos", VertexFormat::Float2),
+                VertexAttribute::new("in_uv", VertexFormat::Float2),
+                VertexAttribute::new("in_color", VertexFormat::Byte4),
+            ],
+            shader,
+            PipelineParams {
+                color_blend: Some(BlendState::new(
+                    Equation::Add,
+                    BlendFactor::Value(BlendValue::SourceAlpha),
+                    BlendFactor::OneMinusValue(BlendValue::SourceAlpha),
+                )),
+                // Alpha accumulates, so the strip is opaque on a transparent export too.
+                alpha_blend: Some(BlendState::new(
+                    Equation::Add,
+                    BlendFactor::One,
+                    BlendFactor::OneMinusValue(BlendValue::SourceAlpha),
+                )),
+                ..Default::default()
+            },
+        );
+        let font = ctx.new_texture_from_rgba8(
+            font::ATLAS_W as u16,
+            font::ATLAS_H as u16,
+            &font::atlas_rgba(),
+        );
+        ctx.texture_set_filter(font, FilterMode::Nearest, miniquad::MipmapFilterMode::None);
+        let quads = MAX_SUBTITLE_CHARS + 1;
+        let vbuf = ctx.new_buffer(
+            BufferType::VertexBuffer,
+            BufferUsage::Dynamic,
+            BufferSource::empty::<SubVertex>(quads * 4),
+        );
+        let indices: Vec<u16> = (0..quads as u16)
+            .flat_map(|q| [0, 1, 2, 0, 2, 3].map(|k| q * 4 + k))
+            .collect();
+        let ibuf = ctx.new_buffer(
+            BufferType::IndexBuffer,
+            BufferUsage::Immutable,
+            BufferSource::slice(&indices),
+        );
+        Ok(Subtitle {
+            pipeline,
+            font,
+            vbuf,
+            ibuf,
+            verts: Vec::with_capacity(quads * 4),
+        })
+    }
+
+    fn quad(&mut self, x0: f32, y0: f32, x1: f32, y1: f32, uv: [f32; 4], color: [u8; 4]) {
+        let [u0, v0, u1, v1] = uv;
+        for (pos, uv) in [
+            ([x0, y0], [u0, v0]),
+            ([x1, y0], [u1, v0]),
+            ([x1, y1], [u1, v1]),
+            ([x0, y1], [u0, v1]),
+        ] {
+            self.verts.push(SubVertex { pos, uv, color });
+        }
+    }
+
+    fn draw(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        text: &str,
+        vp: Viewport,
+        style: &SubtitleStyle,
+    ) {
+        let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
+        let s = if style.scale > 0 {
+            style.scale
+        } else {
+            (vp.height.max(1) as u32 / 160).max(1)
+        } as f32;
+        let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
+        let advance = font::CELL_W as f32 * s;
+        let strip_h = 13.0 * s;
+        let fit = (((w - 4.0 * s) / advance).max(0.0) as usize).min(MAX_SUBTITLE_CHARS);
+        let count = text.chars().take(fit).count();
+        self.verts.clear();
+        let (sx, sy) = font::cell_origin(font::SOLID);
+        let solid = [
+            (sx as f32 + 2.5) / aw,
+            (sy as f32 + 2.5) / ah,
+            (sx as f32 + 2.5) / aw,
+            (sy as f32 + 2.5) / ah,
+        ];
+        self.quad(0.0, h - strip_h, w, h, solid, style.background);
+        let x0 = ((w - count as f32 * advance + s) * 0.5).floor();
+        let y0 = h - strip_h + 3.0 * s;
+        for (i, c) in text.chars().take(fit).enumerate() {
+            if c == ' ' {
+                continue;
+            }
+            let (ox, oy) = font::cell_origin(font::cell_of(c));
+            let uv = [
+                ox as f32 / aw,
+                oy as f32 / ah,
+                (ox + 5) as f32 / aw,
+                (oy + 7) as f32 / ah,
+            ];
+            let x = x0 + i as f32 * advance;
+            self.quad(x, y0, x + 5.0 * s, y0 + 7.0 * s, uv, style.text);
+        }
+        ctx.buffer_update(self.vbuf, BufferSource::slice(&self.verts));
+        ctx.apply_viewport(vp.x, vp.y, vp.width, vp.height);
+        ctx.apply_pipeline(&self.pipeline);
+        ctx.apply_bindings_from_slice(&[self.vbuf], self.ibuf, &[self.font]);
+        ctx.apply_uniforms(UniformsSource::table(&SubtitleUniforms {
+            screen: [2.0 / w, 2.0 / h, 0.0, 0.0],
+        }));
+        ctx.draw(0, (self.verts.len() / 4 * 6) as i32, 1);
+    }
+}
+
+/// An offscreen colour + depth target with RGBA8 read-back, for headless export and tests.
+/// With `samples > 1` and a backend that resolves multisampled passes (not GLES 2 / WebGL 1) it
+/// renders with MSAA and resolves into the read-back texture; otherwise it falls back to 1.
+pub struct Offscreen {
+    pub width: u32,
+    pub height: u32,
+    samples: i32,
+    color: TextureId,
+    depth: TextureId,
+    ms: Option<(TextureId, TextureId)>,
+    pass: RenderPass,
+    raw: Vec<u8>,
+    rgba: Vec<u8>,
+}
+
+impl Offscreen {
+    pub fn new(ctx: &mut dyn RenderingBackend, width: u32, height: u32, samples: i32) -> Offscreen {
+        let (width, height) = (width.max(1), height.max(1));
+        let tp = |format, sample_count| TextureParams {
+            width,
+            height,
+            format,
+            min_filter: FilterMode::Nearest,
+            mag_filter: FilterMode::Nearest,
+            sample_count,
+            ..Default::default()
+        };
+        let color = ctx.new_render_texture(tp(TextureFormat::RGBA8, 1));
+        let msaa = samples > 1 && ctx.info().features.resolve_attachments;
+        let (depth, ms, pass, samples) = if msaa {
+            let mc = ctx.new_render_texture(tp(TextureFormat::RGBA8, samples));
+            let md = ctx.new_render_texture(tp(TextureFormat::Depth, samples));
+            let pass = ctx.new_render_pass_mrt(&[mc], Some(&[color]), Some(md));
+            (md, Some((mc, md)), pass, samples)
+        } else {
+            let depth = ctx.new_render_texture(tp(TextureFormat::Depth, 1));
+            (depth, None, ctx.new_render_pass(color, Some(depth)), 1)
+        };
+        let bytes = (width * height * 4) as usize;
+        Offscreen {
+            width,
+            height,
+            samples,
+            color,
+            depth,
+            ms,
+            pass,
+            raw: vec![0; bytes],
+            rgba: vec![0; bytes],
+        }
+    }
+
+    /// The sample count actually used.
+    pub fn samples(&self) -> i32 {
+        self.samples
+    }
+
+    pub fn viewport(&self) -> Viewport {
+        Viewport::full(self.width as i32, self.height as i32)
+    }
+
+    /// Start a pass into this target, clearing colour to `clear` (alpha 0 for a transparent
+    /// background) and depth.
+    pub fn begin(&self, ctx: &mut dyn RenderingBackend, clear: [f32; 4]) {
+        let [r, g, b, a] = clear;
+        ctx.begin_pass(Some(self.pass), PassAction::clear_color(r, g, b, a));
+    }
+
+    /// End the pass and read it back: RGBA8, rows top to bottom.
+    pub fn finish(&mut self, ctx: &mut dyn RenderingBackend) -> &[u8] {
+        ctx.end_render_pass();
+        ctx.texture_read_pixels(self.color, &mut self.raw);
+        let row = self.width as usize * 4;
+        let h = self.height as usize;
+        for y in 0..h {
+            let src = (h - 1 - y) * row;
+            self.rgba[y * row..(y + 1) * row].copy_from_slice(&self.raw[src..src + row]);
+        }
+        &self.rgba
+    }
+
+    /// Render one frame (avatar, optional subtitle) and read it back.
+    pub fn render(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        renderer: &mut Renderer,
+        palette: &[Transform],
+        camera: &Camera,
+        clear: [f32; 4],
+        subtitle: Option<(&str, &SubtitleStyle)>,
+    ) -> &[u8] {
+        self.begin(ctx, clear);
+        let vp = self.viewport();
+        renderer.draw(ctx, palette, camera, vp);
+        if let Some((text, style)) = subtitle {
+            renderer.draw_subtitle(ctx, text, vp, style);
+        }
+        self.finish(ctx)
+    }
+
+    pub fn delete(self, ctx: &mut dyn RenderingBackend) {
+        ctx.delete_render_pass(self.pass);
+        ctx.delete_texture(self.color);
+        ctx.delete_texture(self.depth);
+        if let Some((c, _)) = self.ms {
+            ctx.delete_texture(c);
+        }
+    }
+}
+
+/// One-shot offscreen render of `width × height` pixels: RGBA8, rows top to bottom. For
+/// repeated frames keep an [`Offscreen`] instead.
+pub fn render_offscreen(
+    ctx: &mut dyn RenderingBackend,
+    renderer: &mut Renderer,
+    palette: &[Transform],
+    camera: &Camera,
+    width: u32,
+    height: u32,
+    clear: [f32; 4],
+) -> Vec<u8> {
+    let mut target = Offscreen::new(ctx, width, height, 1);
+    let out = target
+        .render(ctx, renderer, palette, camera, clear, None)
+        .to_vec();
+    target.delete(ctx);
+    out
+}
