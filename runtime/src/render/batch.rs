@@ -44,7 +44,7 @@ pub fn validate(mesh: &SkinnedMesh) -> Result<(), BatchError> {
             return Err(BatchError::AttributeLength(name, len, n));
         }
     }
-    if mesh.indices.len() % 3 != 0 {
+    if !mesh.indices.len().is_multiple_of(3) {
         return Err(BatchError::NotTriangles(mesh.indices.len()));
     }
     if let Some((at, &index)) = mesh

@@ -33,6 +33,12 @@ pub const GLES2_MIN_VERTEX_UNIFORM_VECTORS: usize = 128;
 /// The fragment uniform vectors GLES 2.0 guarantees.
 pub const GLES2_MIN_FRAGMENT_UNIFORM_VECTORS: usize = 16;
 
+// The avatar rig must fit one draw, and the palette must leave room for mvp + 4 light vectors.
+const _: () = assert!(MAX_GPU_JOINTS >= 53);
+const _: () = assert!(PALETTE_VEC4 + 8 <= GLES2_MIN_VERTEX_UNIFORM_VECTORS);
+// Joint indices are u8 and a batch's local palette is indexed by them.
+const _: () = assert!(MAX_GPU_JOINTS <= 256);
+
 /// Three lights placed relative to the camera, so every view is lit alike, plus hemispherical
 /// ambient. Directions point from the surface towards the light, in the camera frame
 /// (x right, y up, z towards the viewer).

@@ -258,7 +258,7 @@ pub fn byte_size(meta: &ShaderMeta) -> usize {
 mod tests {
     use super::super::layout::{CaptureUniforms, SkinUniforms, SubtitleUniforms};
     use super::super::layout::{
-        GLES2_MIN_FRAGMENT_UNIFORM_VECTORS, GLES2_MIN_VERTEX_UNIFORM_VECTORS, MAX_GPU_JOINTS,
+        GLES2_MIN_FRAGMENT_UNIFORM_VECTORS, GLES2_MIN_VERTEX_UNIFORM_VECTORS,
     };
     use super::*;
 
@@ -275,12 +275,16 @@ mod tests {
             capture <= GLES2_MIN_VERTEX_UNIFORM_VECTORS,
             "capture uses {capture} vec4"
         );
-        // Fragment stage: the four lighting vectors.
-        assert!(4 <= GLES2_MIN_FRAGMENT_UNIFORM_VECTORS);
-        assert!(
-            MAX_GPU_JOINTS >= 53,
-            "the MakeHuman rig needs 53 joints in one draw"
-        );
+        // Fragment stage: the uniforms the fragment shader declares.
+        let fragment: usize = avatar_meta()
+            .uniforms
+            .uniforms
+            .iter()
+            .filter(|u| AVATAR_FS.contains(&format!(" {};", u.name)))
+            .map(|u| u.array_count)
+            .sum();
+        assert_eq!(fragment, 4);
+        assert!(fragment <= GLES2_MIN_FRAGMENT_UNIFORM_VECTORS);
     }
 
     #[test]

@@ -1,0 +1,665 @@
+//! GPU tests without a GPU: every case runs inside one `miniquad::start` (it can start only once
+//! per process) under Xvfb + Mesa llvmpipe, once per GL mode:
+//!
+//! - `glx`: desktop GL through GLX (what a developer's X session gives);
+//! - `gles2`: EGL with `MESA_GLES_VERSION_OVERRIDE=2.0`, a real OpenGL ES 2.0 context, so the
+//!   GLSL 100 shaders compile and run at the phone floor.
+//!
+//! The parent process runs each mode as a child process and prints `N passed, N failed`. With no
+//! `DISPLAY` it re-runs itself under `xvfb-run` if that exists, else skips (exit 0).
+//!
+//! Environment: `UPDATE_GOLDEN=1` rewrites `tests/golden/*.png`; `SIGNRT_GPU_MODES=glx` (or
+//! `gles2`) runs one mode.
+
+use signrt::output::{self, FrameWriter};
+use signrt::render::{
+    self, skin_cpu_dq, synth, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport,
+};
+use signrt::skeleton::Transform;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+// ---- allocation counting (for the allocation-free draw case) ----
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+const MODE_VAR: &str = "SIGNRT_GPU_MODE";
+const RESULT_TAG: &str = "SIGNRT-GPU-RESULT";
+
+/// GPU vs CPU skinned positions: the 16-bit capture quantises to 8 m / 65535 = 0.12 mm, so
+/// ±0.06 mm from rounding; float differences between the shader and the CPU are ~1e-6 m. 0.5 mm
+/// leaves margin and is still 20× below the 1 cm negative control.
+const POS_TOL_M: f32 = 0.5e-3;
+/// Normals: quantisation 3e-5 over ±1; 2e-3 covers mediump-free highp rounding.
+const NORMAL_TOL: f32 = 2e-3;
+/// Golden images: a pixel is "off" when any channel differs by more than 3; at most 0.5 % of
+/// pixels may be off.
+const GOLDEN_CHANNEL_TOL: u8 = 3;
+const GOLDEN_MAX_OFF: f64 = 0.005;
+
+fn main() -> ExitCode {
+    if let Ok(mode) = std::env::var(MODE_VAR) {
+        run_child(&mode); // exits
+    }
+    if std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        if which("xvfb-run") {
+            let exe = std::env::current_exe().expect("own path");
+            let status = Command::new("xvfb-run")
+                .args(["-a", "-s", "-screen 0 1024x768x24"])
+                .arg(exe)
+                .args(std::env::args_os().skip(1))
+                .status();
+            return match status {
+                Ok(s) if s.success() => ExitCode::SUCCESS,
+                Ok(s) => {
+                    eprintln!("gpu tests under xvfb-run exited with {s}");
+                    ExitCode::FAILURE
+                }
+                Err(e) => {
+                    eprintln!("could not start xvfb-run: {e}");
+                    ExitCode::FAILURE
+                }
+            };
+        }
+        println!("gpu tests skipped: no display (run under xvfb-run)");
+        return ExitCode::SUCCESS;
+    }
+    let modes = std::env::var("SIGNRT_GPU_MODES").unwrap_or_else(|_| "glx,gles2".into());
+    let (mut passed, mut failed) = (0usize, 0usize);
+    for mode in modes.split(',').map(str::trim).filter(|m| !m.is_empty()) {
+        let exe = std::env::current_exe().expect("own path");
+        let mut cmd = Command::new(exe);
+        cmd.env(MODE_VAR, mode);
+        if std::env::var_os("LP_NUM_THREADS").is_none() {
+            cmd.env("LP_NUM_THREADS", "0");
+        }
+        if mode == "gles2" {
+            cmd.env("MESA_GLES_VERSION_OVERRIDE", "2.0");
+        }
+        let out = cmd.output();
+        let out = match out {
+            Ok(o) => o,
+            Err(e) => {
+                println!("[{mode}] could not start: {e}");
+                failed += 1;
+                continue;
+            }
+        };
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        let mut got = None;
+        for line in stdout.lines() {
+            if let Some(rest) = line.strip_prefix(RESULT_TAG) {
+                let v: Vec<usize> = rest
+                    .split_whitespace()
+                    .filter_map(|t| t.parse().ok())
+                    .collect();
+                if v.len() == 2 {
+                    got = Some((v[0], v[1]));
+                }
+            } else {
+                println!("{line}");
+            }
+        }
+        match got {
+            Some((p, f)) if out.status.success() || f > 0 => {
+                passed += p;
+                failed += f;
+            }
+            _ => {
+                let err = String::from_utf8_lossy(&out.stderr);
+                println!(
+                    "[{mode}] FAILED: the GL process ended without a result ({})",
+                    out.status
+                );
+                for l in err
+                    .lines()
+                    .rev()
+                    .take(15)
+                    .collect::<Vec<_>>()
+                    .into_iter()
+                    .rev()
+                {
+                    println!("[{mode}]   {l}");
+                }
+                failed += 1;
+            }
+        }
+    }
+    println!("{passed} passed, {failed} failed");
+    if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+fn which(prog: &str) -> bool {
+    std::env::var_os("PATH")
+        .map(|p| std::env::split_paths(&p).any(|d| d.join(prog).is_file()))
+        .unwrap_or(false)
+}
+
+fn run_child(mode: &str) -> ! {
+    let mut conf = miniquad::conf::Conf {
+        window_title: format!("signrt gpu tests ({mode})"),
+        window_width: 64,
+        window_height: 64,
+        ..Default::default()
+    };
+    conf.platform.linux_x11_gl = match mode {
+        "gles2" => miniquad::conf::LinuxX11Gl::EGLOnly,
+        _ => miniquad::conf::LinuxX11Gl::GLXOnly,
+    };
+    let mode = mode.to_string();
+    miniquad::start(conf, move || Box::new(Stage { mode: mode.clone() }));
+    // start returns only if the window closed before a test ran.
+    println!("[?] the event loop ended before the tests ran");
+    std::process::exit(2);
+}
+
+struct Stage {
+    mode: String,
+}
+
+impl miniquad::EventHandler for Stage {
+    fn update(&mut self) {}
+    fn draw(&mut self) {
+        let mut ctx = miniquad::window::new_rendering_backend();
+        let mut t = Tests {
+            mode: self.mode.clone(),
+            passed: 0,
+            failed: 0,
+        };
+        t.run(&mut *ctx);
+        println!("{RESULT_TAG} {} {}", t.passed, t.failed);
+        std::process::exit(if t.failed == 0 { 0 } else { 1 });
+    }
+}
+
+type Ctx = dyn miniquad::RenderingBackend;
+type CaseResult = Result<String, String>;
+
+struct Tests {
+    mode: String,
+    passed: usize,
+    failed: usize,
+}
+
+impl Tests {
+    fn case(&mut self, name: &str, f: impl FnOnce() -> CaseResult) {
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+            .unwrap_or_else(|p| Err(format!("panicked: {}", panic_text(&p))));
+        match r {
+            Ok(detail) => {
+                self.passed += 1;
+                println!("[{}] {name} ... ok ({detail})", self.mode);
+            }
+            Err(why) => {
+                self.failed += 1;
+                println!("[{}] {name} ... FAILED: {why}", self.mode);
+            }
+        }
+    }
+
+    fn run(&mut self, ctx: &mut Ctx) {
+        let gles2 = self.mode == "gles2";
+        self.case("context", || context_info(ctx, gles2));
+        self.case("skin 56-joint chain: GPU = CPU dual quaternions", || {
+            let (skel, mesh) = synth::joint_chain(56, 8);
+            let pal = synth::palette(&skel, &synth::chain_pose(&skel, 0.9));
+            compare_skinning(ctx, &mesh, &pal, &pal, 1)
+        });
+        self.case(
+            "negative control: joint 53 moved 1 cm on the GPU is detected",
+            || {
+                let (skel, mesh) = synth::joint_chain(56, 8);
+                let pal = synth::palette(&skel, &synth::chain_pose(&skel, 0.9));
+                let mut moved = pal.clone();
+                moved[53].translation.y += 0.01;
+                match compare_skinning(ctx, &mesh, &moved, &pal, 1) {
+                    Ok(d) => Err(format!("comparison did not notice: {d}")),
+                    Err(e) if e.contains("position") => Ok(format!("detected: {e}")),
+                    Err(e) => Err(format!("failed for another reason: {e}")),
+                }
+            },
+        );
+        self.case("skin 64-joint chain: split into draws, GPU = CPU", || {
+            let (skel, mesh) = synth::joint_chain(64, 8);
+            let pal = synth::palette(&skel, &synth::chain_pose(&skel, 2.1));
+            compare_skinning(ctx, &mesh, &pal, &pal, 2)
+        });
+        self.case("skin box man: GPU = CPU", || {
+            let (skel, mesh) = synth::box_man();
+            let pal = synth::palette(&skel, &synth::box_man_pose(&skel, 0.7));
+            compare_skinning(ctx, &mesh, &pal, &pal, 1)
+        });
+        self.case(
+            "golden image: box man, three-quarter view, subtitle",
+            || {
+                golden(
+                    ctx,
+                    !gles2 || std::env::var_os("SIGNRT_GPU_MODES").is_some(),
+                )
+            },
+        );
+        self.case(
+            "mirror = horizontal flip (winding and culling follow)",
+            || mirror(ctx),
+        );
+        self.case("transparent background", || transparent(ctx));
+        self.case("headless export: N frames in y4m, gif, png", || {
+            export(ctx, 12)
+        });
+        self.case("offscreen MSAA when offered", || msaa(ctx, gles2));
+        self.case("per-frame draw allocates nothing", || allocation_free(ctx));
+        if let Some(dir) = std::env::var_os("SIGNRT_GPU_PREVIEW") {
+            // Not a test: larger pictures to look at.
+            for (name, cam) in [
+                ("front", Camera::preset(View::Front)),
+                ("three_quarter", Camera::preset(View::ThreeQuarter)),
+                ("side", Camera::preset(View::Side)),
+                (
+                    "front_mirror",
+                    Camera::preset(View::Front).with_mirror(true),
+                ),
+            ] {
+                if let Ok(img) = box_man_frame(ctx, 384, &cam, 0.7, BG, Some("PREVIEW ni hao")) {
+                    let path = Path::new(&dir).join(format!("{name}.png"));
+                    if let Ok(f) = std::fs::File::create(&path) {
+                        let _ = output::write_png(std::io::BufWriter::new(f), 384, 384, &img);
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "?".into())
+}
+
+fn context_info(ctx: &mut Ctx, gles2: bool) -> CaseResult {
+    let info = ctx.info();
+    let mut max_vectors = 0;
+    unsafe {
+        // GL_MAX_VERTEX_UNIFORM_VECTORS (GLES 2, and desktop GL via ARB_ES2_compatibility)
+        miniquad::gl::glGetIntegerv(0x8DFB, &mut max_vectors)
+    };
+    let v = info.gl_version_string.clone();
+    if gles2 && !v.starts_with("OpenGL ES 2") {
+        return Err(format!("asked for GLES 2.0 and got {v:?}"));
+    }
+    Ok(format!("{v}; max vertex uniform vectors {max_vectors}"))
+}
+
+/// Capture GPU skinning with `gpu_palette` and compare with the CPU reference on `cpu_palette`.
+fn compare_skinning(
+    ctx: &mut Ctx,
+    mesh: &signrt::mesh::SkinnedMesh,
+    gpu_palette: &[Transform],
+    cpu_palette: &[Transform],
+    min_draws: usize,
+) -> CaseResult {
+    let mut r = Renderer::new(ctx, mesh).map_err(|e| e.to_string())?;
+    let n = mesh.vertex_count();
+    let (mut gp, mut gn) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+    r.capture_skinned(ctx, gpu_palette, &mut gp, &mut gn)
+        .map_err(|e| e.to_string())?;
+    let draws = r.draw_count();
+    r.delete(ctx);
+    let (mut cp, mut cn) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+    skin_cpu_dq(mesh, cpu_palette, &mut Vec::new(), &mut cp, &mut cn);
+    let d = |a: [f32; 3], b: [f32; 3]| glam::Vec3::from(a).distance(glam::Vec3::from(b));
+    let (mut pmax, mut pat, mut nmax) = (0.0f32, 0, 0.0f32);
+    let mut max_joint = 0;
+    for i in 0..n {
+        if gp[i][0].is_nan() {
+            return Err(format!("vertex {i} was not captured"));
+        }
+        let e = d(gp[i], cp[i]);
+        if e > pmax {
+            pmax = e;
+            pat = i;
+        }
+        nmax = nmax.max(d(gn[i], cn[i]));
+        max_joint = max_joint.max(*mesh.joints[i].iter().max().unwrap_or(&0));
+    }
+    let detail = format!(
+        "{n} vertices, joints up to {max_joint}, {draws} draw(s); max position error {:.4} mm (vertex {pat}), normal {:.5}",
+        pmax * 1000.0,
+        nmax
+    );
+    if draws < min_draws {
+        return Err(format!("expected ≥ {min_draws} draws: {detail}"));
+    }
+    if pmax > POS_TOL_M {
+        return Err(format!(
+            "position error over {} mm: {detail}",
+            POS_TOL_M * 1000.0
+        ));
+    }
+    if nmax > NORMAL_TOL {
+        return Err(format!("normal error over {NORMAL_TOL}: {detail}"));
+    }
+    Ok(detail)
+}
+
+fn box_man_frame(
+    ctx: &mut Ctx,
+    size: u32,
+    camera: &Camera,
+    phase: f32,
+    clear: [f32; 4],
+    subtitle: Option<&str>,
+) -> Result<Vec<u8>, String> {
+    let (skel, mesh) = synth::box_man();
+    let pal = synth::palette(&skel, &synth::box_man_pose(&skel, phase));
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, size, size, 1);
+    let style = SubtitleStyle::default();
+    let img = target
+        .render(
+            ctx,
+            &mut r,
+            &pal,
+            camera,
+            clear,
+            subtitle.map(|s| (s, &style)),
+        )
+        .to_vec();
+    target.delete(ctx);
+    r.delete(ctx);
+    Ok(img)
+}
+
+const BG: [f32; 4] = [0.86, 0.88, 0.90, 1.0];
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+}
+
+fn out_dir() -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("gpu");
+    let _ = std::fs::create_dir_all(&d);
+    d
+}
+
+/// (pixels off, max channel difference)
+fn diff(a: &[u8], b: &[u8]) -> (usize, u8) {
+    let mut off = 0;
+    let mut max = 0;
+    for (p, q) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        let m = p
+            .iter()
+            .zip(q)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        max = max.max(m);
+        if m > GOLDEN_CHANNEL_TOL {
+            off += 1;
+        }
+    }
+    (off, max)
+}
+
+fn golden(ctx: &mut Ctx, may_update: bool) -> CaseResult {
+    const SIZE: u32 = 128;
+    let img = box_man_frame(
+        ctx,
+        SIZE,
+        &Camera::preset(View::ThreeQuarter),
+        0.7,
+        BG,
+        Some("HELLO 123"),
+    )?;
+    let path = golden_dir().join("box_man_3q_128.png");
+    if std::env::var_os("UPDATE_GOLDEN").is_some() && may_update {
+        let f = std::fs::File::create(&path).map_err(|e| e.to_string())?;
+        output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, &img)
+            .map_err(|e| e.to_string())?;
+        return Ok(format!("rewrote {}", path.display()));
+    }
+    let bytes = std::fs::read(&path).map_err(|e| {
+        format!(
+            "{}: {e} (run with UPDATE_GOLDEN=1 to create it)",
+            path.display()
+        )
+    })?;
+    let (w, h, want) = output::read_png(&bytes).map_err(|e| e.to_string())?;
+    if (w, h) != (SIZE, SIZE) {
+        return Err(format!("golden is {w}×{h}, expected {SIZE}×{SIZE}"));
+    }
+    let (off, max) = diff(&img, &want);
+    let total = (SIZE * SIZE) as usize;
+    let detail = format!(
+        "{off} of {total} pixels differ by > {GOLDEN_CHANNEL_TOL} (limit {:.1} %), max Δ {max}",
+        GOLDEN_MAX_OFF * 100.0
+    );
+    if off as f64 > GOLDEN_MAX_OFF * total as f64 {
+        let actual = out_dir().join("box_man_3q_128.actual.png");
+        if let Ok(f) = std::fs::File::create(&actual) {
+            let _ = output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, &img);
+        }
+        return Err(format!("{detail}; actual image in {}", actual.display()));
+    }
+    // Negative control: a slightly different pose must not pass the same comparison.
+    let other = box_man_frame(
+        ctx,
+        SIZE,
+        &Camera::preset(View::ThreeQuarter),
+        0.8,
+        BG,
+        Some("HELLO 123"),
+    )?;
+    let (off_other, _) = diff(&other, &want);
+    if off_other as f64 <= GOLDEN_MAX_OFF * total as f64 {
+        return Err(format!(
+            "a different pose also passes ({off_other} pixels off)"
+        ));
+    }
+    Ok(format!("{detail}; a pose 0.1 rad later: {off_other} off"))
+}
+
+fn mirror(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: u32 = 96;
+    let cam = Camera::preset(View::ThreeQuarter);
+    let a = box_man_frame(ctx, SIZE, &cam, 0.3, BG, None)?;
+    let b = box_man_frame(ctx, SIZE, &cam.with_mirror(true), 0.3, BG, None)?;
+    let s = SIZE as usize;
+    let mut flipped = vec![0u8; a.len()];
+    for y in 0..s {
+        for x in 0..s {
+            let (src, dst) = ((y * s + x) * 4, (y * s + (s - 1 - x)) * 4);
+            flipped[dst..dst + 4].copy_from_slice(&a[src..src + 4]);
+        }
+    }
+    let bg_px = a.chunks_exact(4).filter(|p| p[..3] == b[..3]).count();
+    let (off, max) = diff(&flipped, &b);
+    let detail = format!("{off} of {} pixels off, max Δ {max}", s * s);
+    if a == b || bg_px == s * s {
+        return Err("mirrored and plain pictures are identical".into());
+    }
+    if off as f64 > GOLDEN_MAX_OFF * (s * s) as f64 {
+        return Err(detail);
+    }
+    Ok(detail)
+}
+
+fn transparent(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: u32 = 64;
+    let img = box_man_frame(ctx, SIZE, &Camera::front(), 0.0, [0.0; 4], None)?;
+    let alpha = |x: u32, y: u32| img[((y * SIZE + x) * 4 + 3) as usize];
+    let opaque = img.chunks_exact(4).filter(|p| p[3] == 255).count();
+    let clear = img.chunks_exact(4).filter(|p| p[3] == 0).count();
+    if alpha(0, 0) != 0 || alpha(SIZE / 2, SIZE / 2) != 255 {
+        return Err(format!(
+            "corner alpha {}, centre alpha {}",
+            alpha(0, 0),
+            alpha(SIZE / 2, SIZE / 2)
+        ));
+    }
+    if opaque + clear != img.len() / 4 {
+        return Err("some pixels are partly transparent without MSAA".into());
+    }
+    Ok(format!("{opaque} opaque, {clear} transparent pixels"))
+}
+
+fn export(ctx: &mut Ctx, frames: usize) -> CaseResult {
+    const SIZE: u32 = 64;
+    let (skel, mesh) = synth::box_man();
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, SIZE, SIZE, 1);
+    let dir = out_dir().join("export");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let fps = (25, 1);
+    let paths = [dir.join("clip.y4m"), dir.join("clip.gif"), dir.join("png")];
+    let mut writers: Vec<Box<dyn FrameWriter>> = paths
+        .iter()
+        .map(|p| output::open(p, SIZE, SIZE, fps))
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    let cam = Camera::front();
+    let mut first = Vec::new();
+    let mut changed = 0;
+    for i in 0..frames {
+        let phase = i as f32 / frames as f32 * std::f32::consts::TAU;
+        let pal = synth::palette(&skel, &synth::box_man_pose(&skel, phase));
+        let img = target.render(ctx, &mut r, &pal, &cam, BG, None);
+        if i == 0 {
+            first = img.to_vec();
+        } else if img != first.as_slice() {
+            changed += 1;
+        }
+        for w in &mut writers {
+            w.write_frame(img).map_err(|e| e.to_string())?;
+        }
+    }
+    target.delete(ctx);
+    r.delete(ctx);
+    let counts: Vec<usize> = writers
+        .into_iter()
+        .map(|w| w.finish())
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    // Read back what is on disk.
+    let y4m = std::fs::read(&paths[0]).map_err(|e| e.to_string())?;
+    let (_, y4m_frames) = output::y4m_frames(&y4m).ok_or("y4m does not parse")?;
+    let gif_bytes = std::fs::read(&paths[1]).map_err(|e| e.to_string())?;
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts
+        .read_info(std::io::Cursor::new(gif_bytes))
+        .map_err(|e| e.to_string())?;
+    let mut gif_frames = 0;
+    while dec.read_next_frame().map_err(|e| e.to_string())?.is_some() {
+        gif_frames += 1;
+    }
+    let png_frames = std::fs::read_dir(&paths[2])
+        .map_err(|e| e.to_string())?
+        .filter(|e| {
+            e.as_ref()
+                .map(|e| e.path().extension().is_some_and(|x| x == "png"))
+                .unwrap_or(false)
+        })
+        .count();
+    let detail = format!(
+        "writers {counts:?}; on disk y4m {y4m_frames}, gif {gif_frames}, png {png_frames}; {changed} frames differ from the first"
+    );
+    if counts.iter().any(|&c| c != frames)
+        || y4m_frames != frames
+        || gif_frames != frames
+        || png_frames != frames
+    {
+        return Err(detail);
+    }
+    if changed < frames / 2 {
+        return Err(format!("the animation hardly moves: {detail}"));
+    }
+    Ok(detail)
+}
+
+fn msaa(ctx: &mut Ctx, gles2: bool) -> CaseResult {
+    const SIZE: u32 = 64;
+    let (skel, mesh) = synth::box_man();
+    let pal = synth::palette(&skel, &synth::box_man_pose(&skel, 0.7));
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut t = Offscreen::new(ctx, SIZE, SIZE, 4);
+    let samples = t.samples();
+    let img = t
+        .render(ctx, &mut r, &pal, &Camera::front(), BG, None)
+        .to_vec();
+    t.delete(ctx);
+    r.delete(ctx);
+    let bg = [(BG[0] * 255.0).round() as u8, (BG[1] * 255.0).round() as u8];
+    let covered = img
+        .chunks_exact(4)
+        .filter(|p| p[0].abs_diff(bg[0]) > 2 || p[1].abs_diff(bg[1]) > 2)
+        .count();
+    let resolve = ctx.info().features.resolve_attachments;
+    let detail =
+        format!("resolve offered: {resolve}, samples used {samples}, {covered} covered px");
+    if covered < 200 {
+        return Err(format!("nothing drawn: {detail}"));
+    }
+    if gles2 && samples != 1 {
+        return Err(format!(
+            "GLES 2 cannot resolve, expected fallback: {detail}"
+        ));
+    }
+    if !gles2 && resolve && samples != 4 {
+        return Err(detail);
+    }
+    Ok(detail)
+}
+
+fn allocation_free(ctx: &mut Ctx) -> CaseResult {
+    let (skel, mesh) = synth::box_man();
+    let pal = synth::palette(&skel, &synth::box_man_pose(&skel, 0.7));
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let t = Offscreen::new(ctx, 64, 64, 1);
+    let cam = Camera::preset(View::ThreeQuarter);
+    let style = SubtitleStyle::default();
+    let vp: Viewport = t.viewport();
+    // Warm up (driver-side lazy state).
+    t.begin(ctx, BG);
+    r.draw(ctx, &pal, &cam, vp);
+    r.draw_subtitle(ctx, "WARM UP", vp, &style);
+    ctx.end_render_pass();
+    t.begin(ctx, BG);
+    let before = ALLOCS.load(Ordering::Relaxed);
+    for _ in 0..10 {
+        r.draw(ctx, &pal, &cam, vp);
+        r.draw_subtitle(ctx, "HELLO WORLD", vp, &style);
+    }
+    let after = ALLOCS.load(Ordering::Relaxed);
+    ctx.end_render_pass();
+    t.delete(ctx);
+    r.delete(ctx);
+    let _ = render::MAX_GPU_JOINTS;
+    if after != before {
+        return Err(format!("{} allocations in 10 draws", after - before));
+    }
+    Ok("0 allocations in 10 draw + subtitle calls".into())
+}
