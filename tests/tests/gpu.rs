@@ -93,11 +93,11 @@ fn main() -> ExitCode {
         if mode == "gles2" {
             cmd.env("MESA_GLES_VERSION_OVERRIDE", "2.0");
         }
-        let out = cmd.output();
+        let out = run_with_timeout(cmd, mode, CHILD_TIMEOUT);
         let out = match out {
             Ok(o) => o,
             Err(e) => {
-                println!("[{mode}] could not start: {e}");
+                println!("[{mode}] FAILED: {e}");
                 failed += 1;
                 continue;
             }
@@ -148,6 +148,46 @@ fn main() -> ExitCode {
     } else {
         ExitCode::FAILURE
     }
+}
+
+/// A GL process that hangs (driver deadlock, a window that never draws) fails instead of
+/// stalling CI.
+const CHILD_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(180);
+
+/// Run `cmd` with stdout/stderr in files (no pipe to fill up), killing it after `timeout`.
+fn run_with_timeout(
+    mut cmd: Command,
+    mode: &str,
+    timeout: std::time::Duration,
+) -> Result<std::process::Output, String> {
+    let dir = out_dir();
+    let (o, e) = (
+        dir.join(format!("{mode}.stdout")),
+        dir.join(format!("{mode}.stderr")),
+    );
+    let file = |p: &Path| std::fs::File::create(p).map_err(|err| format!("{}: {err}", p.display()));
+    cmd.stdout(file(&o)?).stderr(file(&e)?);
+    let mut child = cmd
+        .spawn()
+        .map_err(|err| format!("could not start: {err}"))?;
+    let start = std::time::Instant::now();
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(s)) => break s,
+            Ok(None) if start.elapsed() > timeout => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(format!("timed out after {} s", timeout.as_secs()));
+            }
+            Ok(None) => std::thread::sleep(std::time::Duration::from_millis(20)),
+            Err(err) => return Err(format!("wait: {err}")),
+        }
+    };
+    Ok(std::process::Output {
+        status,
+        stdout: std::fs::read(&o).unwrap_or_default(),
+        stderr: std::fs::read(&e).unwrap_or_default(),
+    })
 }
 
 fn which(prog: &str) -> bool {
