@@ -8,6 +8,8 @@ pub mod clip;
 pub mod codec;
 pub mod format;
 pub mod mesh;
+pub mod output;
+pub mod render;
 pub mod skeleton;
 
 pub use avatar::Avatar;
