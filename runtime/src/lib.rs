@@ -2,11 +2,19 @@
 //!
 //! Data flows one way: archive bytes → [`format`] → [`clip`] (decoded by [`codec`]) → sampled
 //! poses → forward kinematics on the [`skeleton`] → skinning palette.
+//! Sentences: segmented text → [`plan`] (timeline with transitions) → [`player`] (pose and
+//! palette per frame, bounded clip cache) → optionally [`export`] (BVH).
 
 pub mod clip;
 pub mod codec;
+pub mod export;
 pub mod format;
 pub mod mesh;
+pub mod plan;
+pub mod player;
 pub mod skeleton;
+#[cfg(feature = "write")]
+#[doc(hidden)]
+pub mod testkit;
 
 pub use skeleton::{Skeleton, Transform, MAX_JOINTS};

@@ -1,0 +1,301 @@
+//! Time → pose → skinning palette, over a bounded cache of decoded clips.
+//!
+//! The per-frame path ([`Player::pose_at`]) writes into fixed `[Transform; MAX_JOINTS]` buffers
+//! made when the player is built and allocates nothing as long as the clips it needs are cached:
+//! [`Player::prepare`] decodes them beforehand. A plan whose clips do not all fit in
+//! [`CLIP_CACHE_BYTES`] still plays correctly: a missing clip is decoded on demand (allocating),
+//! evicting the least recently used ones.
+
+use crate::clip::{slerp_shortest, Clip};
+use crate::format::{Archive, ArchiveError};
+use crate::plan::{ClipSource, ItemKind, Plan};
+use crate::skeleton::{skinning_palette, Skeleton, Transform, MAX_JOINTS};
+
+/// Budget of decoded clips held, by [`Clip::heap_bytes`]. A 1.5 s sign on a 53-joint rig with
+/// all frames kept and 20 animated tracks is about 20 KiB, so a sentence fits many times over.
+pub const CLIP_CACHE_BYTES: usize = 512 * 1024;
+
+#[derive(Debug, thiserror::Error)]
+pub enum PlayerError {
+    #[error("inverse bind pose has {found} transforms; the skeleton has {expected} joints")]
+    InverseBindLength { found: usize, expected: usize },
+}
+
+struct Cached {
+    index: usize,
+    clip: Clip,
+    bytes: usize,
+    used: u64,
+}
+
+/// A least-recently-used cache of decoded clips, bounded by bytes. It may exceed the budget by
+/// one clip when a single clip is larger than the whole budget (it is still needed to play).
+struct ClipCache {
+    entries: Vec<Cached>,
+    bytes: usize,
+    budget: usize,
+    tick: u64,
+    decodes: u64,
+}
+
+impl ClipCache {
+    fn new(budget: usize) -> Self {
+        ClipCache {
+            entries: Vec::with_capacity(64),
+            bytes: 0,
+            budget,
+            tick: 0,
+            decodes: 0,
+        }
+    }
+
+    fn get(&mut self, archive: &Archive, index: usize) -> Result<&Clip, ArchiveError> {
+        self.tick += 1;
+        let k = match self.entries.iter().position(|e| e.index == index) {
+            Some(k) => k,
+            None => {
+                let clip = archive.decode_clip(index)?;
+                self.decodes += 1;
+                let bytes = clip.heap_bytes();
+                while !self.entries.is_empty() && self.bytes + bytes > self.budget {
+                    let lru = (0..self.entries.len())
+                        .min_by_key(|&k| self.entries[k].used)
+                        .unwrap_or(0);
+                    let e = self.entries.swap_remove(lru);
+                    self.bytes -= e.bytes;
+                }
+                self.bytes += bytes;
+                self.entries.push(Cached {
+                    index,
+                    clip,
+                    bytes,
+                    used: 0,
+                });
+                self.entries.len() - 1
+            }
+        };
+        let e = &mut self.entries[k];
+        e.used = self.tick;
+        Ok(&e.clip)
+    }
+}
+
+/// What [`Player::prepare`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Prepared {
+    /// Distinct clips the plan uses.
+    pub clips: usize,
+    /// Of those, decoded now (the rest were cached).
+    pub decoded: usize,
+    /// Whether all of them are in the cache now (else frames will decode on demand).
+    pub all_cached: bool,
+}
+
+/// Plays plans on one archive's skeleton.
+pub struct Player<'a> {
+    archive: &'a Archive<'a>,
+    cache: ClipCache,
+    joints: usize,
+    inverse_bind: [Transform; MAX_JOINTS],
+    local: [Transform; MAX_JOINTS],
+    target: [Transform; MAX_JOINTS],
+    world: [Transform; MAX_JOINTS],
+    palette: [Transform; MAX_JOINTS],
+}
+
+impl<'a> Player<'a> {
+    /// `inverse_bind`: the mesh's inverse bind matrices, one per joint; `None` uses the inverse
+    /// of the skeleton's rest world pose (right for BVH skeletons, whose rest pose is the bind).
+    pub fn new(
+        archive: &'a Archive<'a>,
+        inverse_bind: Option<&[Transform]>,
+    ) -> Result<Player<'a>, PlayerError> {
+        Self::with_cache_bytes(archive, inverse_bind, CLIP_CACHE_BYTES)
+    }
+
+    /// As [`Player::new`] with another cache budget (tests, small devices).
+    pub fn with_cache_bytes(
+        archive: &'a Archive<'a>,
+        inverse_bind: Option<&[Transform]>,
+        cache_bytes: usize,
+    ) -> Result<Player<'a>, PlayerError> {
+        let skeleton = archive.skeleton();
+        let n = skeleton.len();
+        let mut inv = [Transform::IDENTITY; MAX_JOINTS];
+        match inverse_bind {
+            Some(b) if b.len() != n => {
+                return Err(PlayerError::InverseBindLength {
+                    found: b.len(),
+                    expected: n,
+                })
+            }
+            Some(b) => inv[..n].copy_from_slice(b),
+            None => {
+                let mut w = [Transform::IDENTITY; MAX_JOINTS];
+                skeleton.rest_world(&mut w);
+                for (i, w) in inv.iter_mut().zip(&w[..n]) {
+                    *i = w.inverse();
+                }
+            }
+        }
+        let mut local = [Transform::IDENTITY; MAX_JOINTS];
+        local[..n].copy_from_slice(skeleton.rest());
+        Ok(Player {
+            archive,
+            cache: ClipCache::new(cache_bytes),
+            joints: n,
+            inverse_bind: inv,
+            local,
+            target: local,
+            world: [Transform::IDENTITY; MAX_JOINTS],
+            palette: [Transform::IDENTITY; MAX_JOINTS],
+        })
+    }
+
+    pub fn archive(&self) -> &'a Archive<'a> {
+        self.archive
+    }
+
+    pub fn skeleton(&self) -> &'a Skeleton {
+        self.archive.skeleton()
+    }
+
+    /// Decodes every clip `plan` uses that is not cached. When they do not all fit, the ones
+    /// the plan plays first are kept (they are touched last), so the first frames are hot.
+    pub fn prepare(&mut self, plan: &Plan) -> Result<Prepared, ArchiveError> {
+        let clips = plan.clips();
+        let before = self.cache.decodes;
+        for &c in clips.iter().rev() {
+            self.cache.get(self.archive, c)?;
+        }
+        let all_cached = clips
+            .iter()
+            .all(|c| self.cache.entries.iter().any(|e| e.index == *c));
+        Ok(Prepared {
+            clips: clips.len(),
+            decoded: (self.cache.decodes - before) as usize,
+            all_cached,
+        })
+    }
+
+    /// Clips decoded since the player was made.
+    pub fn decode_count(&self) -> u64 {
+        self.cache.decodes
+    }
+
+    /// Bytes of decoded clips held now.
+    pub fn cached_bytes(&self) -> usize {
+        self.cache.bytes
+    }
+
+    /// Whether clip `index` is in the cache.
+    pub fn is_cached(&self, index: usize) -> bool {
+        self.cache.entries.iter().any(|e| e.index == index)
+    }
+
+    /// Samples `plan` at `t` seconds (clamped to the plan: before 0 the first pose, after the
+    /// end the last) into the local pose, forward kinematics into the world pose, and the
+    /// skinning palette, which it returns. Allocates nothing when the clips are cached.
+    pub fn pose_at(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], ArchiveError> {
+        let n = self.joints;
+        let t = if t.is_finite() { t } else { 0.0 };
+        let found = plan.item_at(t).or_else(|| {
+            // Outside the plan: the end of the last timed item, or the start of the first.
+            let timed = |it: &&crate::plan::PlanItem| it.dur > 0.0;
+            if t <= 0.0 {
+                plan.items.iter().position(|it| timed(&it))
+            } else {
+                plan.items.iter().rposition(|it| timed(&it))
+            }
+        });
+        match found {
+            None => self.local[..n].copy_from_slice(self.archive.skeleton().rest()),
+            Some(i) => {
+                let it = &plan.items[i];
+                let u = (t - it.start).clamp(0.0, it.dur);
+                match (it.clip, it.kind) {
+                    (None, _) => self.local[..n].copy_from_slice(self.archive.skeleton().rest()),
+                    (Some(c), ItemKind::Transition) => {
+                        let mut a = if it.dur > 0.0 { u / it.dur } else { 1.0 };
+                        if it.eased {
+                            a = a * a * (3.0 - 2.0 * a);
+                        }
+                        self.cache
+                            .get(self.archive, c)?
+                            .sample(it.clip_from, &mut self.local);
+                        let (tc, tt) = it.target.unwrap_or((c, it.clip_from));
+                        self.cache
+                            .get(self.archive, tc)?
+                            .sample(tt, &mut self.target);
+                        for (l, g) in self.local[..n].iter_mut().zip(&self.target[..n]) {
+                            l.rotation = slerp_shortest(l.rotation, g.rotation, a);
+                            l.translation = l.translation.lerp(g.translation, a);
+                        }
+                    }
+                    (Some(c), _) => {
+                        let ct = if it.play > 0.0 && u < it.play {
+                            it.clip_from + (it.clip_to - it.clip_from) * (u / it.play)
+                        } else {
+                            it.clip_to
+                        };
+                        self.cache
+                            .get(self.archive, c)?
+                            .sample(ct, &mut self.local);
+                    }
+                }
+            }
+        }
+        self.archive
+            .skeleton()
+            .local_to_world(&self.local[..n], &mut self.world[..n]);
+        skinning_palette(
+            &self.world[..n],
+            &self.inverse_bind[..n],
+            &mut self.palette[..n],
+        );
+        Ok(&self.palette[..n])
+    }
+
+    /// The local pose of the last [`Player::pose_at`].
+    pub fn local(&self) -> &[Transform] {
+        &self.local[..self.joints]
+    }
+
+    /// The world (model-space) pose of the last [`Player::pose_at`].
+    pub fn world(&self) -> &[Transform] {
+        &self.world[..self.joints]
+    }
+
+    /// The skinning palette of the last [`Player::pose_at`].
+    pub fn palette(&self) -> &[Transform] {
+        &self.palette[..self.joints]
+    }
+}
+
+impl ClipSource for Player<'_> {
+    fn skeleton(&self) -> &Skeleton {
+        self.archive.skeleton()
+    }
+
+    fn clip_count(&self) -> usize {
+        self.archive.clips().len()
+    }
+
+    fn clip_span(&self, clip: usize) -> (u16, u16) {
+        self.archive.clips()[clip].span
+    }
+
+    fn clip_frame_time(&mut self, clip: usize) -> Result<f32, ArchiveError> {
+        Ok(self.cache.get(self.archive, clip)?.frame_time())
+    }
+
+    fn sample_clip(
+        &mut self,
+        clip: usize,
+        t: f32,
+        out: &mut [Transform],
+    ) -> Result<(), ArchiveError> {
+        self.cache.get(self.archive, clip)?.sample(t, out);
+        Ok(())
+    }
+}

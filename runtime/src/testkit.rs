@@ -1,0 +1,217 @@
+//! Synthetic skeletons and archives for tests and benchmarks (feature `write`): a 53-joint
+//! upper-body rig named like the BVH data (`LowerArm_L`, `Hand_L`, …) and clips built from
+//! per-frame arm rotations. Not part of the device API.
+
+use glam::{Quat, Vec3};
+
+use crate::codec::{encode_clip, quantize_rotation, QuantTrack, QuantizedClip};
+use crate::format::{ArchiveWriter, ClipRecord};
+use crate::skeleton::{Skeleton, Transform};
+
+/// Quantisation step exponent of the test clips: 2^(−56/4) ≈ 6e-5 rad.
+const STEP_EXPONENT: u8 = 56;
+
+/// Joints a test clip animates, by name.
+pub const ARM_JOINTS: [&str; 4] = ["UpperArm_L", "LowerArm_L", "UpperArm_R", "LowerArm_R"];
+
+/// A 53-joint rig in metres, Y up, facing +Z: spine and head (5), per side shoulder, upper arm,
+/// lower arm, hand (8), and per hand five fingers of three joints plus a tip (40).
+pub fn skeleton() -> Skeleton {
+    let mut names: Vec<String> = Vec::new();
+    let mut parents = Vec::new();
+    let mut rest = Vec::new();
+    let mut add = |name: String, parent: Option<usize>, t: Vec3| {
+        names.push(name);
+        parents.push(parent);
+        rest.push(Transform {
+            rotation: Quat::IDENTITY,
+            translation: t,
+        });
+        names.len() - 1
+    };
+    let hips = add("Hips".into(), None, Vec3::new(0.0, 1.0, 0.0));
+    let spine = add("Spine".into(), Some(hips), Vec3::new(0.0, 0.15, 0.0));
+    let chest = add("Chest".into(), Some(spine), Vec3::new(0.0, 0.2, 0.0));
+    let neck = add("Neck".into(), Some(chest), Vec3::new(0.0, 0.15, 0.0));
+    add("Head".into(), Some(neck), Vec3::new(0.0, 0.1, 0.0));
+    for (side, x) in [("L", 1.0f32), ("R", -1.0)] {
+        let sh = add(
+            format!("Shoulder_{side}"),
+            Some(chest),
+            Vec3::new(0.04 * x, 0.12, 0.0),
+        );
+        let up = add(
+            format!("UpperArm_{side}"),
+            Some(sh),
+            Vec3::new(0.14 * x, 0.0, 0.0),
+        );
+        let low = add(
+            format!("LowerArm_{side}"),
+            Some(up),
+            Vec3::new(0.28 * x, 0.0, 0.0),
+        );
+        let hand = add(
+            format!("Hand_{side}"),
+            Some(low),
+            Vec3::new(0.25 * x, 0.0, 0.0),
+        );
+        for (f, finger) in ["Thumb", "Index", "Middle", "Ring", "Pinky"]
+            .iter()
+            .enumerate()
+        {
+            let mut p = hand;
+            for k in 1..=4 {
+                let t = if k == 1 {
+                    Vec3::new(0.08 * x, 0.0, 0.02 * (f as f32 - 2.0))
+                } else {
+                    Vec3::new(0.03 * x, 0.0, 0.0)
+                };
+                p = add(format!("{finger}{k}_{side}"), Some(p), t);
+            }
+        }
+    }
+    Skeleton::new(names, parents, rest).expect("test skeleton is valid")
+}
+
+/// Arm rotations of one frame: shoulder (upper arm) and elbow (lower arm) angles in radians
+/// about Z (raising the arm) for the left and right side.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ArmFrame {
+    pub upper_l: f32,
+    pub lower_l: f32,
+    pub upper_r: f32,
+    pub lower_r: f32,
+}
+
+impl ArmFrame {
+    pub fn lerp(a: ArmFrame, b: ArmFrame, t: f32) -> ArmFrame {
+        let l = |x: f32, y: f32| x + (y - x) * t;
+        ArmFrame {
+            upper_l: l(a.upper_l, b.upper_l),
+            lower_l: l(a.lower_l, b.lower_l),
+            upper_r: l(a.upper_r, b.upper_r),
+            lower_r: l(a.lower_r, b.lower_r),
+        }
+    }
+
+    fn rotations(&self) -> [Quat; 4] {
+        [
+            Quat::from_rotation_z(self.upper_l),
+            Quat::from_rotation_z(self.lower_l),
+            Quat::from_rotation_z(-self.upper_r),
+            Quat::from_rotation_z(-self.lower_r),
+        ]
+    }
+}
+
+/// Encodes a clip whose arm joints follow `frames` (everything else at rest). Also twists
+/// `Index2_L` a little so that a finger track is animated too.
+pub fn encode_arm_clip(skeleton: &Skeleton, frame_time: f32, frames: &[ArmFrame]) -> Vec<u8> {
+    let n = skeleton.len();
+    let mut rotations = vec![QuantTrack::default(); n];
+    let step = crate::codec::step(STEP_EXPONENT);
+    let arm: Vec<usize> = ARM_JOINTS
+        .iter()
+        .map(|j| skeleton.find(j).expect("arm joint"))
+        .collect();
+    for (k, &j) in arm.iter().enumerate() {
+        let rest = skeleton.rest()[j].rotation;
+        rotations[j] = QuantTrack {
+            step_exponent: STEP_EXPONENT,
+            values: frames
+                .iter()
+                .map(|f| {
+                    let q = rest * f.rotations()[k];
+                    quantize_rotation(rest, [q.w as f64, q.x as f64, q.y as f64, q.z as f64], step)
+                        .expect("in range")
+                })
+                .collect(),
+        };
+    }
+    if let Some(j) = skeleton.find("Index2_L") {
+        let rest = skeleton.rest()[j].rotation;
+        rotations[j] = QuantTrack {
+            step_exponent: STEP_EXPONENT,
+            values: (0..frames.len())
+                .map(|f| {
+                    let q = rest * Quat::from_rotation_y(0.02 * f as f32);
+                    quantize_rotation(rest, [q.w as f64, q.x as f64, q.y as f64, q.z as f64], step)
+                        .expect("in range")
+                })
+                .collect(),
+        };
+    }
+    encode_clip(&QuantizedClip {
+        frame_time,
+        kept: vec![true; frames.len()],
+        rotations,
+        translations: vec![QuantTrack::default(); n],
+    })
+}
+
+/// A clip moving linearly from `a` to `b` over `frames` frames.
+pub fn ramp(a: ArmFrame, b: ArmFrame, frames: usize) -> Vec<ArmFrame> {
+    (0..frames)
+        .map(|f| ArmFrame::lerp(a, b, f as f32 / (frames.max(2) - 1) as f32))
+        .collect()
+}
+
+/// One clip of a test archive.
+pub struct TestClip {
+    pub gloss: String,
+    pub frame_time: f32,
+    pub frames: Vec<ArmFrame>,
+    /// Useful span (source frames, inclusive); `None` for the whole clip.
+    pub span: Option<(u16, u16)>,
+}
+
+impl TestClip {
+    pub fn new(gloss: &str, frames: Vec<ArmFrame>) -> TestClip {
+        TestClip {
+            gloss: gloss.into(),
+            frame_time: 1.0 / 30.0,
+            frames,
+            span: None,
+        }
+    }
+}
+
+/// Archive bytes holding `clips` on `skeleton`.
+pub fn archive(skeleton: &Skeleton, clips: &[TestClip]) -> Vec<u8> {
+    let mut w = ArchiveWriter::new(skeleton.clone());
+    for c in clips {
+        let count = c.frames.len() as u16;
+        w.clips.push(ClipRecord {
+            gloss: c.gloss.clone(),
+            part_of_speech: String::new(),
+            frame_count: count,
+            span: c.span.unwrap_or((0, count - 1)),
+            data: encode_arm_clip(skeleton, c.frame_time, &c.frames),
+        });
+    }
+    w.to_bytes().expect("test archive")
+}
+
+/// A small vocabulary: four slow signs in different places, two fingerspelling letters near each
+/// other, used by the tests and the benchmark.
+pub fn demo_archive() -> (Skeleton, Vec<u8>) {
+    let s = skeleton();
+    let f = |ul: f32, ll: f32, ur: f32, lr: f32| ArmFrame {
+        upper_l: ul,
+        lower_l: ll,
+        upper_r: ur,
+        lower_r: lr,
+    };
+    let mut clips = vec![
+        TestClip::new("大家", ramp(f(0.0, 0.2, 0.0, 0.2), f(0.3, 0.5, 0.2, 0.4), 31)),
+        TestClip::new("好", ramp(f(1.2, 1.0, 1.1, 0.9), f(1.0, 1.3, 0.9, 1.2), 25)),
+        TestClip::new("我", ramp(f(0.32, 0.52, 0.21, 0.41), f(0.1, 0.3, 0.0, 0.2), 21)),
+        TestClip::new("学习", ramp(f(-0.3, 0.6, -0.2, 0.5), f(0.2, 0.9, 0.3, 0.8), 40)),
+        TestClip::new("A", vec![f(0.8, 1.4, 0.0, 0.2); 3]),
+        TestClip::new("B", vec![f(0.82, 1.42, 0.0, 0.2); 3]),
+    ];
+    // A trimmed sign: lead-in and lead-out frames outside the useful span.
+    clips[3].span = Some((5, 34));
+    let bytes = archive(&s, &clips);
+    (s, bytes)
+}

@@ -1,0 +1,95 @@
+//! The per-frame path allocates nothing: a counting global allocator (per test binary, hence its
+//! own file) sees zero allocations while a prepared plan is sampled at 60 fps.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use signrt::format::Archive;
+use signrt::plan::{plan, PlanInput, PlanOptions, SignKind};
+use signrt::player::Player;
+
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn pose_at_allocates_nothing_per_frame() {
+    let (_, bytes) = signrt::testkit::demo_archive();
+    let archive = Archive::open(&bytes).unwrap();
+    let clip = |g: &str| archive.find_clip(g).unwrap();
+    let sign = |g: &str, src: std::ops::Range<usize>| PlanInput::Sign {
+        clip: clip(g),
+        src,
+        kind: SignKind::Sign,
+    };
+    let input = vec![
+        sign("大家", 0..6),
+        sign("好", 6..9),
+        PlanInput::Pause {
+            long: false,
+            question: false,
+            src: 9..12,
+        },
+        sign("我", 12..15),
+        PlanInput::Omit { src: 15..18 },
+        sign("学习", 18..24),
+        PlanInput::Spell {
+            letters: vec![Some(clip("A")), None, Some(clip("B"))],
+            src: 24..27,
+        },
+        PlanInput::Pause {
+            long: true,
+            question: true,
+            src: 27..30,
+        },
+    ];
+    let mut player = Player::new(&archive, None).unwrap();
+    let p = plan(&mut player, &input, &PlanOptions::default()).unwrap();
+    let prepared = player.prepare(&p).unwrap();
+    assert!(prepared.all_cached);
+    let frames = (p.duration * 60.0).ceil() as usize + 30;
+    assert!(frames > 60);
+
+    COUNTING.store(true, Ordering::SeqCst);
+    let mut checksum = 0.0f32;
+    for f in 0..frames {
+        let palette = player.pose_at(&p, f as f32 / 60.0).unwrap();
+        checksum += palette[10].translation.x;
+        checksum += player.world()[12].translation.y;
+    }
+    COUNTING.store(false, Ordering::SeqCst);
+
+    assert!(checksum.is_finite());
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "allocations in the frame loop");
+
+    // The counter is live: one boxed value while counting is one allocation.
+    COUNTING.store(true, Ordering::SeqCst);
+    let b = std::hint::black_box(Box::new(checksum));
+    COUNTING.store(false, Ordering::SeqCst);
+    drop(b);
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 1);
+}
