@@ -299,3 +299,106 @@ impl ClipSource for Player<'_> {
         Ok(())
     }
 }
+
+#[cfg(all(test, feature = "write"))]
+mod tests {
+    use super::*;
+    use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
+    use crate::testkit;
+
+    fn input(a: &Archive) -> Vec<PlanInput> {
+        ["大家", "好", "我", "学习", "好", "大家"]
+            .iter()
+            .enumerate()
+            .map(|(i, g)| PlanInput::Sign {
+                clip: a.find_clip(g).unwrap(),
+                src: i..i + 1,
+                kind: SignKind::Sign,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rest_pose_palette_is_identity_and_bad_bind_is_rejected() {
+        let (s, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut p = Player::new(&a, None).unwrap();
+        let empty = plan(&mut p, &[], &PlanOptions::default()).unwrap();
+        let pal = p.pose_at(&empty, 0.0).unwrap();
+        assert_eq!(pal.len(), s.len());
+        for m in pal {
+            assert!(m.translation.length() < 1e-6);
+            assert!(m.rotation.angle_between(glam::Quat::IDENTITY) < 1e-3);
+        }
+        assert!(matches!(
+            Player::new(&a, Some(&[Transform::IDENTITY; 3])),
+            Err(PlayerError::InverseBindLength {
+                found: 3,
+                expected: 53
+            })
+        ));
+        let ident = vec![Transform::IDENTITY; s.len()];
+        let mut q = Player::new(&a, Some(&ident)).unwrap();
+        q.pose_at(&empty, 0.0).unwrap();
+        assert_eq!(q.palette(), q.world(), "identity inverse bind: palette = world");
+    }
+
+    #[test]
+    fn prepare_warms_the_cache_and_times_clamp() {
+        let (_, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut p = Player::new(&a, None).unwrap();
+        let pl = plan(&mut p, &input(&a), &PlanOptions::default()).unwrap();
+        let prep = p.prepare(&pl).unwrap();
+        assert_eq!(prep.clips, 4);
+        assert_eq!(prep.decoded, 0, "planning already decoded them");
+        assert!(prep.all_cached);
+        let decodes = p.decode_count();
+        p.pose_at(&pl, -1.0).unwrap();
+        let first = p.world().to_vec();
+        p.pose_at(&pl, 0.0).unwrap();
+        assert_eq!(p.world(), &first[..]);
+        p.pose_at(&pl, pl.duration).unwrap();
+        let last = p.world().to_vec();
+        p.pose_at(&pl, pl.duration + 5.0).unwrap();
+        assert_eq!(p.world(), &last[..]);
+        p.pose_at(&pl, f32::NAN).unwrap();
+        assert_eq!(p.world(), &first[..]);
+        assert_eq!(p.decode_count(), decodes);
+    }
+
+    #[test]
+    fn a_small_cache_evicts_and_still_plays_the_same() {
+        let (_, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut big = Player::new(&a, None).unwrap();
+        let pl = plan(&mut big, &input(&a), &PlanOptions::default()).unwrap();
+        big.prepare(&pl).unwrap();
+        let largest = (0..a.clips().len())
+            .map(|i| a.decode_clip(i).unwrap().heap_bytes())
+            .max()
+            .unwrap();
+        // Room for one clip only: a transition needs two, so they take turns.
+        let mut small = Player::with_cache_bytes(&a, None, largest).unwrap();
+        let prep = small.prepare(&pl).unwrap();
+        assert!(!prep.all_cached);
+        let first_clip = pl.items[0].clip.unwrap();
+        assert!(small.is_cached(first_clip), "the first clip played is kept");
+        let before = small.decode_count();
+        for k in 0..=(pl.duration * 60.0) as usize {
+            let t = k as f32 / 60.0;
+            let want = big.pose_at(&pl, t).unwrap().to_vec();
+            let got = small.pose_at(&pl, t).unwrap();
+            assert_eq!(got, &want[..], "t = {t}");
+            assert!(small.cached_bytes() <= largest);
+        }
+        assert!(small.decode_count() > before, "clips were decoded on demand");
+        assert!(big.cached_bytes() <= CLIP_CACHE_BYTES);
+
+        // A budget below any clip still plays (one clip over budget at a time).
+        let mut tiny = Player::with_cache_bytes(&a, None, 1).unwrap();
+        let t = pl.items[3].start + 0.01;
+        let want = big.pose_at(&pl, t).unwrap().to_vec();
+        assert_eq!(tiny.pose_at(&pl, t).unwrap(), &want[..]);
+    }
+}
