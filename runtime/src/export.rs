@@ -162,3 +162,142 @@ pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<Str
     }
     Ok(write_bvh(player.skeleton(), frames, fps))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Quat;
+
+    #[test]
+    fn zxy_angles_round_trip() {
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f32 / (1u64 << 53) as f32 * 2.0 - 1.0
+        };
+        let mut qs: Vec<Quat> = (0..500)
+            .map(|_| Quat::from_xyzw(rnd(), rnd(), rnd(), rnd()).normalize())
+            .collect();
+        // Gimbal lock, both signs, and the identity.
+        qs.push(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2) * Quat::from_rotation_y(0.3));
+        qs.push(Quat::from_rotation_z(0.7) * Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2));
+        qs.push(Quat::IDENTITY);
+        for q in qs {
+            let a = quat_to_zxy(q);
+            let r = zxy_to_quat(a).as_quat();
+            assert!(crate::clip::rotation_angle(q, r) < 1e-5, "{q:?} {a:?}");
+        }
+        // The order is intrinsic Z, X, Y.
+        let a = [0.3, -0.4, 0.5];
+        let q = Quat::from_rotation_z(0.3) * Quat::from_rotation_x(-0.4) * Quat::from_rotation_y(0.5);
+        let b = quat_to_zxy(q);
+        for k in 0..3 {
+            assert!((a[k] - b[k]).abs() < 1e-6);
+        }
+    }
+}
+
+#[cfg(all(test, feature = "write"))]
+mod archive_tests {
+    use super::*;
+    use crate::format::Archive;
+    use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
+    use crate::testkit;
+    use glam::Vec3;
+
+    /// A check parser: joint names in order, channels per joint, frame count, frame time, rows.
+    fn parse(text: &str) -> (Vec<String>, usize, usize, f64, Vec<Vec<f64>>) {
+        let (hier, motion) = text.split_once("MOTION\n").expect("MOTION section");
+        assert!(hier.starts_with("HIERARCHY\n"));
+        let mut names = Vec::new();
+        let mut channels = 0;
+        let mut depth = 0i32;
+        for line in hier.lines().skip(1) {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            match w.first().copied() {
+                Some("ROOT") | Some("JOINT") => names.push(w[1].to_string()),
+                Some("CHANNELS") => {
+                    let n: usize = w[1].parse().unwrap();
+                    assert_eq!(w.len(), n + 2);
+                    assert_eq!(
+                        &w[2..],
+                        ["Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"]
+                    );
+                    channels += n;
+                }
+                Some("{") => depth += 1,
+                Some("}") => depth -= 1,
+                Some("OFFSET") => assert_eq!(w.len(), 4),
+                Some("End") => assert_eq!(w[1], "Site"),
+                other => panic!("unexpected {other:?}"),
+            }
+        }
+        assert_eq!(depth, 0, "braces balance");
+        let mut lines = motion.lines();
+        let frames: usize = lines.next().unwrap().strip_prefix("Frames: ").unwrap().parse().unwrap();
+        let ft: f64 = lines.next().unwrap().strip_prefix("Frame Time: ").unwrap().parse().unwrap();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+            .collect();
+        (names, channels, frames, ft, rows)
+    }
+
+    #[test]
+    fn exported_plan_parses_and_matches_the_poses() {
+        let (s, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut player = Player::new(&a, None).unwrap();
+        let input: Vec<_> = ["大家", "好", "学习"]
+            .iter()
+            .enumerate()
+            .map(|(i, g)| PlanInput::Sign {
+                clip: a.find_clip(g).unwrap(),
+                src: i..i + 1,
+                kind: SignKind::Sign,
+            })
+            .collect();
+        let pl = plan(&mut player, &input, &PlanOptions::default()).unwrap();
+        let fps = 30.0;
+        let text = export_plan_bvh(&mut player, &pl, fps).unwrap();
+        let (names, channels, frames, ft, rows) = parse(&text);
+        let order = bvh_order(&s);
+        assert_eq!(names.len(), s.len());
+        for (n, &j) in names.iter().zip(&order) {
+            assert_eq!(n, s.name(j));
+        }
+        assert_eq!(channels, 6 * s.len());
+        assert_eq!(frames, plan_frame_count(&pl, fps));
+        assert_eq!(frames, (pl.duration * fps).floor() as usize + 1);
+        assert!((ft - 1.0 / 30.0).abs() < 1e-7);
+        assert_eq!(rows.len(), frames);
+        let mut worst = 0.0f32;
+        for (f, row) in rows.iter().enumerate() {
+            assert_eq!(row.len(), channels);
+            player.pose_at(&pl, f as f32 / fps).unwrap();
+            for (k, &j) in order.iter().enumerate() {
+                let c = &row[6 * k..6 * k + 6];
+                let want = player.local()[j];
+                let pos = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 100.0;
+                assert!((pos - want.translation).length() < 1e-6);
+                let q = zxy_to_quat([c[3].to_radians(), c[4].to_radians(), c[5].to_radians()]);
+                worst = worst.max(crate::clip::rotation_angle(q.as_quat(), want.rotation));
+            }
+        }
+        assert!(worst < 1e-4, "rotation error {worst} rad");
+    }
+
+    #[test]
+    fn write_bvh_counts_any_frames() {
+        let s = testkit::skeleton();
+        let text = write_bvh(&s, std::iter::repeat_n(s.rest().to_vec(), 7), 60.0);
+        let (_, _, frames, ft, rows) = parse(&text);
+        assert_eq!((frames, rows.len()), (7, 7));
+        assert!((ft - 1.0 / 60.0).abs() < 1e-7);
+        // Rest pose: positions are the offsets in centimetres.
+        assert!((rows[0][1] - 100.0).abs() < 1e-6, "hips 1 m up");
+        let none = write_bvh(&s, std::iter::empty::<Vec<Transform>>(), 30.0);
+        assert!(none.contains("Frames: 0\n"));
+    }
+}
