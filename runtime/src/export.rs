@@ -72,7 +72,10 @@ fn write_joint(out: &mut String, skeleton: &Skeleton, j: usize, depth: usize) {
         write_joint(out, skeleton, c, depth + 1);
     }
     if !any {
-        let _ = writeln!(out, "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 0 0\n{pad}\t}}");
+        let _ = writeln!(
+            out,
+            "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 0 0\n{pad}\t}}"
+        );
     }
     let _ = writeln!(out, "{pad}}}");
 }
@@ -191,7 +194,8 @@ mod tests {
         }
         // The order is intrinsic Z, X, Y.
         let a = [0.3, -0.4, 0.5];
-        let q = Quat::from_rotation_z(0.3) * Quat::from_rotation_x(-0.4) * Quat::from_rotation_y(0.5);
+        let q =
+            Quat::from_rotation_z(0.3) * Quat::from_rotation_x(-0.4) * Quat::from_rotation_y(0.5);
         let b = quat_to_zxy(q);
         for k in 0..3 {
             assert!((a[k] - b[k]).abs() < 1e-6);
@@ -223,7 +227,14 @@ mod archive_tests {
                     assert_eq!(w.len(), n + 2);
                     assert_eq!(
                         &w[2..],
-                        ["Xposition", "Yposition", "Zposition", "Zrotation", "Xrotation", "Yrotation"]
+                        [
+                            "Xposition",
+                            "Yposition",
+                            "Zposition",
+                            "Zrotation",
+                            "Xrotation",
+                            "Yrotation"
+                        ]
                     );
                     channels += n;
                 }
@@ -236,8 +247,20 @@ mod archive_tests {
         }
         assert_eq!(depth, 0, "braces balance");
         let mut lines = motion.lines();
-        let frames: usize = lines.next().unwrap().strip_prefix("Frames: ").unwrap().parse().unwrap();
-        let ft: f64 = lines.next().unwrap().strip_prefix("Frame Time: ").unwrap().parse().unwrap();
+        let frames: usize = lines
+            .next()
+            .unwrap()
+            .strip_prefix("Frames: ")
+            .unwrap()
+            .parse()
+            .unwrap();
+        let ft: f64 = lines
+            .next()
+            .unwrap()
+            .strip_prefix("Frame Time: ")
+            .unwrap()
+            .parse()
+            .unwrap();
         let rows: Vec<Vec<f64>> = lines
             .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
             .collect();

@@ -373,7 +373,7 @@ pub fn transition_distance_cm(a: &[Vec3; 4], b: &[Vec3; 4]) -> f32 {
 
 /// Inserted frames for distance `d_cm`, at most `cap`.
 pub fn transition_frames(d_cm: f32, cap: u16) -> u16 {
-    if !(d_cm >= TRANSITION_THETA_CM) {
+    if d_cm.is_nan() || d_cm < TRANSITION_THETA_CM {
         return 0;
     }
     let f = ((d_cm - TRANSITION_THETA_CM) / TRANSITION_CM_PER_FRAME).ceil() + 1.0;
@@ -390,8 +390,12 @@ pub trait ClipSource {
     /// Seconds between the clip's source frames.
     fn clip_frame_time(&mut self, clip: usize) -> Result<f32, ArchiveError>;
     /// The local pose of `clip` at `t` seconds.
-    fn sample_clip(&mut self, clip: usize, t: f32, out: &mut [Transform])
-        -> Result<(), ArchiveError>;
+    fn sample_clip(
+        &mut self,
+        clip: usize,
+        t: f32,
+        out: &mut [Transform],
+    ) -> Result<(), ArchiveError>;
 }
 
 /// The last signed pose: which clip, when in it, and its hand positions.
@@ -675,7 +679,14 @@ mod tests {
             )
             .unwrap()
         };
-        let mh = mk(&["root", "upperarm_l", "lowerarm_l", "hand_l", "lowerarm_r", "hand_r"]);
+        let mh = mk(&[
+            "root",
+            "upperarm_l",
+            "lowerarm_l",
+            "hand_l",
+            "lowerarm_r",
+            "hand_r",
+        ]);
         assert_eq!(
             HandJoints::resolve(&mh).unwrap(),
             HandJoints {
@@ -791,7 +802,10 @@ mod archive_tests {
             } else {
                 assert!(tr.frames > last.1, "{name}: frames grow ({})", tr.frames);
                 assert!(tr.eased);
-                assert_eq!(tr.frames, transition_frames(tr.distance_cm, MAX_TRANSITION_FRAMES));
+                assert_eq!(
+                    tr.frames,
+                    transition_frames(tr.distance_cm, MAX_TRANSITION_FRAMES)
+                );
                 assert!((tr.dur - (tr.frames as f32 + 1.0) / TRANSITION_FPS).abs() < 1e-6);
             }
             last = (tr.distance_cm, tr.frames);
@@ -831,8 +845,14 @@ mod archive_tests {
                 };
                 let p = plan(player, &sentence(a), &opts).unwrap();
                 let tr = |i: &&PlanItem| i.kind == ItemKind::Transition;
-                assert!(p.items.iter().filter(tr).any(|i| i.frames > 5), "a long one");
-                assert!(p.items.iter().filter(tr).any(|i| i.frames == 0), "a bare seam");
+                assert!(
+                    p.items.iter().filter(tr).any(|i| i.frames > 5),
+                    "a long one"
+                );
+                assert!(
+                    p.items.iter().filter(tr).any(|i| i.frames == 0),
+                    "a bare seam"
+                );
                 let worst = max_wrist_step_cm(player, &p);
                 eprintln!("speed {speed}: worst wrist step {worst:.3} cm per 1/240 s");
                 assert!(worst <= 2.0, "speed {speed}: wrist step {worst} cm");
@@ -860,8 +880,12 @@ mod archive_tests {
         let bytes = testkit::archive(&s, &clips);
         let a = Archive::open(&bytes).unwrap();
         let mut player = Player::new(&a, None).unwrap();
-        let p = plan(&mut player, &[sign(0, 0..1), sign(1, 1..2)], &PlanOptions::default())
-            .unwrap();
+        let p = plan(
+            &mut player,
+            &[sign(0, 0..1), sign(1, 1..2)],
+            &PlanOptions::default(),
+        )
+        .unwrap();
         let tr = p.items[1].clone();
         assert_eq!(tr.kind, ItemKind::Transition);
         let j = s.find("UpperArm_L").unwrap();
@@ -876,7 +900,10 @@ mod archive_tests {
                 .unwrap();
             let q = player.local()[j].rotation;
             let via = rotation_angle(q0, q) + rotation_angle(q, q1);
-            assert!(via < deg(20.0) + 1e-3, "step {k}: went the long way ({via})");
+            assert!(
+                via < deg(20.0) + 1e-3,
+                "step {k}: went the long way ({via})"
+            );
         }
     }
 
@@ -921,20 +948,30 @@ mod archive_tests {
                 let p = plan(player, &input, &opts).unwrap();
                 assert_eq!(p.speed, used);
                 let want = signs / f32::sqrt(used) + other / used;
-                assert!((p.duration - want).abs() < 1e-4, "{asked}: {} vs {want}", p.duration);
+                assert!(
+                    (p.duration - want).abs() < 1e-4,
+                    "{asked}: {} vs {want}",
+                    p.duration
+                );
             }
             let nan = PlanOptions {
                 speed: f32::NAN,
                 ..PlanOptions::default()
             };
-            assert!(matches!(plan(player, &input, &nan), Err(PlanError::BadSpeed)));
+            assert!(matches!(
+                plan(player, &input, &nan),
+                Err(PlanError::BadSpeed)
+            ));
             let bad = PlanOptions {
                 pause_long: -1.0,
                 ..PlanOptions::default()
             };
             assert!(matches!(
                 plan(player, &input, &bad),
-                Err(PlanError::BadOption { name: "pause_long", .. })
+                Err(PlanError::BadOption {
+                    name: "pause_long",
+                    ..
+                })
             ));
         });
     }
@@ -997,17 +1034,27 @@ mod archive_tests {
                 },
             )
             .unwrap();
-            let fast_pause = fast.items.iter().find(|i| i.kind == ItemKind::Pause).unwrap();
+            let fast_pause = fast
+                .items
+                .iter()
+                .find(|i| i.kind == ItemKind::Pause)
+                .unwrap();
             assert!((fast_pause.dur - 0.125).abs() < 1e-6);
 
             // The comma holds the end of 好.
-            let k = p.items.iter().position(|i| i.kind == ItemKind::Pause).unwrap();
+            let k = p
+                .items
+                .iter()
+                .position(|i| i.kind == ItemKind::Pause)
+                .unwrap();
             let before = p.items[k - 1].clone();
             assert_eq!(before.kind, ItemKind::Synonym);
             player.pose_at(&p, before.end() - 1e-4).unwrap();
             let end: Vec<_> = player.world().to_vec();
             for u in [0.1, 0.5, 0.9] {
-                player.pose_at(&p, p.items[k].start + u * p.items[k].dur).unwrap();
+                player
+                    .pose_at(&p, p.items[k].start + u * p.items[k].dur)
+                    .unwrap();
                 for (x, y) in end.iter().zip(player.world()) {
                     assert!((x.translation - y.translation).length() < 1e-3);
                 }
@@ -1043,15 +1090,30 @@ mod archive_tests {
     fn letters_are_held_long_enough_to_read() {
         with_demo(|a, player| {
             let p = plan(player, &sentence(a), &PlanOptions::default()).unwrap();
-            let letters: Vec<_> = p.items.iter().filter(|i| i.kind == ItemKind::Spell).collect();
+            let letters: Vec<_> = p
+                .items
+                .iter()
+                .filter(|i| i.kind == ItemKind::Spell)
+                .collect();
             assert_eq!(letters.len(), 3);
             for l in &letters {
                 assert!(l.dur >= 0.3 - 1e-6, "{}", l.dur);
-                assert!(l.play < l.dur, "the letter clip is short: the rest is a hold");
+                assert!(
+                    l.play < l.dur,
+                    "the letter clip is short: the rest is a hold"
+                );
             }
             // The missing letter is a zero-time Skip between them.
-            let first = p.items.iter().position(|i| i.kind == ItemKind::Spell).unwrap();
-            assert_eq!(p.items[first].src, 25..29, "the word's src goes to its first letter");
+            let first = p
+                .items
+                .iter()
+                .position(|i| i.kind == ItemKind::Spell)
+                .unwrap();
+            assert_eq!(
+                p.items[first].src,
+                25..29,
+                "the word's src goes to its first letter"
+            );
             assert_eq!(p.items[first + 1].kind, ItemKind::Skip);
             assert_eq!(p.items[first + 1].dur, 0.0);
             // Transitions between letters of one word are short.
@@ -1069,7 +1131,13 @@ mod archive_tests {
         with_demo(|_, player| {
             let n = MAX_PLAN_ITEMS + 500;
             let input: Vec<_> = (0..n)
-                .map(|i| if i % 2 == 0 { sign(i % 4, i..i + 1) } else { PlanInput::Omit { src: i..i + 1 } })
+                .map(|i| {
+                    if i % 2 == 0 {
+                        sign(i % 4, i..i + 1)
+                    } else {
+                        PlanInput::Omit { src: i..i + 1 }
+                    }
+                })
                 .collect();
             let p = plan(player, &input, &PlanOptions::default()).unwrap();
             assert!(p.truncated);

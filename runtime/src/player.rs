@@ -238,9 +238,7 @@ impl<'a> Player<'a> {
                         } else {
                             it.clip_to
                         };
-                        self.cache
-                            .get(self.archive, c)?
-                            .sample(ct, &mut self.local);
+                        self.cache.get(self.archive, c)?.sample(ct, &mut self.local);
                     }
                 }
             }
@@ -340,7 +338,11 @@ mod tests {
         let ident = vec![Transform::IDENTITY; s.len()];
         let mut q = Player::new(&a, Some(&ident)).unwrap();
         q.pose_at(&empty, 0.0).unwrap();
-        assert_eq!(q.palette(), q.world(), "identity inverse bind: palette = world");
+        assert_eq!(
+            q.palette(),
+            q.world(),
+            "identity inverse bind: palette = world"
+        );
     }
 
     #[test]
@@ -392,7 +394,10 @@ mod tests {
             assert_eq!(got, &want[..], "t = {t}");
             assert!(small.cached_bytes() <= largest);
         }
-        assert!(small.decode_count() > before, "clips were decoded on demand");
+        assert!(
+            small.decode_count() > before,
+            "clips were decoded on demand"
+        );
         assert!(big.cached_bytes() <= CLIP_CACHE_BYTES);
 
         // A budget below any clip still plays (one clip over budget at a time).

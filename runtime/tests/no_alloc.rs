@@ -84,7 +84,11 @@ fn pose_at_allocates_nothing_per_frame() {
     COUNTING.store(false, Ordering::SeqCst);
 
     assert!(checksum.is_finite());
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 0, "allocations in the frame loop");
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst),
+        0,
+        "allocations in the frame loop"
+    );
 
     // The counter is live: one boxed value while counting is one allocation.
     COUNTING.store(true, Ordering::SeqCst);
