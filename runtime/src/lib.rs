@@ -1,1 +1,2 @@
 //! signrt: the on-device half of the sign-language synthesis system.
+pub mod lexicon;

@@ -1,0 +1,803 @@
+//! The lexicon: vocabulary (glosses → sign ids), synonyms, omitted function words, the character → pinyin table,
+//! the traditional → simplified table, the manual alphabet's letter signs, and [`Lexicon::segment`].
+//!
+//! A [`Lexicon`] reads its archive entry in place: [`Lexicon::parse`] checks every offset, index and string once,
+//! then lookups read the bytes directly (no allocation; the only index built at open is a 512-byte filter of the
+//! traditional characters). The byte layout is in `FORMAT-lexicon.md` beside this file; the encoder,
+//! [`LexiconBuilder`], is behind the `write` feature.
+
+mod fingerspell;
+mod normalize;
+mod segment;
+
+#[cfg(feature = "write")]
+mod encode;
+
+#[cfg(feature = "write")]
+pub use encode::{BuildError, LexiconBuilder};
+pub use fingerspell::{Letter, Letters, LETTER_COUNT, MAX_LETTERS};
+pub use normalize::{class, fold, is_han, Class};
+pub use segment::{Overflow, Report, Segment, SegmentSink, Strength, Unit};
+
+use thiserror::Error;
+
+/// The four bytes every lexicon entry starts with.
+pub const MAGIC: [u8; 4] = *b"SLEX";
+/// The layout version this code reads and writes.
+pub const VERSION: u16 = 1;
+/// Number of sections in the section table.
+pub const SECTION_COUNT: usize = 9;
+/// Bytes before the first section: magic, version, count, total, unknown cost, reserved, section table.
+pub const HEADER_LEN: usize = 16 + 8 * SECTION_COUNT;
+/// Longest form, in characters, that the builder accepts and the matcher follows.
+pub const MAX_FORM_CHARS: usize = 32;
+/// Costs are `-ln(p)` in units of 1/`COST_SCALE` nat.
+pub const COST_SCALE: f64 = 1024.0;
+/// "Nothing here" in any u32 index field.
+pub const NONE32: u32 = u32::MAX;
+/// "No syllable" in the pinyin index.
+pub const NONE16: u16 = u16::MAX;
+/// "No part of speech" in an entry.
+pub const NO_POS: u8 = u8::MAX;
+
+pub(crate) const ENTRY_LEN: usize = 16;
+pub(crate) const NODE_LEN: usize = 12;
+pub(crate) const STRREF_LEN: usize = 6;
+pub(crate) const RUN_LEN: usize = 12;
+pub(crate) const T2S_LEN: usize = 8;
+
+/// Section indices, in table order.
+pub(crate) mod sec {
+    pub const STRINGS: usize = 0;
+    pub const ENTRIES: usize = 1;
+    pub const TRIE: usize = 2;
+    pub const POS: usize = 3;
+    pub const SYLLABLES: usize = 4;
+    pub const PINYIN_RUNS: usize = 5;
+    pub const PINYIN_INDEX: usize = 6;
+    pub const T2S: usize = 7;
+    pub const LETTERS: usize = 8;
+    pub const NAMES: [&str; super::SECTION_COUNT] = [
+        "strings",
+        "entries",
+        "trie",
+        "pos",
+        "syllables",
+        "pinyin runs",
+        "pinyin index",
+        "t2s",
+        "letters",
+    ];
+}
+
+/// What went wrong reading a lexicon entry, and where.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum LexiconError {
+    #[error("lexicon: {have} bytes, shorter than the {need}-byte header")]
+    Truncated { need: usize, have: usize },
+    #[error("lexicon: bad magic {0:?}, expected \"SLEX\"")]
+    BadMagic([u8; 4]),
+    #[error("lexicon: version {0} not supported (this reader knows {VERSION})")]
+    Version(u16),
+    #[error("lexicon: {0} sections, expected {SECTION_COUNT}")]
+    SectionCount(u16),
+    #[error("lexicon: section {name} at {offset}+{len} lies outside the {size}-byte entry")]
+    SectionBounds {
+        name: &'static str,
+        offset: u32,
+        len: u32,
+        size: usize,
+    },
+    #[error("lexicon: section {name} is {len} bytes, not a multiple of its {record}-byte records")]
+    SectionSize {
+        name: &'static str,
+        len: usize,
+        record: usize,
+    },
+    #[error("lexicon: entry {index}: {what}")]
+    Entry { index: u32, what: &'static str },
+    #[error("lexicon: trie node {index}: {what}")]
+    Node { index: u32, what: &'static str },
+    #[error("lexicon: {table} {index}: {what}")]
+    Table {
+        table: &'static str,
+        index: u32,
+        what: &'static str,
+    },
+}
+
+/// Index of an entry (word, synonym or function word) in the lexicon; entries are sorted by form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct WordId(pub u32);
+
+/// What an entry is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum WordKind {
+    /// A gloss with its own sign.
+    Word,
+    /// Another form of a word; signed as its base.
+    Synonym,
+    /// A function word, omitted when signing.
+    Function,
+}
+
+/// One entry, as read from the lexicon.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Word<'a> {
+    pub id: WordId,
+    /// The stored (folded, simplified) form, e.g. `你好`, `thank you`.
+    pub form: &'a str,
+    pub kind: WordKind,
+    /// The sign (clip index in the archive) for a word; for a synonym, its base's sign; none for function words.
+    pub sign: Option<u32>,
+    /// For a synonym, the word it stands for.
+    pub base: Option<WordId>,
+    /// `-ln(freq / total)` in 1/1024 nat.
+    pub cost: u16,
+    /// Part of speech, as the source gave it (e.g. jieba's `n`, `v`).
+    pub pos: Option<&'a str>,
+}
+
+/// A lexicon read in place from its archive entry.
+#[derive(Clone)]
+pub struct Lexicon<'a> {
+    strings: &'a [u8],
+    entries: &'a [u8],
+    trie: &'a [u8],
+    pos: &'a [u8],
+    syllables: &'a [u8],
+    runs: &'a [u8],
+    pinyin: &'a [u8],
+    t2s: &'a [u8],
+    letters: &'a [u8],
+    n_entries: u32,
+    n_nodes: u32,
+    total: u32,
+    unknown_cost: u16,
+    /// Filter over traditional characters (bit `c & 4095`), so most characters skip the t2s search.
+    trad_filter: [u64; 64],
+}
+
+impl core::fmt::Debug for Lexicon<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Lexicon")
+            .field("entries", &self.n_entries)
+            .field("trie_nodes", &self.n_nodes)
+            .field("pinyin_chars", &(self.pinyin.len() / 2))
+            .field("t2s", &(self.t2s.len() / T2S_LEN))
+            .field("total", &self.total)
+            .finish()
+    }
+}
+
+#[inline]
+pub(crate) fn rd_u32(s: &[u8], off: usize) -> u32 {
+    match s.get(off..off.wrapping_add(4)) {
+        Some(&[a, b, c, d]) => u32::from_le_bytes([a, b, c, d]),
+        _ => 0,
+    }
+}
+
+#[inline]
+pub(crate) fn rd_u16(s: &[u8], off: usize) -> u16 {
+    match s.get(off..off.wrapping_add(2)) {
+        Some(&[a, b]) => u16::from_le_bytes([a, b]),
+        _ => 0,
+    }
+}
+
+fn str_at(strings: &[u8], off: u32, len: usize) -> Option<&str> {
+    let start = off as usize;
+    let bytes = strings.get(start..start.checked_add(len)?)?;
+    core::str::from_utf8(bytes).ok()
+}
+
+impl<'a> Lexicon<'a> {
+    /// Read a lexicon from its entry bytes, checking everything later reads rely on. Never panics.
+    pub fn parse(bytes: &'a [u8]) -> Result<Lexicon<'a>, LexiconError> {
+        if bytes.len() < HEADER_LEN {
+            return Err(LexiconError::Truncated {
+                need: HEADER_LEN,
+                have: bytes.len(),
+            });
+        }
+        let magic = [bytes[0], bytes[1], bytes[2], bytes[3]];
+        if magic != MAGIC {
+            return Err(LexiconError::BadMagic(magic));
+        }
+        let version = rd_u16(bytes, 4);
+        if version != VERSION {
+            return Err(LexiconError::Version(version));
+        }
+        let count = rd_u16(bytes, 6);
+        if count as usize != SECTION_COUNT {
+            return Err(LexiconError::SectionCount(count));
+        }
+        let total = rd_u32(bytes, 8);
+        let unknown_cost = rd_u16(bytes, 12);
+        let mut s: [&[u8]; SECTION_COUNT] = [&[]; SECTION_COUNT];
+        for (i, slot) in s.iter_mut().enumerate() {
+            let offset = rd_u32(bytes, 16 + 8 * i);
+            let len = rd_u32(bytes, 20 + 8 * i);
+            let range = (offset as usize)..(offset as usize).saturating_add(len as usize);
+            *slot = bytes.get(range).ok_or(LexiconError::SectionBounds {
+                name: sec::NAMES[i],
+                offset,
+                len,
+                size: bytes.len(),
+            })?;
+        }
+        let record = |i: usize, rec: usize| -> Result<u32, LexiconError> {
+            let len = s[i].len();
+            if len % rec != 0 || len / rec > NONE32 as usize - 1 {
+                return Err(LexiconError::SectionSize {
+                    name: sec::NAMES[i],
+                    len,
+                    record: rec,
+                });
+            }
+            Ok((len / rec) as u32)
+        };
+        let n_entries = record(sec::ENTRIES, ENTRY_LEN)?;
+        let n_nodes = record(sec::TRIE, NODE_LEN)?;
+        let n_pos = record(sec::POS, STRREF_LEN)?;
+        let n_syll = record(sec::SYLLABLES, STRREF_LEN)?;
+        record(sec::PINYIN_RUNS, RUN_LEN)?;
+        record(sec::PINYIN_INDEX, 2)?;
+        record(sec::T2S, T2S_LEN)?;
+        if s[sec::LETTERS].len() != 4 * LETTER_COUNT {
+            return Err(LexiconError::SectionSize {
+                name: "letters",
+                len: s[sec::LETTERS].len(),
+                record: 4 * LETTER_COUNT,
+            });
+        }
+        let lex = Lexicon {
+            strings: s[sec::STRINGS],
+            entries: s[sec::ENTRIES],
+            trie: s[sec::TRIE],
+            pos: s[sec::POS],
+            syllables: s[sec::SYLLABLES],
+            runs: s[sec::PINYIN_RUNS],
+            pinyin: s[sec::PINYIN_INDEX],
+            t2s: s[sec::T2S],
+            letters: s[sec::LETTERS],
+            n_entries,
+            n_nodes,
+            total,
+            unknown_cost,
+            trad_filter: [0; 64],
+        };
+        lex.check_strings("pos", lex.pos, n_pos, |_| true)?;
+        lex.check_strings("syllable", lex.syllables, n_syll, |t| {
+            (1..=8).contains(&t.len()) && t.bytes().all(|b| b.is_ascii_lowercase())
+        })?;
+        if n_pos > NO_POS as u32 {
+            return Err(LexiconError::Table {
+                table: "pos",
+                index: n_pos,
+                what: "more than 255 tags",
+            });
+        }
+        lex.check_entries(n_pos)?;
+        lex.check_trie()?;
+        lex.check_pinyin(n_syll)?;
+        let mut lex = lex;
+        lex.check_t2s()?;
+        Ok(lex)
+    }
+
+    fn check_strings(
+        &self,
+        table: &'static str,
+        refs: &[u8],
+        n: u32,
+        ok: impl Fn(&str) -> bool,
+    ) -> Result<(), LexiconError> {
+        for i in 0..n {
+            let o = i as usize * STRREF_LEN;
+            let t = str_at(self.strings, rd_u32(refs, o), rd_u16(refs, o + 4) as usize);
+            if !t.is_some_and(&ok) {
+                return Err(LexiconError::Table {
+                    table,
+                    index: i,
+                    what: "bad string",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_entries(&self, n_pos: u32) -> Result<(), LexiconError> {
+        let mut prev: &[u8] = &[];
+        for i in 0..self.n_entries {
+            let err = |what| LexiconError::Entry { index: i, what };
+            let o = i as usize * ENTRY_LEN;
+            let e = &self.entries[o..o + ENTRY_LEN];
+            let form = str_at(self.strings, rd_u32(e, 0), rd_u16(e, 4) as usize)
+                .ok_or(err("form outside strings or not UTF-8"))?;
+            if form.is_empty() {
+                return Err(err("empty form"));
+            }
+            if i > 0 && form.as_bytes() <= prev {
+                return Err(err("forms not strictly sorted"));
+            }
+            prev = form.as_bytes();
+            let kind = e[6];
+            let pos = e[7];
+            if pos != NO_POS && pos as u32 >= n_pos {
+                return Err(err("part of speech out of range"));
+            }
+            let value = rd_u32(e, 12);
+            match kind {
+                0 | 2 => {}
+                1 => {
+                    if value >= self.n_entries
+                        || self.entries.get(value as usize * ENTRY_LEN + 6) != Some(&0)
+                    {
+                        return Err(err("synonym base is not a word"));
+                    }
+                }
+                _ => return Err(err("unknown kind")),
+            }
+        }
+        Ok(())
+    }
+
+    fn check_trie(&self) -> Result<(), LexiconError> {
+        let n = self.n_nodes;
+        if n == 0 {
+            return Err(LexiconError::Node {
+                index: 0,
+                what: "no root",
+            });
+        }
+        let mut prev_fc = 0u32;
+        for i in 0..n {
+            let err = |what| LexiconError::Node { index: i, what };
+            let (label, fc, entry) = self.node(i);
+            if i == 0 && label != 0 {
+                return Err(err("root has a label"));
+            }
+            if i > 0 && char::from_u32(label).is_none() {
+                return Err(err("label is not a character"));
+            }
+            if entry != NONE32 && entry >= self.n_entries {
+                return Err(err("entry out of range"));
+            }
+            let end = self.child_end(i);
+            if fc < prev_fc || fc > end || end > n {
+                return Err(err("child range out of order"));
+            }
+            if fc < end && fc <= i {
+                return Err(err("child before its parent"));
+            }
+            prev_fc = fc;
+            let mut last = 0u32;
+            for c in fc..end {
+                let l = self.node(c).0;
+                if c > fc && l <= last {
+                    return Err(err("children not sorted"));
+                }
+                last = l;
+            }
+        }
+        Ok(())
+    }
+
+    fn check_pinyin(&self, n_syll: u32) -> Result<(), LexiconError> {
+        let n_runs = (self.runs.len() / RUN_LEN) as u32;
+        let n_idx = (self.pinyin.len() / 2) as u64;
+        let mut next_free = 0u64;
+        for r in 0..n_runs {
+            let err = |what| LexiconError::Table {
+                table: "pinyin run",
+                index: r,
+                what,
+            };
+            let o = r as usize * RUN_LEN;
+            let first = rd_u32(self.runs, o) as u64;
+            let count = rd_u32(self.runs, o + 4) as u64;
+            let base = rd_u32(self.runs, o + 8) as u64;
+            if first < next_free {
+                return Err(err("runs overlap or are unsorted"));
+            }
+            next_free = first + count;
+            if count == 0 || first + count > 0x11_0000 || base + count > n_idx {
+                return Err(err("run out of range"));
+            }
+        }
+        for i in 0..n_idx as u32 {
+            let v = rd_u16(self.pinyin, i as usize * 2);
+            if v != NONE16 && v as u32 >= n_syll {
+                return Err(LexiconError::Table {
+                    table: "pinyin index",
+                    index: i,
+                    what: "syllable out of range",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_t2s(&mut self) -> Result<(), LexiconError> {
+        let n = (self.t2s.len() / T2S_LEN) as u32;
+        let mut last = 0u32;
+        for i in 0..n {
+            let err = |what| LexiconError::Table {
+                table: "t2s",
+                index: i,
+                what,
+            };
+            let t = rd_u32(self.t2s, i as usize * T2S_LEN);
+            let s = rd_u32(self.t2s, i as usize * T2S_LEN + 4);
+            if char::from_u32(t).is_none() || char::from_u32(s).is_none() {
+                return Err(err("not a character"));
+            }
+            if i > 0 && t <= last {
+                return Err(err("not strictly sorted"));
+            }
+            last = t;
+            let bit = (t & 4095) as usize;
+            self.trad_filter[bit >> 6] |= 1 << (bit & 63);
+        }
+        Ok(())
+    }
+
+    // ---- raw readers (all bounds-checked; out-of-range reads give 0 / NONE, never panic) ----
+
+    #[inline]
+    pub(crate) fn node(&self, i: u32) -> (u32, u32, u32) {
+        let o = i as usize * NODE_LEN;
+        (
+            rd_u32(self.trie, o),
+            rd_u32(self.trie, o + 4),
+            rd_u32(self.trie, o + 8),
+        )
+    }
+
+    #[inline]
+    fn child_end(&self, i: u32) -> u32 {
+        if i + 1 < self.n_nodes {
+            rd_u32(self.trie, (i as usize + 1) * NODE_LEN + 4)
+        } else {
+            self.n_nodes
+        }
+    }
+
+    /// The trie child of node `i` labelled `c`.
+    #[inline]
+    pub(crate) fn child(&self, i: u32, c: char) -> Option<u32> {
+        let (_, mut lo, _) = self.node(i);
+        let mut hi = self.child_end(i);
+        let c = c as u32;
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            let l = rd_u32(self.trie, mid as usize * NODE_LEN);
+            match l.cmp(&c) {
+                core::cmp::Ordering::Less => lo = mid + 1,
+                core::cmp::Ordering::Greater => hi = mid,
+                core::cmp::Ordering::Equal => return Some(mid),
+            }
+        }
+        None
+    }
+
+    /// The entry ending at trie node `i`, if any.
+    #[inline]
+    pub(crate) fn node_entry(&self, i: u32) -> Option<WordId> {
+        let e = rd_u32(self.trie, i as usize * NODE_LEN + 8);
+        (e != NONE32 && e < self.n_entries).then_some(WordId(e))
+    }
+
+    #[inline]
+    pub(crate) fn entry_kind_value(&self, id: WordId) -> (u8, u32) {
+        let o = id.0 as usize * ENTRY_LEN;
+        (
+            self.entries.get(o + 6).copied().unwrap_or(2),
+            rd_u32(self.entries, o + 12),
+        )
+    }
+
+    #[inline]
+    pub(crate) fn entry_cost(&self, id: WordId) -> u16 {
+        rd_u16(self.entries, id.0 as usize * ENTRY_LEN + 8)
+    }
+
+    // ---- public lookups ----
+
+    /// Number of entries (words, synonyms and function words).
+    pub fn len(&self) -> usize {
+        self.n_entries as usize
+    }
+
+    /// True when there are no entries.
+    pub fn is_empty(&self) -> bool {
+        self.n_entries == 0
+    }
+
+    /// Number of trie nodes.
+    pub fn trie_nodes(&self) -> usize {
+        self.n_nodes as usize
+    }
+
+    /// Number of characters with a pinyin syllable slot.
+    pub fn pinyin_chars(&self) -> usize {
+        self.pinyin.len() / 2
+    }
+
+    /// Number of traditional → simplified pairs.
+    pub fn t2s_pairs(&self) -> usize {
+        self.t2s.len() / T2S_LEN
+    }
+
+    /// Sum of the source frequencies the costs are relative to.
+    pub fn total_freq(&self) -> u32 {
+        self.total
+    }
+
+    /// Cost of a single character that is no word (spelled): `ln(total)` in 1/1024 nat.
+    pub fn unknown_cost(&self) -> u16 {
+        self.unknown_cost
+    }
+
+    /// The entry `id`.
+    pub fn word(&self, id: WordId) -> Option<Word<'a>> {
+        if id.0 >= self.n_entries {
+            return None;
+        }
+        let o = id.0 as usize * ENTRY_LEN;
+        let e = self.entries.get(o..o + ENTRY_LEN)?;
+        let form = str_at(self.strings, rd_u32(e, 0), rd_u16(e, 4) as usize)?;
+        let pos = match e[7] {
+            NO_POS => None,
+            p => {
+                let r = p as usize * STRREF_LEN;
+                str_at(
+                    self.strings,
+                    rd_u32(self.pos, r),
+                    rd_u16(self.pos, r + 4) as usize,
+                )
+            }
+        };
+        let value = rd_u32(e, 12);
+        let (kind, sign, base) = match e[6] {
+            0 => (WordKind::Word, Some(value), None),
+            1 => (
+                WordKind::Synonym,
+                Some(self.entry_kind_value(WordId(value)).1),
+                Some(WordId(value)),
+            ),
+            _ => (WordKind::Function, None, None),
+        };
+        Some(Word {
+            id,
+            form,
+            kind,
+            sign,
+            base,
+            cost: rd_u16(e, 8),
+            pos,
+        })
+    }
+
+    /// The entry whose stored form is exactly `form` (already folded and simplified), by binary search.
+    pub fn lookup(&self, form: &str) -> Option<WordId> {
+        let (mut lo, mut hi) = (0u32, self.n_entries);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            let o = mid as usize * ENTRY_LEN;
+            let f = str_at(
+                self.strings,
+                rd_u32(self.entries, o),
+                rd_u16(self.entries, o + 4) as usize,
+            )?;
+            match f.as_bytes().cmp(form.as_bytes()) {
+                core::cmp::Ordering::Less => lo = mid + 1,
+                core::cmp::Ordering::Greater => hi = mid,
+                core::cmp::Ordering::Equal => return Some(WordId(mid)),
+            }
+        }
+        None
+    }
+
+    /// The entry for `text` after the segmenter's folding (case, width, traditional → simplified, whitespace).
+    pub fn find(&self, text: &str) -> Option<WordId> {
+        let mut node = 0u32;
+        let mut space = false;
+        for c in text.trim().chars() {
+            let f = self.normalize(c);
+            if f.is_whitespace() {
+                space = true;
+                continue;
+            }
+            if space {
+                node = self.child(node, ' ')?;
+                space = false;
+            }
+            node = self.child(node, f)?;
+        }
+        self.node_entry(node)
+    }
+
+    /// The simplified form of a traditional character, or the character itself.
+    #[inline]
+    pub fn simplify(&self, c: char) -> char {
+        let u = c as u32;
+        let bit = (u & 4095) as usize;
+        if self.trad_filter[bit >> 6] & (1 << (bit & 63)) == 0 {
+            return c;
+        }
+        let (mut lo, mut hi) = (0usize, self.t2s.len() / T2S_LEN);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            let t = rd_u32(self.t2s, mid * T2S_LEN);
+            match t.cmp(&u) {
+                core::cmp::Ordering::Less => lo = mid + 1,
+                core::cmp::Ordering::Greater => hi = mid,
+                core::cmp::Ordering::Equal => {
+                    return char::from_u32(rd_u32(self.t2s, mid * T2S_LEN + 4)).unwrap_or(c);
+                }
+            }
+        }
+        c
+    }
+
+    /// [`fold`] then, for Han characters, [`Lexicon::simplify`].
+    #[inline]
+    pub fn normalize(&self, c: char) -> char {
+        let f = fold(c);
+        if (f as u32) >= 0x3000 && is_han(f) {
+            self.simplify(f)
+        } else {
+            f
+        }
+    }
+
+    /// The most common plain pinyin of a character (traditional characters are simplified first), e.g. 张 → `zhang`.
+    pub fn pinyin(&self, c: char) -> Option<&'a str> {
+        let u = self.normalize(c) as u32;
+        let n_runs = self.runs.len() / RUN_LEN;
+        // Last run whose first char is <= u.
+        let (mut lo, mut hi) = (0usize, n_runs);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if rd_u32(self.runs, mid * RUN_LEN) <= u {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        let r = lo.checked_sub(1)? * RUN_LEN;
+        let first = rd_u32(self.runs, r);
+        let count = rd_u32(self.runs, r + 4);
+        let base = rd_u32(self.runs, r + 8);
+        if u - first >= count {
+            return None;
+        }
+        let s = rd_u16(self.pinyin, (base as usize + (u - first) as usize) * 2);
+        if s == NONE16 {
+            return None;
+        }
+        let o = s as usize * STRREF_LEN;
+        str_at(
+            self.strings,
+            rd_u32(self.syllables, o),
+            rd_u16(self.syllables, o + 4) as usize,
+        )
+    }
+
+    /// The sign of a manual-alphabet letter or number, if the dictionary has it.
+    pub fn letter_sign(&self, l: Letter) -> Option<u32> {
+        let v = rd_u32(self.letters, l as usize * 4);
+        (v != NONE32 && (l as usize) < LETTER_COUNT).then_some(v)
+    }
+}
+
+#[cfg(all(test, feature = "write"))]
+pub(crate) mod testlex;
+
+#[cfg(all(test, feature = "write"))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_lookups() {
+        let bytes = testlex::build();
+        let lex = Lexicon::parse(&bytes).unwrap();
+        let id = lex.lookup("你好").unwrap();
+        let w = lex.word(id).unwrap();
+        assert_eq!(w.form, "你好");
+        assert_eq!(w.kind, WordKind::Word);
+        assert!(w.sign.is_some());
+        let syn = lex.word(lex.lookup("您好").unwrap()).unwrap();
+        assert_eq!(syn.kind, WordKind::Synonym);
+        assert_eq!(syn.base, Some(id));
+        assert_eq!(syn.sign, w.sign);
+        assert_eq!(
+            lex.word(lex.lookup("的").unwrap()).unwrap().kind,
+            WordKind::Function
+        );
+        assert_eq!(lex.find("Thank   YOU"), lex.lookup("thank you"));
+        assert_eq!(lex.find("謝謝"), lex.lookup("谢谢"));
+        assert_eq!(lex.pinyin('张'), Some("zhang"));
+        assert_eq!(lex.pinyin('張'), Some("zhang"));
+        assert_eq!(lex.pinyin('a'), None);
+        assert_eq!(lex.simplify('們'), '们');
+        assert_eq!(lex.simplify('们'), '们');
+        assert_eq!(lex.letter_sign(Letter::Zh), Some(1026));
+        assert_eq!(lex.word(WordId(u32::MAX)), None);
+        assert_eq!(lex.word(id).unwrap().pos, Some("l"));
+    }
+
+    #[test]
+    fn deterministic() {
+        assert_eq!(testlex::build(), testlex::build());
+    }
+
+    #[test]
+    fn header_errors() {
+        let bytes = testlex::build();
+        assert!(matches!(
+            Lexicon::parse(&bytes[..10]),
+            Err(LexiconError::Truncated { .. })
+        ));
+        let mut b = bytes.clone();
+        b[0] = b'X';
+        assert!(matches!(Lexicon::parse(&b), Err(LexiconError::BadMagic(_))));
+        let mut b = bytes.clone();
+        b[4] = 9;
+        assert!(matches!(Lexicon::parse(&b), Err(LexiconError::Version(9))));
+        let mut b = bytes.clone();
+        b[16 + 8 * sec::TRIE + 4] = 0xFF;
+        assert!(Lexicon::parse(&b).is_err());
+    }
+
+    /// Flip random bytes and truncate at every length: parse must return an error or a lexicon that segments
+    /// without panicking and still covers its input.
+    #[test]
+    fn corrupt_input_never_panics() {
+        let bytes = testlex::build();
+        let text = "研究生命起源。他说的确实在理！Thank you, 謝謝 ZHANG 123 😀 ＡＢＣ";
+        let mut out = Vec::new();
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut parsed = 0;
+        for round in 0..3000 {
+            let mut b = bytes.clone();
+            let flips = 1 + (rnd() % 4) as usize;
+            for _ in 0..flips {
+                let i = (rnd() as usize) % b.len();
+                b[i] ^= 1 << (rnd() % 8);
+            }
+            if round % 3 == 0 {
+                let cut = (rnd() as usize) % b.len();
+                b.truncate(cut);
+            }
+            if let Ok(lex) = Lexicon::parse(&b) {
+                parsed += 1;
+                out.clear();
+                lex.segment(text, &mut out).unwrap();
+                segment::assert_covers(text, &out);
+                for c in text.chars() {
+                    let _ = lex.pinyin(c);
+                }
+                for i in 0..lex.len() as u32 + 2 {
+                    let _ = lex.word(WordId(i));
+                }
+            }
+        }
+        for cut in 0..bytes.len() {
+            let _ = Lexicon::parse(&bytes[..cut]);
+        }
+        assert!(
+            parsed > 0,
+            "some single flips land in costs or sign ids and still parse"
+        );
+    }
+}
