@@ -358,9 +358,7 @@ impl LexiconBuilder {
                 .map_or(NONE16, |i| i as u16);
             match runs.last_mut() {
                 Some(r) if u - (r.0 + r.1) <= 8 => {
-                    for _ in r.0 + r.1..u {
-                        index.push(NONE16);
-                    }
+                    index.extend(std::iter::repeat_n(NONE16, (u - (r.0 + r.1)) as usize));
                     r.1 = u - r.0 + 1;
                 }
                 _ => runs.push((u, 1, index.len() as u32)),

@@ -156,7 +156,12 @@ pub struct Lexicon<'a> {
     unknown_cost: u16,
     /// Filter over traditional characters (bit `c & 4095`), so most characters skip the t2s search.
     trad_filter: [u64; 64],
+    /// For the root's children: how many have a label below `b << 6`, for each `b` in 0..=1024 (BMP buckets),
+    /// so a first character is found among a handful of siblings instead of thousands.
+    root_bucket: [u32; ROOT_BUCKETS + 1],
 }
+
+const ROOT_BUCKETS: usize = 1024;
 
 impl core::fmt::Debug for Lexicon<'_> {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -229,7 +234,7 @@ impl<'a> Lexicon<'a> {
         }
         let record = |i: usize, rec: usize| -> Result<u32, LexiconError> {
             let len = s[i].len();
-            if len % rec != 0 || len / rec > NONE32 as usize - 1 {
+            if !len.is_multiple_of(rec) || len / rec > NONE32 as usize - 1 {
                 return Err(LexiconError::SectionSize {
                     name: sec::NAMES[i],
                     len,
@@ -267,6 +272,7 @@ impl<'a> Lexicon<'a> {
             total,
             unknown_cost,
             trad_filter: [0; 64],
+            root_bucket: [0; ROOT_BUCKETS + 1],
         };
         lex.check_strings("pos", lex.pos, n_pos, |_| true)?;
         lex.check_strings("syllable", lex.syllables, n_syll, |t| {
@@ -284,6 +290,7 @@ impl<'a> Lexicon<'a> {
         lex.check_pinyin(n_syll)?;
         let mut lex = lex;
         lex.check_t2s()?;
+        lex.index_root();
         Ok(lex)
     }
 
@@ -420,6 +427,23 @@ impl<'a> Lexicon<'a> {
         Ok(())
     }
 
+    fn index_root(&mut self) {
+        let (_, fc, _) = self.node(0);
+        let end = self.child_end(0);
+        let mut b = 0usize;
+        for k in fc..end {
+            let bucket = (self.node(k).0 >> 6) as usize;
+            while b <= bucket.min(ROOT_BUCKETS) {
+                self.root_bucket[b] = k - fc;
+                b += 1;
+            }
+        }
+        while b <= ROOT_BUCKETS {
+            self.root_bucket[b] = end - fc;
+            b += 1;
+        }
+    }
+
     fn check_t2s(&mut self) -> Result<(), LexiconError> {
         let n = (self.t2s.len() / T2S_LEN) as u32;
         let mut last = 0u32;
@@ -471,16 +495,29 @@ impl<'a> Lexicon<'a> {
         let (_, mut lo, _) = self.node(i);
         let mut hi = self.child_end(i);
         let c = c as u32;
-        while lo < hi {
-            let mid = lo + (hi - lo) / 2;
-            let l = rd_u32(self.trie, mid as usize * NODE_LEN);
-            match l.cmp(&c) {
-                core::cmp::Ordering::Less => lo = mid + 1,
-                core::cmp::Ordering::Greater => hi = mid,
-                core::cmp::Ordering::Equal => return Some(mid),
+        if i == 0 {
+            let b = (c >> 6) as usize;
+            if b < ROOT_BUCKETS {
+                hi = lo.saturating_add(self.root_bucket[b + 1]).min(hi);
+                lo = lo.saturating_add(self.root_bucket[b]);
+            } else {
+                lo = lo.saturating_add(self.root_bucket[ROOT_BUCKETS]);
             }
         }
-        None
+        if lo >= hi {
+            return None;
+        }
+        // Branch-free lower bound: `base` ends on the last child whose label is <= c.
+        let (mut base, mut size) = (lo, hi - lo);
+        while size > 1 {
+            let half = size / 2;
+            let mid = base + half;
+            if rd_u32(self.trie, mid as usize * NODE_LEN) <= c {
+                base = mid;
+            }
+            size -= half;
+        }
+        (rd_u32(self.trie, base as usize * NODE_LEN) == c).then_some(base)
     }
 
     /// The entry ending at trie node `i`, if any.

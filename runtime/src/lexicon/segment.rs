@@ -86,9 +86,12 @@ pub struct Report {
     pub skipped: usize,
 }
 
-/// DP window (characters) for Han runs; runs longer than this are cut where no word spans the cut.
-const WIN: usize = 256;
-const BUF: usize = WIN + MAX_FORM_CHARS;
+/// Positions (characters + 1) of the DP window for Han runs; runs longer than the window less
+/// [`MAX_FORM_CHARS`] are cut where no word spans the cut.
+const BIG: usize = 289;
+/// Windows for the rest of a short text (fewer bytes than this, so it fits): short messages clear less stack.
+const SMALL: usize = 64;
+const MID: usize = 160;
 const INF: u32 = u32::MAX;
 const FALLBACK: u32 = u32::MAX;
 
@@ -122,19 +125,19 @@ impl<S: SegmentSink> Out<'_, S> {
     }
 }
 
-/// Scratch for one Han window, on the stack.
-struct Window {
+/// Scratch for one Han window of `N - 1` characters, on the stack.
+struct Window<const N: usize> {
     /// Byte offset (in the input) of each character, and of the end of the last one.
-    off: [u32; BUF + 1],
+    off: [u32; N],
     /// Normalised characters.
-    ch: [char; BUF],
+    ch: [char; N],
     /// Cheapest cost to reach each position.
-    best: [u32; BUF + 1],
+    best: [u32; N],
     /// For each position: where the cheapest edge into it starts, and its entry (or FALLBACK).
-    from: [u16; BUF + 1],
-    entry: [u32; BUF + 1],
+    from: [u16; N],
+    entry: [u32; N],
     /// Largest edge end over all starts before each position.
-    reach: [u16; BUF + 1],
+    reach: [u16; N],
 }
 
 #[inline]
@@ -208,7 +211,13 @@ impl<'a> Lexicon<'a> {
                         out.push(start..pos, Unit::Pause { strength, question })?;
                     }
                 }
-                Class::Han => pos = self.han_run(text, pos, &mut out, mode)?,
+                Class::Han if text.len() - pos < SMALL => {
+                    pos = self.han_run::<S, SMALL>(text, pos, &mut out, mode)?
+                }
+                Class::Han if text.len() - pos < MID => {
+                    pos = self.han_run::<S, MID>(text, pos, &mut out, mode)?
+                }
+                Class::Han => pos = self.han_run::<S, BIG>(text, pos, &mut out, mode)?,
                 Class::Letter | Class::Digit => pos = self.latin(text, pos, &mut out)?,
                 Class::Apostrophe | Class::Other => {
                     pos = self.take_while(text, pos, |cl| {
@@ -238,7 +247,7 @@ impl<'a> Lexicon<'a> {
     }
 
     /// Segment the Han run starting at `pos`; returns where it ends.
-    fn han_run<S: SegmentSink>(
+    fn han_run<S: SegmentSink, const N: usize>(
         &self,
         text: &str,
         mut pos: usize,
@@ -246,18 +255,20 @@ impl<'a> Lexicon<'a> {
         mode: Mode,
     ) -> Result<usize, Overflow> {
         let mut w = Window {
-            off: [0; BUF + 1],
-            ch: ['\0'; BUF],
-            best: [INF; BUF + 1],
-            from: [0; BUF + 1],
-            entry: [FALLBACK; BUF + 1],
-            reach: [0; BUF + 1],
+            off: [0; N],
+            ch: ['\0'; N],
+            best: [INF; N],
+            from: [0; N],
+            entry: [FALLBACK; N],
+            reach: [0; N],
         };
+        let buf = N - 1;
+        let win = buf.saturating_sub(MAX_FORM_CHARS).max(1);
         loop {
-            // Decode up to BUF Han characters.
+            // Decode up to N - 1 Han characters.
             let mut n = 0usize;
             let mut p = pos;
-            while n < BUF {
+            while n < buf {
                 let Some(c) = char_at(text, p) else { break };
                 let f = self.normalize(c);
                 if class(f) != Class::Han {
@@ -272,8 +283,8 @@ impl<'a> Lexicon<'a> {
             if n == 0 {
                 return Ok(pos);
             }
-            let run_ends = n < BUF;
-            let limit = if run_ends { n } else { WIN };
+            let run_ends = n < buf;
+            let limit = if run_ends { n } else { win };
             let cut = match mode {
                 Mode::Fmm => self.fmm_window(&w, n, limit, out)?,
                 Mode::Scored => self.scored_window(&mut w, n, limit, out)?,
@@ -300,9 +311,9 @@ impl<'a> Lexicon<'a> {
         }
     }
 
-    fn fmm_window<S: SegmentSink>(
+    fn fmm_window<S: SegmentSink, const N: usize>(
         &self,
-        w: &Window,
+        w: &Window<N>,
         n: usize,
         limit: usize,
         out: &mut Out<'_, S>,
@@ -317,9 +328,9 @@ impl<'a> Lexicon<'a> {
         Ok(i)
     }
 
-    fn scored_window<S: SegmentSink>(
+    fn scored_window<S: SegmentSink, const N: usize>(
         &self,
-        w: &mut Window,
+        w: &mut Window<N>,
         n: usize,
         limit: usize,
         out: &mut Out<'_, S>,
@@ -354,7 +365,7 @@ impl<'a> Lexicon<'a> {
                 reach = reach.max(i + 1);
             }
         }
-        // Where to stop: the whole run if it ends here, else the last position <= WIN no edge spans.
+        // Where to stop: the whole run if it ends here, else the last position <= the window no edge spans.
         let cut = if limit == n {
             n
         } else {
@@ -365,7 +376,7 @@ impl<'a> Lexicon<'a> {
                 .unwrap_or(limit)
         };
         // Back-track into a path on the stack, then emit it forwards.
-        let mut path = [0u16; BUF + 1];
+        let mut path = [0u16; N];
         let mut k = 0;
         let mut j = cut;
         while j > 0 && k < path.len() {
@@ -389,9 +400,9 @@ impl<'a> Lexicon<'a> {
     }
 
     /// Emit the Han characters `i..j` of the window as entry `e` (or, for FALLBACK, one spelled character each).
-    fn emit<S: SegmentSink>(
+    fn emit<S: SegmentSink, const N: usize>(
         &self,
-        w: &Window,
+        w: &Window<N>,
         i: usize,
         j: usize,
         e: u32,
