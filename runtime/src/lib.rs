@@ -22,3 +22,4 @@ pub mod testkit;
 
 pub use avatar::Avatar;
 pub use skeleton::{Skeleton, Transform, MAX_JOINTS};
+pub mod lexicon;
