@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use signpack::compress::{compress_clip, CompressOptions, Reduction};
+use signpack::compress::{compress_clip, CompressOptions};
 use signpack::source::read_bvh;
 
 fn main() {
@@ -65,6 +65,9 @@ fn main() {
             t.elapsed().as_secs_f64()
         );
     };
+    for drop in [0.0, 0.5, 0.75, 0.9] {
+        reference(&clips, drop, seconds, raw);
+    }
     for tol in [0.1f32, 0.5, 1.0, 2.0] {
         run(
             format!("ours, tolerance {tol} mm"),
@@ -74,4 +77,82 @@ fn main() {
             },
         );
     }
+    // The whole archive file at the default tolerance: skeleton, index, lexicon and zip directory included.
+    let dict = signpack::dictionary::Dictionary::load(&dir).expect("dictionary");
+    let options = signpack::build::BuildOptions {
+        compress: CompressOptions::default(),
+        progress: false,
+    };
+    let (bytes, report) = signpack::build::build_archive(&dict, &options).expect("build");
+    let clip_bytes: usize = report.clips.iter().map(|c| c.bytes).sum();
+    println!(
+        "whole archive at 1 mm: {} B = {:.0} B/s, {:.1}:1 against raw ({} B clips, {} B skeleton/index/lexicon/zip)",
+        bytes.len(), bytes.len() as f64 / seconds, raw as f64 / bytes.len() as f64, clip_bytes, bytes.len() - clip_bytes
+    );
+}
+
+/// The reference method: drop frames by weight Q_i, store the kept frames' channel values as f32,
+/// deflate each clip (as its zip did); rebuild dropped frames by SLERP from the unquantised keys.
+fn reference(
+    clips: &[(signrt::Skeleton, signpack::source::SourceClip)],
+    drop: f64,
+    seconds: f64,
+    raw: usize,
+) {
+    use std::io::Write;
+    let t = Instant::now();
+    let mut bytes = 0;
+    let mut errors = signpack::metric::ErrorStats::default();
+    for (s, c) in clips {
+        let kept = signpack::reduce::weight_drop(&c.rotation_dofs, drop);
+        let n = s.len();
+        let mut data = Vec::new();
+        for f in (0..c.frame_count()).filter(|&f| kept[f]) {
+            data.extend_from_slice(&(f as u16).to_le_bytes());
+            for v in &c.rotation_dofs[f] {
+                data.extend_from_slice(&(*v as f32).to_le_bytes());
+            }
+            // The root's and hips' positions move; the other joints' position channels repeat their offsets.
+            for (j, t) in c.translations[f].iter().enumerate().take(2) {
+                if c.translation_channels[j] {
+                    for x in t.to_array() {
+                        data.extend_from_slice(&(x as f32).to_le_bytes());
+                    }
+                }
+            }
+        }
+        let mut z = flate2::write::DeflateEncoder::new(Vec::new(), flate2::Compression::best());
+        z.write_all(&data).expect("deflate");
+        bytes += z.finish().expect("deflate").len();
+        let mut local = vec![signrt::Transform::IDENTITY; n * c.frame_count()];
+        for f in 0..c.frame_count() {
+            c.local_pose(f, &mut local[f * n..(f + 1) * n]);
+        }
+        let keys: Vec<usize> = (0..c.frame_count()).filter(|&f| kept[f]).collect();
+        let world = signpack::metric::source_world(s, c);
+        let e = signpack::metric::clip_errors(
+            s,
+            &world,
+            c.frame_count(),
+            |f, out: &mut [signrt::Transform]| {
+                let k = keys.partition_point(|&k| k <= f).max(1) - 1;
+                if keys[k] == f || k + 1 >= keys.len() {
+                    out[..n].copy_from_slice(&local[keys[k] * n..(keys[k] + 1) * n]);
+                } else {
+                    signpack::reduce::reconstruct(&local, n, keys[k], keys[k + 1], f, out);
+                }
+            },
+        );
+        errors.extend(&e);
+    }
+    println!(
+        "{:<28} {:>9} {:>8.0} {:>7.1} {:>9.3} {:>9.3} {:>8.1}",
+        format!("reference Q_i, drop {:.0} %", drop * 100.0),
+        bytes,
+        bytes as f64 / seconds,
+        raw as f64 / bytes as f64,
+        errors.max() * 1000.0,
+        errors.p99() * 1000.0,
+        t.elapsed().as_secs_f64()
+    );
 }

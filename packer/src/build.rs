@@ -26,6 +26,10 @@ pub enum BuildError {
     },
     #[error("{path}: {source}")]
     Compress { path: String, source: CompressError },
+    #[error(transparent)]
+    Lexicon(#[from] signrt::lexicon::BuildError),
+    #[error("{path}: not a usable avatar: {what}")]
+    Avatar { path: String, what: String },
     #[error("writing the archive: {0}")]
     Write(#[from] signrt::format::WriteError),
     #[error("{path}: {source}")]
@@ -132,6 +136,18 @@ pub fn build_archive(
     let joints = skeleton.len();
     let mut writer = ArchiveWriter::new(skeleton);
     writer.clips = records;
+    writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
+    if let Some(path) = &dict.avatar {
+        let bytes = std::fs::read(path).map_err(|source| BuildError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        signrt::Avatar::decode(&bytes).map_err(|e| BuildError::Avatar {
+            path: path.display().to_string(),
+            what: e.to_string(),
+        })?;
+        writer.avatar = Some(bytes);
+    }
     let bytes = writer.to_bytes()?;
     let report = BuildReport {
         clips: reports,

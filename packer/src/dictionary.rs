@@ -37,7 +37,23 @@ pub enum DictionaryError {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
+    /// The avatar (a `.srav` file) the archive carries, relative to this file.
+    avatar: Option<PathBuf>,
+    #[serde(default)]
+    lexicon: RawLexicon,
+    #[serde(default)]
     words: BTreeMap<String, RawEntry>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLexicon {
+    /// Function words the sign language does not sign, beyond the built-in lists.
+    #[serde(default)]
+    omit: Vec<String>,
+    /// Variant → base word.
+    #[serde(default)]
+    synonyms: BTreeMap<String, String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -67,6 +83,10 @@ pub struct Entry {
 #[derive(Clone, Debug)]
 pub struct Dictionary {
     pub entries: Vec<Entry>,
+    pub avatar: Option<PathBuf>,
+    /// Extra variant → base word mappings.
+    pub synonyms: Vec<(String, String)>,
+    pub function_words: Vec<String>,
 }
 
 impl Dictionary {
@@ -97,7 +117,12 @@ impl Dictionary {
                 }
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
-            Dictionary { entries }
+            Dictionary {
+                entries,
+                avatar: None,
+                synonyms: Vec::new(),
+                function_words: Vec::new(),
+            }
         } else {
             let text = std::fs::read_to_string(path).map_err(io)?;
             Self::parse(&text, path)?
@@ -141,7 +166,12 @@ impl Dictionary {
                 gloss,
             });
         }
-        Ok(Dictionary { entries })
+        Ok(Dictionary {
+            entries,
+            avatar: file.avatar.map(|a| base.join(a)),
+            synonyms: file.lexicon.synonyms.into_iter().collect(),
+            function_words: file.lexicon.omit,
+        })
     }
 }
 

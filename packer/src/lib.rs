@@ -8,6 +8,7 @@ pub mod compress;
 pub mod dictionary;
 pub mod export;
 pub mod import;
+pub mod lexicon_build;
 pub mod lexicon_source;
 pub mod metric;
 pub mod quantize;

@@ -12,9 +12,9 @@ pub mod export;
 pub mod format;
 pub mod mesh;
 pub mod output;
-pub mod render;
 pub mod plan;
 pub mod player;
+pub mod render;
 pub mod skeleton;
 #[cfg(feature = "write")]
 #[doc(hidden)]

@@ -25,12 +25,16 @@ fn generated(frames: usize) -> (Skeleton, SourceClip) {
     let rest = (0..n)
         .map(|i| Transform {
             rotation: Quat::IDENTITY,
-            translation: if i == 0 { Vec3::ZERO } else { Vec3::new(0.0, 0.12, 0.01) },
+            translation: if i == 0 {
+                Vec3::ZERO
+            } else {
+                Vec3::new(0.0, 0.12, 0.01)
+            },
         })
         .collect();
     let skeleton = Skeleton::new(names, parents, rest).unwrap();
-    let mut rotations = Vec::new();
-    let mut translations = Vec::new();
+    let mut rotations: Vec<Vec<DQuat>> = Vec::new();
+    let mut translations: Vec<Vec<DVec3>> = Vec::new();
     for f in 0..frames {
         let t = f as f64 / 30.0;
         rotations.push(
@@ -39,14 +43,25 @@ fn generated(frames: usize) -> (Skeleton, SourceClip) {
                     if j == 3 {
                         DQuat::from_rotation_y(std::f64::consts::PI * (0.9 + 0.2 * (t * 2.0).sin()))
                     } else {
-                        DQuat::from_euler(glam::EulerRot::ZXY, 0.6 * (t * 1.7 + j as f64).sin(), 0.3 * (t * 2.3).cos(), 0.1 * j as f64)
+                        DQuat::from_euler(
+                            glam::EulerRot::ZXY,
+                            0.6 * (t * 1.7 + j as f64).sin(),
+                            0.3 * (t * 2.3).cos(),
+                            0.1 * j as f64,
+                        )
                     }
                 })
                 .collect(),
         );
         translations.push(
             (0..n)
-                .map(|j| if j == 0 { DVec3::new(0.1 * t, 0.02 * (t * 3.0).sin(), 0.0) } else { DVec3::new(0.0, 0.12, 0.01) })
+                .map(|j| {
+                    if j == 0 {
+                        DVec3::new(0.1 * t, 0.02 * (t * 3.0).sin(), 0.0)
+                    } else {
+                        DVec3::new(0.0, 0.12, 0.01)
+                    }
+                })
                 .collect(),
         );
     }
@@ -73,16 +88,41 @@ fn generated_clips_round_trip_within_tolerance() {
     let (skeleton, clip) = generated(150);
     let world = source_world(&skeleton, &clip);
     for tol_mm in [0.1f32, 0.5, 1.0, 2.0] {
-        let options = CompressOptions { tolerance_m: tol_mm / 1000.0, ..Default::default() };
+        let options = CompressOptions {
+            tolerance_m: tol_mm / 1000.0,
+            ..Default::default()
+        };
         let out = compress_clip(&skeleton, &clip, &options).unwrap();
         // Decode independently of the compressor's own verification.
         let decoded = signrt::codec::decode_clip(&out.bytes, &skeleton).unwrap();
-        let e = clip_errors(&skeleton, &world, 150, |f, o: &mut [Transform]| decoded.sample_frame(f as f32, o));
-        assert!(e.max() <= tol_mm / 1000.0 * 1.0001, "{tol_mm} mm: max {} mm", e.max() * 1000.0);
-        assert!(e.max() > tol_mm / 1000.0 * 0.3, "{tol_mm} mm: the budget should be used, max {} mm", e.max() * 1000.0);
+        let e = clip_errors(&skeleton, &world, 150, |f, o: &mut [Transform]| {
+            decoded.sample_frame(f as f32, o)
+        });
+        assert!(
+            e.max() <= tol_mm / 1000.0 * 1.0001,
+            "{tol_mm} mm: max {} mm",
+            e.max() * 1000.0
+        );
+        assert!(
+            e.max() > tol_mm / 1000.0 * 0.3,
+            "{tol_mm} mm: the budget should be used, max {} mm",
+            e.max() * 1000.0
+        );
     }
     // Looser tolerance, fewer bytes.
-    let size = |t: f32| compress_clip(&skeleton, &clip, &CompressOptions { tolerance_m: t, ..Default::default() }).unwrap().bytes.len();
+    let size = |t: f32| {
+        compress_clip(
+            &skeleton,
+            &clip,
+            &CompressOptions {
+                tolerance_m: t,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .bytes
+        .len()
+    };
     assert!(size(0.002) < size(0.0005));
 }
 
@@ -94,15 +134,27 @@ fn static_tracks_cost_almost_nothing() {
         clip.translations[f] = clip.translations[0].clone();
     }
     let out = compress_clip(&skeleton, &clip, &CompressOptions::default()).unwrap();
-    assert!(out.bytes.len() < 120, "a still clip took {} bytes", out.bytes.len());
-    assert_eq!(out.kept_frames, 2, "only the first and last frame of a still clip are kept");
+    assert!(
+        out.bytes.len() < 120,
+        "a still clip took {} bytes",
+        out.bytes.len()
+    );
+    assert_eq!(
+        out.kept_frames, 2,
+        "only the first and last frame of a still clip are kept"
+    );
 }
 
 #[test]
 fn weight_reduction_drops_the_requested_fraction() {
     let (skeleton, mut clip) = generated(100);
-    clip.rotation_dofs = (0..100).map(|f| vec![(f as f64 * 0.2).sin() * 30.0]).collect();
-    let options = CompressOptions { reduction: Reduction::Weight { drop: 0.5 }, ..Default::default() };
+    clip.rotation_dofs = (0..100)
+        .map(|f| vec![(f as f64 * 0.2).sin() * 30.0])
+        .collect();
+    let options = CompressOptions {
+        reduction: Reduction::Weight { drop: 0.5 },
+        ..Default::default()
+    };
     let out = compress_clip(&skeleton, &clip, &options).unwrap();
     assert_eq!(out.kept_frames, 50);
 }
@@ -111,27 +163,53 @@ fn weight_reduction_drops_the_requested_fraction() {
 fn real_clips_round_trip_within_tolerance() {
     let dir = shared();
     if !dir.is_dir() {
-        eprintln!("skipped: {} not found (real motion capture lives in ../shared)", dir.display());
+        eprintln!(
+            "skipped: {} not found (real motion capture lives in ../shared)",
+            dir.display()
+        );
         return;
     }
     let mut dict = Dictionary::load(&dir).unwrap();
     assert_eq!(dict.entries.len(), 40);
     dict.entries.truncate(6);
-    let (bytes, report) = build_archive(&dict, &BuildOptions { compress: CompressOptions::default(), progress: false }).unwrap();
+    let (bytes, report) = build_archive(
+        &dict,
+        &BuildOptions {
+            compress: CompressOptions::default(),
+            progress: false,
+        },
+    )
+    .unwrap();
     let archive = Archive::open(&bytes).unwrap();
     assert_eq!(archive.clips().len(), 6);
     for (i, entry) in dict.entries.iter().enumerate() {
         let (_, source) = signpack::source::read_bvh(&entry.bvh).unwrap();
-        let clip = archive.decode_clip(archive.find_clip(&entry.gloss).unwrap()).unwrap();
+        let clip = archive
+            .decode_clip(archive.find_clip(&entry.gloss).unwrap())
+            .unwrap();
         assert_eq!(clip.frame_count() as usize, source.frame_count());
         let world = source_world(archive.skeleton(), &source);
-        let e = clip_errors(archive.skeleton(), &world, source.frame_count(), |f, o: &mut [Transform]| clip.sample_frame(f as f32, o));
-        assert!(e.max() <= 0.001 * 1.0001, "{}: max {} mm", entry.gloss, e.max() * 1000.0);
+        let e = clip_errors(
+            archive.skeleton(),
+            &world,
+            source.frame_count(),
+            |f, o: &mut [Transform]| clip.sample_frame(f as f32, o),
+        );
+        assert!(
+            e.max() <= 0.001 * 1.0001,
+            "{}: max {} mm",
+            entry.gloss,
+            e.max() * 1000.0
+        );
         assert!((report.clips[i].max_error_m - e.max()).abs() < 1e-6);
     }
     // The target, checked on this subset: under 1,100 B per second of motion.
     let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
-    assert!((bytes.len() as f64 / seconds) < 1100.0, "{} B/s", bytes.len() as f64 / seconds);
+    assert!(
+        (bytes.len() as f64 / seconds) < 1100.0,
+        "{} B/s",
+        bytes.len() as f64 / seconds
+    );
 }
 
 #[test]
@@ -141,17 +219,45 @@ fn a_failed_build_leaves_no_archive() {
     std::fs::write(dir.join("good.bvh"), GOOD).unwrap();
     std::fs::write(dir.join("bad.bvh"), &GOOD[..GOOD.len() - 20]).unwrap();
     let out = dir.join("out.sign");
-    let err = build(&dir, &out, &BuildOptions { compress: CompressOptions::default(), progress: false }).unwrap_err();
+    let err = build(
+        &dir,
+        &out,
+        &BuildOptions {
+            compress: CompressOptions::default(),
+            progress: false,
+        },
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("bad.bvh"), "{err}");
     assert!(!out.exists());
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2, "no temporary file left behind");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        2,
+        "no temporary file left behind"
+    );
     // A differing skeleton names the file and the joint.
     std::fs::write(dir.join("bad.bvh"), GOOD.replace("JOINT b", "JOINT c")).unwrap();
-    let err = build(&dir, &out, &BuildOptions { compress: CompressOptions::default(), progress: false }).unwrap_err();
+    let err = build(
+        &dir,
+        &out,
+        &BuildOptions {
+            compress: CompressOptions::default(),
+            progress: false,
+        },
+    )
+    .unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains("good.bvh") && msg.contains("\"b\""), "{msg}");
     std::fs::remove_file(dir.join("bad.bvh")).unwrap();
-    build(&dir, &out, &BuildOptions { compress: CompressOptions::default(), progress: false }).unwrap();
+    build(
+        &dir,
+        &out,
+        &BuildOptions {
+            compress: CompressOptions::default(),
+            progress: false,
+        },
+    )
+    .unwrap();
     assert!(Archive::open(&std::fs::read(&out).unwrap()).is_ok());
     std::fs::remove_dir_all(&dir).unwrap();
 }
