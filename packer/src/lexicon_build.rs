@@ -75,7 +75,11 @@ pub fn build_lexicon(dict: &Dictionary) -> Result<Vec<u8>, signrt::lexicon::Buil
             b.function_word(&f, n);
         }
     }
-    add_pinyin(&mut b);
-    add_traditional(&mut b);
+    // Spelling Chinese needs each character's pinyin; a dictionary without Chinese words spells
+    // Latin letters only and need not carry the tables (tens of kilobytes).
+    if needs_jieba {
+        add_pinyin(&mut b);
+        add_traditional(&mut b);
+    }
     b.build()
 }

@@ -203,12 +203,14 @@ fn real_clips_round_trip_within_tolerance() {
         );
         assert!((report.clips[i].max_error_m - e.max()).abs() < 1e-6);
     }
-    // The target, checked on this subset: under 1,100 B per second of motion.
+    // The target, checked on the clip data of this subset (the whole-archive figure over
+    // all 40 clips is the compression bench's): under 1,100 B per second of motion.
     let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
+    let clip_bytes: usize = report.clips.iter().map(|c| c.bytes).sum();
     assert!(
-        (bytes.len() as f64 / seconds) < 1100.0,
+        (clip_bytes as f64 / seconds) < 1100.0,
         "{} B/s",
-        bytes.len() as f64 / seconds
+        clip_bytes as f64 / seconds
     );
 }
 
