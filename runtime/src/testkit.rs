@@ -178,6 +178,13 @@ impl TestClip {
 
 /// Archive bytes holding `clips` on `skeleton`.
 pub fn archive(skeleton: &Skeleton, clips: &[TestClip]) -> Vec<u8> {
+    archive_writer(skeleton, clips)
+        .to_bytes()
+        .expect("test archive")
+}
+
+/// A writer holding `clips` on `skeleton` (add a lexicon or avatar before writing).
+pub fn archive_writer(skeleton: &Skeleton, clips: &[TestClip]) -> ArchiveWriter {
     let mut w = ArchiveWriter::new(skeleton.clone());
     for c in clips {
         let count = c.frames.len() as u16;
@@ -189,12 +196,11 @@ pub fn archive(skeleton: &Skeleton, clips: &[TestClip]) -> Vec<u8> {
             data: encode_arm_clip(skeleton, c.frame_time, &c.frames),
         });
     }
-    w.to_bytes().expect("test archive")
+    w
 }
 
-/// A small vocabulary: four slow signs in different places, two fingerspelling letters near each
-/// other, used by the tests and the benchmark.
-pub fn demo_archive() -> (Skeleton, Vec<u8>) {
+/// The clips of [`demo_archive`].
+pub fn demo_clips() -> (Skeleton, Vec<TestClip>) {
     let s = skeleton();
     let f = |ul: f32, ll: f32, ur: f32, lr: f32| ArmFrame {
         upper_l: ul,
@@ -221,6 +227,53 @@ pub fn demo_archive() -> (Skeleton, Vec<u8>) {
     ];
     // A trimmed sign: lead-in and lead-out frames outside the useful span.
     clips[3].span = Some((5, 34));
+    (s, clips)
+}
+
+/// A small vocabulary: four slow signs in different places, two fingerspelling letters near each
+/// other, used by the tests and the benchmark.
+pub fn demo_archive() -> (Skeleton, Vec<u8>) {
+    let (s, clips) = demo_clips();
     let bytes = archive(&s, &clips);
+    (s, bytes)
+}
+
+/// A lexicon for [`demo_archive`]'s clips: 大家 0, 好 1, 我 2, 学习 3, letters A 4 and B 5; the
+/// synonym 棒 (signed as 好), the function words 的 and 了, pinyin for a few characters (张 zhang,
+/// 三 san, 李 li, 小 xiao, 学 xue, 习 xi), the traditional 學 → 学, and 坏 whose sign id (99)
+/// is not a clip of the demo archive.
+pub fn demo_lexicon() -> crate::lexicon::LexiconBuilder {
+    use crate::lexicon::Letter;
+    let mut b = crate::lexicon::LexiconBuilder::new();
+    b.word("大家", 0, 20_000, Some("r"))
+        .word("好", 1, 90_000, Some("a"))
+        .word("我", 2, 300_000, Some("r"))
+        .word("学习", 3, 40_000, Some("v"))
+        .word("hello", 1, 1_000, Some("l"))
+        .word("坏", 99, 5_000, Some("a"))
+        .synonym("棒", "好", None)
+        .function_word("的", 300_000)
+        .function_word("了", 800_000);
+    for (c, py) in [
+        ('张', "zhang"),
+        ('三', "san"),
+        ('李', "li"),
+        ('小', "xiao"),
+        ('学', "xue"),
+        ('习', "xi"),
+    ] {
+        b.pinyin(c, py);
+    }
+    b.traditional('學', '学');
+    b.letter(Letter::A, 4).letter(Letter::B, 5);
+    b
+}
+
+/// [`demo_archive`] with [`demo_lexicon`] in it: what `signrt` reads as a dictionary.
+pub fn demo_archive_with_lexicon() -> (Skeleton, Vec<u8>) {
+    let (s, clips) = demo_clips();
+    let mut w = archive_writer(&s, &clips);
+    w.lexicon = Some(demo_lexicon().build().expect("demo lexicon"));
+    let bytes = w.to_bytes().expect("demo archive");
     (s, bytes)
 }

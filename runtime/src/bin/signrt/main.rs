@@ -1,0 +1,309 @@
+//! `signrt`: offline sign-language synthesis from the command line.
+//!
+//! - `signrt plan "TEXT"` prints the timeline (or, with no TEXT, plans each line of stdin);
+//!   `--json` writes one JSON object per message.
+//! - `signrt export "TEXT" -o OUT.bvh` writes the composed sentence as BVH.
+//! - `signrt play`, `signrt bench`: see their modules.
+//!
+//! The dictionary is the archive given with `--dict`, else the one built into the binary.
+//! Errors are one line on stderr and exit code 1.
+
+mod bench;
+mod play;
+
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use signrt::export::export_plan_bvh;
+use signrt::format::Archive;
+use signrt::lexicon::Lexicon;
+use signrt::plan::{ItemKind, PlanOptions};
+use signrt::player::Player;
+use signrt::text::{plan_text, TextPlan};
+
+/// The dictionary compiled into the binary.
+static DEFAULT_DICT: &[u8] = include_bytes!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../assets/default.sign"
+));
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "signrt",
+    version,
+    about = "Offline sign-language synthesis: text → sign plan → poses → avatar"
+)]
+struct Cli {
+    /// Dictionary archive (.sign) to use instead of the built-in one.
+    #[arg(long, global = true, value_name = "ARCHIVE")]
+    dict: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Segment and plan text; print the timeline of signs, letters, pauses and transitions.
+    Plan(PlanArgs),
+    /// Plan text and write the composed motion as BVH.
+    Export(ExportArgs),
+    /// Play text on the avatar.
+    Play(play::PlayArgs),
+    /// Benchmark the runtime.
+    Bench(bench::BenchArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct PlanArgs {
+    /// The message. Without it, each line of stdin is planned as one message.
+    text: Option<String>,
+    /// Signing speed, clamped to 0.5..=2 (transitions and pauses scale by 1/S, signs by 1/√S).
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    speed: f32,
+    /// One JSON object per message: {"text", "items": [{"kind", "gloss", "src", "start_s",
+    /// "dur_s"}], "duration_s"}; the items' "src" concatenate to "text".
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args, Debug)]
+struct ExportArgs {
+    /// The message.
+    text: String,
+    /// Output BVH file.
+    #[arg(short, long, value_name = "OUT.bvh")]
+    output: PathBuf,
+    /// Frames per second of the BVH motion.
+    #[arg(long, default_value_t = 30.0, value_name = "N")]
+    fps: f32,
+    /// Signing speed, clamped to 0.5..=2.
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    speed: f32,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 1 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("signrt: {}", e.replace('\n', " "));
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let owned;
+    let (dict, name): (&[u8], String) = match &cli.dict {
+        Some(path) => {
+            owned = std::fs::read(path)
+                .map_err(|e| format!("cannot read dictionary {}: {e}", path.display()))?;
+            (&owned, path.display().to_string())
+        }
+        None => (DEFAULT_DICT, "built-in dictionary".to_string()),
+    };
+    match cli.command {
+        Command::Plan(args) => cmd_plan(args, dict, &name),
+        Command::Export(args) => cmd_export(args, dict, &name),
+        Command::Play(args) => play::run(args, dict),
+        Command::Bench(args) => bench::run(args, dict),
+    }
+}
+
+fn with_dict<R>(
+    dict: &[u8],
+    name: &str,
+    f: impl FnOnce(&Archive, &Lexicon, &mut Player) -> Result<R, String>,
+) -> Result<R, String> {
+    let archive = Archive::open(dict).map_err(|e| format!("{name}: not a sign archive: {e}"))?;
+    let lex_bytes = archive
+        .lexicon_bytes()
+        .ok_or_else(|| format!("{name}: the archive has no lexicon entry"))?;
+    let lexicon =
+        Lexicon::parse(lex_bytes).map_err(|e| format!("{name}: bad lexicon entry: {e}"))?;
+    let mut player = Player::new(&archive, None).map_err(|e| format!("{name}: {e}"))?;
+    f(&archive, &lexicon, &mut player)
+}
+
+fn options(speed: f32) -> Result<PlanOptions, String> {
+    if !speed.is_finite() {
+        return Err(format!("--speed {speed} is not a finite number"));
+    }
+    Ok(PlanOptions {
+        speed,
+        ..PlanOptions::default()
+    })
+}
+
+fn cmd_plan(args: PlanArgs, dict: &[u8], name: &str) -> Result<(), String> {
+    let opts = options(args.speed)?;
+    with_dict(dict, name, |archive, lexicon, player| {
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        let mut one = |text: &str, out: &mut dyn Write| -> Result<(), String> {
+            let tp = plan_text(player, lexicon, archive, text, &opts)
+                .map_err(|e| format!("planning {text:?}: {e}"))?;
+            let s = if args.json {
+                json_line(text, &tp)
+            } else {
+                table(text, &tp)
+            };
+            out.write_all(s.as_bytes())
+                .and_then(|_| out.flush())
+                .map_err(|e| format!("writing output: {e}"))
+        };
+        match &args.text {
+            Some(text) => one(text, &mut out),
+            None => {
+                let stdin = std::io::stdin();
+                for (n, line) in stdin.lock().lines().enumerate() {
+                    let line = line.map_err(|e| format!("reading stdin line {}: {e}", n + 1))?;
+                    let line = line.strip_suffix('\r').unwrap_or(&line);
+                    one(line, &mut out)?;
+                }
+                Ok(())
+            }
+        }
+    })
+}
+
+fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
+        return Err(format!("--fps {} must be in (0, 1000]", args.fps));
+    }
+    let opts = options(args.speed)?;
+    let bvh = with_dict(dict, name, |archive, lexicon, player| {
+        let tp = plan_text(player, lexicon, archive, &args.text, &opts)
+            .map_err(|e| format!("planning {:?}: {e}", args.text))?;
+        export_plan_bvh(player, &tp.plan, args.fps).map_err(|e| format!("{name}: {e}"))
+    })?;
+    std::fs::write(&args.output, bvh)
+        .map_err(|e| format!("cannot write {}: {e}", args.output.display()))
+}
+
+fn kind_name(kind: ItemKind) -> &'static str {
+    match kind {
+        ItemKind::Sign => "sign",
+        ItemKind::Synonym => "synonym",
+        ItemKind::Spell => "spell",
+        ItemKind::Omit => "omit",
+        ItemKind::Pause => "pause",
+        ItemKind::Skip => "skip",
+        ItemKind::Transition => "transition",
+    }
+}
+
+/// The gloss as shown: a fingerspelled item names its letter too (`ZH-A-NG [A]`).
+fn shown_gloss(tp: &TextPlan, i: usize) -> String {
+    match tp.letters[i] {
+        Some(l) => format!("{} [{}]", tp.glosses[i], l.name()),
+        None => tp.glosses[i].clone(),
+    }
+}
+
+fn table(text: &str, tp: &TextPlan) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "{text}");
+    let _ = writeln!(
+        s,
+        "{:>8} {:>7}  {:<10}  {:<16}  src",
+        "start_s", "dur_s", "kind", "gloss"
+    );
+    for (i, it) in tp.plan.items.iter().enumerate() {
+        let src = text.get(it.src.clone()).unwrap_or("");
+        let _ = writeln!(
+            s,
+            "{:>8.3} {:>7.3}  {:<10}  {:<16}  {}",
+            it.start,
+            it.dur,
+            kind_name(it.kind),
+            shown_gloss(tp, i),
+            json_string(src)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "duration {:.3} s, {} items{}",
+        tp.plan.duration,
+        tp.plan.items.len(),
+        if tp.plan.truncated {
+            " (truncated)"
+        } else {
+            ""
+        }
+    );
+    s.push('\n');
+    s
+}
+
+/// One message as a line of JSON.
+fn json_line(text: &str, tp: &TextPlan) -> String {
+    let mut s = String::from("{\"text\":");
+    s += &json_string(text);
+    s += ",\"items\":[";
+    for (i, it) in tp.plan.items.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        s += &format!(
+            "{{\"kind\":\"{}\",\"gloss\":{},",
+            kind_name(it.kind),
+            json_string(&tp.glosses[i])
+        );
+        if let Some(l) = tp.letters[i] {
+            s += &format!("\"letter\":{},", json_string(l.name()));
+        }
+        s += &format!(
+            "\"src\":{},\"start_s\":{},\"dur_s\":{}}}",
+            json_string(text.get(it.src.clone()).unwrap_or("")),
+            json_number(it.start),
+            json_number(it.dur)
+        );
+    }
+    s += &format!("],\"duration_s\":{}", json_number(tp.plan.duration));
+    if tp.plan.truncated {
+        s += ",\"truncated\":true";
+    }
+    s += "}\n";
+    s
+}
+
+fn json_number(x: f32) -> String {
+    if x.is_finite() {
+        // Display of a float is the shortest round-trip decimal, never with an exponent.
+        format!("{x}")
+    } else {
+        "null".into()
+    }
+}
+
+/// `s` as a JSON string literal.
+fn json_string(s: &str) -> String {
+    let mut o = String::with_capacity(s.len() + 2);
+    o.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            '\n' => o.push_str("\\n"),
+            '\r' => o.push_str("\\r"),
+            '\t' => o.push_str("\\t"),
+            c if (c as u32) < 0x20 || c == '\u{2028}' || c == '\u{2029}' => {
+                o.push_str(&format!("\\u{:04x}", c as u32))
+            }
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}

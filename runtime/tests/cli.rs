@@ -1,0 +1,291 @@
+//! Runs the built `signrt` binary: `plan --json` over stdin, `export` to BVH, and errors.
+//! The dictionary is the testkit's demo archive with lexicon, written to a temporary file, so
+//! the tests do not depend on what `assets/default.sign` holds.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+const BIN: &str = env!("CARGO_BIN_EXE_signrt");
+
+/// A scratch directory for this test process.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("signrt-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn demo_dict(dir: &std::path::Path) -> PathBuf {
+    let p = dir.join("demo.sign");
+    std::fs::write(&p, signrt::testkit::demo_archive_with_lexicon().1).unwrap();
+    p
+}
+
+/// The value of `"key":` in a flat JSON fragment: a string (unescaped) or a number.
+fn strings_of(json: &str, key: &str) -> Vec<String> {
+    let pat = format!("\"{key}\":");
+    let mut out = Vec::new();
+    let mut rest = json;
+    while let Some(i) = rest.find(&pat) {
+        rest = &rest[i + pat.len()..];
+        if let Some(body) = rest.strip_prefix('"') {
+            let mut s = String::new();
+            let mut chars = body.char_indices();
+            while let Some((_, c)) = chars.next() {
+                match c {
+                    '"' => break,
+                    '\\' => match chars.next().unwrap().1 {
+                        'n' => s.push('\n'),
+                        't' => s.push('\t'),
+                        'r' => s.push('\r'),
+                        'u' => {
+                            let hex: String = (0..4).map(|_| chars.next().unwrap().1).collect();
+                            s.push(char::from_u32(u32::from_str_radix(&hex, 16).unwrap()).unwrap());
+                        }
+                        c => s.push(c),
+                    },
+                    c => s.push(c),
+                }
+            }
+            out.push(s);
+        } else {
+            let end = rest.find([',', '}', ']']).unwrap_or(rest.len());
+            out.push(rest[..end].to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn plan_json_over_stdin_one_object_per_line() {
+    let dir = scratch("plan");
+    let dict = demo_dict(&dir);
+    let lines = [
+        "大家好，我学习。",
+        "",
+        "hello \"AB\" 张三\t😀",
+        "坏了吗？ 123",
+    ];
+    let mut child = Command::new(BIN)
+        .args(["plan", "--json", "--dict"])
+        .arg(&dict)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(lines.join("\n").as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let objects: Vec<&str> = stdout.lines().collect();
+    assert_eq!(objects.len(), lines.len(), "{stdout}");
+    for (line, obj) in lines.iter().zip(&objects) {
+        assert!(obj.starts_with("{\"text\":") && obj.ends_with('}'), "{obj}");
+        let (head, items) = obj.split_once(",\"items\":").unwrap();
+        assert_eq!(strings_of(head, "text"), [line.to_string()]);
+        let srcs = strings_of(items, "src");
+        assert_eq!(srcs.concat(), *line, "{obj}");
+        let kinds = strings_of(items, "kind");
+        assert_eq!(kinds.len(), srcs.len());
+        for k in &kinds {
+            assert!(
+                [
+                    "sign",
+                    "synonym",
+                    "spell",
+                    "omit",
+                    "pause",
+                    "skip",
+                    "transition"
+                ]
+                .contains(&k.as_str()),
+                "{k}"
+            );
+        }
+        let dur: f64 = strings_of(items, "duration_s")[0].parse().unwrap();
+        let ends: Vec<f64> = strings_of(items, "start_s")
+            .iter()
+            .zip(strings_of(items, "dur_s"))
+            .map(|(s, d)| s.parse::<f64>().unwrap() + d.parse::<f64>().unwrap())
+            .collect();
+        if let Some(last) = ends.last() {
+            assert!((last - dur).abs() < 1e-4, "{obj}");
+        }
+    }
+    assert!(objects[0].contains("\"kind\":\"sign\",\"gloss\":\"大家\""));
+    assert!(objects[0].contains("\"kind\":\"transition\""));
+    assert!(objects[2].contains("\"gloss\":\"ZH-A-NG\""));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn plan_table_for_one_message() {
+    let dir = scratch("table");
+    let dict = demo_dict(&dir);
+    let out = Command::new(BIN)
+        .args(["plan", "大家好", "--speed", "2", "--dict"])
+        .arg(&dict)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert!(s.contains("sign") && s.contains("transition") && s.contains("duration"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Frame count and frame time from a BVH's MOTION header, and the number of motion lines.
+fn bvh_frames(bvh: &str) -> (usize, f64, usize) {
+    let motion = bvh.split_once("MOTION\n").unwrap().1;
+    let mut lines = motion.lines();
+    let frames = lines
+        .next()
+        .unwrap()
+        .strip_prefix("Frames: ")
+        .unwrap()
+        .parse()
+        .unwrap();
+    let ft = lines
+        .next()
+        .unwrap()
+        .strip_prefix("Frame Time: ")
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    (frames, ft, lines.filter(|l| !l.trim().is_empty()).count())
+}
+
+fn plan_duration(dict: &std::path::Path, text: &str) -> f64 {
+    let out = Command::new(BIN)
+        .args(["plan", "--json", text, "--dict"])
+        .arg(dict)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let s = String::from_utf8(out.stdout).unwrap();
+    strings_of(&s, "duration_s")[0].parse().unwrap()
+}
+
+#[test]
+fn export_writes_bvh_with_the_plan_frame_count() {
+    let dir = scratch("export");
+    let dict = demo_dict(&dir);
+    let text = "大家好，我学习AB。";
+    let dur = plan_duration(&dict, text);
+    assert!(dur > 1.0);
+    for fps in [30u32, 24] {
+        let bvh = dir.join(format!("out{fps}.bvh"));
+        let out = Command::new(BIN)
+            .args(["export", text, "--fps", &fps.to_string(), "-o"])
+            .arg(&bvh)
+            .arg("--dict")
+            .arg(&dict)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let s = std::fs::read_to_string(&bvh).unwrap();
+        assert!(s.starts_with("HIERARCHY"));
+        let (frames, ft, rows) = bvh_frames(&s);
+        // `duration_s` is printed as the shortest f32; floor(duration · fps) + 1 frames.
+        let expected = (dur * fps as f64 + 1e-6).floor() as usize + 1;
+        assert_eq!(frames, expected);
+        assert_eq!(rows, frames);
+        assert!((ft - 1.0 / fps as f64).abs() < 1e-7);
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let out = Command::new(BIN).args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{args:?}");
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains(needle), "{err:?} lacks {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_dictionaries_fail_with_one_line() {
+    let dir = scratch("errors");
+    let missing = dir.join("no-such-dict.sign");
+    let missing = missing.to_str().unwrap();
+    fails_with(&["plan", "大家", "--dict", missing], "no-such-dict.sign");
+    fails_with(
+        &["export", "大家", "-o", "/dev/null", "--dict", missing],
+        "no-such-dict.sign",
+    );
+
+    let corrupt = dir.join("corrupt.sign");
+    std::fs::write(&corrupt, b"PK\x03\x04 this is not an archive").unwrap();
+    fails_with(
+        &["plan", "大家", "--dict", corrupt.to_str().unwrap()],
+        "corrupt.sign",
+    );
+
+    let (_, no_lex) = signrt::testkit::demo_archive();
+    let no_lex_path = dir.join("nolex.sign");
+    std::fs::write(&no_lex_path, no_lex).unwrap();
+    fails_with(
+        &["plan", "大家", "--dict", no_lex_path.to_str().unwrap()],
+        "no lexicon",
+    );
+
+    let dict = demo_dict(&dir);
+    let d = dict.to_str().unwrap();
+    fails_with(&["plan", "大家", "--speed", "NaN", "--dict", d], "speed");
+    fails_with(
+        &[
+            "export",
+            "大家",
+            "--fps",
+            "0",
+            "-o",
+            "/dev/null",
+            "--dict",
+            d,
+        ],
+        "fps",
+    );
+    let unwritable = dir.join("no-dir").join("x.bvh");
+    fails_with(
+        &[
+            "export",
+            "大家",
+            "-o",
+            unwritable.to_str().unwrap(),
+            "--dict",
+            d,
+        ],
+        "x.bvh",
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn help_explains_each_subcommand() {
+    for (sub, needle) in [
+        ("plan", "--json"),
+        ("export", "--fps"),
+        ("play", "Usage"),
+        ("bench", "Usage"),
+    ] {
+        let out = Command::new(BIN).args([sub, "--help"]).output().unwrap();
+        assert!(out.status.success());
+        let s = String::from_utf8(out.stdout).unwrap();
+        assert!(s.contains(needle) && s.contains("--dict"), "{sub}: {s}");
+    }
+}
