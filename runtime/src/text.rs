@@ -402,6 +402,20 @@ mod tests {
     }
 
     #[test]
+    fn truncated_plans_keep_the_invariant() {
+        with_plan(|lex, archive, player| {
+            let text = "大家好，张AB 😀".repeat(600);
+            let tp = plan_text(player, lex, archive, &text, &PlanOptions::default()).unwrap();
+            assert!(tp.plan.truncated);
+            assert_eq!(concat(&text, &tp.plan), text);
+            assert_eq!(tp.glosses.len(), tp.plan.items.len());
+            let last = tp.plan.items.last().unwrap();
+            assert_eq!(last.kind, ItemKind::Skip);
+            assert_eq!(tp.glosses.last().unwrap(), text[last.src.clone()].trim());
+        });
+    }
+
+    #[test]
     fn spaces_fold_into_neighbours() {
         with_plan(|lex, archive, _| {
             let mut inputs = Vec::new();

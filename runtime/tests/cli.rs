@@ -209,6 +209,21 @@ fn export_writes_bvh_with_the_plan_frame_count() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[test]
+fn default_dictionary_plans_without_dict() {
+    let out = Command::new(BIN)
+        .args(["plan", "--json", "你好，世界。"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(strings_of(&s, "src").concat(), "你好，世界。");
+}
+
 fn fails_with(args: &[&str], needle: &str) {
     let out = Command::new(BIN).args(args).output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{args:?}");

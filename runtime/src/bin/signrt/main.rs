@@ -223,11 +223,11 @@ fn table(text: &str, tp: &TextPlan) -> String {
         let src = text.get(it.src.clone()).unwrap_or("");
         let _ = writeln!(
             s,
-            "{:>8.3} {:>7.3}  {:<10}  {:<16}  {}",
+            "{:>8.3} {:>7.3}  {:<10}  {}  {}",
             it.start,
             it.dur,
             kind_name(it.kind),
-            shown_gloss(tp, i),
+            pad(&shown_gloss(tp, i), 16),
             json_string(src)
         );
     }
@@ -244,6 +244,31 @@ fn table(text: &str, tp: &TextPlan) -> String {
     );
     s.push('\n');
     s
+}
+
+/// `s` padded with spaces to `width` terminal columns (wide CJK characters and emoji take two).
+fn pad(s: &str, width: usize) -> String {
+    let cols: usize = s
+        .chars()
+        .map(|c| {
+            let u = c as u32;
+            let wide = (0x1100..=0x115f).contains(&u)
+                || (0x2e80..=0xa4cf).contains(&u)
+                || (0xac00..=0xd7a3).contains(&u)
+                || (0xf900..=0xfaff).contains(&u)
+                || (0xfe30..=0xfe4f).contains(&u)
+                || (0xff00..=0xff60).contains(&u)
+                || (0xffe0..=0xffe6).contains(&u)
+                || (0x1f300..=0x1faff).contains(&u)
+                || (0x20000..=0x3fffd).contains(&u);
+            if wide {
+                2
+            } else {
+                1
+            }
+        })
+        .sum();
+    format!("{s}{}", " ".repeat(width.saturating_sub(cols)))
 }
 
 /// One message as a line of JSON.
