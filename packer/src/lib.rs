@@ -7,6 +7,7 @@ pub mod build;
 pub mod compress;
 pub mod dictionary;
 pub mod export;
+pub mod generate;
 pub mod import;
 pub mod metric;
 pub mod quantize;

@@ -1,0 +1,260 @@
+//! Sign motion generated from HamNoSys-like descriptions on the avatar rig.
+//!
+//! [`description`] parses a sign (handshape, location, palm, finger direction, movement, timing);
+//! [`handshape`] bends the fingers from a data table; [`ik`] places the wrist by FABRIK with a
+//! pole vector and an elbow limit; [`motion`] strings rest → transition → hold → movement → hold →
+//! rest into a [`crate::source::SourceClip`] the packer compresses like any captured clip.
+
+pub mod handshape;
+
+use glam::{DQuat, DVec3};
+use signrt::Skeleton;
+
+pub use handshape::{Handshape, HandshapeLibrary};
+
+#[derive(Debug, thiserror::Error)]
+pub enum GenerateError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Toml { path: String, message: String },
+    #[error("sign {sign:?}: {what}")]
+    Sign { sign: String, what: String },
+    #[error("handshape {0:?} is not in the handshape library")]
+    UnknownHandshape(String),
+    #[error(
+        "skeleton lacks joint {0:?} (the generator needs the MakeHuman/MPFB2 arm and finger names)"
+    )]
+    MissingJoint(String),
+}
+
+/// Which arm: `Right` is the dominant hand (`*_r` bones, on −X).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Left,
+    Right,
+}
+
+impl Side {
+    /// +1 on the left (+X), −1 on the right.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+    fn suffix(self) -> &'static str {
+        match self {
+            Side::Left => "_l",
+            Side::Right => "_r",
+        }
+    }
+}
+
+/// Finger order everywhere: thumb, index, middle, ring, pinky.
+pub const FINGERS: [&str; 5] = ["thumb", "index", "middle", "ring", "pinky"];
+
+/// One arm's joints and the hand frame measured on the rest pose.
+#[derive(Clone, Debug)]
+pub struct Arm {
+    pub clavicle: usize,
+    pub upperarm: usize,
+    pub lowerarm: usize,
+    pub hand: usize,
+    /// `[finger][phalanx]`, proximal first.
+    pub fingers: [[usize; 3]; 5],
+    /// Length of each distal phalanx (the rig has no tip joints): estimated from the middle one.
+    pub tip_length: [f64; 5],
+    /// In the hand's local frame: toward the fingers (wrist → middle knuckle).
+    pub finger_dir_local: DVec3,
+    /// In the hand's local frame: out of the palm.
+    pub palm_normal_local: DVec3,
+    /// In the hand's local frame: the palm centre.
+    pub palm_centre_local: DVec3,
+}
+
+/// The skeleton in f64, with the joints the generator drives.
+#[derive(Clone, Debug)]
+pub struct Rig {
+    pub parents: Vec<Option<usize>>,
+    pub rest_rotation: Vec<DQuat>,
+    pub rest_translation: Vec<DVec3>,
+    pub spine: Vec<usize>,
+    pub neck: usize,
+    pub head: usize,
+    /// `[Left, Right]`.
+    pub arms: [Arm; 2],
+}
+
+/// World transforms as (rotation, translation).
+pub type World = Vec<(DQuat, DVec3)>;
+
+impl Rig {
+    pub fn new(skeleton: &Skeleton) -> Result<Rig, GenerateError> {
+        let find = |name: &str| {
+            skeleton
+                .find(name)
+                .ok_or_else(|| GenerateError::MissingJoint(name.to_string()))
+        };
+        let n = skeleton.len();
+        let parents = (0..n).map(|j| skeleton.parent(j)).collect();
+        let rest_rotation = skeleton
+            .rest()
+            .iter()
+            .map(|t| {
+                let r = t.rotation;
+                DQuat::from_xyzw(r.x as f64, r.y as f64, r.z as f64, r.w as f64).normalize()
+            })
+            .collect();
+        let rest_translation = skeleton
+            .rest()
+            .iter()
+            .map(|t| t.translation.as_dvec3())
+            .collect();
+        let spine = vec![find("spine_01")?, find("spine_02")?, find("spine_03")?];
+        let neck = find("neck_01")?;
+        let head = find("head")?;
+        let mut rig = Rig {
+            parents,
+            rest_rotation,
+            rest_translation,
+            spine,
+            neck,
+            head,
+            arms: [Self::placeholder_arm(), Self::placeholder_arm()],
+        };
+        for side in [Side::Left, Side::Right] {
+            let s = side.suffix();
+            let mut fingers = [[0usize; 3]; 5];
+            for (f, name) in FINGERS.iter().enumerate() {
+                for (k, slot) in fingers[f].iter_mut().enumerate() {
+                    *slot = find(&format!("{name}_0{}{s}", k + 1))?;
+                }
+            }
+            let mut tip_length = [0.0; 5];
+            for f in 0..5 {
+                tip_length[f] = 0.85 * rig.rest_translation[fingers[f][2]].length();
+            }
+            let arm = Arm {
+                clavicle: find(&format!("clavicle{s}"))?,
+                upperarm: find(&format!("upperarm{s}"))?,
+                lowerarm: find(&format!("lowerarm{s}"))?,
+                hand: find(&format!("hand{s}"))?,
+                fingers,
+                tip_length,
+                finger_dir_local: DVec3::Y,
+                palm_normal_local: DVec3::Z,
+                palm_centre_local: DVec3::ZERO,
+            };
+            rig.arms[side as usize] = arm;
+            rig.measure_hand(side);
+        }
+        Ok(rig)
+    }
+
+    fn placeholder_arm() -> Arm {
+        Arm {
+            clavicle: 0,
+            upperarm: 0,
+            lowerarm: 0,
+            hand: 0,
+            fingers: [[0; 3]; 5],
+            tip_length: [0.0; 5],
+            finger_dir_local: DVec3::Y,
+            palm_normal_local: DVec3::Z,
+            palm_centre_local: DVec3::ZERO,
+        }
+    }
+
+    /// The hand frame from the rest pose: finger direction wrist → middle knuckle, palm normal
+    /// perpendicular to it and to the knuckle line, signed toward the side the rest fingers curl.
+    fn measure_hand(&mut self, side: Side) {
+        let world = self.fk(&self.rest_rotation.clone());
+        let arm = &self.arms[side as usize];
+        let p = |j: usize| world[j].1;
+        let wrist = p(arm.hand);
+        let knuckles: Vec<DVec3> = (1..5).map(|f| p(arm.fingers[f][0])).collect();
+        let knuckle_mean = knuckles.iter().copied().sum::<DVec3>() / 4.0;
+        let f_dir = (p(arm.fingers[2][0]) - wrist).normalize();
+        let across = (knuckles[0] - knuckles[3]).normalize();
+        let mut normal = f_dir.cross(across).normalize();
+        // Rest fingers curl slightly toward the palm: the tips sit on the palm side of the line
+        // through the proximal phalanges.
+        let mut curl = 0.0;
+        for f in 1..5 {
+            let a = p(arm.fingers[f][0]);
+            let b = p(arm.fingers[f][1]);
+            let tip = self.tip_in(&world, side, f);
+            let d = (b - a).normalize();
+            let off = tip - a;
+            curl += (off - d * off.dot(d)).dot(normal);
+        }
+        if curl < 0.0 {
+            normal = -normal;
+        }
+        let inv = world[arm.hand].0.conjugate();
+        let centre = wrist + (knuckle_mean - wrist) * 0.55;
+        let arm = &mut self.arms[side as usize];
+        arm.finger_dir_local = (inv * f_dir).normalize();
+        arm.palm_normal_local = (inv * normal).normalize();
+        arm.palm_centre_local = inv * (centre - wrist);
+    }
+
+    /// Forward kinematics with the rest translations.
+    pub fn fk(&self, local_rotation: &[DQuat]) -> World {
+        let mut world: World = Vec::with_capacity(self.parents.len());
+        for j in 0..self.parents.len() {
+            let r = local_rotation[j];
+            let t = self.rest_translation[j];
+            world.push(match self.parents[j] {
+                Some(p) => {
+                    let (pr, pt) = world[p];
+                    (pr * r, pt + pr * t)
+                }
+                None => (r, t),
+            });
+        }
+        world
+    }
+
+    /// The tip of finger `f` (0 thumb … 4 pinky).
+    pub fn tip_in(&self, world: &World, side: Side, f: usize) -> DVec3 {
+        let arm = &self.arms[side as usize];
+        let (r, t) = world[arm.fingers[f][2]];
+        t + r * DVec3::new(0.0, arm.tip_length[f], 0.0)
+    }
+
+    /// The palm centre in the world.
+    pub fn palm_centre(&self, world: &World, side: Side) -> DVec3 {
+        let arm = &self.arms[side as usize];
+        let (r, t) = world[arm.hand];
+        t + r * arm.palm_centre_local
+    }
+
+    pub fn arm(&self, side: Side) -> &Arm {
+        &self.arms[side as usize]
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_rig {
+    use super::*;
+
+    pub fn avatar_skeleton() -> Skeleton {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../assets/avatar/mpfb2-body.srav"
+        );
+        let bytes = std::fs::read(path).expect("committed avatar");
+        signrt::Avatar::decode(&bytes)
+            .expect("avatar decodes")
+            .skeleton
+    }
+
+    pub fn rig() -> Rig {
+        Rig::new(&avatar_skeleton()).expect("avatar rig has the generator's joints")
+    }
+}
