@@ -6,11 +6,13 @@
 //! rest into a [`crate::source::SourceClip`] the packer compresses like any captured clip.
 
 pub mod handshape;
+pub mod ik;
 
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;
 
 pub use handshape::{Handshape, HandshapeLibrary};
+pub use ik::{fabrik_arm, IkResult};
 
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {
