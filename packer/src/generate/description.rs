@@ -1,0 +1,495 @@
+//! The sign description format (see `assets/signs/README.md`): one sign per TOML table.
+//!
+//! ```toml
+//! [signs."你好"]
+//! source = "…"
+//! hands = "dominant"        # dominant | both | symmetric
+//! handshape = "finger2"
+//! location = "chest near"   # place [touch|near|far]
+//! palm = "down"             # a direction: which way the palm faces
+//! direction = "out"         # a direction: which way the extended fingers point
+//! movement = "straight out small"
+//! duration = 0.8
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use glam::DVec3;
+use serde::Deserialize;
+
+use super::GenerateError;
+
+/// Places a hand can be put, resolved on the skeleton by [`super::motion`].
+pub const PLACES: [&str; 17] = [
+    "head-top",
+    "forehead",
+    "eyes",
+    "nose",
+    "mouth",
+    "chin",
+    "cheek",
+    "ear",
+    "neck",
+    "shoulder",
+    "chest",
+    "belly",
+    "neutral",
+    "neutral-high",
+    "neutral-low",
+    "side",
+    "other-hand",
+];
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hands {
+    /// The dominant (right) hand signs; the other stays at rest.
+    Dominant,
+    /// Both hands, the non-dominant one from its own `[signs.X.nondominant]` table.
+    Both,
+    /// Both hands, the non-dominant one mirroring the dominant across the body's midline.
+    Symmetric,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Distance {
+    Touch,
+    Near,
+    Far,
+}
+
+impl Distance {
+    /// How far the contact point stands off the place, metres.
+    pub fn offset(self) -> f64 {
+        match self {
+            Distance::Touch => 0.0,
+            Distance::Near => 0.04,
+            Distance::Far => 0.12,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Location {
+    pub place: String,
+    pub distance: Distance,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Size {
+    Small,
+    Medium,
+    Large,
+}
+
+impl Size {
+    pub fn metres(self) -> f64 {
+        match self {
+            Size::Small => 0.05,
+            Size::Medium => 0.10,
+            Size::Large => 0.18,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Path3 {
+    None,
+    /// Along a direction (signer's frame, unit).
+    Straight(DVec3, Size),
+    /// Along a direction, bulging upward (or outward when the direction is vertical).
+    Arc(DVec3, Size),
+    /// A circle in the plane perpendicular to the axis; `Size` is the diameter.
+    Circle(DVec3, Size),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Movement {
+    pub path: Path3,
+    /// Fingers flutter during the movement.
+    pub wiggle: bool,
+    /// Times the movement is made (a straight or arc repeat goes back between strokes).
+    pub repeat: u32,
+}
+
+/// Which point of the hand goes to the location.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contact {
+    Palm,
+    /// The tip of finger 0 (thumb) … 4 (pinky).
+    Tip(usize),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct HandSpec {
+    pub handshape: String,
+    /// The handshape the movement ends in (opening / closing signs).
+    pub end_handshape: Option<String>,
+    pub location: Location,
+    /// Which way the palm faces (signer's frame: +X left, +Y up, +Z out), unit.
+    pub palm: DVec3,
+    /// Which way the extended fingers point, unit, perpendicular enough to `palm`.
+    pub direction: DVec3,
+    pub movement: Movement,
+    pub contact: Contact,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SignDescription {
+    pub name: String,
+    pub source: String,
+    pub hands: Hands,
+    pub dominant: HandSpec,
+    /// For `Both`: the non-dominant hand as written; for `Symmetric`: the mirrored dominant.
+    pub nondominant: Option<HandSpec>,
+    /// Seconds of the movement (or of the hold, for a sign without movement).
+    pub duration: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    signs: BTreeMap<String, RawSign>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSign {
+    source: String,
+    #[serde(default)]
+    hands: Option<String>,
+    #[serde(flatten)]
+    hand: RawHand,
+    #[serde(default)]
+    duration: Option<f64>,
+    #[serde(default)]
+    nondominant: Option<RawHand>,
+    #[serde(default)]
+    note: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+struct RawHand {
+    handshape: String,
+    #[serde(default)]
+    end_handshape: Option<String>,
+    location: String,
+    palm: String,
+    direction: String,
+    #[serde(default)]
+    movement: Option<String>,
+    #[serde(default)]
+    contact: Option<String>,
+}
+
+/// A direction word: one to three of up/down/left/right/out/in joined by `-` (HamNoSys' 18
+/// directions and the 8 diagonals between three axes). Left is the signer's left (+X).
+pub fn parse_direction(word: &str) -> Result<DVec3, String> {
+    let mut v = DVec3::ZERO;
+    for part in word.split('-') {
+        let d =
+            match part {
+                "up" => DVec3::Y,
+                "down" => DVec3::NEG_Y,
+                "left" => DVec3::X,
+                "right" => DVec3::NEG_X,
+                "out" | "forward" => DVec3::Z,
+                "in" | "back" => DVec3::NEG_Z,
+                _ => return Err(format!(
+                    "{word:?} is not a direction (up, down, left, right, out, in, joined by '-')"
+                )),
+            };
+        if v.dot(d).abs() > 0.0 || v.dot(-d) > 0.0 {
+            return Err(format!("direction {word:?} repeats or opposes an axis"));
+        }
+        v += d;
+    }
+    Ok(v.normalize())
+}
+
+fn parse_size(word: Option<&str>) -> Result<Size, String> {
+    match word {
+        None | Some("medium") => Ok(Size::Medium),
+        Some("small") => Ok(Size::Small),
+        Some("large") => Ok(Size::Large),
+        Some(w) => Err(format!("{w:?} is not a size (small, medium, large)")),
+    }
+}
+
+pub fn parse_movement(text: &str) -> Result<Movement, String> {
+    let words: Vec<&str> = text.split_whitespace().collect();
+    let mut m = Movement {
+        path: Path3::None,
+        wiggle: false,
+        repeat: 1,
+    };
+    let mut i = 0;
+    while i < words.len() {
+        match words[i] {
+            "none" => i += 1,
+            "wiggle" => {
+                m.wiggle = true;
+                i += 1;
+            }
+            "repeat" => {
+                let n = words
+                    .get(i + 1)
+                    .and_then(|w| w.parse::<u32>().ok())
+                    .filter(|n| (1..=6).contains(n))
+                    .ok_or("`repeat` needs a count 1..6")?;
+                m.repeat = n;
+                i += 2;
+            }
+            kind @ ("straight" | "arc" | "circle") => {
+                if m.path != Path3::None {
+                    return Err("only one path (straight, arc, circle) per movement".into());
+                }
+                let dir = parse_direction(words.get(i + 1).ok_or(format!("`{kind}` needs a direction"))?)?;
+                let size_word = words
+                    .get(i + 2)
+                    .copied()
+                    .filter(|w| matches!(*w, "small" | "medium" | "large"));
+                let size = parse_size(size_word)?;
+                i += if size_word.is_some() { 3 } else { 2 };
+                m.path = match kind {
+                    "straight" => Path3::Straight(dir, size),
+                    "arc" => Path3::Arc(dir, size),
+                    _ => Path3::Circle(dir, size),
+                };
+            }
+            w => return Err(format!("{w:?}: movement is none | straight|arc|circle <direction> [small|medium|large] | wiggle, optionally with repeat N")),
+        }
+    }
+    Ok(m)
+}
+
+fn parse_location(text: &str) -> Result<Location, String> {
+    let mut words = text.split_whitespace();
+    let place = words.next().ok_or("empty location")?;
+    if !PLACES.contains(&place) {
+        return Err(format!("{place:?} is not a place ({})", PLACES.join(", ")));
+    }
+    let distance = match words.next() {
+        None => {
+            if place.starts_with("neutral") {
+                Distance::Touch
+            } else {
+                Distance::Near
+            }
+        }
+        Some("touch") => Distance::Touch,
+        Some("near") => Distance::Near,
+        Some("far") => Distance::Far,
+        Some(w) => return Err(format!("{w:?} is not a distance (touch, near, far)")),
+    };
+    if let Some(w) = words.next() {
+        return Err(format!("unexpected {w:?} after the location"));
+    }
+    Ok(Location {
+        place: place.to_string(),
+        distance,
+    })
+}
+
+fn parse_hand(raw: &RawHand) -> Result<HandSpec, String> {
+    let palm = parse_direction(&raw.palm).map_err(|e| format!("palm: {e}"))?;
+    let direction = parse_direction(&raw.direction).map_err(|e| format!("direction: {e}"))?;
+    if palm.dot(direction).abs() > 0.8 {
+        return Err(format!(
+            "palm {:?} and finger direction {:?} are (nearly) parallel",
+            raw.palm, raw.direction
+        ));
+    }
+    let contact = match raw.contact.as_deref() {
+        None | Some("palm") => Contact::Palm,
+        Some(f) => Contact::Tip(
+            super::handshape::finger_index(f)
+                .ok_or(format!("contact {f:?} is not palm or a finger"))?,
+        ),
+    };
+    Ok(HandSpec {
+        handshape: raw.handshape.clone(),
+        end_handshape: raw.end_handshape.clone(),
+        location: parse_location(&raw.location)?,
+        palm,
+        direction,
+        movement: parse_movement(raw.movement.as_deref().unwrap_or("none"))?,
+        contact,
+    })
+}
+
+fn mirror(v: DVec3) -> DVec3 {
+    DVec3::new(-v.x, v.y, v.z)
+}
+
+/// The dominant hand's spec mirrored across the midline, for `symmetric` signs.
+pub fn mirrored(h: &HandSpec) -> HandSpec {
+    let path = match &h.movement.path {
+        Path3::None => Path3::None,
+        Path3::Straight(d, s) => Path3::Straight(mirror(*d), *s),
+        Path3::Arc(d, s) => Path3::Arc(mirror(*d), *s),
+        Path3::Circle(d, s) => Path3::Circle(mirror(*d), *s),
+    };
+    HandSpec {
+        palm: mirror(h.palm),
+        direction: mirror(h.direction),
+        movement: Movement {
+            path,
+            ..h.movement.clone()
+        },
+        ..h.clone()
+    }
+}
+
+/// Parses a sign file's text; `path` only names it in errors. Signs come sorted by name.
+pub fn parse_signs(
+    text: &str,
+    path: &str,
+) -> Result<Vec<(String, SignDescription)>, GenerateError> {
+    let file: RawFile = toml::from_str(text).map_err(|e| GenerateError::Toml {
+        path: path.to_string(),
+        message: e.to_string(),
+    })?;
+    let mut out = Vec::with_capacity(file.signs.len());
+    for (name, raw) in file.signs {
+        let err = |what: String| GenerateError::Sign {
+            sign: name.clone(),
+            what: format!("{path}: {what}"),
+        };
+        let _ = &raw.note;
+        if raw.source.trim().is_empty() {
+            return Err(err("`source` is empty".into()));
+        }
+        let hands = match raw.hands.as_deref() {
+            None | Some("dominant") => Hands::Dominant,
+            Some("both") => Hands::Both,
+            Some("symmetric") => Hands::Symmetric,
+            Some(h) => {
+                return Err(err(format!(
+                    "hands {h:?}: expected dominant, both or symmetric"
+                )))
+            }
+        };
+        let dominant = parse_hand(&raw.hand).map_err(&err)?;
+        let nondominant = match (hands, &raw.nondominant) {
+            (Hands::Both, Some(nd)) => {
+                Some(parse_hand(nd).map_err(|e| err(format!("nondominant: {e}")))?)
+            }
+            (Hands::Both, None) => {
+                return Err(err("hands = \"both\" needs a [nondominant] table".into()))
+            }
+            (_, Some(_)) => return Err(err("a [nondominant] table needs hands = \"both\"".into())),
+            (Hands::Symmetric, None) => Some(mirrored(&dominant)),
+            (Hands::Dominant, None) => None,
+        };
+        let duration = raw.duration.unwrap_or(0.6);
+        if !(0.1..=5.0).contains(&duration) {
+            return Err(err(format!("duration {duration} s is outside 0.1..5")));
+        }
+        out.push((
+            name.clone(),
+            SignDescription {
+                name,
+                source: raw.source,
+                hands,
+                dominant,
+                nondominant,
+                duration,
+            },
+        ));
+    }
+    Ok(out)
+}
+
+pub fn load_signs(path: &Path) -> Result<Vec<(String, SignDescription)>, GenerateError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GenerateError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    parse_signs(&text, &path.display().to_string())
+}
+
+/// Synonyms (word → the sign's word) and function words that are not signed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LexiconExtras {
+    pub synonyms: Vec<(String, String)>,
+    pub function_words: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLexicon {
+    #[serde(default)]
+    synonyms: BTreeMap<String, String>,
+    #[serde(default)]
+    function_words: Vec<String>,
+}
+
+pub fn parse_lexicon_extras(text: &str, path: &str) -> Result<LexiconExtras, GenerateError> {
+    let raw: RawLexicon = toml::from_str(text).map_err(|e| GenerateError::Toml {
+        path: path.to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(LexiconExtras {
+        synonyms: raw.synonyms.into_iter().collect(),
+        function_words: raw.function_words,
+    })
+}
+
+pub fn load_lexicon_extras(path: &Path) -> Result<LexiconExtras, GenerateError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GenerateError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    parse_lexicon_extras(&text, &path.display().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_a_sign_and_reports_bad_fields() {
+        let text = r#"
+[signs."你好"]
+source = "test"
+handshape = "finger2"
+location = "chest near"
+palm = "down"
+direction = "out-left"
+movement = "straight out small repeat 2"
+duration = 0.8
+"#;
+        let signs = parse_signs(text, "t.toml").unwrap();
+        let s = &signs[0].1;
+        assert_eq!(s.hands, Hands::Dominant);
+        assert_eq!(s.dominant.location.distance, Distance::Near);
+        assert_eq!(s.dominant.movement.repeat, 2);
+        assert!((s.dominant.direction - DVec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-12);
+        let bad = text.replace("\"down\"", "\"sideways\"");
+        let e = parse_signs(&bad, "t.toml").unwrap_err().to_string();
+        assert!(e.contains("你好") && e.contains("sideways"), "{e}");
+        let bad = text.replace("\"out-left\"", "\"down\"");
+        assert!(parse_signs(&bad, "t.toml").is_err());
+        let bad = text.replace("straight out small", "zigzag");
+        assert!(parse_signs(&bad, "t.toml").is_err());
+    }
+
+    #[test]
+    fn symmetric_signs_mirror_the_dominant_hand() {
+        let text = r#"
+[signs.x]
+source = "test"
+hands = "symmetric"
+handshape = "flat"
+location = "neutral"
+palm = "left"
+direction = "out"
+movement = "straight right small"
+"#;
+        let s = &parse_signs(text, "t").unwrap()[0].1;
+        let nd = s.nondominant.as_ref().unwrap();
+        assert_eq!(nd.palm, DVec3::NEG_X);
+        assert_eq!(nd.movement.path, Path3::Straight(DVec3::X, Size::Small));
+    }
+}

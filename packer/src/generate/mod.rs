@@ -5,12 +5,16 @@
 //! pole vector and an elbow limit; [`motion`] strings rest → transition → hold → movement → hold →
 //! rest into a [`crate::source::SourceClip`] the packer compresses like any captured clip.
 
+pub mod description;
 pub mod handshape;
 pub mod ik;
 
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;
 
+pub use description::{
+    load_lexicon_extras, load_signs, parse_signs, HandSpec, Hands, LexiconExtras, SignDescription,
+};
 pub use handshape::{Handshape, HandshapeLibrary};
 pub use ik::{fabrik_arm, IkResult};
 
