@@ -187,18 +187,19 @@ struct RawHand {
 pub fn parse_direction(word: &str) -> Result<DVec3, String> {
     let mut v = DVec3::ZERO;
     for part in word.split('-') {
-        let d =
-            match part {
-                "up" => DVec3::Y,
-                "down" => DVec3::NEG_Y,
-                "left" => DVec3::X,
-                "right" => DVec3::NEG_X,
-                "out" | "forward" => DVec3::Z,
-                "in" | "back" => DVec3::NEG_Z,
-                _ => return Err(format!(
+        let d = match part {
+            "up" => DVec3::Y,
+            "down" => DVec3::NEG_Y,
+            "left" => DVec3::X,
+            "right" => DVec3::NEG_X,
+            "out" | "forward" => DVec3::Z,
+            "in" | "back" => DVec3::NEG_Z,
+            _ => {
+                return Err(format!(
                     "{word:?} is not a direction (up, down, left, right, out, in, joined by '-')"
-                )),
-            };
+                ))
+            }
+        };
         if v.dot(d).abs() > 0.0 || v.dot(-d) > 0.0 {
             return Err(format!("direction {word:?} repeats or opposes an axis"));
         }

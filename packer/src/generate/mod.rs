@@ -8,6 +8,7 @@
 pub mod description;
 pub mod handshape;
 pub mod ik;
+pub mod motion;
 
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;
@@ -17,6 +18,7 @@ pub use description::{
 };
 pub use handshape::{Handshape, HandshapeLibrary};
 pub use ik::{fabrik_arm, IkResult};
+pub use motion::generate;
 
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {

@@ -1,0 +1,620 @@
+//! A sign description → a [`SourceClip`] on the avatar rig.
+//!
+//! Timeline: rest → transition in → hold at the start → movement → hold → transition back to
+//! rest. Positions follow minimum-jerk easing; the wrist is placed by FABRIK each frame (so the
+//! path is the hand's, not an interpolation of joint angles) and kept outside a torso capsule;
+//! the wrist's world orientation comes from the palm and finger directions (slerped from rest);
+//! fingers blend from rest into the handshape. Transition lengths grow with the largest joint
+//! rotation they must cover, which bounds every joint's step per frame.
+
+use glam::{DMat3, DQuat, DVec3};
+use signrt::Skeleton;
+
+use super::description::{Contact, HandSpec, Path3, SignDescription};
+use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
+use super::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
+use super::{GenerateError, Rig, Side, World};
+use crate::source::SourceClip;
+
+/// Radius of the torso capsule the wrists are kept out of (spine_01 → neck_01), metres.
+pub const TORSO_RADIUS_M: f64 = 0.13;
+/// The largest joint rotation a transition frame may make (radians), before easing's peak.
+const MAX_STEP_RAD: f64 = 0.12;
+const HOLD_S: f64 = 0.12;
+const MIN_TRANSITION_S: f64 = 0.25;
+const WIGGLE_HZ: f64 = 3.0;
+const WIGGLE_RAD: f64 = 0.26;
+
+/// Minimum-jerk easing 0 → 1.
+pub fn min_jerk(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+}
+
+fn frame(a: DVec3, b: DVec3) -> DMat3 {
+    let a = a.normalize();
+    let c = a.cross(b).normalize();
+    DMat3::from_cols(a, c.cross(a), c)
+}
+
+/// Generates the sign with the built-in handshape table.
+pub fn generate(
+    sign: &SignDescription,
+    avatar: &Skeleton,
+    fps: f64,
+) -> Result<SourceClip, GenerateError> {
+    let rig = Rig::new(avatar)?;
+    generate_on(sign, &rig, &HandshapeLibrary::builtin(), fps)
+}
+
+/// Where things are on the rest pose, for resolving places.
+pub struct Body {
+    pub head: DVec3,
+    pub neck: DVec3,
+    pub chest: DVec3,
+    pub belly: DVec3,
+    pub spine_bottom: DVec3,
+    pub shoulders: [DVec3; 2],
+}
+
+impl Body {
+    pub fn new(rig: &Rig, world: &World) -> Body {
+        Body {
+            head: world[rig.head].1,
+            neck: world[rig.neck].1,
+            chest: world[rig.spine[2]].1,
+            belly: world[rig.spine[0]].1,
+            spine_bottom: world[rig.spine[0]].1,
+            shoulders: [
+                world[rig.arm(Side::Left).upperarm].1,
+                world[rig.arm(Side::Right).upperarm].1,
+            ],
+        }
+    }
+
+    /// The place's point for a hand on `side`, and the direction "away from the body" there.
+    pub fn place(&self, place: &str, side: Side) -> Option<(DVec3, DVec3)> {
+        let sx = side.sign();
+        let v = DVec3::new;
+        let h = self.head;
+        Some(match place {
+            "head-top" => (h + v(0.0, 0.21, 0.02), DVec3::Y),
+            "forehead" => (h + v(0.0, 0.14, 0.11), DVec3::Z),
+            "eyes" => (h + v(0.0, 0.10, 0.11), DVec3::Z),
+            "nose" => (h + v(0.0, 0.06, 0.13), DVec3::Z),
+            "mouth" => (h + v(0.0, 0.015, 0.115), DVec3::Z),
+            "chin" => (h + v(0.0, -0.025, 0.10), DVec3::Z),
+            "cheek" => (h + v(0.06 * sx, 0.05, 0.085), v(sx, 0.0, 0.6).normalize()),
+            "ear" => (h + v(0.085 * sx, 0.07, 0.0), v(sx, 0.0, 0.0)),
+            "neck" => (self.neck + v(0.0, 0.03, 0.08), DVec3::Z),
+            "shoulder" => (self.shoulders[side as usize] + v(0.0, 0.03, 0.09), DVec3::Z),
+            "chest" => (self.chest + v(0.0, 0.15, 0.16), DVec3::Z),
+            "belly" => (self.belly + v(0.0, 0.07, 0.17), DVec3::Z),
+            "neutral" => (self.chest + v(0.10 * sx, 0.08, 0.34), DVec3::Z),
+            "neutral-high" => (self.chest + v(0.10 * sx, 0.28, 0.32), DVec3::Z),
+            "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.32), DVec3::Z),
+            "side" => (
+                self.shoulders[side as usize] + v(0.12 * sx, -0.22, 0.18),
+                v(sx, 0.0, 0.0),
+            ),
+            "other-hand" => (self.chest + v(0.0, 0.03, 0.32), DVec3::Z),
+            _ => return None,
+        })
+    }
+
+    /// Pushes `p` out of the torso capsule.
+    pub fn outside_torso(&self, p: DVec3, radius: f64) -> DVec3 {
+        let (a, b) = (self.spine_bottom, self.neck);
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+        let c = a + ab * t;
+        let d = p - c;
+        if d.length() >= radius {
+            p
+        } else {
+            c + d.normalize_or(DVec3::Z) * radius
+        }
+    }
+}
+
+/// One hand's resolved plan.
+struct HandPlan {
+    side: Side,
+    axes: HandAxes,
+    start: HandAngles,
+    end: HandAngles,
+    /// Hand world rotation while signing.
+    orientation: DQuat,
+    /// Wrist target at the start of the movement.
+    wrist_start: DVec3,
+    /// The contact point's target (for tests and the hold check).
+    target: DVec3,
+    spec: HandSpec,
+    lengths: (f64, f64),
+}
+
+/// The movement's offset at `u` ∈ [0, 1] of the movement phase.
+fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
+    let m = &spec.movement;
+    let r = m.repeat.max(1) as f64;
+    match &m.path {
+        Path3::None => DVec3::ZERO,
+        Path3::Straight(d, s) | Path3::Arc(d, s) => {
+            // Strokes out and back: 2r−1 segments, each eased, ending out.
+            let segs = 2.0 * r - 1.0;
+            let x = u.clamp(0.0, 1.0) * segs;
+            let k = x.floor().min(segs - 1.0);
+            let e = min_jerk(x - k);
+            let along = if (k as u32) % 2 == 0 { e } else { 1.0 - e };
+            let len = s.metres();
+            let mut off = *d * (along * len);
+            if matches!(m.path, Path3::Arc(..)) {
+                let up = if d.y.abs() > 0.7 { DVec3::Z } else { DVec3::Y };
+                let up = (up - *d * up.dot(*d)).normalize();
+                off += up * (0.35 * len * (std::f64::consts::PI * along).sin());
+            }
+            off
+        }
+        Path3::Circle(axis, s) => {
+            let radius = 0.5 * s.metres();
+            let e1 = if axis.y.abs() > 0.7 {
+                DVec3::Z
+            } else {
+                DVec3::Y
+            };
+            let e1 = (e1 - *axis * e1.dot(*axis)).normalize();
+            let e2 = axis.cross(e1);
+            let phi = std::f64::consts::TAU * r * min_jerk(u);
+            // Starts at the location: the centre is one radius along −e1.
+            e1 * (radius * (phi.cos() - 1.0)) + e2 * (radius * phi.sin())
+        }
+    }
+}
+
+fn angles_for(
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    axes: &HandAxes,
+    side: Side,
+    name: &str,
+) -> Result<HandAngles, GenerateError> {
+    Ok(axes.resolve(rig, side, lib.get(name)?))
+}
+
+fn plan_hand(
+    sign: &SignDescription,
+    spec: &HandSpec,
+    side: Side,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    world_rest: &World,
+    body: &Body,
+) -> Result<HandPlan, GenerateError> {
+    let err = |what: String| GenerateError::Sign {
+        sign: sign.name.clone(),
+        what,
+    };
+    let axes = HandAxes::new(rig, side);
+    let start = angles_for(rig, lib, &axes, side, &spec.handshape)?;
+    let end = match &spec.end_handshape {
+        Some(n) => angles_for(rig, lib, &axes, side, n)?,
+        None => start,
+    };
+    let arm = rig.arm(side);
+    let orientation = {
+        let m = frame(spec.direction, spec.palm)
+            * frame(arm.finger_dir_local, arm.palm_normal_local).transpose();
+        DQuat::from_mat3(&m).normalize()
+    };
+    // The contact point in the hand's frame, with the handshape applied.
+    let mut local = rig.rest_rotation.clone();
+    axes.apply(rig, side, &start, &mut local);
+    let w = rig.fk(&local);
+    let (hr, hp) = w[arm.hand];
+    let point = match spec.contact {
+        Contact::Palm => rig.palm_centre(&w, side),
+        Contact::Tip(f) => rig.tip_in(&w, side, f),
+    };
+    let offset = hr.conjugate() * (point - hp);
+    let (base, out) = body
+        .place(&spec.location.place, side)
+        .ok_or_else(|| err(format!("unknown place {:?}", spec.location.place)))?;
+    let target = base + out * spec.location.distance.offset();
+    let wrist_start = target - orientation * offset;
+    Ok(HandPlan {
+        side,
+        axes,
+        start,
+        end,
+        orientation,
+        wrist_start,
+        target,
+        spec: spec.clone(),
+        lengths: arm_lengths(rig, world_rest, side),
+    })
+}
+
+/// The phase a frame is in, with its local parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    In(f64),
+    Sign(f64),
+    Out(f64),
+}
+
+struct Timeline {
+    frames_in: usize,
+    frames_hold: usize,
+    frames_move: usize,
+    frames_out: usize,
+}
+
+impl Timeline {
+    fn total(&self) -> usize {
+        self.frames_in + 2 * self.frames_hold + self.frames_move + self.frames_out + 1
+    }
+    fn phase(&self, i: usize) -> Phase {
+        let a = self.frames_in;
+        let b = a + 2 * self.frames_hold + self.frames_move;
+        if i <= a {
+            Phase::In(i as f64 / a.max(1) as f64)
+        } else if i <= b {
+            let k = i - a;
+            let u = k.saturating_sub(self.frames_hold) as f64 / self.frames_move.max(1) as f64;
+            Phase::Sign(u.min(1.0))
+        } else {
+            Phase::Out((i - b) as f64 / self.frames_out.max(1) as f64)
+        }
+    }
+}
+
+/// Pose of one hand on the arm at a phase: writes the arm, hand and finger locals.
+#[allow(clippy::too_many_arguments)]
+fn pose_hand(
+    plan: &HandPlan,
+    phase: Phase,
+    time: f64,
+    rig: &Rig,
+    world_rest: &World,
+    body: &Body,
+    elbow: &mut DVec3,
+    local: &mut [DQuat],
+) -> f64 {
+    let arm = rig.arm(plan.side);
+    let rest_wrist = world_rest[arm.hand].1;
+    let rest_orient = world_rest[arm.hand].0;
+    let sign_end = plan.wrist_start + path_offset(&plan.spec, 1.0);
+    let (wrist, orient, angles, wiggle) = match phase {
+        Phase::In(u) => {
+            let s = min_jerk(u);
+            (
+                rest_wrist.lerp(plan.wrist_start, s),
+                rest_orient.slerp(plan.orientation, s),
+                plan.start.scaled(s),
+                0.0,
+            )
+        }
+        Phase::Sign(u) => {
+            let s = min_jerk(u);
+            let wig = if plan.spec.movement.wiggle {
+                (std::f64::consts::PI * u).sin()
+            } else {
+                0.0
+            };
+            (
+                plan.wrist_start + path_offset(&plan.spec, u),
+                plan.orientation,
+                plan.start.lerp(&plan.end, s),
+                wig,
+            )
+        }
+        Phase::Out(u) => {
+            let s = min_jerk(u);
+            (
+                sign_end.lerp(rest_wrist, s),
+                plan.orientation.slerp(rest_orient, s),
+                plan.end.scaled(1.0 - s),
+                0.0,
+            )
+        }
+    };
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
+    let mut angles = angles;
+    if wiggle != 0.0 {
+        for f in 1..5 {
+            let phase = std::f64::consts::TAU * WIGGLE_HZ * time + f as f64 * 1.3;
+            angles.flex[f][0] += wiggle * WIGGLE_RAD * phase.sin();
+        }
+    }
+    let shoulder = world_rest[arm.upperarm].1;
+    let ik = fabrik_arm(
+        shoulder,
+        plan.lengths.0,
+        plan.lengths.1,
+        *elbow,
+        wrist,
+        pole(plan.side),
+    );
+    *elbow = ik.elbow;
+    pose_arm(rig, plan.side, world_rest, &ik, local);
+    // The hand's world rotation → local under the posed lower arm.
+    let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
+    let lower_world = upper_world * local[arm.lowerarm];
+    local[arm.hand] = (lower_world.conjugate() * orient).normalize();
+    plan.axes.apply(rig, plan.side, &angles, local);
+    ik.residual
+}
+
+/// Generates with a given rig and handshape table.
+pub fn generate_on(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<SourceClip, GenerateError> {
+    if !(fps.is_finite() && fps >= 5.0) {
+        return Err(GenerateError::Sign {
+            sign: sign.name.clone(),
+            what: format!("fps {fps} must be at least 5"),
+        });
+    }
+    let world_rest = rig.fk(&rig.rest_rotation);
+    let body = Body::new(rig, &world_rest);
+    let mut plans = vec![plan_hand(
+        sign,
+        &sign.dominant,
+        Side::Right,
+        rig,
+        lib,
+        &world_rest,
+        &body,
+    )?];
+    if let Some(nd) = &sign.nondominant {
+        plans.push(plan_hand(
+            sign,
+            nd,
+            Side::Left,
+            rig,
+            lib,
+            &world_rest,
+            &body,
+        )?);
+    }
+    // Transition lengths from the largest joint rotation between rest and the sign's poses.
+    let pose_at = |phase: Phase| {
+        let mut local = rig.rest_rotation.clone();
+        for p in &plans {
+            let mut elbow = world_rest[rig.arm(p.side).lowerarm].1;
+            pose_hand(
+                p,
+                phase,
+                0.0,
+                rig,
+                &world_rest,
+                &body,
+                &mut elbow,
+                &mut local,
+            );
+        }
+        local
+    };
+    let largest = |a: &[DQuat], b: &[DQuat]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| x.angle_between(*y))
+            .fold(0.0, f64::max)
+    };
+    let transition = |angle: f64| {
+        let frames = (angle * 1.875 / MAX_STEP_RAD).ceil() as usize;
+        frames.max((MIN_TRANSITION_S * fps).ceil() as usize)
+    };
+    let start = pose_at(Phase::Sign(0.0));
+    let end = pose_at(Phase::Sign(1.0));
+    let timeline = Timeline {
+        frames_in: transition(largest(&rig.rest_rotation, &start)),
+        frames_hold: (HOLD_S * fps).round() as usize,
+        frames_move: (sign.duration * fps).round().max(1.0) as usize,
+        frames_out: transition(largest(&end, &rig.rest_rotation)),
+    };
+    let n = timeline.total();
+    let mut rotations: Vec<Vec<DQuat>> = Vec::with_capacity(n);
+    let mut elbows: Vec<DVec3> = plans
+        .iter()
+        .map(|p| world_rest[rig.arm(p.side).lowerarm].1)
+        .collect();
+    for i in 0..n {
+        let mut local = rig.rest_rotation.clone();
+        let phase = timeline.phase(i);
+        for (p, elbow) in plans.iter().zip(elbows.iter_mut()) {
+            pose_hand(
+                p,
+                phase,
+                i as f64 / fps,
+                rig,
+                &world_rest,
+                &body,
+                elbow,
+                &mut local,
+            );
+        }
+        if let Some(prev) = rotations.last() {
+            for (q, p) in local.iter_mut().zip(prev) {
+                if q.dot(*p) < 0.0 {
+                    *q = -*q;
+                }
+            }
+        }
+        if local.iter().any(|q| !q.is_finite()) {
+            return Err(GenerateError::Sign {
+                sign: sign.name.clone(),
+                what: format!("non-finite rotation at frame {i}"),
+            });
+        }
+        rotations.push(local);
+    }
+    let joints = rig.parents.len();
+    Ok(SourceClip {
+        frame_time: 1.0 / fps,
+        translations: vec![rig.rest_translation.clone(); n],
+        rotation_dofs: vec![Vec::new(); n],
+        translation_channels: vec![false; joints],
+        rotations,
+    })
+}
+
+/// The frame index where the start hold begins, and the contact targets (for tests and tools).
+pub fn hold_targets(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+) -> Result<Vec<(Side, DVec3, Contact)>, GenerateError> {
+    let world_rest = rig.fk(&rig.rest_rotation);
+    let body = Body::new(rig, &world_rest);
+    let mut out = Vec::new();
+    let dom = plan_hand(
+        sign,
+        &sign.dominant,
+        Side::Right,
+        rig,
+        lib,
+        &world_rest,
+        &body,
+    )?;
+    out.push((Side::Right, dom.target, sign.dominant.contact));
+    if let Some(nd) = &sign.nondominant {
+        let p = plan_hand(sign, nd, Side::Left, rig, lib, &world_rest, &body)?;
+        out.push((Side::Left, p.target, nd.contact));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::description::parse_signs;
+    use super::super::test_rig::rig;
+    use super::*;
+
+    const SIGNS: &str = r#"
+[signs.a]
+source = "test"
+handshape = "finger2"
+location = "chest near"
+palm = "down"
+direction = "left"
+movement = "straight out small"
+[signs.b]
+source = "test"
+hands = "symmetric"
+handshape = "flat"
+location = "neutral"
+palm = "in"
+direction = "up"
+movement = "circle out small repeat 2"
+duration = 1.0
+[signs.c]
+source = "test"
+handshape = "finger2"
+location = "chin touch"
+contact = "index"
+palm = "in"
+direction = "left"
+movement = "wiggle"
+[signs.d]
+source = "test"
+hands = "both"
+handshape = "flat"
+location = "neutral"
+palm = "down"
+direction = "out"
+movement = "arc left medium repeat 2"
+[signs.d.nondominant]
+handshape = "fist"
+location = "belly far"
+palm = "right"
+direction = "out"
+"#;
+
+    fn point(rig: &Rig, world: &World, side: Side, c: Contact) -> DVec3 {
+        match c {
+            Contact::Palm => rig.palm_centre(world, side),
+            Contact::Tip(f) => rig.tip_in(world, side, f),
+        }
+    }
+
+    #[test]
+    fn clips_are_continuous_clear_of_the_torso_and_reach_their_targets() {
+        let rig = rig();
+        let lib = HandshapeLibrary::builtin();
+        let world_rest = rig.fk(&rig.rest_rotation);
+        let body = Body::new(&rig, &world_rest);
+        for (name, sign) in parse_signs(SIGNS, "t").unwrap() {
+            let clip = generate_on(&sign, &rig, &lib, 30.0).unwrap();
+            check_clip(&rig, &body, &name, &clip);
+            // The first frame of the start hold reaches the place.
+            let hold = clip_hold_frame(&sign, 30.0, &rig, &lib);
+            let world = rig.fk(&clip.rotations[hold]);
+            for (side, target, c) in hold_targets(&sign, &rig, &lib).unwrap() {
+                let p = point(&rig, &world, side, c);
+                assert!(
+                    p.distance(target) < 0.01,
+                    "{name} {side:?}: {} m off",
+                    p.distance(target)
+                );
+            }
+        }
+    }
+
+    /// The start hold's first frame, found as the frame after the transition in.
+    pub(crate) fn clip_hold_frame(
+        sign: &SignDescription,
+        fps: f64,
+        rig: &Rig,
+        lib: &HandshapeLibrary,
+    ) -> usize {
+        let clip = generate_on(sign, rig, lib, fps).unwrap();
+        let hold = (HOLD_S * fps).round() as usize;
+        let move_frames = (sign.duration * fps).round().max(1.0) as usize;
+        // total = in + 2 hold + move + out + 1; find `in` by stillness: the first frame whose
+        // next `hold` frames do not move.
+        let n = clip.frame_count();
+        for i in 1..n - hold {
+            let still = (i..i + hold).all(|k| {
+                clip.rotations[k]
+                    .iter()
+                    .zip(&clip.rotations[k + 1])
+                    .all(|(a, b)| a.angle_between(*b) < 1e-3)
+            });
+            if still {
+                return i;
+            }
+        }
+        let _ = move_frames;
+        panic!("{}: no hold", sign.name);
+    }
+
+    pub(crate) fn check_clip(rig: &Rig, body: &Body, name: &str, clip: &SourceClip) {
+        for (i, frame) in clip.rotations.iter().enumerate() {
+            for q in frame {
+                assert!(
+                    q.is_finite() && (q.length() - 1.0).abs() < 1e-6,
+                    "{name} frame {i}"
+                );
+            }
+            if i > 0 {
+                for (j, (a, b)) in frame.iter().zip(&clip.rotations[i - 1]).enumerate() {
+                    let step = a.angle_between(*b);
+                    assert!(step <= 0.25, "{name} frame {i} joint {j}: step {step} rad");
+                }
+            }
+            let world = rig.fk(frame);
+            for side in [Side::Left, Side::Right] {
+                let w = world[rig.arm(side).hand].1;
+                let inside = body.outside_torso(w, 0.12) != w;
+                assert!(
+                    !inside,
+                    "{name} frame {i}: {side:?} wrist {w:?} inside the torso"
+                );
+            }
+        }
+    }
+}
