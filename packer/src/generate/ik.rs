@@ -129,13 +129,16 @@ pub fn pose_arm(rig: &Rig, side: Side, world_rest: &World, ik: &IkResult, local:
     let n0 = du0.cross(df0).normalize();
     let du = (ik.elbow - s0).normalize();
     let df = (ik.wrist - ik.elbow).normalize();
-    let mut n = du.cross(df);
-    if n.length_squared() < 1e-10 {
-        // Straight arm: keep the plane the pole gives.
-        n = du.cross(pole(side));
-        if n.dot(n0) < 0.0 {
-            n = -n;
-        }
+    // The arm's plane holds the shoulder–wrist line and the pole (FABRIK put the elbow there),
+    // which stays defined when the arm is straight.
+    let sgn = if (w0 - s0).cross(pole(side)).dot(n0) >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let mut n = (ik.wrist - s0).cross(pole(side)) * sgn;
+    if n.length_squared() < 1e-12 {
+        n = du.cross(df);
     }
     let n = n.normalize();
     // Upper arm: the rotation taking (du0, n0) to (du, n).

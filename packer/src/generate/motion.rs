@@ -19,7 +19,7 @@ use crate::source::SourceClip;
 /// Radius of the torso capsule the wrists are kept out of (spine_01 → neck_01), metres.
 pub const TORSO_RADIUS_M: f64 = 0.13;
 /// The largest joint rotation a transition frame may make (radians), before easing's peak.
-const MAX_STEP_RAD: f64 = 0.12;
+const MAX_STEP_RAD: f64 = 0.07;
 const HOLD_S: f64 = 0.12;
 const MIN_TRANSITION_S: f64 = 0.25;
 const WIGGLE_HZ: f64 = 3.0;
@@ -489,7 +489,7 @@ pub fn hold_targets(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::super::description::parse_signs;
     use super::super::test_rig::rig;
     use super::*;
