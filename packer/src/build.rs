@@ -28,6 +28,8 @@ pub enum BuildError {
     Compress { path: String, source: CompressError },
     #[error(transparent)]
     Lexicon(#[from] signrt::lexicon::BuildError),
+    #[error("word {word:?}: {what}")]
+    Generate { word: String, what: String },
     #[error("{path}: not a usable avatar: {what}")]
     Avatar { path: String, what: String },
     #[error("writing the archive: {0}")]
@@ -71,12 +73,26 @@ pub fn build_archive(
     options: &BuildOptions,
 ) -> Result<(Vec<u8>, BuildReport), BuildError> {
     let started = Instant::now();
+    let avatar = match &dict.avatar {
+        Some(path) => {
+            let bytes = std::fs::read(path).map_err(|source| BuildError::Io {
+                path: path.display().to_string(),
+                source,
+            })?;
+            let a = signrt::Avatar::decode(&bytes).map_err(|e| BuildError::Avatar {
+                path: path.display().to_string(),
+                what: e.to_string(),
+            })?;
+            Some((bytes, a))
+        }
+        None => None,
+    };
     let mut skeleton: Option<Skeleton> = None;
     let mut records = Vec::new();
     let mut reports = Vec::new();
     let total = dict.entries.len();
     for (i, entry) in dict.entries.iter().enumerate() {
-        let (s, clip) = read_bvh(&entry.bvh)?;
+        let (s, clip) = load_source(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
         let skel = match &skeleton {
             Some(k) => {
                 check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
@@ -85,8 +101,12 @@ pub fn build_archive(
             None => skeleton.insert(s),
         };
         let frames = clip.frame_count();
-        let start = entry.start.unwrap_or(0);
-        let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
+        let (auto_start, auto_end) = match entry.generated {
+            Some(_) => signing_span(skel, &clip),
+            None => (0, frames.saturating_sub(1) as u32),
+        };
+        let start = entry.start.unwrap_or(auto_start);
+        let end = entry.end.unwrap_or(auto_end);
         if start > end || end as usize >= frames {
             return Err(BuildError::Span {
                 path: entry.bvh.display().to_string(),
@@ -137,17 +157,7 @@ pub fn build_archive(
     let mut writer = ArchiveWriter::new(skeleton);
     writer.clips = records;
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
-    if let Some(path) = &dict.avatar {
-        let bytes = std::fs::read(path).map_err(|source| BuildError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        signrt::Avatar::decode(&bytes).map_err(|e| BuildError::Avatar {
-            path: path.display().to_string(),
-            what: e.to_string(),
-        })?;
-        writer.avatar = Some(bytes);
-    }
+    writer.avatar = avatar.map(|(bytes, _)| bytes);
     let bytes = writer.to_bytes()?;
     let report = BuildReport {
         clips: reports,
@@ -155,6 +165,67 @@ pub fn build_archive(
         joints,
     };
     Ok((bytes, report))
+}
+
+/// Share of the hands' largest excursion from the rest pose at which a generated sign's useful
+/// span begins and ends: the rise from rest and the return to it are left to the planner's
+/// transitions between words.
+const SPAN_EXCURSION: f32 = 0.85;
+
+/// The useful span of a generated clip: from the first to the last frame where either wrist is at
+/// least [`SPAN_EXCURSION`] of its largest distance from where it starts.
+fn signing_span(skeleton: &Skeleton, clip: &crate::source::SourceClip) -> (u32, u32) {
+    let world = crate::metric::source_world(skeleton, clip);
+    let n = skeleton.len();
+    let frames = clip.frame_count();
+    let wrists: Vec<usize> = ["hand_r", "hand_l"]
+        .iter()
+        .filter_map(|w| skeleton.find(w))
+        .collect();
+    let excursion = |f: usize| {
+        wrists
+            .iter()
+            .map(|&j| world[f * n + j].translation.distance(world[j].translation))
+            .fold(0.0f32, f32::max)
+    };
+    let max = (0..frames).map(excursion).fold(0.0f32, f32::max);
+    if max < 1e-3 {
+        return (0, frames.saturating_sub(1) as u32);
+    }
+    let active: Vec<usize> = (0..frames)
+        .filter(|&f| excursion(f) >= SPAN_EXCURSION * max)
+        .collect();
+    (
+        active[0] as u32,
+        *active.last().unwrap_or(&active[0]) as u32,
+    )
+}
+
+/// Frame rate of generated signs.
+pub const GENERATED_FPS: f64 = 30.0;
+
+/// The source motion of one entry: read from its BVH file, or generated from its description on
+/// the avatar's skeleton.
+pub fn load_source(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
+    match &entry.generated {
+        None => Ok(read_bvh(&entry.bvh)?),
+        Some(desc) => {
+            let skeleton = avatar.ok_or_else(|| BuildError::Generate {
+                word: entry.gloss.clone(),
+                what: "a described sign needs an avatar (`avatar = ...` in the dictionary)".into(),
+            })?;
+            let clip = crate::generate::generate(desc, skeleton, GENERATED_FPS).map_err(|e| {
+                BuildError::Generate {
+                    word: entry.gloss.clone(),
+                    what: e.to_string(),
+                }
+            })?;
+            Ok((skeleton.clone(), clip))
+        }
+    }
 }
 
 /// Builds `source` into the archive file `out`. The bytes go to a temporary file beside `out`

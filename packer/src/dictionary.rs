@@ -39,6 +39,10 @@ pub enum DictionaryError {
 struct File {
     /// The avatar (a `.srav` file) the archive carries, relative to this file.
     avatar: Option<PathBuf>,
+    /// Sign descriptions to generate motion from (see assets/signs/README.md), on the avatar's skeleton.
+    signs: Option<PathBuf>,
+    /// Synonyms and function words in the descriptions' format (`assets/signs/lexicon.toml`).
+    lexicon_file: Option<PathBuf>,
     #[serde(default)]
     lexicon: RawLexicon,
     #[serde(default)]
@@ -71,7 +75,9 @@ struct RawEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub gloss: String,
+    /// The captured motion; empty when the sign is generated from `generated`.
     pub bvh: PathBuf,
+    pub generated: Option<crate::generate::SignDescription>,
     /// Useful span, frames, both ends included; `None` ends mean the clip's own ends.
     pub start: Option<u32>,
     pub end: Option<u32>,
@@ -109,6 +115,7 @@ impl Dictionary {
                     entries.push(Entry {
                         gloss,
                         bvh: p,
+                        generated: None,
                         start: None,
                         end: None,
                         part_of_speech: String::new(),
@@ -159,6 +166,7 @@ impl Dictionary {
             }
             entries.push(Entry {
                 bvh: base.join(&raw.bvh),
+                generated: None,
                 start: raw.start,
                 end: raw.end,
                 part_of_speech: raw.pos.unwrap_or_default(),
@@ -166,11 +174,43 @@ impl Dictionary {
                 gloss,
             });
         }
+        let mut synonyms: Vec<(String, String)> = file.lexicon.synonyms.into_iter().collect();
+        let mut function_words = file.lexicon.omit;
+        let gen_err = |e: crate::generate::GenerateError| DictionaryError::Toml {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        if let Some(signs) = &file.signs {
+            for (gloss, desc) in crate::generate::load_signs(&base.join(signs)).map_err(gen_err)? {
+                if entries.iter().any(|e| e.gloss == gloss) {
+                    return Err(DictionaryError::Entry {
+                        path: path.display().to_string(),
+                        word: gloss,
+                        what: "both captured and described".into(),
+                    });
+                }
+                entries.push(Entry {
+                    gloss,
+                    bvh: PathBuf::new(),
+                    generated: Some(desc),
+                    start: None,
+                    end: None,
+                    part_of_speech: String::new(),
+                    synonyms: Vec::new(),
+                });
+            }
+            entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
+        }
+        if let Some(extras) = &file.lexicon_file {
+            let x = crate::generate::load_lexicon_extras(&base.join(extras)).map_err(gen_err)?;
+            synonyms.extend(x.synonyms);
+            function_words.extend(x.function_words);
+        }
         Ok(Dictionary {
             entries,
             avatar: file.avatar.map(|a| base.join(a)),
-            synonyms: file.lexicon.synonyms.into_iter().collect(),
-            function_words: file.lexicon.omit,
+            synonyms,
+            function_words,
         })
     }
 }

@@ -47,6 +47,11 @@ pub fn build_lexicon(dict: &Dictionary) -> Result<Vec<u8>, signrt::lexicon::Buil
             b.letter(l, i as u32);
             continue;
         }
+        // A gloss too long to be a word (a file name, say) is still in the index, just not in
+        // the lexicon: text cannot reach it.
+        if e.gloss.chars().count() > signrt::lexicon::MAX_FORM_CHARS {
+            continue;
+        }
         let pos = (!e.part_of_speech.is_empty()).then_some(e.part_of_speech.as_str());
         b.word(&e.gloss, i as u32, freq(&e.gloss), pos);
         words.insert(e.gloss.clone());

@@ -9,7 +9,7 @@ use signrt::Transform;
 
 use crate::dictionary::Dictionary;
 use crate::metric::{clip_errors, source_world, ErrorStats};
-use crate::source::{check_same_skeleton, read_bvh};
+use crate::source::check_same_skeleton;
 
 pub struct StatsOptions {
     /// The dictionary source to measure errors against.
@@ -62,16 +62,18 @@ pub enum StatsError {
     Dictionary(#[from] crate::dictionary::DictionaryError),
     #[error(transparent)]
     Source(#[from] crate::source::SourceError),
+    #[error(transparent)]
+    Build(#[from] Box<crate::build::BuildError>),
 }
 
 pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> {
     let archive = Archive::open(bytes)?;
     let skeleton = archive.skeleton();
-    let sources: HashMap<String, PathBuf> = match &options.source {
+    let sources: HashMap<String, crate::dictionary::Entry> = match &options.source {
         Some(p) => Dictionary::load(p)?
             .entries
             .into_iter()
-            .map(|e| (e.gloss, e.bvh))
+            .map(|e| (e.gloss.clone(), e))
             .collect(),
         None => HashMap::new(),
     };
@@ -83,9 +85,9 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
         let seconds = clip.frame_count() as f64 * clip.frame_time() as f64;
         let raw = clip.frame_count() as f64 * skeleton.len() as f64 * 40.0;
         let (mut max, mut p99) = (None, None);
-        if let Some(path) = sources.get(&info.gloss) {
-            let (s, source) = read_bvh(path)?;
-            check_same_skeleton(skeleton, &s, &source.translation_channels, path)?;
+        if let Some(entry) = sources.get(&info.gloss) {
+            let (s, source) = crate::build::load_source(entry, Some(skeleton)).map_err(Box::new)?;
+            check_same_skeleton(skeleton, &s, &source.translation_channels, &entry.bvh)?;
             let world = source_world(skeleton, &source);
             let frames = source.frame_count().min(clip.frame_count() as usize);
             let e = clip_errors(skeleton, &world, frames, |f, out: &mut [Transform]| {
