@@ -10,11 +10,13 @@ pub mod clip;
 pub mod codec;
 pub mod export;
 pub mod format;
+pub mod kiosk;
 pub mod mesh;
 pub mod output;
-pub mod render;
 pub mod plan;
 pub mod player;
+pub mod render;
+pub mod retarget;
 pub mod skeleton;
 #[cfg(feature = "write")]
 #[doc(hidden)]

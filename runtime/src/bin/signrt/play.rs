@@ -1,0 +1,660 @@
+//! `signrt play`: a window that signs text (or each line of stdin in turn), or, with
+//! `--headless --out PATH`, the same frames rendered offscreen into a PNG sequence, GIF or y4m.
+
+use std::io::BufRead;
+use std::path::PathBuf;
+use std::sync::mpsc::{self, Receiver};
+use std::sync::Mutex;
+
+use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
+use signrt::format::Archive;
+use signrt::kiosk::Kiosk;
+use signrt::output::{self, FrameWriter};
+use signrt::plan::{plan, ItemKind, Plan, PlanInput, PlanOptions, SignKind};
+use signrt::player::Player;
+use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
+use signrt::retarget::Retarget;
+use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
+use signrt::Avatar;
+
+const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
+3 side, M mirror, F fullscreen, arrows or mouse drag / touch orbit, Esc or Q quit.";
+
+/// Sign TEXT in a window (or each line of stdin in turn), or render it headless to a file.
+#[derive(clap::Args, Debug)]
+#[command(after_help = KEYS)]
+pub struct PlayArgs {
+    /// The text to sign; without it, each line of stdin is signed in turn (kiosk queue).
+    pub text: Option<String>,
+    /// Render offscreen to --out and exit instead of opening an interactive window.
+    #[arg(long, requires = "out")]
+    pub headless: bool,
+    /// Headless output: a path ending in `/` (numbered PNG sequence), `.gif` or `.y4m`.
+    /// Frames = sum over messages of ceil(plan duration × fps), at t = k / fps.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Picture size WxH (window size when interactive).
+    #[arg(long, default_value = "480x800", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Headless frames per second.
+    #[arg(long, default_value_t = 30)]
+    pub fps: u32,
+    /// Background: hex RGB (`dde0e6`, `#dde0e6`) or `transparent`.
+    #[arg(long, default_value = "dde0e6", value_parser = parse_background)]
+    pub background: [f32; 4],
+    /// Playback speed (0.5 to 2).
+    #[arg(long, default_value_t = 1.0)]
+    pub speed: f32,
+    /// Camera: front, three-quarter or side.
+    #[arg(long, default_value = "front", value_parser = parse_view)]
+    pub view: View,
+    /// Mirror the picture left-right.
+    #[arg(long)]
+    pub mirror: bool,
+    /// Start fullscreen.
+    #[arg(long)]
+    pub fullscreen: bool,
+    /// Interactive: quit once every message has played (default: stay open).
+    #[arg(long)]
+    pub exit_when_done: bool,
+    /// No subtitle strip.
+    #[arg(long)]
+    pub no_subtitle: bool,
+}
+
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("size {s:?}: expected WxH"))?;
+    let p = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=8192).contains(&n))
+    };
+    match (p(w), p(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(format!("size {s:?}: expected WxH with 1..8192 pixels each")),
+    }
+}
+
+pub fn parse_background(s: &str) -> Result<[f32; 4], String> {
+    if s.eq_ignore_ascii_case("transparent") {
+        return Ok([0.0; 4]);
+    }
+    let hex = s.trim_start_matches('#');
+    let v = (hex.len() == 6)
+        .then(|| u32::from_str_radix(hex, 16).ok())
+        .flatten()
+        .ok_or_else(|| format!("background {s:?}: expected RRGGBB hex or `transparent`"))?;
+    let c = |shift: u32| ((v >> shift) & 0xff) as f32 / 255.0;
+    Ok([c(16), c(8), c(0), 1.0])
+}
+
+fn parse_view(s: &str) -> Result<View, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "front" | "1" => Ok(View::Front),
+        "three-quarter" | "threequarter" | "3/4" | "2" => Ok(View::ThreeQuarter),
+        "side" | "3" => Ok(View::Side),
+        _ => Err(format!("view {s:?}: front, three-quarter or side")),
+    }
+}
+
+/// Text → plan inputs without the lexicon (until `text::plan_text` is merged): a word whose text
+/// is a clip gloss (case-insensitive) is signed, others are spelled letter by letter with the
+/// single-letter clips; if nothing in the text is in the archive, every clip is played in turn.
+fn fallback_inputs(archive: &Archive, text: &str) -> Vec<PlanInput> {
+    let find = |w: &str| {
+        archive
+            .clips()
+            .iter()
+            .position(|c| c.gloss.eq_ignore_ascii_case(w))
+    };
+    let mut inputs = Vec::new();
+    let mut any = false;
+    let mut start = None;
+    let bytes_end = text.len();
+    let mut words = Vec::new();
+    for (i, c) in text.char_indices().chain([(bytes_end, ' ')]) {
+        match (c.is_whitespace(), start) {
+            (false, None) => start = Some(i),
+            (true, Some(s)) => {
+                words.push(s..i);
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    for src in words {
+        let w = &text[src.clone()];
+        if let Some(clip) = find(w) {
+            any = true;
+            inputs.push(PlanInput::Sign {
+                clip,
+                src,
+                kind: SignKind::Sign,
+            });
+        } else {
+            let letters: Vec<Option<usize>> = w
+                .chars()
+                .filter(|c| c.is_alphanumeric())
+                .map(|c| find(c.encode_utf8(&mut [0; 4])))
+                .collect();
+            any |= letters.iter().any(Option::is_some);
+            inputs.push(PlanInput::Spell { letters, src });
+        }
+    }
+    if !any {
+        inputs = (0..archive.clips().len())
+            .map(|clip| PlanInput::Sign {
+                clip,
+                src: 0..text.len(),
+                kind: SignKind::Sign,
+            })
+            .collect();
+    }
+    inputs
+}
+
+/// The archive's motion on the avatar: player (archive rig) → retarget → avatar palette.
+pub struct Signer<'a> {
+    pub archive: &'a Archive<'a>,
+    pub player: Player<'a>,
+    pub avatar: Avatar,
+    pub retarget: Retarget,
+    local: [Transform; MAX_JOINTS],
+    world: [Transform; MAX_JOINTS],
+    palette: [Transform; MAX_JOINTS],
+}
+
+impl<'a> Signer<'a> {
+    pub fn new(archive: &'a Archive<'a>) -> Result<Signer<'a>, String> {
+        let bytes = archive
+            .avatar_bytes()
+            .ok_or("the dictionary archive holds no avatar")?;
+        let avatar = Avatar::decode(bytes).map_err(|e| format!("avatar: {e}"))?;
+        let player = Player::new(archive, None).map_err(|e| e.to_string())?;
+        let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
+        if retarget.matched() == 0 {
+            return Err("no joint of the dictionary's skeleton matches the avatar's".into());
+        }
+        Ok(Signer {
+            archive,
+            player,
+            avatar,
+            retarget,
+            local: [Transform::IDENTITY; MAX_JOINTS],
+            world: [Transform::IDENTITY; MAX_JOINTS],
+            palette: [Transform::IDENTITY; MAX_JOINTS],
+        })
+    }
+
+    /// Text → plan. Swap `fallback_inputs` for `text::plan_text` once it is merged.
+    pub fn plan_text(&mut self, text: &str, speed: f32) -> Result<Plan, String> {
+        let inputs = fallback_inputs(self.archive, text);
+        let options = PlanOptions {
+            speed,
+            ..PlanOptions::default()
+        };
+        let p = plan(&mut self.player, &inputs, &options).map_err(|e| e.to_string())?;
+        self.player.prepare(&p).map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+
+    /// Sample the plan on the archive's rig (local pose in the player).
+    pub fn sample(&mut self, plan: &Plan, t: f32) -> Result<(), String> {
+        self.player
+            .pose_at(plan, t)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    /// Retarget the last sample onto the avatar and build its skinning palette.
+    pub fn skin(&mut self) -> &[Transform] {
+        let n = self.avatar.skeleton.len();
+        self.retarget.apply(self.player.local(), &mut self.local);
+        self.avatar
+            .skeleton
+            .local_to_world(&self.local[..n], &mut self.world[..n]);
+        skinning_palette(
+            &self.world[..n],
+            &self.avatar.inverse_bind,
+            &mut self.palette[..n],
+        );
+        &self.palette[..n]
+    }
+
+    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
+        self.sample(plan, t)?;
+        Ok(self.skin())
+    }
+}
+
+/// The subtitle at `t`: the word playing and whether it is signed or spelled.
+pub fn subtitle(out: &mut String, text: &str, plan: &Plan, t: f32) {
+    out.clear();
+    let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
+        return;
+    };
+    // During a transition show the word coming next.
+    while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
+        i += 1;
+    }
+    let it = &plan.items[i];
+    let how = match it.kind {
+        ItemKind::Sign | ItemKind::Synonym => "SIGNED",
+        ItemKind::Spell => "SPELLED",
+        _ => return,
+    };
+    let word = text.get(it.src.clone()).unwrap_or("");
+    use std::fmt::Write;
+    let _ = write!(out, "{}  ({how})", word.to_uppercase());
+}
+
+static FAILURE: Mutex<Option<String>> = Mutex::new(None);
+
+pub fn fail_now(msg: String) {
+    fail(msg)
+}
+
+fn fail(msg: String) {
+    if let Ok(mut f) = FAILURE.lock() {
+        f.get_or_insert(msg);
+    }
+    window::order_quit();
+}
+
+pub fn leak_archive(dict: &[u8]) -> Result<&'static Archive<'static>, String> {
+    let bytes: &'static [u8] = Box::leak(dict.to_vec().into_boxed_slice());
+    let a = Archive::open(bytes).map_err(|e| format!("dictionary: {e}"))?;
+    Ok(Box::leak(Box::new(a)))
+}
+
+/// Starts miniquad with `make` building the handler; returns the first failure, if any.
+pub fn run_miniquad<F>(conf: miniquad::conf::Conf, make: F) -> Result<(), String>
+where
+    F: 'static + FnOnce(Box<dyn RenderingBackend>) -> Result<Box<dyn EventHandler>, String>,
+{
+    miniquad::start(conf, move || {
+        let ctx = window::new_rendering_backend();
+        match make(ctx) {
+            Ok(h) => h,
+            Err(e) => {
+                fail(e);
+                Box::new(Quit)
+            }
+        }
+    });
+    match FAILURE.lock().ok().and_then(|mut f| f.take()) {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct Quit;
+
+impl EventHandler for Quit {
+    fn update(&mut self) {
+        window::order_quit();
+    }
+    fn draw(&mut self) {}
+}
+
+pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
+    if !(args.speed.is_finite() && (0.5..=2.0).contains(&args.speed)) {
+        return Err(format!("speed {}: expected 0.5 to 2", args.speed));
+    }
+    let archive = leak_archive(dict)?;
+    if args.headless {
+        let out = args.out.clone().ok_or("--headless needs --out PATH")?;
+        let texts: Vec<String> = match &args.text {
+            Some(t) => vec![t.clone()],
+            None => std::io::stdin()
+                .lock()
+                .lines()
+                .map_while(Result::ok)
+                .filter(|l| !l.trim().is_empty())
+                .collect(),
+        };
+        if texts.is_empty() {
+            return Err("nothing to sign: give TEXT or lines on stdin".into());
+        }
+        return run_miniquad(
+            miniquad::conf::Conf {
+                sample_count: 1,
+                ..window_conf("signrt play (headless)", 64, 64)
+            },
+            move |mut ctx| {
+                let mut signer = Signer::new(archive)?;
+                let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
+                    .map_err(|e| format!("renderer: {e}"))?;
+                let mut plans = Vec::new();
+                for t in &texts {
+                    let p = signer.plan_text(t, args.speed)?;
+                    eprintln!("plan duration: {} s", p.duration);
+                    plans.push((t.clone(), p));
+                }
+                let (w, h) = args.size;
+                let offscreen = Offscreen::new(&mut *ctx, w, h, 4);
+                let writer = output::open(&out, w, h, (args.fps.max(1), 1))
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
+                Ok(Box::new(Headless {
+                    ctx,
+                    renderer,
+                    signer,
+                    offscreen,
+                    writer: Some(writer),
+                    plans,
+                    message: 0,
+                    frame: 0,
+                    total: 0,
+                    fps: args.fps.max(1),
+                    camera: Camera::preset(args.view).with_mirror(args.mirror),
+                    clear: args.background,
+                    subtitles: !args.no_subtitle,
+                    line: String::new(),
+                    out,
+                }))
+            },
+        );
+    }
+
+    let rx = if args.text.is_none() {
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in std::io::stdin().lock().lines().map_while(Result::ok) {
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Some(rx)
+    } else {
+        None
+    };
+    eprintln!("signrt play: {KEYS}");
+    let (w, h) = args.size;
+    let conf = miniquad::conf::Conf {
+        fullscreen: args.fullscreen,
+        window_resizable: true,
+        ..window_conf("signrt", w as i32, h as i32)
+    };
+    run_miniquad(conf, move |mut ctx| {
+        let signer = Signer::new(archive)?;
+        let renderer =
+            Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
+        let mut kiosk = Kiosk::new();
+        kiosk.mirror = args.mirror;
+        kiosk.view = args.view;
+        while kiosk.speed() < args.speed - 1e-3 && kiosk.speed() < 2.0 {
+            kiosk.step_speed(1);
+        }
+        while kiosk.speed() > args.speed + 1e-3 && kiosk.speed() > 0.5 {
+            kiosk.step_speed(-1);
+        }
+        if let Some(t) = &args.text {
+            kiosk.push(t);
+        }
+        Ok(Box::new(Interactive {
+            ctx,
+            renderer,
+            signer,
+            kiosk,
+            plan: None,
+            rx,
+            camera: Camera::preset(args.view).with_mirror(args.mirror),
+            last: miniquad::date::now(),
+            drag: None,
+            fullscreen: args.fullscreen,
+            clear: args.background,
+            subtitles: !args.no_subtitle,
+            exit_when_done: args.exit_when_done,
+            stdin_open: args.text.is_none(),
+            line: String::new(),
+        }))
+    })
+}
+
+struct Headless {
+    ctx: Box<dyn RenderingBackend>,
+    renderer: Renderer,
+    signer: Signer<'static>,
+    offscreen: Offscreen,
+    writer: Option<Box<dyn FrameWriter>>,
+    plans: Vec<(String, Plan)>,
+    message: usize,
+    frame: usize,
+    total: usize,
+    fps: u32,
+    camera: Camera,
+    clear: [f32; 4],
+    subtitles: bool,
+    line: String,
+    out: PathBuf,
+}
+
+/// Frames rendered for a plan: ceil(duration × fps), at least one.
+pub fn frame_count(duration: f32, fps: u32) -> usize {
+    ((duration as f64 * fps as f64 - 1e-6).ceil() as usize).max(1)
+}
+
+impl Headless {
+    fn step(&mut self) -> Result<bool, String> {
+        let Some((text, plan)) = self.plans.get(self.message) else {
+            let n = self
+                .writer
+                .take()
+                .map(|w| w.finish())
+                .transpose()
+                .map_err(|e| e.to_string())?
+                .unwrap_or(0);
+            eprintln!("signrt play: wrote {n} frames to {}", self.out.display());
+            return Ok(true);
+        };
+        if self.frame >= frame_count(plan.duration, self.fps) {
+            self.message += 1;
+            self.frame = 0;
+            return Ok(false);
+        }
+        let t = self.frame as f32 / self.fps as f32;
+        if self.subtitles {
+            subtitle(&mut self.line, text, plan, t);
+        }
+        let palette = self.signer.pose(plan, t)?;
+        let style = SubtitleStyle::default();
+        let sub = (self.subtitles && !self.line.is_empty()).then_some((self.line.as_str(), &style));
+        let rgba = self.offscreen.render(
+            &mut *self.ctx,
+            &mut self.renderer,
+            palette,
+            &self.camera,
+            self.clear,
+            sub,
+        );
+        if let Some(w) = self.writer.as_mut() {
+            w.write_frame(rgba).map_err(|e| e.to_string())?;
+        }
+        self.frame += 1;
+        self.total += 1;
+        Ok(false)
+    }
+}
+
+impl EventHandler for Headless {
+    fn update(&mut self) {}
+
+    fn draw(&mut self) {
+        for _ in 0..16 {
+            match self.step() {
+                Ok(false) => {}
+                Ok(true) => {
+                    window::order_quit();
+                    return;
+                }
+                Err(e) => {
+                    fail(e);
+                    return;
+                }
+            }
+        }
+        self.ctx
+            .begin_default_pass(PassAction::clear_color(0.0, 0.0, 0.0, 1.0));
+        self.ctx.end_render_pass();
+        self.ctx.commit_frame();
+    }
+}
+
+struct Interactive {
+    ctx: Box<dyn RenderingBackend>,
+    renderer: Renderer,
+    signer: Signer<'static>,
+    kiosk: Kiosk,
+    plan: Option<Plan>,
+    rx: Option<Receiver<String>>,
+    camera: Camera,
+    last: f64,
+    drag: Option<(f32, f32)>,
+    fullscreen: bool,
+    clear: [f32; 4],
+    subtitles: bool,
+    exit_when_done: bool,
+    stdin_open: bool,
+    line: String,
+}
+
+impl Interactive {
+    fn set_view(&mut self, view: View) {
+        self.kiosk.view = view;
+        self.camera = Camera::preset(view).with_mirror(self.kiosk.mirror);
+    }
+}
+
+impl EventHandler for Interactive {
+    fn update(&mut self) {
+        let now = miniquad::date::now();
+        let dt = (now - self.last).clamp(0.0, 0.25) as f32;
+        self.last = now;
+        if let Some(rx) = &self.rx {
+            loop {
+                match rx.try_recv() {
+                    Ok(line) => self.kiosk.push(&line),
+                    Err(mpsc::TryRecvError::Empty) => break,
+                    Err(mpsc::TryRecvError::Disconnected) => {
+                        self.stdin_open = false;
+                        break;
+                    }
+                }
+            }
+        }
+        self.kiosk.advance(dt);
+        if let Some(req) = self.kiosk.plan_request() {
+            match self.signer.plan_text(&req.text, req.speed) {
+                Ok(p) => {
+                    self.kiosk.planned(p.duration);
+                    self.plan = Some(p);
+                }
+                Err(e) => fail(e),
+            }
+        }
+        if self.exit_when_done && !self.stdin_open && self.kiosk.idle() {
+            window::order_quit();
+        }
+    }
+
+    fn draw(&mut self) {
+        let (w, h) = window::screen_size();
+        let vp = Viewport::full(w as i32, h as i32);
+        let [r, g, b, a] = self.clear;
+        self.ctx
+            .begin_default_pass(PassAction::clear_color(r, g, b, a));
+        let t = self.kiosk.time();
+        let palette = match &self.plan {
+            Some(p) => {
+                if self.subtitles {
+                    subtitle(&mut self.line, self.kiosk.current().unwrap_or(""), p, t);
+                }
+                self.signer.pose(p, t)
+            }
+            None => {
+                self.line.clear();
+                let empty = Plan {
+                    items: Vec::new(),
+                    duration: 0.0,
+                    speed: 1.0,
+                    truncated: false,
+                };
+                self.signer.pose(&empty, 0.0)
+            }
+        };
+        match palette {
+            Ok(palette) => self
+                .renderer
+                .draw(&mut *self.ctx, palette, &self.camera, vp),
+            Err(e) => fail(e),
+        }
+        if self.subtitles {
+            use std::fmt::Write;
+            if self.kiosk.paused {
+                self.line.push_str("  [PAUSED]");
+            }
+            if self.kiosk.speed() != 1.0 {
+                let _ = write!(self.line, "  x{}", self.kiosk.speed());
+            }
+            if !self.line.is_empty() {
+                self.renderer.draw_subtitle(
+                    &mut *self.ctx,
+                    &self.line,
+                    vp,
+                    &SubtitleStyle::default(),
+                );
+            }
+        }
+        self.ctx.end_render_pass();
+        self.ctx.commit_frame();
+    }
+
+    fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
+        match key {
+            KeyCode::Space => self.kiosk.toggle_pause(),
+            KeyCode::R => self.kiosk.replay(),
+            KeyCode::Equal | KeyCode::KpAdd => self.kiosk.step_speed(1),
+            KeyCode::Minus | KeyCode::KpSubtract => self.kiosk.step_speed(-1),
+            KeyCode::Key1 => self.set_view(View::Front),
+            KeyCode::Key2 => self.set_view(View::ThreeQuarter),
+            KeyCode::Key3 => self.set_view(View::Side),
+            KeyCode::M => {
+                self.kiosk.toggle_mirror();
+                self.camera.mirror = self.kiosk.mirror;
+            }
+            KeyCode::F => {
+                self.fullscreen = !self.fullscreen;
+                window::set_fullscreen(self.fullscreen);
+            }
+            KeyCode::Left => self.camera.yaw -= 0.1,
+            KeyCode::Right => self.camera.yaw += 0.1,
+            KeyCode::Up => self.camera.pitch = (self.camera.pitch + 0.1).min(1.4),
+            KeyCode::Down => self.camera.pitch = (self.camera.pitch - 0.1).max(-1.4),
+            KeyCode::Escape | KeyCode::Q => window::order_quit(),
+            _ => {}
+        }
+    }
+
+    // Touch arrives as left-button mouse events (miniquad's default `touch_event`).
+    fn mouse_button_down_event(&mut self, button: MouseButton, x: f32, y: f32) {
+        if button == MouseButton::Left {
+            self.drag = Some((x, y));
+        }
+    }
+
+    fn mouse_button_up_event(&mut self, _button: MouseButton, _x: f32, _y: f32) {
+        self.drag = None;
+    }
+
+    fn mouse_motion_event(&mut self, x: f32, y: f32) {
+        if let Some((px, py)) = self.drag {
+            self.camera.yaw -= (x - px) * 0.01;
+            self.camera.pitch = (self.camera.pitch + (y - py) * 0.01).clamp(-1.4, 1.4);
+            self.drag = Some((x, y));
+        }
+    }
+}
