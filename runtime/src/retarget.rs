@@ -219,7 +219,11 @@ mod tests {
         let want_upper = Quat::from_rotation_z(0.5) * a_pose;
         assert!(w[1].angle_between(want_upper) < 1e-3);
         let want_lower = Quat::from_rotation_z(0.8) * a_pose;
-        assert!(w[3].angle_between(want_lower) < 1e-3, "{}", w[3].angle_between(want_lower));
+        assert!(
+            w[3].angle_between(want_lower) < 1e-3,
+            "{}",
+            w[3].angle_between(want_lower)
+        );
         // The unmatched joint keeps its rest local transform.
         assert_eq!(out[2], tgt.rest()[2]);
     }
