@@ -274,8 +274,9 @@ fn read_header(b: &[u8]) -> Result<(), ArchiveError> {
 fn read_index(b: &[u8], clip_bytes: usize) -> Result<Vec<ClipInfo>, ArchiveError> {
     let mut r = Reader::new(b, ENTRY_INDEX);
     let count = r.u32()? as usize;
-    // Each record is at least 15 bytes: reject counts the entry cannot hold before allocating.
-    if count > b.len() / 15 {
+    // Each record is at least 12 bytes (two empty strings' lengths, three u16, one u32): reject
+    // counts the entry cannot hold before allocating.
+    if count > b.len() / 12 {
         return Err(r.error("clip count larger than the index"));
     }
     let mut clips = Vec::with_capacity(count);
