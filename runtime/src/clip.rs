@@ -111,6 +111,13 @@ pub fn slerp_shortest(a: Quat, b: Quat, t: f32) -> Quat {
     a.slerp(b, t)
 }
 
+/// The angle in radians between two rotations, precise near zero (where `2·acos(dot)` in f32
+/// cannot resolve less than about 1e-3 rad).
+pub fn rotation_angle(a: Quat, b: Quat) -> f32 {
+    let d = a.conjugate() * b;
+    2.0 * Vec3::new(d.x, d.y, d.z).length().atan2(d.w.abs())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,11 +151,4 @@ mod tests {
         clip.sample(f32::NAN, &mut out);
         assert_eq!(out[0].translation, Vec3::ZERO);
     }
-}
-
-/// The angle in radians between two rotations, precise near zero (where `2·acos(dot)` in f32
-/// cannot resolve less than about 1e-3 rad).
-pub fn rotation_angle(a: Quat, b: Quat) -> f32 {
-    let d = a.conjugate() * b;
-    2.0 * Vec3::new(d.x, d.y, d.z).length().atan2(d.w.abs())
 }

@@ -145,7 +145,11 @@ fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
             let x = u.clamp(0.0, 1.0) * segs;
             let k = x.floor().min(segs - 1.0);
             let e = min_jerk(x - k);
-            let along = if (k as u32) % 2 == 0 { e } else { 1.0 - e };
+            let along = if (k as u32).is_multiple_of(2) {
+                e
+            } else {
+                1.0 - e
+            };
             let len = s.metres();
             let mut off = *d * (along * len);
             if matches!(m.path, Path3::Arc(..)) {

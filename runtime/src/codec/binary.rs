@@ -227,7 +227,7 @@ pub struct Decoder {
 impl Decoder {
     /// `bytes` must hold whole 16-bit words.
     pub fn new(bytes: &[u8]) -> Option<Decoder> {
-        if bytes.len() % 2 != 0 {
+        if !bytes.len().is_multiple_of(2) {
             return None;
         }
         let words: Vec<u16> = bytes

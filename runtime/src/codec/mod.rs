@@ -426,7 +426,7 @@ mod tests {
                 b.truncate((seed as usize % bytes.len()) & !1);
             } else {
                 let k = seed as usize % b.len();
-                b[k] ^= 1 << (seed >> 40) % 8;
+                b[k] ^= 1 << ((seed >> 40) % 8);
             }
             let _ = decode_clip(&b, &s);
         }
