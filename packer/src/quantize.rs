@@ -25,6 +25,10 @@ pub struct Quantized {
     pub local: Vec<Transform>,
 }
 
+/// One track quantised at one step: integer triples, and the rotations or translations they decode
+/// to (the other list empty), frame by frame.
+type TrackValues = (Vec<[i32; 3]>, Vec<Quat>, Vec<Vec3>);
+
 /// Which of a joint's two tracks.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Part {
@@ -49,12 +53,7 @@ struct Problem<'a> {
 impl Problem<'_> {
     /// The integer values and decoded locals of one track at one exponent, or `None` when the step
     /// is too fine to represent.
-    fn quantize(
-        &self,
-        joint: usize,
-        part: Part,
-        exponent: u8,
-    ) -> Option<(Vec<[i32; 3]>, Vec<Quat>, Vec<Vec3>)> {
+    fn quantize(&self, joint: usize, part: Part, exponent: u8) -> Option<TrackValues> {
         let st = step(exponent);
         let rest = self.skeleton.rest()[joint];
         let mut values = Vec::with_capacity(self.frames);
@@ -236,9 +235,8 @@ pub fn quantize(
     // Coarsen track by track while the budget holds.
     for _pass in 0..3 {
         let mut changed = false;
-        for i in 0..tracks.len() {
+        for t in tracks.iter_mut() {
             loop {
-                let t = &tracks[i];
                 if t.exponent == 0 {
                     break;
                 }
@@ -254,7 +252,7 @@ pub fn quantize(
                 apply(&mut candidate, &trial, &r, &tr);
                 if p.max_error(&candidate, budget_m) <= budget_m {
                     local = candidate;
-                    tracks[i] = trial;
+                    *t = trial;
                     changed = true;
                 } else {
                     break;

@@ -76,9 +76,9 @@ pub fn error_bounded(
     let key = |c: f32| (c as f64 * 1e9) as u64;
     let mut current = vec![u64::MAX; frames];
     let mut heap = BinaryHeap::new();
-    for f in 1..frames - 1 {
-        current[f] = key(cost(&prev, &next, f));
-        heap.push(Reverse((current[f], f)));
+    for (f, c) in current.iter_mut().enumerate().take(frames - 1).skip(1) {
+        *c = key(cost(&prev, &next, f));
+        heap.push(Reverse((*c, f)));
     }
     let limit = key(tolerance_m);
     while let Some(Reverse((c, f))) = heap.pop() {

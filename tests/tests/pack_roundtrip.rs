@@ -67,9 +67,10 @@ fn generated(frames: usize) -> (Skeleton, SourceClip) {
     }
     // Keep each rotation track sign-continuous, as the importer does.
     for f in 1..frames {
-        for j in 0..n {
-            if rotations[f - 1][j].dot(rotations[f][j]) < 0.0 {
-                rotations[f][j] = -rotations[f][j];
+        let (before, after) = rotations.split_at_mut(f);
+        for (p, q) in before[f - 1].iter().zip(after[0].iter_mut()) {
+            if p.dot(*q) < 0.0 {
+                *q = -*q;
             }
         }
     }

@@ -214,9 +214,12 @@ impl Rig {
     /// Forward kinematics with the rest translations.
     pub fn fk(&self, local_rotation: &[DQuat]) -> World {
         let mut world: World = Vec::with_capacity(self.parents.len());
-        for j in 0..self.parents.len() {
-            let r = local_rotation[j];
-            let t = self.rest_translation[j];
+        for (j, (&r, &t)) in local_rotation
+            .iter()
+            .zip(&self.rest_translation)
+            .enumerate()
+            .take(self.parents.len())
+        {
             world.push(match self.parents[j] {
                 Some(p) => {
                     let (pr, pt) = world[p];

@@ -114,8 +114,9 @@ impl Default for UintContext {
     }
 }
 
-/// Codes `value` (encoder) or reads one (decoder). Values ≥ 2^30 - 1 are clamped by the encoder's
-/// caller; the decoder never loops more than [`MAX_PREFIX`] times, whatever the input.
+/// Codes `value` (encoder) or reads one (decoder). Values of 2^30 − 2 and more are clamped to it
+/// here (callers keep below: see `MAX_QUANT`); the decoder never loops more than [`MAX_PREFIX`]
+/// times, whatever the input.
 pub fn code_uint(io: &mut impl BitIo, ctx: &mut UintContext, value: u32) -> u32 {
     let v = value.saturating_add(1).min((1 << MAX_PREFIX) - 1);
     let len = 31 - v.leading_zeros() as usize; // bits below the leading one

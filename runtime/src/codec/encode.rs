@@ -1,7 +1,8 @@
 //! The clip stream encoder (feature `write`): the mirror image of [`super::decode_clip`].
 
 use super::binary::{code_int, code_uint, BitIo, Encoder};
-use super::{predict, Contexts, ANIMATED, CONSTANT, MAX_QUANT, REST};
+use super::{predict, Contexts, ANIMATED, CONSTANT, MAX_QUANT, MAX_STEP_EXPONENT, REST};
+use crate::clip::MAX_CLIP_FRAMES;
 
 /// One quantised track: an integer triple per source frame in units of `2^(−step_exponent/4)`.
 /// An empty `values` means the track stays at the rest pose.
@@ -91,9 +92,18 @@ pub fn encode_clip(clip: &QuantizedClip) -> Vec<u8> {
         clip.translations.len(),
         "one rotation and translation track per joint"
     );
-    assert!(clip.frame_count() >= 1, "a clip has at least one frame");
+    // The decoder's limits: a stream it would refuse is never written.
+    assert!(
+        (1..=MAX_CLIP_FRAMES as usize).contains(&clip.frame_count()),
+        "1 to {MAX_CLIP_FRAMES} frames"
+    );
+    assert!(
+        clip.frame_time > 0.0 && clip.frame_time <= 1.0,
+        "frame time in (0, 1] s"
+    );
     for t in clip.rotations.iter().chain(&clip.translations) {
         assert!(t.values.is_empty() || t.values.len() == clip.frame_count());
+        assert!(t.step_exponent <= MAX_STEP_EXPONENT);
         assert!(t
             .values
             .iter()

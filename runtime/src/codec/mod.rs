@@ -256,7 +256,7 @@ fn decode_track(
 ) -> Result<(), CodecError> {
     for axis in 0..3 {
         let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
-        for i in 0..values.len() {
+        for (i, value) in values.iter_mut().enumerate() {
             let ctx = if i == 0 {
                 &mut cx.first[c]
             } else {
@@ -267,7 +267,7 @@ fn decode_track(
             if v.unsigned_abs() > MAX_QUANT as u64 {
                 return Err(CodecError::Corrupt("quantised value out of range"));
             }
-            values[i][axis] = v as i32;
+            value[axis] = v as i32;
             if i > 0 {
                 prev_r = r;
             }
@@ -356,7 +356,7 @@ mod tests {
             let mut pose = vec![Transform::IDENTITY; n];
             for &f in &keys {
                 clip.sample_frame(f as f32, &mut pose);
-                for j in 0..n {
+                for (j, got) in pose.iter().enumerate() {
                     let rest = s.rest()[j];
                     let tr = &q.rotations[j];
                     let want = if tr.values.is_empty() {
@@ -369,7 +369,7 @@ mod tests {
                         )
                     };
                     assert!(
-                        crate::clip::rotation_angle(pose[j].rotation, want) < 1e-5,
+                        crate::clip::rotation_angle(got.rotation, want) < 1e-5,
                         "joint {j} frame {f}"
                     );
                     let tt = &q.translations[j];
@@ -382,7 +382,7 @@ mod tests {
                             step(tt.step_exponent),
                         )
                     };
-                    assert!((pose[j].translation - want_t).length() < 1e-6);
+                    assert!((got.translation - want_t).length() < 1e-6);
                 }
             }
         }

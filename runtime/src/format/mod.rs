@@ -100,7 +100,10 @@ impl<'a> Archive<'a> {
     pub fn open(bytes: &'a [u8]) -> Result<Archive<'a>, ArchiveError> {
         let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
             .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
-        // An unknown name is corruption (or a newer writer): a renamed optional entry must not
+        let header = entry(&mut zip, bytes, ENTRY_HEADER)?
+            .ok_or(ArchiveError::MissingEntry(ENTRY_HEADER))?;
+        read_header(&header)?;
+        // An unknown name is corruption (a newer writer is caught by the version above): a renamed optional entry must not
         // vanish silently.
         const KNOWN: [&str; 6] = [
             ENTRY_HEADER,
@@ -119,9 +122,6 @@ impl<'a> Archive<'a> {
                 String::from_utf8_lossy(name)
             )));
         }
-        let header = entry(&mut zip, bytes, ENTRY_HEADER)?
-            .ok_or(ArchiveError::MissingEntry(ENTRY_HEADER))?;
-        read_header(&header)?;
         let skel = entry(&mut zip, bytes, ENTRY_SKELETON)?
             .ok_or(ArchiveError::MissingEntry(ENTRY_SKELETON))?;
         let skeleton = skeleton::decode(&skel)?;
@@ -268,7 +268,7 @@ fn read_header(b: &[u8]) -> Result<(), ArchiveError> {
     if version != VERSION {
         return Err(ArchiveError::Version { found: version });
     }
-    Ok(())
+    r.finish()
 }
 
 fn read_index(b: &[u8], clip_bytes: usize) -> Result<Vec<ClipInfo>, ArchiveError> {

@@ -9,12 +9,14 @@ use std::sync::Mutex;
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
 use signrt::kiosk::Kiosk;
+use signrt::lexicon::Lexicon;
 use signrt::output::{self, FrameWriter};
-use signrt::plan::{plan, ItemKind, Plan, PlanInput, PlanOptions, SignKind};
+use signrt::plan::{ItemKind, Plan, PlanOptions};
 use signrt::player::Player;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::retarget::Retarget;
 use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
+use signrt::text;
 use signrt::Avatar;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
@@ -100,65 +102,10 @@ fn parse_view(s: &str) -> Result<View, String> {
     }
 }
 
-/// Text → plan inputs without the lexicon (until `text::plan_text` is merged): a word whose text
-/// is a clip gloss (case-insensitive) is signed, others are spelled letter by letter with the
-/// single-letter clips; if nothing in the text is in the archive, every clip is played in turn.
-fn fallback_inputs(archive: &Archive, text: &str) -> Vec<PlanInput> {
-    let find = |w: &str| {
-        archive
-            .clips()
-            .iter()
-            .position(|c| c.gloss.eq_ignore_ascii_case(w))
-    };
-    let mut inputs = Vec::new();
-    let mut any = false;
-    let mut start = None;
-    let bytes_end = text.len();
-    let mut words = Vec::new();
-    for (i, c) in text.char_indices().chain([(bytes_end, ' ')]) {
-        match (c.is_whitespace(), start) {
-            (false, None) => start = Some(i),
-            (true, Some(s)) => {
-                words.push(s..i);
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    for src in words {
-        let w = &text[src.clone()];
-        if let Some(clip) = find(w) {
-            any = true;
-            inputs.push(PlanInput::Sign {
-                clip,
-                src,
-                kind: SignKind::Sign,
-            });
-        } else {
-            let letters: Vec<Option<usize>> = w
-                .chars()
-                .filter(|c| c.is_alphanumeric())
-                .map(|c| find(c.encode_utf8(&mut [0; 4])))
-                .collect();
-            any |= letters.iter().any(Option::is_some);
-            inputs.push(PlanInput::Spell { letters, src });
-        }
-    }
-    if !any {
-        inputs = (0..archive.clips().len())
-            .map(|clip| PlanInput::Sign {
-                clip,
-                src: 0..text.len(),
-                kind: SignKind::Sign,
-            })
-            .collect();
-    }
-    inputs
-}
-
 /// The archive's motion on the avatar: player (archive rig) → retarget → avatar palette.
 pub struct Signer<'a> {
     pub archive: &'a Archive<'a>,
+    pub lexicon: Lexicon<'a>,
     pub player: Player<'a>,
     pub avatar: Avatar,
     pub retarget: Retarget,
@@ -173,6 +120,10 @@ impl<'a> Signer<'a> {
             .avatar_bytes()
             .ok_or("the dictionary archive holds no avatar")?;
         let avatar = Avatar::decode(bytes).map_err(|e| format!("avatar: {e}"))?;
+        let lexicon = archive
+            .lexicon_bytes()
+            .ok_or("the dictionary archive holds no lexicon")?;
+        let lexicon = Lexicon::parse(lexicon).map_err(|e| format!("lexicon: {e}"))?;
         let player = Player::new(archive, None).map_err(|e| e.to_string())?;
         let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
         if retarget.matched() == 0 {
@@ -180,6 +131,7 @@ impl<'a> Signer<'a> {
         }
         Ok(Signer {
             archive,
+            lexicon,
             player,
             avatar,
             retarget,
@@ -189,14 +141,21 @@ impl<'a> Signer<'a> {
         })
     }
 
-    /// Text → plan. Swap `fallback_inputs` for `text::plan_text` once it is merged.
+    /// Text → plan, through the archive's lexicon (segmentation, synonyms, fingerspelling).
     pub fn plan_text(&mut self, text: &str, speed: f32) -> Result<Plan, String> {
-        let inputs = fallback_inputs(self.archive, text);
         let options = PlanOptions {
             speed,
             ..PlanOptions::default()
         };
-        let p = plan(&mut self.player, &inputs, &options).map_err(|e| e.to_string())?;
+        let p = text::plan_text(
+            &mut self.player,
+            &self.lexicon,
+            self.archive,
+            text,
+            &options,
+        )
+        .map_err(|e| e.to_string())?
+        .plan;
         self.player.prepare(&p).map_err(|e| e.to_string())?;
         Ok(p)
     }
