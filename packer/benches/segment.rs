@@ -101,19 +101,24 @@ fn main() {
     let jieba_load = t.elapsed().as_secs_f64() * 1e3;
     let jieba_heap = LIVE.load(Relaxed) - before;
 
-    let min = Duration::from_secs(2);
+    // Rounds alternate between the three so that load from other processes hits all of them alike; the best
+    // round of each is reported (the least disturbed one).
+    let min = Duration::from_millis(400);
     let mut out: Vec<Segment> = Vec::with_capacity(1024);
-    let ours = throughput(&lines, text_bytes, min, |l| {
-        out.clear();
-        black_box(lex.segment(l, &mut out).ok());
-    });
-    let fmm = throughput(&lines, text_bytes, min, |l| {
-        out.clear();
-        black_box(lex.segment_fmm(l, &mut out).ok());
-    });
-    let jb = throughput(&lines, text_bytes, min, |l| {
-        black_box(jieba.cut(l, false).len());
-    });
+    let (mut ours, mut fmm, mut jb) = (0f64, 0f64, 0f64);
+    for _ in 0..5 {
+        ours = ours.max(throughput(&lines, text_bytes, min, |l| {
+            out.clear();
+            black_box(lex.segment(l, &mut out).ok());
+        }));
+        fmm = fmm.max(throughput(&lines, text_bytes, min, |l| {
+            out.clear();
+            black_box(lex.segment_fmm(l, &mut out).ok());
+        }));
+        jb = jb.max(throughput(&lines, text_bytes, min, |l| {
+            black_box(jieba.cut(l, false).len());
+        }));
+    }
 
     // One 100 KB message.
     let mut long = String::new();
@@ -160,7 +165,8 @@ fn main() {
     );
     println!();
     println!(
-        "load {:.0}x faster, {:.0}x less memory than jieba",
+        "segmentation {:.2}x jieba's throughput; load {:.0}x faster, {:.0}x less memory than jieba",
+        ours / jb,
         jieba_load / our_load,
         jieba_heap as f64 / our_heap as f64
     );

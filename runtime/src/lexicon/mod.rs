@@ -143,7 +143,8 @@ pub struct Word<'a> {
 pub struct Lexicon<'a> {
     strings: &'a [u8],
     entries: &'a [u8],
-    trie: &'a [u8],
+    /// Trie nodes (label, first child, entry; u32 LE each), whole records only (checked at parse).
+    trie: &'a [[u8; NODE_LEN]],
     pos: &'a [u8],
     syllables: &'a [u8],
     runs: &'a [u8],
@@ -159,6 +160,9 @@ pub struct Lexicon<'a> {
     /// For the root's children: how many have a label below `b << 6`, for each `b` in 0..=1024 (BMP buckets),
     /// so a first character is found among a handful of siblings instead of thousands.
     root_bucket: [u32; ROOT_BUCKETS + 1],
+    /// Bit `c & 63` of word `c >> 6` is set when the root has a child labelled `c` (BMP only): with
+    /// `root_bucket` as the rank, a first character's node is found in O(1), the hot path of segmentation.
+    root_bits: [u64; ROOT_BUCKETS],
 }
 
 const ROOT_BUCKETS: usize = 1024;
@@ -260,7 +264,7 @@ impl<'a> Lexicon<'a> {
         let lex = Lexicon {
             strings: s[sec::STRINGS],
             entries: s[sec::ENTRIES],
-            trie: s[sec::TRIE],
+            trie: s[sec::TRIE].as_chunks::<NODE_LEN>().0,
             pos: s[sec::POS],
             syllables: s[sec::SYLLABLES],
             runs: s[sec::PINYIN_RUNS],
@@ -273,6 +277,7 @@ impl<'a> Lexicon<'a> {
             unknown_cost,
             trad_filter: [0; 64],
             root_bucket: [0; ROOT_BUCKETS + 1],
+            root_bits: [0; ROOT_BUCKETS],
         };
         lex.check_strings("pos", lex.pos, n_pos, |_| true)?;
         lex.check_strings("syllable", lex.syllables, n_syll, |t| {
@@ -432,7 +437,11 @@ impl<'a> Lexicon<'a> {
         let end = self.child_end(0);
         let mut b = 0usize;
         for k in fc..end {
-            let bucket = (self.node(k).0 >> 6) as usize;
+            let label = self.node(k).0;
+            let bucket = (label >> 6) as usize;
+            if bucket < ROOT_BUCKETS {
+                self.root_bits[bucket] |= 1 << (label & 63);
+            }
             while b <= bucket.min(ROOT_BUCKETS) {
                 self.root_bucket[b] = k - fc;
                 b += 1;
@@ -470,20 +479,28 @@ impl<'a> Lexicon<'a> {
 
     // ---- raw readers (all bounds-checked; out-of-range reads give 0 / NONE, never panic) ----
 
+    /// Field `f` (0 label, 1 first child, 2 entry) of node `i`; out of range reads NONE.
+    #[inline]
+    fn node_field(&self, i: u32, f: usize) -> u32 {
+        match self.trie.get(i as usize) {
+            Some(n) => u32::from_le_bytes([n[f * 4], n[f * 4 + 1], n[f * 4 + 2], n[f * 4 + 3]]),
+            None => NONE32,
+        }
+    }
+
     #[inline]
     pub(crate) fn node(&self, i: u32) -> (u32, u32, u32) {
-        let o = i as usize * NODE_LEN;
         (
-            rd_u32(self.trie, o),
-            rd_u32(self.trie, o + 4),
-            rd_u32(self.trie, o + 8),
+            self.node_field(i, 0),
+            self.node_field(i, 1),
+            self.node_field(i, 2),
         )
     }
 
     #[inline]
     fn child_end(&self, i: u32) -> u32 {
         if i + 1 < self.n_nodes {
-            rd_u32(self.trie, (i as usize + 1) * NODE_LEN + 4)
+            self.node_field(i + 1, 1)
         } else {
             self.n_nodes
         }
@@ -492,39 +509,44 @@ impl<'a> Lexicon<'a> {
     /// The trie child of node `i` labelled `c`.
     #[inline]
     pub(crate) fn child(&self, i: u32, c: char) -> Option<u32> {
-        let (_, mut lo, _) = self.node(i);
-        let mut hi = self.child_end(i);
+        let lo = self.node_field(i, 1);
         let c = c as u32;
-        if i == 0 {
-            let b = (c >> 6) as usize;
-            if b < ROOT_BUCKETS {
-                hi = lo.saturating_add(self.root_bucket[b + 1]).min(hi);
-                lo = lo.saturating_add(self.root_bucket[b]);
-            } else {
-                lo = lo.saturating_add(self.root_bucket[ROOT_BUCKETS]);
+        let b = (c >> 6) as usize;
+        if i == 0 && b < ROOT_BUCKETS {
+            // Labels are strictly sorted, so a set bit's rank among the root's children is its index.
+            let bits = self.root_bits[b];
+            if bits & (1 << (c & 63)) == 0 {
+                return None;
             }
+            let below = (bits & ((1u64 << (c & 63)) - 1)).count_ones();
+            return Some(lo + self.root_bucket[b] + below);
+        }
+        let mut lo = lo;
+        let hi = self.child_end(i);
+        if i == 0 {
+            lo = lo.saturating_add(self.root_bucket[ROOT_BUCKETS]);
         }
         if lo >= hi {
             return None;
         }
-        // Branch-free lower bound: `base` ends on the last child whose label is <= c.
+        // Branch-free lower bound (a branch here would mispredict half the time): `base` ends on the last
+        // child whose label is <= c.
         let (mut base, mut size) = (lo, hi - lo);
         while size > 1 {
             let half = size / 2;
             let mid = base + half;
-            if rd_u32(self.trie, mid as usize * NODE_LEN) <= c {
-                base = mid;
-            }
+            let le = self.node_field(mid, 0) <= c;
+            base = core::hint::select_unpredictable(le, mid, base);
             size -= half;
         }
-        (rd_u32(self.trie, base as usize * NODE_LEN) == c).then_some(base)
+        (self.node_field(base, 0) == c).then_some(base)
     }
 
-    /// The entry ending at trie node `i`, if any.
+    /// The entry ending at trie node `i`, if any (parse checked every entry index).
     #[inline]
     pub(crate) fn node_entry(&self, i: u32) -> Option<WordId> {
-        let e = rd_u32(self.trie, i as usize * NODE_LEN + 8);
-        (e != NONE32 && e < self.n_entries).then_some(WordId(e))
+        let e = self.node_field(i, 2);
+        (e != NONE32).then_some(WordId(e))
     }
 
     #[inline]
@@ -655,6 +677,17 @@ impl<'a> Lexicon<'a> {
             node = self.child(node, f)?;
         }
         self.node_entry(node)
+    }
+
+    /// [`Lexicon::normalize`] for a character of class Han, `None` for any other: the segmenter's inner loop,
+    /// with the common case (the CJK unified block, which folding leaves alone) first.
+    #[inline(always)]
+    pub(crate) fn normalize_han(&self, c: char) -> Option<char> {
+        if ('\u{4E00}'..='\u{9FFF}').contains(&c) {
+            return Some(self.simplify(c));
+        }
+        let f = self.normalize(c);
+        (normalize::class(f) == normalize::Class::Han).then_some(f)
     }
 
     /// The simplified form of a traditional character, or the character itself.

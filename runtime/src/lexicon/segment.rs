@@ -54,6 +54,7 @@ pub trait SegmentSink {
 }
 
 impl SegmentSink for Vec<Segment> {
+    #[inline]
     fn push_segment(&mut self, seg: Segment) -> bool {
         self.push(seg);
         true
@@ -61,6 +62,7 @@ impl SegmentSink for Vec<Segment> {
 }
 
 impl<const N: usize> SegmentSink for heapless::Vec<Segment, N> {
+    #[inline]
     fn push_segment(&mut self, seg: Segment) -> bool {
         self.push(seg).is_ok()
     }
@@ -140,9 +142,28 @@ struct Window<const N: usize> {
     reach: [u16; N],
 }
 
+/// The character starting at byte `pos` (a character boundary, or the end), decoded by hand: the general
+/// `str::get(pos..)` + `chars()` re-validates the boundary and costs a third of segmentation time.
 #[inline]
 fn char_at(text: &str, pos: usize) -> Option<char> {
-    text.get(pos..).and_then(|s| s.chars().next())
+    let b = text.as_bytes();
+    let b0 = *b.get(pos)? as u32;
+    if b0 < 0x80 {
+        return char::from_u32(b0);
+    }
+    if b0 < 0xC0 {
+        return None; // not a boundary, as `str::get` would say
+    }
+    let cont = |k: usize| b.get(pos + k).map_or(0, |&x| x as u32 & 0x3F);
+    let u = if b0 < 0xE0 {
+        (b0 & 0x1F) << 6 | cont(1)
+    } else if b0 < 0xF0 {
+        (b0 & 0x0F) << 12 | cont(1) << 6 | cont(2)
+    } else {
+        (b0 & 0x07) << 18 | cont(1) << 12 | cont(2) << 6 | cont(3)
+    };
+    // Valid UTF-8 at a boundary always decodes.
+    char::from_u32(u)
 }
 
 impl<'a> Lexicon<'a> {
@@ -171,8 +192,13 @@ impl<'a> Lexicon<'a> {
         let mut pos = 0usize;
         let mut prev_class = Class::Space;
         while let Some(c) = char_at(text, pos) {
-            let f = self.normalize(c);
-            let cl = class(f);
+            // The common case first: a CJK unified ideograph is Han whatever the folding and simplification.
+            let (f, cl) = if ('\u{4E00}'..='\u{9FFF}').contains(&c) {
+                (c, Class::Han)
+            } else {
+                let f = self.normalize(c);
+                (f, class(f))
+            };
             let start = pos;
             match cl {
                 Class::Space => {
@@ -226,10 +252,16 @@ impl<'a> Lexicon<'a> {
                     out.push(start..pos, Unit::Skip)?;
                 }
             }
-            // Class of the last character consumed (only digits matter, for separators).
-            prev_class = match text.get(..pos).and_then(|s| s.chars().next_back()) {
-                Some(l) => class(self.normalize(l)),
-                None => Class::Space,
+            // Class of the last character consumed (only digits matter, for separators). Every unit but a Latin
+            // token ends on a character of the class it started with.
+            prev_class = match cl {
+                Class::Letter | Class::Digit => {
+                    match text.get(..pos).and_then(|s| s.chars().next_back()) {
+                        Some(l) => class(self.normalize(l)),
+                        None => Class::Space,
+                    }
+                }
+                _ => cl,
             };
             debug_assert!(pos > start);
         }
@@ -270,10 +302,9 @@ impl<'a> Lexicon<'a> {
             let mut p = pos;
             while n < buf {
                 let Some(c) = char_at(text, p) else { break };
-                let f = self.normalize(c);
-                if class(f) != Class::Han {
+                let Some(f) = self.normalize_han(c) else {
                     break;
-                }
+                };
                 w.off[n] = p as u32;
                 w.ch[n] = f;
                 n += 1;
@@ -400,6 +431,7 @@ impl<'a> Lexicon<'a> {
     }
 
     /// Emit the Han characters `i..j` of the window as entry `e` (or, for FALLBACK, one spelled character each).
+    #[inline]
     fn emit<S: SegmentSink, const N: usize>(
         &self,
         w: &Window<N>,
@@ -424,6 +456,7 @@ impl<'a> Lexicon<'a> {
         }
     }
 
+    #[inline]
     fn unit_of(&self, id: WordId) -> Unit {
         match self.entry_kind_value(id) {
             (0, _) => Unit::Sign { word: id },
