@@ -396,6 +396,13 @@ pub trait ClipSource {
         t: f32,
         out: &mut [Transform],
     ) -> Result<(), ArchiveError>;
+    /// The world positions of `hands` at the start (`end = false`) or end of `clip`'s useful
+    /// span when they are known without sampling (an archive's `anchors` entry); `None` makes the
+    /// planner sample the clip.
+    fn span_hands(&mut self, clip: usize, end: bool, hands: &HandJoints) -> Option<[Vec3; 4]> {
+        let _ = (clip, end, hands);
+        None
+    }
 }
 
 /// The last signed pose: which clip, when in it, and its hand positions.
@@ -422,7 +429,11 @@ struct Planner<'s, S: ClipSource> {
 }
 
 impl<S: ClipSource> Planner<'_, S> {
-    fn hands_at(&mut self, clip: usize, t: f32) -> Result<[Vec3; 4], ArchiveError> {
+    /// Hand positions at one end of `clip`'s span (`t` seconds into the clip).
+    fn hands_at(&mut self, clip: usize, end: bool, t: f32) -> Result<[Vec3; 4], ArchiveError> {
+        if let Some(h) = self.source.span_hands(clip, end, &self.hands) {
+            return Ok(h);
+        }
         self.source.sample_clip(clip, t, &mut self.local)?;
         self.source
             .skeleton()
@@ -454,7 +465,7 @@ impl<S: ClipSource> Planner<'_, S> {
         let ft = self.source.clip_frame_time(clip)?;
         let span = self.source.clip_span(clip);
         let (from, to) = (span.0 as f32 * ft, span.1 as f32 * ft);
-        let first = self.hands_at(clip, from)?;
+        let first = self.hands_at(clip, false, from)?;
         if let Some(prev) = self.last {
             let d = transition_distance_cm(&prev.hands, &first);
             let same_word = letter_of.is_some() && prev.letter_of == letter_of;
@@ -490,7 +501,7 @@ impl<S: ClipSource> Planner<'_, S> {
         it.play = (to - from) / self.sign_rate;
         it.dur = it.play.max(hold);
         self.push(it);
-        let hands = self.hands_at(clip, to)?;
+        let hands = self.hands_at(clip, true, to)?;
         self.last = Some(Anchor {
             clip,
             time: to,

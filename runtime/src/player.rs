@@ -6,9 +6,10 @@
 //! [`CLIP_CACHE_BYTES`] still plays correctly: a missing clip is decoded on demand (allocating),
 //! evicting the least recently used ones.
 
+use glam::Vec3;
 use crate::clip::{slerp_shortest, Clip};
 use crate::format::{Archive, ArchiveError};
-use crate::plan::{ClipSource, ItemKind, Plan};
+use crate::plan::{ClipSource, HandJoints, ItemKind, Plan};
 use crate::skeleton::{skinning_palette, Skeleton, Transform, MAX_JOINTS};
 
 /// Budget of decoded clips held, by [`Clip::heap_bytes`]. A 1.5 s sign on a 53-joint rig with
@@ -284,7 +285,8 @@ impl ClipSource for Player<'_> {
     }
 
     fn clip_frame_time(&mut self, clip: usize) -> Result<f32, ArchiveError> {
-        Ok(self.cache.get(self.archive, clip)?.frame_time())
+        // From the stream header: planning must not decode clips it only needs the timing of.
+        self.archive.clip_frame_time(clip)
     }
 
     fn sample_clip(
@@ -295,6 +297,14 @@ impl ClipSource for Player<'_> {
     ) -> Result<(), ArchiveError> {
         self.cache.get(self.archive, clip)?.sample(t, out);
         Ok(())
+    }
+
+    fn span_hands(&mut self, clip: usize, end: bool, hands: &HandJoints) -> Option<[Vec3; 4]> {
+        self.archive.span_anchor(
+            clip,
+            end,
+            [hands.elbow_l, hands.wrist_l, hands.elbow_r, hands.wrist_r],
+        )
     }
 }
 
@@ -351,9 +361,11 @@ mod tests {
         let a = Archive::open(&bytes).unwrap();
         let mut p = Player::new(&a, None).unwrap();
         let pl = plan(&mut p, &input(&a), &PlanOptions::default()).unwrap();
+        assert!(a.has_anchors());
+        assert_eq!(p.decode_count(), 0, "the anchors entry spares planning every decode");
         let prep = p.prepare(&pl).unwrap();
         assert_eq!(prep.clips, 4);
-        assert_eq!(prep.decoded, 0, "planning already decoded them");
+        assert_eq!(prep.decoded, 4);
         assert!(prep.all_cached);
         let decodes = p.decode_count();
         p.pose_at(&pl, -1.0).unwrap();
@@ -367,6 +379,57 @@ mod tests {
         p.pose_at(&pl, f32::NAN).unwrap();
         assert_eq!(p.world(), &first[..]);
         assert_eq!(p.decode_count(), decodes);
+    }
+
+    /// The player without the archive's anchors: the planner samples the clips instead.
+    struct Sampling<'p, 'a>(&'p mut Player<'a>);
+
+    impl ClipSource for Sampling<'_, '_> {
+        fn skeleton(&self) -> &Skeleton {
+            self.0.skeleton()
+        }
+        fn clip_count(&self) -> usize {
+            self.0.clip_count()
+        }
+        fn clip_span(&self, clip: usize) -> (u16, u16) {
+            self.0.clip_span(clip)
+        }
+        fn clip_frame_time(&mut self, clip: usize) -> Result<f32, ArchiveError> {
+            self.0.clip_frame_time(clip)
+        }
+        fn sample_clip(
+            &mut self,
+            clip: usize,
+            t: f32,
+            out: &mut [Transform],
+        ) -> Result<(), ArchiveError> {
+            self.0.sample_clip(clip, t, out)
+        }
+    }
+
+    #[test]
+    fn stored_anchors_plan_as_sampling_does() {
+        let (_, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut p = Player::new(&a, None).unwrap();
+        let with = plan(&mut p, &input(&a), &PlanOptions::default()).unwrap();
+        let without = plan(&mut Sampling(&mut p), &input(&a), &PlanOptions::default()).unwrap();
+        assert!(p.decode_count() > 0, "the sampling plan decoded clips");
+        assert_eq!(with.items.len(), without.items.len());
+        let mut transitions = 0;
+        for (x, y) in with.items.iter().zip(&without.items) {
+            assert_eq!((x.kind, x.clip, x.frames), (y.kind, y.clip, y.frames));
+            assert_eq!((x.start, x.dur), (y.start, y.dur));
+            // i16 quantisation over the archive's range: well under a millimetre per joint.
+            assert!(
+                (x.distance_cm - y.distance_cm).abs() < 0.05,
+                "{} vs {}",
+                x.distance_cm,
+                y.distance_cm
+            );
+            transitions += (x.kind == ItemKind::Transition && x.distance_cm > 1.0) as usize;
+        }
+        assert!(transitions > 0, "the check saw real transitions");
     }
 
     #[test]

@@ -25,7 +25,7 @@ use bytes::Reader;
 /// The first eight bytes of the `header` entry.
 pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
 /// The format version this runtime reads and writes.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
@@ -33,6 +33,7 @@ pub(crate) const ENTRY_INDEX: &str = "index";
 pub(crate) const ENTRY_CLIPS: &str = "clips";
 pub(crate) const ENTRY_LEXICON: &str = "lexicon";
 pub(crate) const ENTRY_AVATAR: &str = "avatar";
+pub(crate) const ENTRY_ANCHORS: &str = "anchors";
 
 #[derive(Debug, thiserror::Error)]
 pub enum ArchiveError {
@@ -94,6 +95,58 @@ pub struct Archive<'a> {
     clip_data: &'a [u8],
     lexicon: Option<Cow<'a, [u8]>>,
     avatar: Option<Cow<'a, [u8]>>,
+    anchors: Option<Anchors<'a>>,
+}
+
+/// The `anchors` entry (FORMAT.md §10): each clip's elbow and wrist positions at both ends of its
+/// useful span, so that planning a sentence needs no clip decoded.
+#[derive(Debug)]
+struct Anchors<'a> {
+    step: f32,
+    joints: [usize; 4],
+    data: Cow<'a, [u8]>,
+}
+
+/// Bytes per clip in `anchors`: two ends × four joints × three i16.
+pub(crate) const ANCHOR_CLIP_LEN: usize = 2 * 4 * 3 * 2;
+pub(crate) const ANCHOR_HEADER_LEN: usize = 12;
+
+impl<'a> Anchors<'a> {
+    fn read(data: Cow<'a, [u8]>, clips: usize, joints: usize) -> Result<Self, ArchiveError> {
+        let bad = |offset, what| ArchiveError::Malformed {
+            entry: ENTRY_ANCHORS,
+            offset,
+            what,
+        };
+        if data.len() != ANCHOR_HEADER_LEN + clips * ANCHOR_CLIP_LEN {
+            return Err(bad(0, "length is not 12 + 48 bytes per clip"));
+        }
+        let step = f32::from_le_bytes([data[0], data[1], data[2], data[3]]);
+        if !(step.is_finite() && step > 0.0) {
+            return Err(bad(0, "step is not a positive number"));
+        }
+        let mut js = [0usize; 4];
+        for (k, j) in js.iter_mut().enumerate() {
+            *j = u16::from_le_bytes([data[4 + 2 * k], data[5 + 2 * k]]) as usize;
+            if *j >= joints {
+                return Err(bad(4 + 2 * k, "joint index out of range"));
+            }
+        }
+        Ok(Anchors {
+            step,
+            joints: js,
+            data,
+        })
+    }
+
+    fn get(&self, clip: usize, end: bool) -> Option<[glam::Vec3; 4]> {
+        let o = ANCHOR_HEADER_LEN + clip * ANCHOR_CLIP_LEN + end as usize * (ANCHOR_CLIP_LEN / 2);
+        let b = self.data.get(o..o + ANCHOR_CLIP_LEN / 2)?;
+        let v = |k: usize| i16::from_le_bytes([b[2 * k], b[2 * k + 1]]) as f32 * self.step;
+        Some(core::array::from_fn(|j| {
+            glam::Vec3::new(v(3 * j), v(3 * j + 1), v(3 * j + 2))
+        }))
+    }
 }
 
 impl<'a> Archive<'a> {
@@ -105,13 +158,14 @@ impl<'a> Archive<'a> {
         read_header(&header)?;
         // An unknown name is corruption (a newer writer is caught by the version above): a renamed optional entry must not
         // vanish silently.
-        const KNOWN: [&str; 6] = [
+        const KNOWN: [&str; 7] = [
             ENTRY_HEADER,
             ENTRY_SKELETON,
             ENTRY_INDEX,
             ENTRY_CLIPS,
             ENTRY_LEXICON,
             ENTRY_AVATAR,
+            ENTRY_ANCHORS,
         ];
         if let Some(name) = zip
             .file_names_raw()
@@ -141,6 +195,10 @@ impl<'a> Archive<'a> {
         let clips = read_index(&index, clip_data.len())?;
         let lexicon = entry(&mut zip, bytes, ENTRY_LEXICON)?;
         let avatar = entry(&mut zip, bytes, ENTRY_AVATAR)?;
+        let anchors = match entry(&mut zip, bytes, ENTRY_ANCHORS)? {
+            Some(a) => Some(Anchors::read(a, clips.len(), skeleton.len())?),
+            None => None,
+        };
         Ok(Archive {
             bytes,
             skeleton,
@@ -148,6 +206,7 @@ impl<'a> Archive<'a> {
             clip_data,
             lexicon,
             avatar,
+            anchors,
         })
     }
 
@@ -201,6 +260,34 @@ impl<'a> Archive<'a> {
     /// The avatar entry's bytes, if the archive has one.
     pub fn avatar_bytes(&self) -> Option<&[u8]> {
         self.avatar.as_deref()
+    }
+
+    /// The stored world positions of joints `[elbow_l, wrist_l, elbow_r, wrist_r]` at the start
+    /// (`end = false`) or end of `clip`'s useful span, when the archive has an `anchors` entry for
+    /// exactly these joints.
+    pub fn span_anchor(&self, clip: usize, end: bool, joints: [usize; 4]) -> Option<[glam::Vec3; 4]> {
+        let a = self.anchors.as_ref()?;
+        if a.joints != joints {
+            return None;
+        }
+        a.get(clip, end)
+    }
+
+    /// Whether the archive stores span anchors (planning then decodes no clip).
+    pub fn has_anchors(&self) -> bool {
+        self.anchors.is_some()
+    }
+
+    /// Seconds between the source frames of `clip`, read from its stream's header without decoding the clip.
+    pub fn clip_frame_time(&self, index: usize) -> Result<f32, ArchiveError> {
+        let info = &self.clips[index];
+        crate::codec::peek_frame_time(&self.clip_data[info.data.clone()]).map_err(|source| {
+            ArchiveError::Clip {
+                index,
+                gloss: info.gloss.clone(),
+                source,
+            }
+        })
     }
 }
 
@@ -369,6 +456,34 @@ mod tests {
     }
 
     #[test]
+    fn anchors_are_checked_and_read_back() {
+        let (skeleton, bytes) = crate::testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let stored = a.anchors.as_ref().expect("the writer stores anchors");
+        let n = a.clips().len();
+        let ok = stored.data.to_vec();
+        assert_eq!(ok.len(), ANCHOR_HEADER_LEN + n * ANCHOR_CLIP_LEN);
+        let read = |b: Vec<u8>| Anchors::read(Cow::Owned(b), n, skeleton.len());
+        assert!(read(ok.clone()).is_ok());
+        assert!(read(ok[..ok.len() - 1].to_vec()).is_err(), "short");
+        let mut b = ok.clone();
+        b[0..4].copy_from_slice(&(-1.0f32).to_le_bytes());
+        assert!(read(b).is_err(), "negative step");
+        let mut b = ok.clone();
+        b[0..4].copy_from_slice(&f32::NAN.to_le_bytes());
+        assert!(read(b).is_err(), "NaN step");
+        let mut b = ok.clone();
+        b[10..12].copy_from_slice(&(skeleton.len() as u16).to_le_bytes());
+        assert!(read(b).is_err(), "joint out of range");
+        // Another joint set than the planner's: not used.
+        let h = crate::plan::HandJoints::resolve(&skeleton).unwrap();
+        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        assert!(a.span_anchor(0, false, joints).is_some());
+        assert!(a.span_anchor(0, false, [0, 1, 2, 3]).is_none());
+        assert!(a.span_anchor(n, false, joints).is_none(), "past the last clip");
+    }
+
+    #[test]
     fn rejects_truncated_corrupt_and_wrong_version() {
         let (_, bytes) = archive();
         for len in (0..bytes.len()).step_by(7) {
@@ -384,6 +499,7 @@ mod tests {
                 a.clips().to_vec(),
                 clips,
                 a.lexicon_bytes().map(<[u8]>::to_vec),
+                a.anchors.as_ref().map(|x| x.data.to_vec()),
             )
         };
         let want = content(&original);
@@ -403,13 +519,14 @@ mod tests {
                 assert!(c.1 == want.1, "index {k} {:?} {:?}", c.1, want.1);
                 assert!(c.2 == want.2, "clips {k}");
                 assert!(c.3 == want.3, "lex {k} {:?} {:?}", c.3, want.3);
+                assert!(c.4 == want.4, "anchors {k}");
             }
         }
 
         // A future version: patch the version field of the stored header and its CRC.
         let at = bytes.windows(8).position(|w| w == MAGIC).unwrap();
         let mut b = bytes.clone();
-        b[at + 8] = 2;
+        b[at + 8] = (VERSION + 1) as u8;
         let new_crc = crc32fast::hash(&b[at..at + 10]);
         let old_crc = crc32fast::hash(&bytes[at..at + 10]).to_le_bytes();
         for i in 0..b.len() - 4 {
@@ -419,7 +536,7 @@ mod tests {
         }
         assert!(matches!(
             Archive::open(&b),
-            Err(ArchiveError::Version { found: 2 })
+            Err(ArchiveError::Version { found }) if found == VERSION + 1
         ));
     }
 }

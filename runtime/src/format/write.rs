@@ -4,6 +4,7 @@
 use std::io::{Cursor, Write};
 
 use super::bytes::Writer;
+use crate::skeleton::Transform;
 use super::*;
 
 /// One clip to store: its gloss, the coded stream and its index fields.
@@ -27,6 +28,11 @@ pub enum WriteError {
         gloss: String,
         span: (u16, u16),
         frame_count: u16,
+    },
+    #[error("clip {gloss:?} does not decode: {source}")]
+    BadClip {
+        gloss: String,
+        source: crate::codec::CodecError,
     },
     #[error("zip: {0}")]
     Zip(#[from] zip::result::ZipError),
@@ -68,6 +74,7 @@ impl ArchiveWriter {
                 });
             }
         }
+        let anchors = self.anchors()?;
         let mut header = Writer::default();
         header.out.extend_from_slice(&MAGIC);
         header.u16(VERSION);
@@ -111,6 +118,59 @@ impl ArchiveWriter {
         if let Some(a) = &self.avatar {
             put(ENTRY_AVATAR, a, true)?;
         }
+        if let Some(a) = &anchors {
+            put(ENTRY_ANCHORS, a, true)?;
+        }
         Ok(zip.finish()?.into_inner())
+    }
+
+    /// The `anchors` entry (FORMAT.md §10): every clip decoded as the runtime decodes it, sampled at both ends of
+    /// its span as the planner samples it, and the hand joints' world positions quantised to i16 with one step for
+    /// the whole archive. `None` when the skeleton has no joints the planner recognises as elbows and wrists.
+    fn anchors(&self) -> Result<Option<Vec<u8>>, WriteError> {
+        let Ok(h) = crate::plan::HandJoints::resolve(&self.skeleton) else {
+            return Ok(None);
+        };
+        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        if joints.iter().any(|&j| j > u16::MAX as usize) {
+            return Ok(None);
+        }
+        let n = self.skeleton.len();
+        let (mut local, mut world) = (vec![Transform::IDENTITY; n], vec![Transform::IDENTITY; n]);
+        let mut positions = Vec::with_capacity(2 * self.clips.len());
+        for c in &self.clips {
+            let clip = crate::codec::decode_clip(&c.data, &self.skeleton).map_err(|source| {
+                WriteError::BadClip {
+                    gloss: c.gloss.clone(),
+                    source,
+                }
+            })?;
+            for frame in [c.span.0, c.span.1] {
+                clip.sample(frame as f32 * clip.frame_time(), &mut local);
+                self.skeleton.local_to_world(&local, &mut world);
+                positions.push(h.positions(&world));
+            }
+        }
+        let max = positions
+            .iter()
+            .flatten()
+            .map(|v| v.abs().max_element())
+            .fold(0.0f32, f32::max);
+        if !max.is_finite() {
+            return Ok(None);
+        }
+        let step = if max > 0.0 { max / 32767.0 } else { 1.0 };
+        let mut out = Writer::default();
+        out.out.extend_from_slice(&step.to_le_bytes());
+        for j in joints {
+            out.u16(j as u16);
+        }
+        for v in positions.iter().flatten() {
+            for x in v.to_array() {
+                let q = (x / step).round().clamp(-32767.0, 32767.0) as i16;
+                out.out.extend_from_slice(&q.to_le_bytes());
+            }
+        }
+        Ok(Some(out.out))
     }
 }
