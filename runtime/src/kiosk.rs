@@ -177,6 +177,23 @@ impl Kiosk {
     pub fn toggle_mirror(&mut self) {
         self.mirror = !self.mirror;
     }
+
+    /// Start `text` at once in place of the current message (a tapped notification, or a
+    /// replay of a message played in several parts). The queue is emptied and its texts are
+    /// returned, so that the caller decides what becomes of them. Blank text changes nothing.
+    pub fn play_now(&mut self, text: &str) -> Vec<String> {
+        let text = text.trim();
+        if text.is_empty() {
+            return Vec::new();
+        }
+        self.current = Some(text.to_string());
+        self.t = 0.0;
+        self.progress = 0.0;
+        self.duration = None;
+        self.paused = false;
+        self.started += 1;
+        self.queue.drain(..).collect()
+    }
 }
 
 #[cfg(test)]
@@ -261,5 +278,27 @@ mod tests {
         assert!(!k.mirror);
         k.toggle_mirror();
         assert!(k.mirror);
+    }
+
+    #[test]
+    fn play_now_replaces_the_current_message_and_returns_the_queue() {
+        let mut k = Kiosk::new();
+        k.push("a");
+        k.advance(0.0);
+        drive(&mut k, 4.0);
+        k.advance(2.0);
+        k.push("b");
+        k.toggle_pause();
+        assert!(k.play_now("  ").is_empty(), "blank changes nothing");
+        assert_eq!(k.current(), Some("a"));
+        assert_eq!(k.play_now("now"), vec!["b".to_string()]);
+        assert_eq!(k.current(), Some("now"));
+        assert!(!k.paused);
+        assert_eq!(k.queued(), 0);
+        assert_eq!(k.time(), 0.0);
+        assert_eq!(k.plan_request().map(|r| r.text), Some("now".to_string()));
+        drive(&mut k, 1.0);
+        k.advance(0.5);
+        assert!((k.time() - 0.5).abs() < 1e-6);
     }
 }

@@ -1,0 +1,605 @@
+//! What the phone app holds outside the GL context: the dictionary (read in place, opened once
+//! per process), the player, the playback queue and the message being signed. The GL side
+//! ([`crate::stage`]) is rebuilt whenever Android gives a new context; this state is not.
+//!
+//! Per frame the stage calls [`App::update`] (time, inbox → queue, planning) and then
+//! [`App::pose`]. Touch goes through [`controls::hit`] to [`App::control`]; activity pause and
+//! resume to [`App::on_pause`] / [`App::on_resume`].
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use signrt::format::Archive;
+use signrt::kiosk::Kiosk;
+use signrt::lexicon::Lexicon;
+use signrt::plan::{ItemKind, Plan, PlanOptions};
+use signrt::player::Player;
+use signrt::retarget::Retarget;
+use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
+use signrt::text::{self, TextPlan};
+use signrt::Avatar;
+
+use crate::inbox::{Inbox, Message};
+
+/// How often a dictionary was opened in this process (the life-cycle test holds it at one).
+static OPENS: AtomicUsize = AtomicUsize::new(0);
+
+pub fn dictionary_opens() -> usize {
+    OPENS.load(Ordering::SeqCst)
+}
+
+/// Why the app cannot start; shown on screen and in the log, never a panic.
+#[derive(Debug)]
+pub enum AppError {
+    Dictionary(String),
+}
+
+impl std::error::Error for AppError {}
+
+impl std::fmt::Display for AppError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            AppError::Dictionary(e) => write!(f, "dictionary: {e}"),
+        }
+    }
+}
+
+/// The archive's motion on the avatar (the same chain as `signrt play`).
+pub struct Signer {
+    archive: &'static Archive<'static>,
+    lexicon: Lexicon<'static>,
+    player: Player<'static>,
+    pub avatar: Avatar,
+    retarget: Retarget,
+    local: [Transform; MAX_JOINTS],
+    world: [Transform; MAX_JOINTS],
+    palette: [Transform; MAX_JOINTS],
+}
+
+impl Signer {
+    /// `bytes` must stay valid for the process: on the phone they are the APK asset's mapped
+    /// buffer (see `android.rs`), in tests the embedded default dictionary.
+    pub fn open(bytes: &'static [u8]) -> Result<Signer, AppError> {
+        let err = |e: String| AppError::Dictionary(e);
+        let archive = Archive::open(bytes).map_err(|e| err(e.to_string()))?;
+        // One archive per process, reached from the player for the rest of it.
+        let archive: &'static Archive<'static> = Box::leak(Box::new(archive));
+        let avatar = archive
+            .avatar_bytes()
+            .ok_or_else(|| err("the archive holds no avatar".into()))?;
+        let avatar = Avatar::decode(avatar).map_err(|e| err(format!("avatar: {e}")))?;
+        let lexicon = archive
+            .lexicon_bytes()
+            .ok_or_else(|| err("the archive holds no lexicon".into()))?;
+        let lexicon = Lexicon::parse(lexicon).map_err(|e| err(format!("lexicon: {e}")))?;
+        let player = Player::new(archive, None).map_err(|e| err(e.to_string()))?;
+        let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
+        if retarget.matched() == 0 {
+            return Err(err("no joint of the archive's skeleton matches the avatar".into()));
+        }
+        OPENS.fetch_add(1, Ordering::SeqCst);
+        Ok(Signer {
+            archive,
+            lexicon,
+            player,
+            avatar,
+            retarget,
+            local: [Transform::IDENTITY; MAX_JOINTS],
+            world: [Transform::IDENTITY; MAX_JOINTS],
+            palette: [Transform::IDENTITY; MAX_JOINTS],
+        })
+    }
+
+    pub fn plan(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
+        let options = PlanOptions {
+            speed,
+            ..PlanOptions::default()
+        };
+        let p = text::plan_text(
+            &mut self.player,
+            &self.lexicon,
+            self.archive,
+            text,
+            &options,
+        )
+        .map_err(|e| e.to_string())?;
+        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+
+    /// Skinning palette of the avatar at `t` seconds into `plan`.
+    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
+        self.player.pose_at(plan, t).map_err(|e| e.to_string())?;
+        let n = self.avatar.skeleton.len();
+        self.retarget.apply(self.player.local(), &mut self.local);
+        self.avatar
+            .skeleton
+            .local_to_world(&self.local[..n], &mut self.world[..n]);
+        skinning_palette(
+            &self.world[..n],
+            &self.avatar.inverse_bind,
+            &mut self.palette[..n],
+        );
+        Ok(&self.palette[..n])
+    }
+
+    /// Bytes of decoded clips the player holds (bounded by its cache).
+    pub fn cached_bytes(&self) -> usize {
+        self.player.cached_bytes()
+    }
+}
+
+/// What a tap on the control bar (or the picture) does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    Replay,
+    Slower,
+    PauseResume,
+    Faster,
+    Mirror,
+}
+
+/// The touch layout: a bar of five buttons along the bottom, the picture above it.
+pub mod controls {
+    use super::Control;
+
+    pub const BUTTONS: [(Control, &str); 5] = [
+        (Control::Replay, "REPLAY"),
+        (Control::Slower, "SLOWER"),
+        (Control::PauseResume, "PAUSE"),
+        (Control::Faster, "FASTER"),
+        (Control::Mirror, "MIRROR"),
+    ];
+
+    /// Font pixel scale for a `w`×`h` screen: the longest label (6 characters of 6 px) and
+    /// its margins fit a fifth of the width; no more than the height allows.
+    pub fn scale(w: f32, h: f32) -> u32 {
+        let by_width = (w / 5.0 / 44.0).floor();
+        let by_height = (h / 160.0).floor();
+        by_width.min(by_height).max(1.0) as u32
+    }
+
+    /// Height in pixels of the bar (one subtitle strip: 13 font pixels).
+    pub fn bar_height(w: f32, h: f32) -> f32 {
+        13.0 * scale(w, h) as f32
+    }
+
+    /// Button `i`'s rectangle as (x, width), in pixels from the left.
+    pub fn button_x(i: usize, w: f32) -> (f32, f32) {
+        let bw = w / BUTTONS.len() as f32;
+        ((i as f32 * bw).floor(), bw.floor())
+    }
+
+    /// The control under a tap at (`x`, `y`) (pixels, y down) on a `w`×`h` screen. The touch
+    /// target is half again as tall as the drawn bar, for fingers; a tap on the picture
+    /// pauses or resumes.
+    pub fn hit(x: f32, y: f32, w: f32, h: f32) -> Option<Control> {
+        if !(x.is_finite() && y.is_finite()) || x < 0.0 || y < 0.0 || x > w || y > h {
+            return None;
+        }
+        if y >= h - 1.5 * bar_height(w, h) {
+            let i = ((x / w) * BUTTONS.len() as f32) as usize;
+            Some(BUTTONS[i.min(BUTTONS.len() - 1)].0)
+        } else {
+            Some(Control::PauseResume)
+        }
+    }
+}
+
+/// The message being signed: its chunks and how many went into the kiosk queue.
+struct Current {
+    message: Message,
+    chunks: Vec<String>,
+    pushed: usize,
+}
+
+/// Playback of queued messages, independent of GL.
+pub struct App {
+    pub signer: Signer,
+    pub kiosk: Kiosk,
+    current: Option<Current>,
+    plan: Option<TextPlan>,
+    /// The activity is paused (in the background): time stands still, messages keep queueing.
+    background: bool,
+    /// GL contexts this state has been drawn with (one per miniquad start).
+    gl_contexts: u32,
+    /// The last planning failure, shown on screen until the next message.
+    pub error: Option<String>,
+    empty: Plan,
+}
+
+impl App {
+    pub fn new(signer: Signer) -> App {
+        App {
+            signer,
+            kiosk: Kiosk::new(),
+            current: None,
+            plan: None,
+            background: false,
+            gl_contexts: 0,
+            error: None,
+            empty: Plan {
+                items: Vec::new(),
+                duration: 0.0,
+                speed: 1.0,
+                truncated: false,
+            },
+        }
+    }
+
+    /// A new GL context will draw this state (its resources are the stage's, made anew).
+    pub fn attach_gl(&mut self) -> u32 {
+        self.gl_contexts += 1;
+        self.gl_contexts
+    }
+
+    pub fn gl_contexts(&self) -> u32 {
+        self.gl_contexts
+    }
+
+    pub fn on_pause(&mut self) {
+        self.background = true;
+    }
+
+    pub fn on_resume(&mut self) {
+        self.background = false;
+    }
+
+    pub fn in_background(&self) -> bool {
+        self.background
+    }
+
+    /// The message playing (or last played).
+    pub fn message(&self) -> Option<&Message> {
+        self.current.as_ref().map(|c| &c.message)
+    }
+
+    /// Which chunk of the message plays, and how many it has (1-based; (0, 0) when none).
+    pub fn chunk(&self) -> (usize, usize) {
+        match &self.current {
+            Some(c) => ((c.pushed - self.kiosk.queued()).max(1), c.chunks.len()),
+            None => (0, 0),
+        }
+    }
+
+    fn start(&mut self, message: Message, now: bool) {
+        let chunks: Vec<String> = message.chunks().into_iter().map(String::from).collect();
+        let Some(first) = chunks.first() else {
+            return;
+        };
+        if now {
+            // Whatever the kiosk had queued were later chunks of the old message.
+            let _ = self.kiosk.play_now(first);
+        } else {
+            self.kiosk.push(first);
+        }
+        self.error = None;
+        self.current = Some(Current {
+            message,
+            chunks,
+            pushed: 1,
+        });
+    }
+
+    /// Play `message` at once (a tapped notification).
+    pub fn open_now(&mut self, message: Message) {
+        self.start(message, true);
+    }
+
+    /// Advance `dt` seconds (not in the background), move the next chunk or message into the
+    /// kiosk, plan what it asks for.
+    pub fn update(&mut self, dt: f32, inbox: &mut Inbox) {
+        if !self.background {
+            self.kiosk.advance(dt);
+        }
+        let more = self
+            .current
+            .as_ref()
+            .is_some_and(|c| c.pushed < c.chunks.len());
+        if more {
+            if self.kiosk.queued() == 0 {
+                if let Some(c) = self.current.as_mut() {
+                    self.kiosk.push(&c.chunks[c.pushed]);
+                    c.pushed += 1;
+                }
+            }
+        } else if self.kiosk.idle() {
+            // The last chunk has played to its end: the next message follows (the kiosk holds
+            // the last pose for a moment first).
+            if let Some(m) = inbox.pop() {
+                self.start(m, false);
+            }
+        }
+        if let Some(req) = self.kiosk.plan_request() {
+            match self.signer.plan(&req.text, req.speed) {
+                Ok(p) => {
+                    self.kiosk.planned(p.plan.duration);
+                    self.plan = Some(p);
+                }
+                Err(e) => {
+                    // Shown on screen; the message is skipped, not the app.
+                    self.error = Some(e);
+                    self.plan = None;
+                    self.kiosk.planned(0.0);
+                }
+            }
+        }
+    }
+
+    pub fn control(&mut self, c: Control) {
+        match c {
+            Control::Replay => {
+                // From the message's first chunk, not only the one playing.
+                if let Some(cur) = self.current.as_mut() {
+                    let _ = self.kiosk.play_now(&cur.chunks[0]);
+                    cur.pushed = 1;
+                } else {
+                    self.kiosk.replay();
+                }
+            }
+            Control::Slower => self.kiosk.step_speed(-1),
+            Control::Faster => self.kiosk.step_speed(1),
+            Control::PauseResume => self.kiosk.toggle_pause(),
+            Control::Mirror => self.kiosk.toggle_mirror(),
+        }
+    }
+
+    /// Avatar palette for this frame (the rest pose before the first message).
+    pub fn pose(&mut self) -> Result<&[Transform], String> {
+        let t = self.kiosk.time();
+        match &self.plan {
+            Some(p) => self.signer.pose(&p.plan, t),
+            None => self.signer.pose(&self.empty, 0.0),
+        }
+    }
+
+    /// The subtitle: the gloss of the sign playing and whether it is signed or spelt.
+    pub fn subtitle(&self, out: &mut String) {
+        out.clear();
+        if let Some(e) = &self.error {
+            out.push_str("CANNOT SIGN: ");
+            out.push_str(e);
+            return;
+        }
+        let Some(tp) = &self.plan else {
+            return;
+        };
+        let plan = &tp.plan;
+        let t = self.kiosk.time();
+        let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
+            return;
+        };
+        while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
+            i += 1;
+        }
+        let how = match plan.items[i].kind {
+            ItemKind::Sign | ItemKind::Synonym => "SIGNED",
+            ItemKind::Spell => "SPELLED",
+            _ => return,
+        };
+        use std::fmt::Write;
+        let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
+        let _ = write!(out, "{}  ({how})", gloss.to_uppercase());
+    }
+
+    /// The status strip: sender, part, waiting messages, speed, pause, mirror, overflow.
+    pub fn status(&self, inbox: &Inbox, out: &mut String) {
+        use std::fmt::Write;
+        out.clear();
+        match self.message() {
+            Some(m) => {
+                let _ = write!(out, "FROM {}", m.sender);
+                let (i, n) = self.chunk();
+                if n > 1 {
+                    let _ = write!(out, " {i}/{n}");
+                }
+            }
+            None => out.push_str("WAITING FOR SMS"),
+        }
+        if inbox.pending() > 0 {
+            let _ = write!(out, "  +{} WAITING", inbox.pending());
+        }
+        if self.kiosk.speed() != 1.0 {
+            let _ = write!(out, "  x{}", self.kiosk.speed());
+        }
+        if self.kiosk.paused {
+            out.push_str("  PAUSED");
+        }
+        if self.kiosk.mirror {
+            out.push_str("  MIRROR");
+        }
+        if inbox.overflowed() > 0 {
+            let _ = write!(out, "  {} NOT QUEUED", inbox.overflowed());
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::inbox::{Delivery, SmsPart};
+
+    pub(crate) static DICT: &[u8] = include_bytes!("../../assets/default.sign");
+
+    pub(crate) fn app() -> App {
+        App::new(Signer::open(DICT).expect("default dictionary"))
+    }
+
+    fn sms(inbox: &mut Inbox, sender: &str, body: &str) -> Vec<Delivery> {
+        inbox.deliver(&[SmsPart {
+            sender,
+            body,
+            timestamp_ms: 0,
+        }])
+    }
+
+    /// Run frames of `dt` until `f` holds (at most `max` seconds); the seconds it took.
+    fn run_until(
+        app: &mut App,
+        inbox: &mut Inbox,
+        dt: f32,
+        max: f32,
+        f: impl Fn(&App) -> bool,
+    ) -> f32 {
+        let mut t = 0.0;
+        while !f(app) {
+            assert!(t < max, "condition not reached in {max} s");
+            app.update(dt, inbox);
+            t += dt;
+        }
+        t
+    }
+
+    #[test]
+    fn messages_arriving_during_playback_play_in_order_none_dropped() {
+        let mut app = app();
+        let mut inbox = Inbox::new(1);
+        sms(&mut inbox, "+1", "你好");
+        app.update(0.0, &mut inbox);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.message().map(|m| m.text.as_str()), Some("你好"));
+        // Three more arrive while the first one plays; record what starts, frame by frame.
+        app.update(0.1, &mut inbox);
+        for body in ["谢谢", "我明天去北京", "再见"] {
+            sms(&mut inbox, "+2", body);
+            app.update(0.1, &mut inbox);
+        }
+        assert_eq!(inbox.pending(), 3);
+        assert_eq!(app.message().map(|m| m.text.as_str()), Some("你好"), "not cut off");
+        let mut seen = vec![app.kiosk.current().unwrap_or("").to_string()];
+        for _ in 0..(30 * 120) {
+            app.update(1.0 / 30.0, &mut inbox);
+            let now = app.kiosk.current().unwrap_or("");
+            if seen.last().map(String::as_str) != Some(now) {
+                seen.push(now.to_string());
+            }
+        }
+        assert_eq!(seen, ["你好", "谢谢", "我明天去北京", "再见"]);
+        assert_eq!(app.kiosk.started, 4, "each message started once");
+        assert_eq!(inbox.pending(), 0);
+        assert!(app.error.is_none(), "{:?}", app.error);
+    }
+
+    #[test]
+    fn order_is_observed_frame_by_frame() {
+        let mut app = app();
+        let mut inbox = Inbox::new(1);
+        for body in ["一", "二", "三", "四", "五"] {
+            sms(&mut inbox, "+1", body);
+        }
+        let mut seen: Vec<String> = Vec::new();
+        for _ in 0..(30 * 60) {
+            app.update(1.0 / 30.0, &mut inbox);
+            if let Some(m) = app.message() {
+                if seen.last() != Some(&m.text) {
+                    seen.push(m.text.clone());
+                }
+            }
+        }
+        assert_eq!(seen, ["一", "二", "三", "四", "五"]);
+    }
+
+    #[test]
+    fn long_messages_play_every_chunk_in_turn() {
+        let mut app = app();
+        let mut inbox = Inbox::new(1);
+        // Three chunks' worth of letters and words.
+        let body = "hello ".repeat(crate::inbox::CHUNK_CHARS * 3 / 6 - 1);
+        sms(&mut inbox, "+1", &body);
+        let mut chunks_seen = Vec::new();
+        for _ in 0..(30 * 600) {
+            app.update(0.1, &mut inbox);
+            let c = app.chunk();
+            if chunks_seen.last() != Some(&c) {
+                chunks_seen.push(c);
+            }
+            if c.0 == c.1 && c.1 > 0 && app.kiosk.idle() {
+                break;
+            }
+        }
+        assert_eq!(chunks_seen, vec![(1, 3), (2, 3), (3, 3)]);
+        assert!(app.error.is_none());
+        // Replay goes back to the first chunk.
+        app.control(Control::Replay);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.chunk(), (1, 3));
+        assert_eq!(app.kiosk.time(), 0.0);
+    }
+
+    #[test]
+    fn background_stops_time_but_not_the_queue() {
+        let mut app = app();
+        let mut inbox = Inbox::new(1);
+        sms(&mut inbox, "+1", "你好");
+        app.update(0.0, &mut inbox);
+        app.update(0.0, &mut inbox);
+        app.update(0.5, &mut inbox);
+        let t = app.kiosk.time();
+        assert!(t > 0.0);
+        app.on_pause();
+        for body in ["谢谢", "再见"] {
+            sms(&mut inbox, "+1", body);
+        }
+        for _ in 0..100 {
+            app.update(0.25, &mut inbox);
+        }
+        assert_eq!(app.kiosk.time(), t, "no signing while nobody sees it");
+        assert_eq!(inbox.pending(), 2, "queued, not started, not dropped");
+        app.on_resume();
+        app.update(0.1, &mut inbox);
+        assert!(app.kiosk.time() > t);
+        run_until(&mut app, &mut inbox, 0.1, 60.0, |a| {
+            a.message().map(|m| m.text.as_str()) == Some("再见")
+        });
+    }
+
+    #[test]
+    fn touch_controls_replay_speed_mirror_pause() {
+        let (w, h) = (1080.0, 2340.0);
+        let bar = controls::bar_height(w, h);
+        let y = h - bar / 2.0;
+        let tap = |i: usize| controls::hit((i as f32 + 0.5) * w / 5.0, y, w, h);
+        assert_eq!(tap(0), Some(Control::Replay));
+        assert_eq!(tap(1), Some(Control::Slower));
+        assert_eq!(tap(2), Some(Control::PauseResume));
+        assert_eq!(tap(3), Some(Control::Faster));
+        assert_eq!(tap(4), Some(Control::Mirror));
+        assert_eq!(controls::hit(w, h, w, h), Some(Control::Mirror), "edge");
+        assert_eq!(controls::hit(w / 2.0, h / 3.0, w, h), Some(Control::PauseResume));
+        assert_eq!(controls::hit(-1.0, 0.0, w, h), None);
+        assert_eq!(controls::hit(f32::NAN, 0.0, w, h), None);
+        // The longest label fits its button.
+        let s = controls::scale(w, h) as f32;
+        assert!(6.0 * 6.0 * s + 4.0 * s <= controls::button_x(0, w).1);
+
+        let mut app = app();
+        let mut inbox = Inbox::new(1);
+        sms(&mut inbox, "+1", "我明天去北京");
+        app.update(0.0, &mut inbox);
+        app.update(0.0, &mut inbox);
+        app.update(1.0, &mut inbox);
+        app.control(Control::Faster);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.kiosk.speed(), 1.25);
+        app.control(Control::Slower);
+        app.control(Control::Slower);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.kiosk.speed(), 0.75);
+        app.control(Control::Mirror);
+        assert!(app.kiosk.mirror);
+        app.control(Control::PauseResume);
+        let t = app.kiosk.time();
+        app.update(1.0, &mut inbox);
+        assert_eq!(app.kiosk.time(), t);
+        app.control(Control::Replay);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.kiosk.time(), 0.0);
+        assert!(!app.kiosk.paused, "replay plays");
+        let mut s = String::new();
+        app.status(&inbox, &mut s);
+        assert_eq!(s, "FROM +1  x0.75  MIRROR");
+        app.update(0.5, &mut inbox);
+        app.subtitle(&mut s);
+        assert!(s.ends_with("(SIGNED)") || s.ends_with("(SPELLED)"), "{s:?}");
+        assert!(app.pose().is_ok());
+    }
+}
