@@ -288,6 +288,9 @@ impl App {
     /// Advance `dt` seconds (not in the background), move the next chunk or message into the
     /// kiosk, plan what it asks for.
     pub fn update(&mut self, dt: f32, inbox: &mut Inbox) {
+        if let Some(m) = inbox.take_play_now() {
+            self.open_now(m);
+        }
         if !self.background {
             self.kiosk.advance(dt);
         }

@@ -146,6 +146,7 @@ pub struct Inbox {
     next_id: u64,
     overflowed: u64,
     received: u64,
+    play_now: Option<Message>,
 }
 
 impl Inbox {
@@ -158,6 +159,7 @@ impl Inbox {
             next_id: first_id.max(1),
             overflowed: 0,
             received: 0,
+            play_now: None,
         }
     }
 
@@ -240,11 +242,32 @@ impl Inbox {
 
     /// Text of a waiting or remembered message (for the notification).
     pub fn text(&self, id: u64) -> Option<&str> {
+        self.message(id).map(|m| m.text.as_str())
+    }
+
+    /// A waiting or remembered message.
+    pub fn message(&self, id: u64) -> Option<&Message> {
         self.pending
             .iter()
             .chain(self.history.iter())
             .find(|m| m.id == id)
-            .map(|m| m.text.as_str())
+    }
+
+    /// [`Inbox::open`], kept for the player to start at its next frame (the tap arrives on the
+    /// UI thread, the player runs on the render thread). Whether there was anything to play.
+    pub fn request_play_now(&mut self, id: u64, sender: &str, text: &str) -> bool {
+        match self.open(id, sender, text) {
+            Some(m) => {
+                self.play_now = Some(m);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The message a tapped notification asked for, once.
+    pub fn take_play_now(&mut self) -> Option<Message> {
+        self.play_now.take()
     }
 
     pub fn pending(&self) -> usize {
@@ -415,5 +438,9 @@ mod tests {
         let m = inbox.open(999, "+3", " from the\nnotification ").unwrap();
         assert_eq!((m.id, m.text.as_str()), (999, "from the notification"));
         assert!(inbox.open(1000, "+3", "  ").is_none());
+        assert!(inbox.request_play_now(999, "", ""));
+        assert_eq!(inbox.take_play_now().map(|m| m.id), Some(999));
+        assert_eq!(inbox.take_play_now(), None, "once");
+        assert!(!inbox.request_play_now(1001, "", " "));
     }
 }

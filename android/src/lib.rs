@@ -11,7 +11,9 @@
 //!   assets and the entry point.
 
 pub mod app;
+pub mod bridge;
 pub mod inbox;
+pub mod shared;
 
 /// Start the player (on Android: full screen on the dictionary from the APK's assets). On other
 /// systems there is no SMS and no APK: it says so and returns.
