@@ -14,6 +14,10 @@ pub mod app;
 pub mod bridge;
 pub mod inbox;
 pub mod shared;
+pub mod stage;
+
+#[cfg(target_os = "android")]
+pub mod android;
 
 /// Start the player (on Android: full screen on the dictionary from the APK's assets). On other
 /// systems there is no SMS and no APK: it says so and returns.

@@ -1,0 +1,216 @@
+//! The miniquad event handler: the GL resources of one context (renderer, buffers, shaders)
+//! and nothing else. Everything that must survive the context — dictionary, player, queue —
+//! is in [`crate::shared`]; a new context (activity recreated) builds a new `Stage` over it.
+//!
+//! On Android, miniquad keeps its EGL context while the surface is destroyed and recreated
+//! (app in the background and back): `update` keeps being called without `draw`, and the same
+//! `Stage` draws again once the surface is back. When the activity is destroyed the render
+//! thread and its context end; the next `onCreate` starts miniquad again and so a new `Stage`.
+
+use miniquad::{
+    window, EventHandler, MouseButton, PassAction, RenderingBackend, TouchPhase,
+};
+use signrt::render::{Camera, Renderer, SubtitleStyle, Viewport};
+
+use crate::app::{controls, Control};
+use crate::shared::{self, with_app, with_inbox};
+
+/// Where the dictionary's bytes come from (the APK asset on Android).
+pub type DictionarySource = fn() -> Result<&'static [u8], String>;
+
+pub struct Stage {
+    ctx: Box<dyn RenderingBackend>,
+    renderer: Renderer,
+    dictionary: DictionarySource,
+    last: f64,
+    subtitle: String,
+    status: String,
+    reported: Option<String>,
+}
+
+/// Write one line to the platform log (logcat on Android, stderr elsewhere).
+pub fn log(msg: &str) {
+    #[cfg(target_os = "android")]
+    {
+        if let Ok(c) = std::ffi::CString::new(format!("signrt: {msg}")) {
+            // SAFETY: a valid NUL-terminated string for __android_log_write.
+            unsafe { miniquad::native::android::console_error(c.as_ptr()) };
+        }
+    }
+    #[cfg(not(target_os = "android"))]
+    eprintln!("signrt: {msg}");
+}
+
+impl Stage {
+    /// GL resources for this context over the shared app state (opened now if this is the
+    /// process's first context).
+    pub fn new(
+        mut ctx: Box<dyn RenderingBackend>,
+        dictionary: DictionarySource,
+    ) -> Result<Stage, String> {
+        let renderer = with_app(dictionary, |app| {
+            let n = app.attach_gl();
+            log(&format!("GL context {n}: creating renderer"));
+            Renderer::new(&mut *ctx, &app.signer.avatar.mesh)
+        })?
+        .map_err(|e| format!("renderer: {e}"))?;
+        Ok(Stage {
+            ctx,
+            renderer,
+            dictionary,
+            last: miniquad::date::now(),
+            subtitle: String::new(),
+            status: String::new(),
+            reported: None,
+        })
+    }
+
+    fn report(&mut self, e: String) {
+        if self.reported.as_ref() != Some(&e) {
+            log(&e);
+            self.reported = Some(e);
+        }
+    }
+
+    fn tap(&mut self, x: f32, y: f32) {
+        let (w, h) = window::screen_size();
+        if let Some(c) = controls::hit(x, y, w, h) {
+            if let Err(e) = with_app(self.dictionary, |app| app.control(c)) {
+                self.report(e);
+            }
+        }
+    }
+}
+
+impl EventHandler for Stage {
+    fn update(&mut self) {
+        let now = miniquad::date::now();
+        let dt = (now - self.last).clamp(0.0, 0.25) as f32;
+        self.last = now;
+        if let Err(e) = with_app(self.dictionary, |app| shared::update(app, dt)) {
+            self.report(e);
+        }
+    }
+
+    fn draw(&mut self) {
+        let (w, h) = window::screen_size();
+        let (wi, hi) = (w as i32, h as i32);
+        self.ctx
+            .begin_default_pass(PassAction::clear_color(0.87, 0.88, 0.9, 1.0));
+        let ctx = &mut *self.ctx;
+        let renderer = &mut self.renderer;
+        let (subtitle, status) = (&mut self.subtitle, &mut self.status);
+        let drawn = with_app(self.dictionary, |app| {
+            let camera = Camera::preset(app.kiosk.view).with_mirror(app.kiosk.mirror);
+            let result = match app.pose() {
+                Ok(palette) => {
+                    renderer.draw(ctx, palette, &camera, Viewport::full(wi, hi));
+                    Ok(())
+                }
+                Err(e) => Err(e),
+            };
+            app.subtitle(subtitle);
+            with_inbox(|inbox| app.status(inbox, status));
+            (result, app.kiosk.paused)
+        });
+        let s = controls::scale(w, h);
+        let bar = controls::bar_height(w, h) as i32;
+        let style = SubtitleStyle {
+            scale: s,
+            ..SubtitleStyle::default()
+        };
+        let paused = match drawn {
+            Ok((Ok(()), paused)) => paused,
+            Ok((Err(e), paused)) => {
+                self.report(e);
+                paused
+            }
+            Err(e) => {
+                self.report(e);
+                false
+            }
+        };
+        // Status along the top, the sign's gloss just above the control bar.
+        let strip = 13 * s as i32;
+        let top = Viewport {
+            x: 0,
+            y: hi - strip,
+            width: wi,
+            height: strip,
+        };
+        if !self.status.is_empty() {
+            self.renderer
+                .draw_subtitle(&mut *self.ctx, &self.status, top, &style);
+        }
+        if !self.subtitle.is_empty() {
+            let above_bar = Viewport {
+                x: 0,
+                y: bar,
+                width: wi,
+                height: hi - bar,
+            };
+            self.renderer.draw_subtitle(
+                &mut *self.ctx,
+                &self.subtitle,
+                above_bar,
+                &SubtitleStyle::default(),
+            );
+        }
+        for (i, (control, label)) in controls::BUTTONS.iter().enumerate() {
+            let label = match control {
+                Control::PauseResume if paused => "PLAY",
+                _ => label,
+            };
+            let (x, bw) = controls::button_x(i, w);
+            let vp = Viewport {
+                x: x as i32,
+                y: 0,
+                width: bw as i32,
+                height: bar,
+            };
+            self.renderer
+                .draw_subtitle(&mut *self.ctx, label, vp, &style);
+        }
+        self.ctx.end_render_pass();
+        self.ctx.commit_frame();
+    }
+
+    fn touch_event(&mut self, phase: TouchPhase, _id: u64, x: f32, y: f32) {
+        if phase == TouchPhase::Started {
+            self.tap(x, y);
+        }
+    }
+
+    // Desktop runs of the same stage (and emulators with a mouse).
+    fn mouse_button_down_event(&mut self, button: MouseButton, x: f32, y: f32) {
+        if button == MouseButton::Left {
+            self.tap(x, y);
+        }
+    }
+
+    fn window_minimized_event(&mut self) {
+        let _ = with_app(self.dictionary, |app| app.on_pause());
+    }
+
+    fn window_restored_event(&mut self) {
+        let _ = with_app(self.dictionary, |app| app.on_resume());
+        self.last = miniquad::date::now();
+    }
+}
+
+/// Shown when the app cannot start (no dictionary, no renderer): a dark red screen, and the
+/// reason in the log once. There is no font without the avatar's renderer.
+pub struct Failed {
+    pub ctx: Box<dyn RenderingBackend>,
+}
+
+impl EventHandler for Failed {
+    fn update(&mut self) {}
+
+    fn draw(&mut self) {
+        self.ctx
+            .begin_default_pass(PassAction::clear_color(0.4, 0.05, 0.05, 1.0));
+        self.ctx.end_render_pass();
+        self.ctx.commit_frame();
+    }
+}
