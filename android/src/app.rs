@@ -483,6 +483,23 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn the_archive_needs_no_alignment() {
+        // In the APK the asset starts wherever zipalign put it (a multiple of 4 only).
+        let mut v = vec![0u8; DICT.len() + 3];
+        v[3..].copy_from_slice(DICT);
+        let bytes: &'static [u8] = &Box::leak(v.into_boxed_slice())[3..];
+        assert_eq!(bytes.as_ptr() as usize % 2, 1, "an odd address");
+        let mut app = App::new(Signer::open(bytes).expect("open at an odd address"));
+        let mut inbox = Inbox::new(1);
+        sms(&mut inbox, "+1", "你好");
+        for _ in 0..4 {
+            app.update(0.2, &mut inbox);
+        }
+        assert!(app.error.is_none());
+        assert!(app.pose().is_ok());
+    }
+
+    #[test]
     fn order_is_observed_frame_by_frame() {
         let mut app = app();
         let mut inbox = Inbox::new(1);
