@@ -20,6 +20,11 @@ use signrt::Avatar;
 
 use crate::inbox::{Inbox, Message};
 
+/// Heap the phone app may hold (dictionary state, player with its clip cache, plans, a full
+/// SMS queue of the longest messages); `tests/memory.rs` holds it. The dictionary itself is
+/// mapped from the APK and GL buffers live in the driver: neither is heap.
+pub const HEAP_BUDGET_BYTES: usize = 8 << 20;
+
 /// How often a dictionary was opened in this process (the life-cycle test holds it at one).
 static OPENS: AtomicUsize = AtomicUsize::new(0);
 
