@@ -54,11 +54,8 @@ fn open_asset() -> Result<&'static [u8], String> {
         if mgr.is_null() {
             return Err("no AAssetManager".into());
         }
-        let asset = ndk_sys::AAssetManager_open(
-            mgr,
-            ASSET.as_ptr(),
-            ndk_sys::AASSET_MODE_BUFFER as _,
-        );
+        let asset =
+            ndk_sys::AAssetManager_open(mgr, ASSET.as_ptr(), ndk_sys::AASSET_MODE_BUFFER as _);
         if asset.is_null() {
             return Err("asset default.sign is not in the APK (assets/default.sign)".into());
         }
@@ -69,10 +66,14 @@ fn open_asset() -> Result<&'static [u8], String> {
             return Err("asset default.sign could not be mapped".into());
         }
         if ndk_sys::AAsset_isAllocated(asset) != 0 {
-            log("default.sign is compressed in the APK: inflated into the heap \
-                 (package it stored: android/finish-apk.sh)");
+            log(
+                "default.sign is compressed in the APK: inflated into the heap \
+                 (package it stored: android/finish-apk.sh)",
+            );
         } else {
-            log(&format!("default.sign mapped in place from the APK ({len} bytes)"));
+            log(&format!(
+                "default.sign mapped in place from the APK ({len} bytes)"
+            ));
         }
         // Deliberately not closed: the slice lives as long as the process.
         Ok(std::slice::from_raw_parts(buf, len as usize))

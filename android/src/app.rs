@@ -79,7 +79,9 @@ impl Signer {
         let player = Player::new(archive, None).map_err(|e| err(e.to_string()))?;
         let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
         if retarget.matched() == 0 {
-            return Err(err("no joint of the archive's skeleton matches the avatar".into()));
+            return Err(err(
+                "no joint of the archive's skeleton matches the avatar".into()
+            ));
         }
         OPENS.fetch_add(1, Ordering::SeqCst);
         Ok(Signer {
@@ -472,7 +474,11 @@ pub(crate) mod tests {
             app.update(0.1, &mut inbox);
         }
         assert_eq!(inbox.pending(), 3);
-        assert_eq!(app.message().map(|m| m.text.as_str()), Some("你好"), "not cut off");
+        assert_eq!(
+            app.message().map(|m| m.text.as_str()),
+            Some("你好"),
+            "not cut off"
+        );
         let mut seen = vec![app.kiosk.current().unwrap_or("").to_string()];
         for _ in 0..(30 * 120) {
             app.update(1.0 / 30.0, &mut inbox);
@@ -589,7 +595,10 @@ pub(crate) mod tests {
         assert_eq!(tap(3), Some(Control::Faster));
         assert_eq!(tap(4), Some(Control::Mirror));
         assert_eq!(controls::hit(w, h, w, h), Some(Control::Mirror), "edge");
-        assert_eq!(controls::hit(w / 2.0, h / 3.0, w, h), Some(Control::PauseResume));
+        assert_eq!(
+            controls::hit(w / 2.0, h / 3.0, w, h),
+            Some(Control::PauseResume)
+        );
         assert_eq!(controls::hit(-1.0, 0.0, w, h), None);
         assert_eq!(controls::hit(f32::NAN, 0.0, w, h), None);
         // The longest label fits its button.

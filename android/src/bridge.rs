@@ -127,9 +127,13 @@ pub extern "system" fn Java_org_signrt_sms_SmsBridge_nativeDeliver<'l>(
 
 fn message_field(env: &mut JNIEnv, id: jlong, sender: bool) -> jstring {
     let v = with_inbox(|inbox| {
-        inbox
-            .message(id as u64)
-            .map(|m| if sender { m.sender.clone() } else { m.text.clone() })
+        inbox.message(id as u64).map(|m| {
+            if sender {
+                m.sender.clone()
+            } else {
+                m.text.clone()
+            }
+        })
     });
     match v.map(|s| env.new_string(s)) {
         Some(Ok(s)) => s.into_raw(),

@@ -7,9 +7,7 @@
 //! `Stage` draws again once the surface is back. When the activity is destroyed the render
 //! thread and its context end; the next `onCreate` starts miniquad again and so a new `Stage`.
 
-use miniquad::{
-    window, EventHandler, MouseButton, PassAction, RenderingBackend, TouchPhase,
-};
+use miniquad::{window, EventHandler, MouseButton, PassAction, RenderingBackend, TouchPhase};
 use signrt::render::{Camera, Renderer, SubtitleStyle, Viewport};
 
 use crate::app::{controls, Control};

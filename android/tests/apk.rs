@@ -49,13 +49,20 @@ fn platform_jar() -> Option<PathBuf> {
 fn cargo_metadata_agrees_with_the_manifest() {
     let toml = read("Cargo.toml");
     let xml = read("AndroidManifest.xml");
-    let meta = &toml[toml.find("[package.metadata.android]").expect("metadata table")..];
+    let meta = &toml[toml
+        .find("[package.metadata.android]")
+        .expect("metadata table")..];
     let value = |key: &str| -> String {
         let line = meta
             .lines()
             .find(|l| l.starts_with(&format!("{key} =")))
             .unwrap_or_else(|| panic!("metadata {key}"));
-        line.split('=').nth(1).unwrap().trim().trim_matches('"').to_string()
+        line.split('=')
+            .nth(1)
+            .unwrap()
+            .trim()
+            .trim_matches('"')
+            .to_string()
     };
     assert!(xml.contains(&format!("package=\"{}\"", value("package_name"))));
     assert!(xml.contains(&format!(
@@ -67,12 +74,19 @@ fn cargo_metadata_agrees_with_the_manifest() {
         value("target_sdk_version")
     )));
     assert_eq!(
-        (value("opengles_version_major"), value("opengles_version_minor")),
+        (
+            value("opengles_version_major"),
+            value("opengles_version_minor")
+        ),
         ("2".to_string(), "0".to_string())
     );
     assert!(xml.contains("android:glEsVersion=\"0x00020000\""));
     // The library MainActivity loads is the last part of the package name: the binary's name.
-    let lib = value("package_name").rsplit('.').next().unwrap().to_string();
+    let lib = value("package_name")
+        .rsplit('.')
+        .next()
+        .unwrap()
+        .to_string();
     assert!(toml.contains(&format!("[[bin]]\nname = \"{lib}\"")));
     assert!(xml.contains(&format!("android:value=\"{lib}\"")));
     assert!(read("java/org/signrt/sms/SmsReceiver.java").contains(&format!("LIBRARY = \"{lib}\"")));
@@ -235,13 +249,19 @@ fn packaged_apk_has_the_receiver_permissions_gles_and_a_stored_dictionary() {
     assert!(receiver.contains("\"android.provider.Telephony.SMS_RECEIVED\""));
 
     let list = run(Command::new("aapt").args(["list", "-v"]).arg(&out));
-    let dict_len = std::fs::metadata(root().join("assets/default.sign")).unwrap().len();
+    let dict_len = std::fs::metadata(root().join("assets/default.sign"))
+        .unwrap()
+        .len();
     let line = list
         .lines()
         .find(|l| l.ends_with("assets/default.sign"))
         .expect("assets/default.sign in the APK");
     let cols: Vec<&str> = line.split_whitespace().collect();
-    assert_eq!(cols[0], dict_len.to_string(), "the whole dictionary: {line}");
+    assert_eq!(
+        cols[0],
+        dict_len.to_string(),
+        "the whole dictionary: {line}"
+    );
     assert_eq!(cols[1], "Stored", "read in place needs it stored: {line}");
     for (name, bytes) in &carried {
         let l = list
@@ -250,7 +270,10 @@ fn packaged_apk_has_the_receiver_permissions_gles_and_a_stored_dictionary() {
             .unwrap_or_else(|| panic!("{name} not carried over:\n{list}"));
         assert!(l.starts_with(&format!("{:>8}", bytes.len())), "{l}");
     }
-    assert!(!list.contains("Generated"), "no trace of the generated manifest");
+    assert!(
+        !list.contains("Generated"),
+        "no trace of the generated manifest"
+    );
     run(Command::new("zipalign").args(["-c", "-p", "4"]).arg(&out));
     if sign {
         run(Command::new("apksigner")

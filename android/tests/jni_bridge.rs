@@ -133,7 +133,10 @@ fn sms_bridge_through_a_real_jvm() {
         .expect("JVM args");
     let jvm = match JavaVM::new(args) {
         Ok(j) => j,
-        Err(e) => panic!("a JDK is installed ({}) but the JVM did not start: {e}", javac.display()),
+        Err(e) => panic!(
+            "a JDK is installed ({}) but the JVM did not start: {e}",
+            javac.display()
+        ),
     };
     let mut guard = jvm.attach_current_thread().expect("attach");
     let env = &mut *guard;
@@ -171,19 +174,27 @@ fn sms_bridge_through_a_real_jvm() {
     // Multi-part join, sender split, UTF-16 surrogate pair (emoji) through modified UTF-8.
     let r = call_string(env, "BridgeDriver", "multipart", &[]);
     assert_eq!(
-        r,
-        "1:+4911:Meet me tomorrow at the station.|1:+4922:你好 👋",
+        r, "1:+4911:Meet me tomorrow at the station.|1:+4922:你好 👋",
         "Java sees what Rust queued"
     );
     let first = with_inbox(|i| i.pop()).expect("queued in Rust");
     assert_eq!(first.text, "Meet me tomorrow at the station.");
     let second = with_inbox(|i| i.pop()).expect("second");
-    assert_eq!((second.sender.as_str(), second.text.as_str()), ("+4922", "你好 👋"));
+    assert_eq!(
+        (second.sender.as_str(), second.text.as_str()),
+        ("+4922", "你好 👋")
+    );
 
-    assert_eq!(call_string(env, "BridgeDriver", "blank", &[]), "0:null:null");
+    assert_eq!(
+        call_string(env, "BridgeDriver", "blank", &[]),
+        "0:null:null"
+    );
 
     let r = call_string(env, "BridgeDriver", "mismatched", &[]);
-    assert!(r.starts_with("IAE SmsBridge.deliver: parallel arrays differ"), "{r}");
+    assert!(
+        r.starts_with("IAE SmsBridge.deliver: parallel arrays differ"),
+        "{r}"
+    );
     let r = call_string(env, "BridgeDriver", "nullBody", &[]);
     assert_eq!(r, "IAE SmsBridge.deliver: bodies[0] is null");
 
@@ -210,6 +221,9 @@ fn sms_bridge_through_a_real_jvm() {
         .expect("open");
     assert!(ok);
     let m = with_inbox(|i| i.take_play_now()).expect("play-now request reached Rust");
-    assert_eq!((m.id, m.sender.as_str(), m.text.as_str()), (42, "+4933", "see you soon"));
+    assert_eq!(
+        (m.id, m.sender.as_str(), m.text.as_str()),
+        (42, "+4933", "see you soon")
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

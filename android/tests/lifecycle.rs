@@ -34,7 +34,7 @@ fn contexts_come_and_go_the_dictionary_and_queue_stay() {
     // A message arrives before any activity exists (the receiver started the process).
     sms("你好");
     let mut seen: Vec<String> = Vec::new();
-    let mut frame = |dt: f32, seen: &mut Vec<String>| {
+    let frame = |dt: f32, seen: &mut Vec<String>| {
         with_app(never, |app| {
             update(app, dt);
             if let Some(c) = app.kiosk.current() {
@@ -71,7 +71,11 @@ fn contexts_come_and_go_the_dictionary_and_queue_stay() {
     for _ in 0..(30 * 60) {
         frame(1.0 / 30.0, &mut seen);
     }
-    assert_eq!(seen, ["你好", "消息1", "消息2", "消息3"], "in order, none dropped");
+    assert_eq!(
+        seen,
+        ["你好", "消息1", "消息2", "消息3"],
+        "in order, none dropped"
+    );
     assert_eq!(dictionary_opens(), 1);
     assert_eq!(with_app(never, |app| app.gl_contexts()).unwrap(), 3);
     assert_eq!(with_inbox(|i| i.pending()), 0);

@@ -65,7 +65,10 @@ fn phone_app_heap_stays_in_budget() {
             body: &body,
             timestamp_ms: 0,
         }]);
-        assert!(matches!(d[0], signrt_android::inbox::Delivery::Queued { .. }));
+        assert!(matches!(
+            d[0],
+            signrt_android::inbox::Delivery::Queued { .. }
+        ));
     }
     let queued = LIVE.load(Ordering::Relaxed) - base - opened;
     // Sign for a while (plans, clip cache fill), as on the phone.

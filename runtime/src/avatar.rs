@@ -115,6 +115,7 @@ pub fn oct_decode(e: [i8; 2]) -> [f32; 3] {
     Vec3::new(x, y, z).normalize_or(Vec3::Z).into()
 }
 
+#[cfg(any(feature = "write", test))]
 fn zigzag(d: i16) -> u16 {
     ((d << 1) ^ (d >> 15)) as u16
 }

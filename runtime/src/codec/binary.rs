@@ -5,6 +5,7 @@
 //! [`BitIo`], which either writes the bit it is given (encoding) or ignores it and returns the bit
 //! it reads (decoding). A stream can therefore never be written one way and read another.
 
+#[cfg(feature = "write")]
 use core::borrow::Borrow;
 use core::num::NonZeroU16;
 
