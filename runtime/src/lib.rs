@@ -19,6 +19,7 @@ pub mod player;
 pub mod render;
 pub mod retarget;
 pub mod skeleton;
+pub mod subtitle;
 #[cfg(feature = "write")]
 #[doc(hidden)]
 pub mod testkit;

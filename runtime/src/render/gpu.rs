@@ -121,6 +121,7 @@ struct Subtitle {
     vbuf: BufferId,
     ibuf: BufferId,
     verts: Vec<SubVertex>,
+    viewport: Viewport,
 }
 
 struct Capture {
@@ -140,6 +141,10 @@ pub struct Renderer {
     vertex_count: usize,
     subtitle: Subtitle,
     capture: Option<Capture>,
+    /// Uniforms of the next [`Renderer::submit`], one per batch (made in [`Renderer::prepare`]).
+    uniforms: Vec<SkinUniforms>,
+    /// Pipeline index and viewport of the prepared frame; `None` until the first prepare.
+    prepared: Option<(usize, Viewport)>,
     pub lighting: Lighting,
     /// Back-face culling (on by default; turn off for meshes with inconsistent winding).
     pub cull: bool,
@@ -224,7 +229,7 @@ impl Renderer {
                 params(CullFace::Nothing, FrontFaceOrder::CounterClockwise),
             ),
         ];
-        let batches = batches
+        let batches: Vec<GpuBatch> = batches
             .into_iter()
             .map(|b| {
                 let m = &b.mesh;
@@ -258,8 +263,14 @@ impl Renderer {
             })
             .collect();
         let subtitle = Subtitle::new(ctx)?;
+        let mut uniforms = Vec::new();
+        uniforms.resize_with(batches.len(), || {
+            SkinUniforms::new(&Camera::front(), 1.0, &Lighting::default())
+        });
         Ok(Renderer {
             pipelines,
+            uniforms,
+            prepared: None,
             batches,
             vertex_count: mesh.vertex_count(),
             subtitle,
@@ -276,7 +287,8 @@ impl Renderer {
 
     /// Draw the mesh posed by `palette` (skeleton order, world × inverse bind) into the current
     /// pass, within `viewport`. Call between `begin_pass`/`begin_default_pass` and
-    /// `end_render_pass`; the pass should clear depth.
+    /// `end_render_pass`; the pass should clear depth. Same as [`Renderer::prepare`] then
+    /// [`Renderer::submit`].
     pub fn draw(
         &mut self,
         ctx: &mut dyn RenderingBackend,
@@ -284,21 +296,45 @@ impl Renderer {
         camera: &Camera,
         viewport: Viewport,
     ) {
-        ctx.apply_viewport(viewport.x, viewport.y, viewport.width, viewport.height);
-        let mut u = SkinUniforms::new(camera, viewport.aspect(), &self.lighting);
+        self.prepare(palette, camera, viewport);
+        self.submit(ctx);
+    }
+
+    /// The CPU half of [`Renderer::draw`], no GL call: camera, lights and the palette as dual
+    /// quaternions into the uniform blocks kept for [`Renderer::submit`].
+    pub fn prepare(&mut self, palette: &[Transform], camera: &Camera, viewport: Viewport) {
+        let base = SkinUniforms::new(camera, viewport.aspect(), &self.lighting);
+        for (u, b) in self.uniforms.iter_mut().zip(&self.batches) {
+            u.mvp = base.mvp;
+            u.key = base.key;
+            u.fill = base.fill;
+            u.eye = base.eye;
+            u.ambient = base.ambient;
+            fill_palette(&mut u.palette, palette, &b.joint_map);
+        }
         let p = match (self.cull, camera.mirror) {
             (false, _) => 2,
             (true, false) => 0,
             (true, true) => 1,
         };
+        self.prepared = Some((p, viewport));
+    }
+
+    /// The GL half of [`Renderer::draw`]: the draw calls of the last [`Renderer::prepare`]
+    /// (nothing before the first). With a software driver (llvmpipe) the vertex shading runs
+    /// inside these calls.
+    pub fn submit(&mut self, ctx: &mut dyn RenderingBackend) {
+        let Some((p, viewport)) = self.prepared else {
+            return;
+        };
+        ctx.apply_viewport(viewport.x, viewport.y, viewport.width, viewport.height);
         ctx.apply_pipeline(&self.pipelines[p]);
-        for b in &self.batches {
+        for (b, u) in self.batches.iter().zip(&self.uniforms) {
             if b.index_count == 0 {
                 continue;
             }
-            fill_palette(&mut u.palette, palette, &b.joint_map);
             ctx.apply_bindings_from_slice(&b.buffers, b.index, &[]);
-            ctx.apply_uniforms(UniformsSource::table(&u));
+            ctx.apply_uniforms(UniformsSource::table(u));
             ctx.draw(0, b.index_count, 1);
         }
     }
@@ -312,7 +348,18 @@ impl Renderer {
         viewport: Viewport,
         style: &SubtitleStyle,
     ) {
-        self.subtitle.draw(ctx, text, viewport, style);
+        self.subtitle.layout(text, viewport, style);
+        self.subtitle.submit(ctx);
+    }
+
+    /// The CPU half of [`Renderer::draw_subtitle`] (glyph layout, no GL call).
+    pub fn prepare_subtitle(&mut self, text: &str, viewport: Viewport, style: &SubtitleStyle) {
+        self.subtitle.layout(text, viewport, style);
+    }
+
+    /// The GL half of [`Renderer::draw_subtitle`]: upload and draw the last layout.
+    pub fn submit_subtitle(&mut self, ctx: &mut dyn RenderingBackend) {
+        self.subtitle.submit(ctx);
     }
 
     /// Skin on the GPU and read the results back: for every source vertex its skinned position
@@ -551,6 +598,7 @@ impl Subtitle {
             vbuf,
             ibuf,
             verts: Vec::with_capacity(quads * 4),
+            viewport: Viewport::full(1, 1),
         })
     }
 
@@ -566,13 +614,7 @@ impl Subtitle {
         }
     }
 
-    fn draw(
-        &mut self,
-        ctx: &mut dyn RenderingBackend,
-        text: &str,
-        vp: Viewport,
-        style: &SubtitleStyle,
-    ) {
+    fn layout(&mut self, text: &str, vp: Viewport, style: &SubtitleStyle) {
         let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
         let s = if style.scale > 0 {
             style.scale
@@ -580,10 +622,29 @@ impl Subtitle {
             (vp.height.max(1) as u32 / 160).max(1)
         } as f32;
         let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
-        let advance = font::CELL_W as f32 * s;
-        let strip_h = 13.0 * s;
-        let fit = (((w - 4.0 * s) / advance).max(0.0) as usize).min(MAX_SUBTITLE_CHARS);
-        let count = text.chars().take(fit).count();
+        // CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height,
+        // against 35 px ASCII capitals): Han characters need the extra detail.
+        let cs = ((s as u32).div_ceil(2)).max(1) as f32;
+        let advance = |g: Option<font::Glyph>| match g {
+            Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cs,
+            _ => font::CELL_W as f32 * s,
+        };
+        // Characters that fit (the strip keeps 2 px-scale margins), and their width.
+        let (mut count, mut width, mut cjk) = (0usize, 0.0f32, false);
+        for c in text.chars().take(MAX_SUBTITLE_CHARS) {
+            let g = font::glyph(c);
+            if width + advance(g) > w - 4.0 * s {
+                break;
+            }
+            width += advance(g);
+            cjk |= matches!(g, Some(font::Glyph::Cjk(_)));
+            count += 1;
+        }
+        let strip_h = if cjk {
+            (13.0 * s).max(font::CJK_SIZE as f32 * cs + 2.0 * s)
+        } else {
+            13.0 * s
+        };
         self.verts.clear();
         let (sx, sy) = font::cell_origin(font::SOLID);
         let solid = [
@@ -593,21 +654,46 @@ impl Subtitle {
             (sy as f32 + 2.5) / ah,
         ];
         self.quad(0.0, h - strip_h, w, h, solid, style.background);
-        let x0 = ((w - count as f32 * advance + s) * 0.5).floor();
-        let y0 = h - strip_h + 3.0 * s;
-        for (i, c) in text.chars().take(fit).enumerate() {
-            if c == ' ' {
-                continue;
+        let top = h - strip_h;
+        let mut x = ((w - width + s) * 0.5).floor();
+        for c in text.chars().take(count) {
+            let g = font::glyph(c);
+            let step = advance(g);
+            if c != ' ' {
+                let (ox, oy, gw, gh, scale) = match g {
+                    Some(font::Glyph::Cjk(i)) => {
+                        let (ox, oy) = font::cjk_origin(i);
+                        (ox, oy, font::CJK_SIZE, font::CJK_SIZE, cs)
+                    }
+                    Some(font::Glyph::Ascii(code)) => {
+                        let (ox, oy) = font::cell_origin(code);
+                        (ox, oy, 5, 7, s)
+                    }
+                    None => {
+                        let (ox, oy) = font::cell_origin(b'?');
+                        (ox, oy, 5, 7, s)
+                    }
+                };
+                let uv = [
+                    ox as f32 / aw,
+                    oy as f32 / ah,
+                    (ox + gw) as f32 / aw,
+                    (oy + gh) as f32 / ah,
+                ];
+                let (qw, qh) = (gw as f32 * scale, gh as f32 * scale);
+                let y0 = (top + (strip_h - qh) * 0.5).floor();
+                self.quad(x, y0, x + qw, y0 + qh, uv, style.text);
             }
-            let (ox, oy) = font::cell_origin(font::cell_of(c));
-            let uv = [
-                ox as f32 / aw,
-                oy as f32 / ah,
-                (ox + 5) as f32 / aw,
-                (oy + 7) as f32 / ah,
-            ];
-            let x = x0 + i as f32 * advance;
-            self.quad(x, y0, x + 5.0 * s, y0 + 7.0 * s, uv, style.text);
+            x += step;
+        }
+        self.viewport = vp;
+    }
+
+    fn submit(&mut self, ctx: &mut dyn RenderingBackend) {
+        let vp = self.viewport;
+        let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
+        if self.verts.is_empty() {
+            return;
         }
         ctx.buffer_update(self.vbuf, BufferSource::slice(&self.verts));
         ctx.apply_viewport(vp.x, vp.y, vp.width, vp.height);

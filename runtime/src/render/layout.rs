@@ -15,8 +15,7 @@
 //!                                      ---
 //!                                      120  ≤ 128
 //! ```
-//! The four lighting vectors are only read by the fragment shader, so the vertex stage really
-//! uses 116; the test counts all 120 to leave no doubt.
+//! Lighting is per vertex, so the vertex stage reads all 120 (the fragment stage none).
 
 use super::camera::Camera;
 use super::reference::DualQuat;

@@ -49,42 +49,29 @@ void skin(out vec3 pos, out vec3 nrm) {
 }
 "#;
 
+/// Lighting per vertex, in model space: hemispherical ambient + key + fill (Lambert), a Blinn
+/// highlight from the key, and a rim term. Colours are treated as gamma 2 (square in, square
+/// root out) so shading falls off like light. Lit per vertex, not per pixel: under a software
+/// rasteriser (llvmpipe) the per-pixel version of this cost ~15× the whole rest of the frame at
+/// 480×800, and the avatar's ~6k vertices are dense enough for smooth Gouraud shading.
+/// Back faces (only drawn with culling off) are lit as seen from the front.
 const AVATAR_VS: &str = r#"
 attribute vec4 in_color;
 uniform mat4 u_mvp;
-varying vec3 v_pos;
-varying vec3 v_normal;
+uniform vec4 u_key;
+uniform vec4 u_fill;
+uniform vec4 u_eye;
+uniform vec4 u_ambient;
 varying vec3 v_color;
 
 void main() {
     vec3 p;
     vec3 n;
     skin(p, n);
-    v_pos = p;
-    v_normal = n;
-    v_color = in_color.rgb / 255.0;
-    gl_Position = u_mvp * vec4(p, 1.0);
-}
-"#;
-
-/// Per-pixel lighting in model space: hemispherical ambient + key + fill (Lambert), a Blinn
-/// highlight from the key, and a rim term. Colours are treated as gamma 2 (square in, square
-/// root out) so shading falls off like light, at the cost of two instructions.
-pub const AVATAR_FS: &str = r#"#version 100
-precision mediump float;
-uniform vec4 u_key;
-uniform vec4 u_fill;
-uniform vec4 u_eye;
-uniform vec4 u_ambient;
-varying vec3 v_pos;
-varying vec3 v_normal;
-varying vec3 v_color;
-
-void main() {
-    vec3 n = normalize(v_normal);
-    if (!gl_FrontFacing) n = -n;
-    vec3 v = normalize(u_eye.xyz - v_pos);
-    vec3 albedo = v_color * v_color;
+    n = normalize(n);
+    vec3 v = normalize(u_eye.xyz - p);
+    vec3 c = in_color.rgb / 255.0;
+    vec3 albedo = c * c;
     float hemi = mix(u_ambient.y, u_ambient.x, n.y * 0.5 + 0.5);
     float nk = dot(n, u_key.xyz);
     float key = max(nk, 0.0) * u_key.w;
@@ -94,7 +81,19 @@ void main() {
     vec3 h = normalize(u_key.xyz + v);
     float spec = nk > 0.0 ? pow(max(dot(n, h), 0.0), u_ambient.w) * u_ambient.z : 0.0;
     vec3 lit = albedo * (hemi + key + fill) + vec3(rim + spec);
-    gl_FragColor = vec4(sqrt(clamp(lit, 0.0, 1.0)), 1.0);
+    v_color = sqrt(clamp(lit, 0.0, 1.0));
+    gl_Position = u_mvp * vec4(p, 1.0);
+}
+"#;
+
+/// One varying, no arithmetic: the fragment stage is what a software rasteriser pays for per
+/// pixel (and per sample with MSAA).
+pub const AVATAR_FS: &str = r#"#version 100
+precision mediump float;
+varying vec3 v_color;
+
+void main() {
+    gl_FragColor = vec4(v_color, 1.0);
 }
 "#;
 
@@ -275,15 +274,24 @@ mod tests {
             capture <= GLES2_MIN_VERTEX_UNIFORM_VECTORS,
             "capture uses {capture} vec4"
         );
-        // Fragment stage: the uniforms the fragment shader declares.
+        // Every declared uniform is read by the vertex stage (lighting is per vertex), so all
+        // 120 count against the vertex limit; the fragment stage declares none.
+        for u in avatar_meta().uniforms.uniforms {
+            assert!(
+                avatar_vs().contains(&format!(" {};", u.name))
+                    || avatar_vs().contains(&format!(" {}[", u.name)),
+                "{} not in the vertex shader",
+                u.name
+            );
+        }
         let fragment: usize = avatar_meta()
             .uniforms
             .uniforms
             .iter()
-            .filter(|u| AVATAR_FS.contains(&format!(" {};", u.name)))
+            .filter(|u| AVATAR_FS.contains(&u.name))
             .map(|u| u.array_count)
             .sum();
-        assert_eq!(fragment, 4);
+        assert_eq!(fragment, 0);
         assert!(fragment <= GLES2_MIN_FRAGMENT_UNIFORM_VECTORS);
     }
 

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use miniquad::RenderingBackend;
-use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View};
+use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 
 use crate::play::{run_miniquad, Signer};
 
@@ -59,7 +59,8 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Frames rendered for the frames-per-second figure.
+    /// Frames rendered in each timed loop (render and export, with and without MSAA, and two
+    /// profiling loops).
     #[arg(long, default_value_t = 300)]
     pub frames: usize,
 }
@@ -70,6 +71,143 @@ fn vm_hwm_kib() -> Option<u64> {
     line.split_whitespace().nth(1)?.parse().ok()
 }
 
+/// CPUs this process may run on (1 under `taskset -c 0`).
+fn allowed_cpus() -> Option<usize> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let list = s
+        .lines()
+        .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?
+        .trim();
+    let mut n = 0;
+    for part in list.split(',') {
+        match part.split_once('-') {
+            Some((a, b)) => n += b.parse::<usize>().ok()? + 1 - a.parse::<usize>().ok()?,
+            None => n += 1,
+        }
+    }
+    Some(n)
+}
+
+/// Words in the benchmark sentence.
+pub const SENTENCE_WORDS: usize = 20;
+
+/// The benchmark sentence: the first [`SENTENCE_WORDS`] signed words of the dictionary that are
+/// not letters or numbers (so each is one sign, not a spelling), separated by spaces.
+pub fn sentence(archive: &signrt::format::Archive) -> (String, usize) {
+    let words: Vec<&str> = archive
+        .clips()
+        .iter()
+        .map(|c| c.gloss.as_str())
+        .filter(|g| !g.chars().all(|c| c.is_ascii_alphanumeric()))
+        .take(SENTENCE_WORDS)
+        .collect();
+    (words.join(" "), words.len())
+}
+
+/// How one timed loop finishes each frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Finish {
+    /// `glFinish`: the frame is rasterised, nothing is read back (what a display needs).
+    Wait,
+    /// `glReadPixels` into memory and flip to top-down rows (what an export needs).
+    ReadBack,
+}
+
+/// What a timed loop draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Scene {
+    /// The avatar and the subtitle strip, full viewport.
+    Full,
+    /// Clear only: the cost of the pass itself (clear, resolve, finish).
+    ClearOnly,
+    /// The avatar into a 1×1 viewport: vertex shading and clipping, almost no pixels.
+    VertexOnly,
+}
+
+struct Run {
+    label: &'static str,
+    key: &'static str,
+    samples: i32,
+    finish: Finish,
+    scene: Scene,
+}
+
+const RUNS: [Run; 6] = [
+    Run {
+        label: "render, no MSAA",
+        key: "render",
+        samples: 1,
+        finish: Finish::Wait,
+        scene: Scene::Full,
+    },
+    Run {
+        label: "render, MSAA 4",
+        key: "render_msaa4",
+        samples: 4,
+        finish: Finish::Wait,
+        scene: Scene::Full,
+    },
+    Run {
+        label: "export, no MSAA",
+        key: "export",
+        samples: 1,
+        finish: Finish::ReadBack,
+        scene: Scene::Full,
+    },
+    Run {
+        label: "export, MSAA 4",
+        key: "export_msaa4",
+        samples: 4,
+        finish: Finish::ReadBack,
+        scene: Scene::Full,
+    },
+    Run {
+        label: "profile: clear only",
+        key: "clear_only",
+        samples: 1,
+        finish: Finish::Wait,
+        scene: Scene::ClearOnly,
+    },
+    Run {
+        label: "profile: vertices only",
+        key: "vertex_only",
+        samples: 1,
+        finish: Finish::Wait,
+        scene: Scene::VertexOnly,
+    },
+];
+
+/// One timed loop's result.
+struct Timed {
+    samples: i32,
+    fps: f64,
+    /// Per frame, µs: sampling, palette (retarget + FK), uniform and subtitle preparation (ours,
+    /// no GL), GL calls (driver; llvmpipe shades vertices here), finish (glFinish or read-back).
+    sample_us: f64,
+    palette_us: f64,
+    prepare_us: f64,
+    submit_us: f64,
+    finish_us: f64,
+}
+
+impl Timed {
+    /// Combine with one more loop of the same length; `self` already holds `n` loops.
+    fn merge(&self, n: usize, o: &Timed) -> Timed {
+        let (n, m) = (n as f64, n as f64 + 1.0);
+        let mean = |a: f64, b: f64| (a * n + b) / m;
+        Timed {
+            samples: self.samples.min(o.samples),
+            // Frames over total time: the harmonic mean of equal-length loops.
+            fps: m / (n / self.fps.max(1e-9) + 1.0 / o.fps.max(1e-9)),
+            sample_us: mean(self.sample_us, o.sample_us),
+            palette_us: mean(self.palette_us, o.palette_us),
+            prepare_us: mean(self.prepare_us, o.prepare_us),
+            submit_us: mean(self.submit_us, o.submit_us),
+            finish_us: mean(self.finish_us, o.finish_us),
+        }
+    }
+}
+
 struct Figures {
     archive_bytes: usize,
     clip_bytes: usize,
@@ -77,17 +215,107 @@ struct Figures {
     motion_s: f64,
     decode_us: f64,
     pose_us: f64,
-    sample_us: f64,
-    palette_us: f64,
-    draw_us: f64,
-    fps: f64,
+    sentence_words: usize,
+    sentence_s: f32,
+    runs: Vec<Timed>,
     frames: usize,
     size: (u32, u32),
-    samples: i32,
+    vertices: usize,
+    triangles: usize,
+    renderer: String,
+    cpus: Option<usize>,
+    lp_num_threads: Option<String>,
     peak_heap: usize,
     vm_hwm_kib: Option<u64>,
     joints_matched: usize,
     avatar_joints: usize,
+}
+
+const CLEAR: [f32; 4] = [0.86, 0.88, 0.9, 1.0];
+
+#[allow(clippy::too_many_arguments)]
+fn timed(
+    ctx: &mut dyn RenderingBackend,
+    signer: &mut Signer,
+    renderer: &mut Renderer,
+    tp: &signrt::text::TextPlan,
+    text: &str,
+    run: &Run,
+    size: (u32, u32),
+    frames: usize,
+) -> Result<Timed, String> {
+    let plan = &tp.plan;
+    let mut off = Offscreen::new(ctx, size.0, size.1, run.samples);
+    let camera = Camera::preset(View::Front);
+    let style = SubtitleStyle::default();
+    let vp = match run.scene {
+        Scene::VertexOnly => Viewport::full(1, 1),
+        _ => off.viewport(),
+    };
+    let mut line = String::with_capacity(256);
+    let mut frame = |k: usize, t: &mut [f64; 5]| -> Result<(), String> {
+        // 60 frames per second of the sentence, looping.
+        let steps = ((plan.duration * 60.0) as usize).max(1);
+        let time = (k % steps) as f32 / 60.0;
+        let s0 = Instant::now();
+        signrt::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
+        let a = Instant::now();
+        signer.sample(plan, time)?;
+        let b = Instant::now();
+        let palette = signer.skin();
+        let c = Instant::now();
+        if run.scene != Scene::ClearOnly {
+            renderer.prepare(palette, &camera, vp);
+            renderer.prepare_subtitle(&line, vp, &style);
+        }
+        let d = Instant::now();
+        off.begin(ctx, CLEAR);
+        if run.scene != Scene::ClearOnly {
+            renderer.submit(ctx);
+            renderer.submit_subtitle(ctx);
+        }
+        let e = Instant::now();
+        match run.finish {
+            Finish::Wait => {
+                ctx.end_render_pass();
+                // SAFETY: a GL context is current on this thread (inside miniquad's loop).
+                unsafe { miniquad::gl::glFinish() };
+            }
+            Finish::ReadBack => {
+                std::hint::black_box(off.finish(ctx));
+            }
+        }
+        let f = Instant::now();
+        for (acc, (x, y)) in t.iter_mut().zip([(a, b), (b, c), (c, d), (d, e), (e, f)]) {
+            *acc += (y - x).as_secs_f64();
+        }
+        // The subtitle line is part of the preparation.
+        t[2] += (a - s0).as_secs_f64();
+        Ok(())
+    };
+    // Warm up: shader variants compiled, buffers resident.
+    let mut t = [0.0; 5];
+    for k in 0..10 {
+        frame(k, &mut t)?;
+    }
+    let mut t = [0.0; 5];
+    let start = Instant::now();
+    for k in 0..frames {
+        frame(k, &mut t)?;
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let us = |x: f64| x * 1e6 / frames.max(1) as f64;
+    let samples = off.samples();
+    off.delete(ctx);
+    Ok(Timed {
+        samples,
+        fps: frames as f64 / elapsed.max(1e-9),
+        sample_us: us(t[0]),
+        palette_us: us(t[1]),
+        prepare_us: us(t[2]),
+        submit_us: us(t[3]),
+        finish_us: us(t[4]),
+    })
 }
 
 fn measure(
@@ -119,13 +347,9 @@ fn measure(
     let decode_us = t0.elapsed().as_secs_f64() * 1e6 / (reps * n) as f64;
 
     let mut signer = Signer::new(archive)?;
-    let text: String = archive
-        .clips()
-        .iter()
-        .map(|c| c.gloss.as_str())
-        .collect::<Vec<_>>()
-        .join(" ");
-    let plan = signer.plan_text(&text, 1.0)?;
+    let (text, sentence_words) = sentence(archive);
+    let tp = signer.plan_glossed(&text, 1.0)?;
+    let plan = tp.plan.clone();
     let steps = ((plan.duration * 60.0) as usize).max(60);
     let ts: Vec<f32> = (0..steps)
         .map(|k| plan.duration * k as f32 / steps as f32)
@@ -142,40 +366,32 @@ fn measure(
     let mut renderer =
         Renderer::new(ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
     let size = (480u32, 800u32);
-    let mut off = Offscreen::new(ctx, size.0, size.1, 4);
-    let camera = Camera::preset(View::Front);
-    let style = SubtitleStyle::default();
-    let (mut sample_s, mut palette_s, mut draw_s) = (0.0f64, 0.0f64, 0.0f64);
-    // Warm up (shader compile, first read-back).
-    let pal = signer.pose(&plan, 0.0)?.to_vec();
-    off.render(
-        ctx,
-        &mut renderer,
-        &pal,
-        &camera,
-        [0.86, 0.88, 0.9, 1.0],
-        None,
-    );
-    let start = Instant::now();
-    for k in 0..frames {
-        let t = plan.duration * (k % steps) as f32 / steps as f32;
-        let a = Instant::now();
-        signer.sample(&plan, t)?;
-        let b = Instant::now();
-        let palette = signer.skin();
-        let c = Instant::now();
-        off.begin(ctx, [0.86, 0.88, 0.9, 1.0]);
-        let vp = off.viewport();
-        renderer.draw(ctx, palette, &camera, vp);
-        renderer.draw_subtitle(ctx, "HELLO  (SIGNED)", vp, &style);
-        let d = Instant::now();
-        std::hint::black_box(off.finish(ctx));
-        sample_s += (b - a).as_secs_f64();
-        palette_s += (c - b).as_secs_f64();
-        draw_s += (d - c).as_secs_f64();
+    // The loops take turns in ROUNDS rounds, so a change in the machine's load (other jobs on a
+    // shared machine) spreads over all of them instead of falling on one.
+    const ROUNDS: usize = 3;
+    let per_round = frames.div_ceil(ROUNDS).max(1);
+    let mut sums: Vec<Option<Timed>> = RUNS.iter().map(|_| None).collect();
+    for round in 0..ROUNDS {
+        for (run, sum) in RUNS.iter().zip(&mut sums) {
+            let t = timed(
+                ctx,
+                &mut signer,
+                &mut renderer,
+                &tp,
+                &text,
+                run,
+                size,
+                per_round,
+            )?;
+            *sum = Some(match sum.take() {
+                None => t,
+                Some(s) => s.merge(round, &t),
+            });
+        }
     }
-    let elapsed = start.elapsed().as_secs_f64();
-    let f = frames.max(1) as f64;
+    let runs: Vec<Timed> = sums.into_iter().flatten().collect();
+    let frames = per_round * ROUNDS;
+    renderer.delete(ctx);
     Ok(Figures {
         archive_bytes: archive.byte_len(),
         clip_bytes,
@@ -183,13 +399,16 @@ fn measure(
         motion_s,
         decode_us,
         pose_us,
-        sample_us: sample_s * 1e6 / f,
-        palette_us: palette_s * 1e6 / f,
-        draw_us: draw_s * 1e6 / f,
-        fps: f / elapsed.max(1e-9),
+        sentence_words,
+        sentence_s: plan.duration,
+        runs,
         frames,
         size,
-        samples: off.samples(),
+        vertices: signer.avatar.mesh.vertex_count(),
+        triangles: signer.avatar.mesh.triangle_count(),
+        renderer: ctx.info().gl_version_string.clone(),
+        cpus: allowed_cpus(),
+        lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
         peak_heap: PEAK.load(Ordering::Relaxed),
         vm_hwm_kib: vm_hwm_kib(),
         joints_matched: signer.retarget.matched(),
@@ -197,20 +416,39 @@ fn measure(
     })
 }
 
+fn json_str(s: &str) -> String {
+    let mut o = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => o.push_str("\\\""),
+            '\\' => o.push_str("\\\\"),
+            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
+            c => o.push(c),
+        }
+    }
+    o.push('"');
+    o
+}
+
 fn report(f: &Figures, json: bool) -> String {
     let per_word = f.clip_bytes as f64 / f.words as f64;
     let per_second = f.clip_bytes as f64 / f.motion_s.max(1e-9);
-    let cpu = f.sample_us + f.palette_us + f.draw_us;
+    // The headline run: render-only, no MSAA.
+    let r = &f.runs[0];
+    let cpu = r.sample_us + r.palette_us + r.prepare_us;
     let hwm = f.vm_hwm_kib.map(|k| k.to_string());
+    let lp = f.lp_num_threads.as_deref().unwrap_or("unset");
     if json {
-        format!(
+        let mut s = format!(
             concat!(
                 "{{\"archive_bytes\":{},\"clip_bytes\":{},\"words\":{},\"motion_seconds\":{:.3},",
                 "\"bytes_per_word\":{:.1},\"bytes_per_second_of_motion\":{:.1},",
                 "\"clip_decode_us\":{:.2},\"pose_us\":{:.2},",
-                "\"frame_cpu_us\":{{\"sampling\":{:.2},\"palette\":{:.2},\"draw_submission\":{:.2},\"total\":{:.2}}},",
-                "\"headless_fps\":{:.1},\"fps_frames\":{},\"width\":{},\"height\":{},\"msaa_samples\":{},",
-                "\"peak_heap_bytes\":{},\"vm_hwm_kib\":{},\"avatar_joints\":{},\"joints_retargeted\":{}}}"
+                "\"sentence_words\":{},\"sentence_seconds\":{:.3},",
+                "\"frame_cpu_us\":{{\"sampling\":{:.2},\"palette\":{:.2},\"prepare\":{:.2},\"total\":{:.2},",
+                "\"draw_submission\":{:.2}}},",
+                "\"headless_fps\":{:.1},\"fps_frames\":{},\"width\":{},\"height\":{},",
+                "\"vertices\":{},\"triangles\":{},\"gl\":{},\"cpus\":{},\"lp_num_threads\":{},"
             ),
             f.archive_bytes,
             f.clip_bytes,
@@ -220,32 +458,67 @@ fn report(f: &Figures, json: bool) -> String {
             per_second,
             f.decode_us,
             f.pose_us,
-            f.sample_us,
-            f.palette_us,
-            f.draw_us,
+            f.sentence_words,
+            f.sentence_s,
+            r.sample_us,
+            r.palette_us,
+            r.prepare_us,
             cpu,
-            f.fps,
+            r.submit_us,
+            r.fps,
             f.frames,
             f.size.0,
             f.size.1,
-            f.samples,
+            f.vertices,
+            f.triangles,
+            json_str(&f.renderer),
+            f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("null"),
+            f.lp_num_threads
+                .as_deref()
+                .map(json_str)
+                .as_deref()
+                .unwrap_or("null"),
+        );
+        s.push_str("\"runs\":{");
+        for (i, (run, t)) in RUNS.iter().zip(&f.runs).enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            s.push_str(&format!(
+                concat!(
+                    "{}:{{\"fps\":{:.1},\"msaa_samples\":{},\"read_back\":{},\"ms_per_frame\":{:.3},",
+                    "\"cpu_us\":{:.2},\"gl_calls_us\":{:.2},\"finish_us\":{:.2}}}"
+                ),
+                json_str(run.key),
+                t.fps,
+                t.samples,
+                run.finish == Finish::ReadBack,
+                1e3 / t.fps.max(1e-9),
+                t.sample_us + t.palette_us + t.prepare_us,
+                t.submit_us,
+                t.finish_us,
+            ));
+        }
+        s.push_str(&format!(
+            "}},\"peak_heap_bytes\":{},\"vm_hwm_kib\":{},\"avatar_joints\":{},\"joints_retargeted\":{}}}",
             f.peak_heap,
             hwm.as_deref().unwrap_or("null"),
             f.avatar_joints,
             f.joints_matched,
-        )
+        ));
+        s
     } else {
-        format!(
+        let mut s = format!(
             "archive            {} bytes ({} in {} clips, {:.2} s of motion)\n\
              per word           {:.1} bytes\n\
              per second         {:.1} bytes of motion\n\
              clip decode        {:.2} us\n\
              pose               {:.2} us (sample + FK + palette, archive rig)\n\
-             frame CPU          {:.2} us = sampling {:.2} + palette {:.2} (retarget, FK) + draw submission {:.2}\n\
-             headless           {:.1} frames/s at {}x{} (MSAA {}, {} frames, with read-back)\n\
-             peak heap          {} bytes\n\
-             resident (VmHWM)   {} KiB\n\
-             retargeted         {} of {} avatar joints",
+             sentence           {} words, {:.2} s; avatar {} vertices, {} triangles\n\
+             frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (uniforms, subtitle)\n\
+             GL calls           {:.2} us (draw submission; llvmpipe shades vertices here)\n\
+             GL                 {}; {} CPU(s) allowed, LP_NUM_THREADS {}\n\
+             {}x{}, {} frames each    fps   ms/frame  GL calls us  finish us\n",
             f.archive_bytes,
             f.clip_bytes,
             f.words,
@@ -254,20 +527,47 @@ fn report(f: &Figures, json: bool) -> String {
             per_second,
             f.decode_us,
             f.pose_us,
+            f.sentence_words,
+            f.sentence_s,
+            f.vertices,
+            f.triangles,
             cpu,
-            f.sample_us,
-            f.palette_us,
-            f.draw_us,
-            f.fps,
+            r.sample_us,
+            r.palette_us,
+            r.prepare_us,
+            r.submit_us,
+            f.renderer,
+            f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("?"),
+            lp,
             f.size.0,
             f.size.1,
-            f.samples,
             f.frames,
+        );
+        for (run, t) in RUNS.iter().zip(&f.runs) {
+            let label = if run.samples > 1 && t.samples != run.samples {
+                format!("{} (fell back to {})", run.label, t.samples)
+            } else {
+                run.label.to_string()
+            };
+            s.push_str(&format!(
+                "  {:<26} {:>6.1} {:>9.2} {:>12.0} {:>10.0}\n",
+                label,
+                t.fps,
+                1e3 / t.fps.max(1e-9),
+                t.submit_us,
+                t.finish_us
+            ));
+        }
+        s.push_str(&format!(
+            "peak heap          {} bytes\n\
+             resident (VmHWM)   {} KiB\n\
+             retargeted         {} of {} avatar joints",
             f.peak_heap,
             hwm.as_deref().unwrap_or("?"),
             f.joints_matched,
             f.avatar_joints,
-        )
+        ));
+        s
     }
 }
 

@@ -11,12 +11,13 @@ use signrt::format::Archive;
 use signrt::kiosk::Kiosk;
 use signrt::lexicon::Lexicon;
 use signrt::output::{self, FrameWriter};
-use signrt::plan::{ItemKind, Plan, PlanOptions};
+use signrt::plan::{Plan, PlanOptions};
 use signrt::player::Player;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::retarget::Retarget;
 use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
-use signrt::text;
+use signrt::subtitle::subtitle_line;
+use signrt::text::{self, TextPlan};
 use signrt::Avatar;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
@@ -142,7 +143,8 @@ impl<'a> Signer<'a> {
     }
 
     /// Text → plan, through the archive's lexicon (segmentation, synonyms, fingerspelling).
-    pub fn plan_text(&mut self, text: &str, speed: f32) -> Result<Plan, String> {
+    /// The plan comes with its display glosses (for the subtitle).
+    pub fn plan_glossed(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
         let options = PlanOptions {
             speed,
             ..PlanOptions::default()
@@ -154,9 +156,8 @@ impl<'a> Signer<'a> {
             text,
             &options,
         )
-        .map_err(|e| e.to_string())?
-        .plan;
-        self.player.prepare(&p).map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?;
+        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
         Ok(p)
     }
 
@@ -187,27 +188,6 @@ impl<'a> Signer<'a> {
         self.sample(plan, t)?;
         Ok(self.skin())
     }
-}
-
-/// The subtitle at `t`: the word playing and whether it is signed or spelled.
-pub fn subtitle(out: &mut String, text: &str, plan: &Plan, t: f32) {
-    out.clear();
-    let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
-        return;
-    };
-    // During a transition show the word coming next.
-    while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
-        i += 1;
-    }
-    let it = &plan.items[i];
-    let how = match it.kind {
-        ItemKind::Sign | ItemKind::Synonym => "SIGNED",
-        ItemKind::Spell => "SPELLED",
-        _ => return,
-    };
-    let word = text.get(it.src.clone()).unwrap_or("");
-    use std::fmt::Write;
-    let _ = write!(out, "{}  ({how})", word.to_uppercase());
 }
 
 static FAILURE: Mutex<Option<String>> = Mutex::new(None);
@@ -289,8 +269,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
                 for t in &texts {
-                    let p = signer.plan_text(t, args.speed)?;
-                    eprintln!("plan duration: {} s", p.duration);
+                    let p = signer.plan_glossed(t, args.speed)?;
+                    eprintln!("plan duration: {} s", p.plan.duration);
                     plans.push((t.clone(), p));
                 }
                 let (w, h) = args.size;
@@ -380,7 +360,7 @@ struct Headless {
     signer: Signer<'static>,
     offscreen: Offscreen,
     writer: Option<Box<dyn FrameWriter>>,
-    plans: Vec<(String, Plan)>,
+    plans: Vec<(String, TextPlan)>,
     message: usize,
     frame: usize,
     total: usize,
@@ -399,7 +379,7 @@ pub fn frame_count(duration: f32, fps: u32) -> usize {
 
 impl Headless {
     fn step(&mut self) -> Result<bool, String> {
-        let Some((text, plan)) = self.plans.get(self.message) else {
+        let Some((text, tp)) = self.plans.get(self.message) else {
             let n = self
                 .writer
                 .take()
@@ -410,6 +390,7 @@ impl Headless {
             eprintln!("signrt play: wrote {n} frames to {}", self.out.display());
             return Ok(true);
         };
+        let plan = &tp.plan;
         if self.frame >= frame_count(plan.duration, self.fps) {
             self.message += 1;
             self.frame = 0;
@@ -417,7 +398,7 @@ impl Headless {
         }
         let t = self.frame as f32 / self.fps as f32;
         if self.subtitles {
-            subtitle(&mut self.line, text, plan, t);
+            subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
         let palette = self.signer.pose(plan, t)?;
         let style = SubtitleStyle::default();
@@ -468,7 +449,7 @@ struct Interactive {
     renderer: Renderer,
     signer: Signer<'static>,
     kiosk: Kiosk,
-    plan: Option<Plan>,
+    plan: Option<TextPlan>,
     rx: Option<Receiver<String>>,
     camera: Camera,
     last: f64,
@@ -507,9 +488,9 @@ impl EventHandler for Interactive {
         }
         self.kiosk.advance(dt);
         if let Some(req) = self.kiosk.plan_request() {
-            match self.signer.plan_text(&req.text, req.speed) {
+            match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
-                    self.kiosk.planned(p.duration);
+                    self.kiosk.planned(p.plan.duration);
                     self.plan = Some(p);
                 }
                 Err(e) => fail(e),
@@ -530,9 +511,15 @@ impl EventHandler for Interactive {
         let palette = match &self.plan {
             Some(p) => {
                 if self.subtitles {
-                    subtitle(&mut self.line, self.kiosk.current().unwrap_or(""), p, t);
+                    subtitle_line(
+                        &mut self.line,
+                        self.kiosk.current().unwrap_or(""),
+                        p,
+                        &self.signer.lexicon,
+                        t,
+                    );
                 }
-                self.signer.pose(p, t)
+                self.signer.pose(&p.plan, t)
             }
             None => {
                 self.line.clear();
