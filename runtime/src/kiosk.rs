@@ -36,6 +36,11 @@ pub struct Kiosk {
     speed: usize,
     pub mirror: bool,
     pub view: View,
+    /// Orbit added to the view preset (radians).
+    pub yaw: f32,
+    pub pitch: f32,
+    /// Whether the window should be fullscreen.
+    pub fullscreen: bool,
     /// Messages started so far.
     pub started: usize,
 }
@@ -58,6 +63,9 @@ impl Kiosk {
             speed: NORMAL_SPEED,
             mirror: false,
             view: View::Front,
+            yaw: 0.0,
+            pitch: 0.0,
+            fullscreen: false,
             started: 0,
         }
     }
@@ -179,6 +187,127 @@ impl Kiosk {
     }
 }
 
+/// A key of the player, independent of the windowing library.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Key {
+    /// A printable key, as its character (letters in either case, digits, `+`, `=`, `-`).
+    Char(char),
+    Space,
+    Left,
+    Right,
+    Up,
+    Down,
+    Escape,
+}
+
+/// What a key or gesture asks for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    TogglePause,
+    Replay,
+    /// One speed step up (+1) or down (-1).
+    Speed(i32),
+    View(View),
+    ToggleMirror,
+    ToggleFullscreen,
+    /// Turn the camera by these angles (radians) around the avatar.
+    Orbit {
+        yaw: f32,
+        pitch: f32,
+    },
+    Quit,
+}
+
+/// Radians one arrow key press turns the camera.
+pub const ORBIT_STEP: f32 = 0.1;
+/// Radians per pixel of mouse / touch drag.
+pub const DRAG_RADIANS_PER_PIXEL: f32 = 0.01;
+/// The camera never goes over the top or under the feet.
+pub const MAX_PITCH: f32 = 1.4;
+
+/// The key map listed by `signrt play --help`: Space pause/resume, R replay, + / - speed,
+/// 1 front, 2 three-quarter, 3 side, M mirror, F fullscreen, arrows orbit, Esc or Q quit.
+pub fn action_for_key(key: Key) -> Option<Action> {
+    Some(match key {
+        Key::Space => Action::TogglePause,
+        Key::Left => Action::Orbit {
+            yaw: -ORBIT_STEP,
+            pitch: 0.0,
+        },
+        Key::Right => Action::Orbit {
+            yaw: ORBIT_STEP,
+            pitch: 0.0,
+        },
+        Key::Up => Action::Orbit {
+            yaw: 0.0,
+            pitch: ORBIT_STEP,
+        },
+        Key::Down => Action::Orbit {
+            yaw: 0.0,
+            pitch: -ORBIT_STEP,
+        },
+        Key::Escape => Action::Quit,
+        Key::Char(c) => match c.to_ascii_lowercase() {
+            'r' => Action::Replay,
+            '+' | '=' => Action::Speed(1),
+            '-' | '_' => Action::Speed(-1),
+            '1' => Action::View(View::Front),
+            '2' => Action::View(View::ThreeQuarter),
+            '3' => Action::View(View::Side),
+            'm' => Action::ToggleMirror,
+            'f' => Action::ToggleFullscreen,
+            'q' => Action::Quit,
+            _ => return None,
+        },
+    })
+}
+
+/// A mouse or touch drag of (dx, dy) pixels: dragging right turns the avatar with the pointer
+/// (camera yaw decreases), dragging down raises the camera.
+pub fn action_for_drag(dx: f32, dy: f32) -> Action {
+    Action::Orbit {
+        yaw: -dx * DRAG_RADIANS_PER_PIXEL,
+        pitch: dy * DRAG_RADIANS_PER_PIXEL,
+    }
+}
+
+impl Kiosk {
+    /// Apply an action to the playback and view state. Returns false for [`Action::Quit`]
+    /// (the app should close); fullscreen is recorded in [`Kiosk::fullscreen`] for the app to
+    /// apply to its window.
+    pub fn apply(&mut self, action: Action) -> bool {
+        match action {
+            Action::TogglePause => self.toggle_pause(),
+            Action::Replay => self.replay(),
+            Action::Speed(d) => self.step_speed(d),
+            Action::View(v) => {
+                // A preset resets the orbit: "front" means the front.
+                self.view = v;
+                self.yaw = 0.0;
+                self.pitch = 0.0;
+            }
+            Action::ToggleMirror => self.toggle_mirror(),
+            Action::ToggleFullscreen => self.fullscreen = !self.fullscreen,
+            Action::Orbit { yaw, pitch } => {
+                if yaw.is_finite() && pitch.is_finite() {
+                    self.yaw += yaw;
+                    self.pitch = (self.pitch + pitch).clamp(-MAX_PITCH, MAX_PITCH);
+                }
+            }
+            Action::Quit => return false,
+        }
+        true
+    }
+
+    /// The camera for the current view, orbit and mirror.
+    pub fn camera(&self) -> crate::render::Camera {
+        let mut c = crate::render::Camera::preset(self.view).with_mirror(self.mirror);
+        c.yaw += self.yaw;
+        c.pitch = (c.pitch + self.pitch).clamp(-MAX_PITCH, MAX_PITCH);
+        c
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -261,5 +390,99 @@ mod tests {
         assert!(!k.mirror);
         k.toggle_mirror();
         assert!(k.mirror);
+    }
+
+    #[test]
+    fn every_listed_key_does_what_help_says() {
+        let mut k = Kiosk::new();
+        k.push("a");
+        k.advance(0.0);
+        drive(&mut k, 4.0);
+        k.advance(2.0);
+        let key = |k: &mut Kiosk, key: Key| {
+            let a = action_for_key(key).unwrap_or_else(|| panic!("{key:?} is unmapped"));
+            k.apply(a)
+        };
+        // Space: pause and resume.
+        assert!(key(&mut k, Key::Space));
+        assert!(k.paused);
+        k.advance(1.0);
+        assert_eq!(k.time(), 2.0);
+        key(&mut k, Key::Space);
+        assert!(!k.paused);
+        // + and - (and = / keypad forms): speed steps, replanned.
+        key(&mut k, Key::Char('+'));
+        assert_eq!(k.speed(), 1.25);
+        assert!(k.plan_request().is_some());
+        k.planned(3.2);
+        key(&mut k, Key::Char('='));
+        assert_eq!(k.speed(), 1.5);
+        k.planned(2.7);
+        key(&mut k, Key::Char('-'));
+        key(&mut k, Key::Char('-'));
+        assert_eq!(k.speed(), 1.0);
+        k.planned(4.0);
+        // R: replay from the start.
+        assert!(k.time() > 0.0);
+        key(&mut k, Key::Char('r'));
+        assert_eq!(k.time(), 0.0);
+        // 1 / 2 / 3: camera presets; each gives a different camera.
+        key(&mut k, Key::Char('2'));
+        assert_eq!(k.view, View::ThreeQuarter);
+        let three_quarter = k.camera();
+        key(&mut k, Key::Char('3'));
+        assert_eq!(k.view, View::Side);
+        let side = k.camera();
+        key(&mut k, Key::Char('1'));
+        assert_eq!(k.view, View::Front);
+        let front = k.camera();
+        assert_ne!(front.yaw, side.yaw);
+        assert_ne!(front.yaw, three_quarter.yaw);
+        assert_ne!(side.yaw, three_quarter.yaw);
+        // M: mirror on and off, carried to the camera.
+        key(&mut k, Key::Char('M'));
+        assert!(k.mirror && k.camera().mirror);
+        key(&mut k, Key::Char('m'));
+        assert!(!k.mirror && !k.camera().mirror);
+        // F: fullscreen toggles.
+        key(&mut k, Key::Char('f'));
+        assert!(k.fullscreen);
+        key(&mut k, Key::Char('F'));
+        assert!(!k.fullscreen);
+        // Arrows orbit; a preset resets the orbit.
+        key(&mut k, Key::Right);
+        key(&mut k, Key::Up);
+        assert!((k.camera().yaw - (front.yaw + ORBIT_STEP)).abs() < 1e-6);
+        assert!((k.camera().pitch - (front.pitch + ORBIT_STEP)).abs() < 1e-6);
+        key(&mut k, Key::Left);
+        key(&mut k, Key::Down);
+        assert!((k.camera().yaw - front.yaw).abs() < 1e-6);
+        key(&mut k, Key::Left);
+        key(&mut k, Key::Char('1'));
+        assert_eq!(k.camera().yaw, front.yaw);
+        // Esc and Q quit; other keys do nothing.
+        assert!(!key(&mut k, Key::Escape));
+        assert!(!key(&mut k, Key::Char('q')));
+        assert_eq!(action_for_key(Key::Char('z')), None);
+    }
+
+    #[test]
+    fn drag_orbits_and_pitch_is_clamped() {
+        let mut k = Kiosk::new();
+        let front = k.camera();
+        k.apply(action_for_drag(50.0, 0.0));
+        assert!((k.camera().yaw - (front.yaw - 0.5)).abs() < 1e-6);
+        for _ in 0..100 {
+            k.apply(action_for_drag(0.0, 40.0));
+        }
+        assert!(k.camera().pitch <= MAX_PITCH);
+        assert!(k.camera().pitch > 1.0);
+        for _ in 0..200 {
+            k.apply(action_for_drag(0.0, -40.0));
+        }
+        assert!(k.camera().pitch >= -MAX_PITCH);
+        assert!(k.camera().pitch < -1.0);
+        k.apply(action_for_drag(f32::NAN, 0.0));
+        assert!(k.camera().yaw.is_finite());
     }
 }

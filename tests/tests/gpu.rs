@@ -304,6 +304,9 @@ impl Tests {
             || mirror(ctx),
         );
         self.case("transparent background", || transparent(ctx));
+        self.case("subtitle draws Chinese glyphs (not '?')", || {
+            cjk_subtitle(ctx)
+        });
         self.case("headless export: N frames in y4m, gif, png", || {
             export(ctx, 12)
         });
@@ -542,6 +545,31 @@ fn mirror(ctx: &mut Ctx) -> CaseResult {
     }
     if off as f64 > GOLDEN_MAX_OFF * (s * s) as f64 {
         return Err(detail);
+    }
+    Ok(detail)
+}
+
+fn cjk_subtitle(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: u32 = 128;
+    let cam = Camera::front();
+    let blank = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("    "))?;
+    let han = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("你好"))?;
+    let other = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("明天"))?;
+    let unknown = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("??"))?;
+    // White text pixels in the strip (the bottom 20 rows).
+    let strip = |img: &[u8]| -> usize {
+        img[((SIZE - 20) * SIZE * 4) as usize..]
+            .chunks_exact(4)
+            .filter(|p| p[0] > 200 && p[1] > 200 && p[2] > 200)
+            .count()
+    };
+    let (b, h, o, u) = (strip(&blank), strip(&han), strip(&other), strip(&unknown));
+    let detail = format!("white strip pixels: blank {b}, 你好 {h}, 明天 {o}, ?? {u}");
+    if b != 0 || h < 40 || o < 40 {
+        return Err(detail);
+    }
+    if han == other || han == unknown {
+        return Err(format!("different characters draw the same: {detail}"));
     }
     Ok(detail)
 }

@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
-use signrt::kiosk::Kiosk;
+use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
 use signrt::lexicon::Lexicon;
 use signrt::output::{self, FrameWriter};
 use signrt::plan::{Plan, PlanOptions};
@@ -325,6 +325,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         let mut kiosk = Kiosk::new();
         kiosk.mirror = args.mirror;
         kiosk.view = args.view;
+        kiosk.fullscreen = args.fullscreen;
         while kiosk.speed() < args.speed - 1e-3 && kiosk.speed() < 2.0 {
             kiosk.step_speed(1);
         }
@@ -341,10 +342,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             kiosk,
             plan: None,
             rx,
-            camera: Camera::preset(args.view).with_mirror(args.mirror),
             last: miniquad::date::now(),
             drag: None,
-            fullscreen: args.fullscreen,
             clear: args.background,
             subtitles: !args.no_subtitle,
             exit_when_done: args.exit_when_done,
@@ -451,10 +450,8 @@ struct Interactive {
     kiosk: Kiosk,
     plan: Option<TextPlan>,
     rx: Option<Receiver<String>>,
-    camera: Camera,
     last: f64,
     drag: Option<(f32, f32)>,
-    fullscreen: bool,
     clear: [f32; 4],
     subtitles: bool,
     exit_when_done: bool,
@@ -463,9 +460,16 @@ struct Interactive {
 }
 
 impl Interactive {
-    fn set_view(&mut self, view: View) {
-        self.kiosk.view = view;
-        self.camera = Camera::preset(view).with_mirror(self.kiosk.mirror);
+    /// Keys and drags go through the GL-free state (`Kiosk::apply`, tested there); only the
+    /// window calls (fullscreen, quit) happen here.
+    fn act(&mut self, action: Action) {
+        let fullscreen = self.kiosk.fullscreen;
+        if !self.kiosk.apply(action) {
+            window::order_quit();
+        }
+        if self.kiosk.fullscreen != fullscreen {
+            window::set_fullscreen(self.kiosk.fullscreen);
+        }
     }
 }
 
@@ -535,7 +539,7 @@ impl EventHandler for Interactive {
         match palette {
             Ok(palette) => self
                 .renderer
-                .draw(&mut *self.ctx, palette, &self.camera, vp),
+                .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp),
             Err(e) => fail(e),
         }
         if self.subtitles {
@@ -560,28 +564,26 @@ impl EventHandler for Interactive {
     }
 
     fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
-        match key {
-            KeyCode::Space => self.kiosk.toggle_pause(),
-            KeyCode::R => self.kiosk.replay(),
-            KeyCode::Equal | KeyCode::KpAdd => self.kiosk.step_speed(1),
-            KeyCode::Minus | KeyCode::KpSubtract => self.kiosk.step_speed(-1),
-            KeyCode::Key1 => self.set_view(View::Front),
-            KeyCode::Key2 => self.set_view(View::ThreeQuarter),
-            KeyCode::Key3 => self.set_view(View::Side),
-            KeyCode::M => {
-                self.kiosk.toggle_mirror();
-                self.camera.mirror = self.kiosk.mirror;
-            }
-            KeyCode::F => {
-                self.fullscreen = !self.fullscreen;
-                window::set_fullscreen(self.fullscreen);
-            }
-            KeyCode::Left => self.camera.yaw -= 0.1,
-            KeyCode::Right => self.camera.yaw += 0.1,
-            KeyCode::Up => self.camera.pitch = (self.camera.pitch + 0.1).min(1.4),
-            KeyCode::Down => self.camera.pitch = (self.camera.pitch - 0.1).max(-1.4),
-            KeyCode::Escape | KeyCode::Q => window::order_quit(),
-            _ => {}
+        let key = match key {
+            KeyCode::Space => Key::Space,
+            KeyCode::Left => Key::Left,
+            KeyCode::Right => Key::Right,
+            KeyCode::Up => Key::Up,
+            KeyCode::Down => Key::Down,
+            KeyCode::Escape => Key::Escape,
+            KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
+            KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
+            KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
+            KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
+            KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
+            KeyCode::R => Key::Char('r'),
+            KeyCode::M => Key::Char('m'),
+            KeyCode::F => Key::Char('f'),
+            KeyCode::Q => Key::Char('q'),
+            _ => return,
+        };
+        if let Some(action) = action_for_key(key) {
+            self.act(action);
         }
     }
 
@@ -598,8 +600,7 @@ impl EventHandler for Interactive {
 
     fn mouse_motion_event(&mut self, x: f32, y: f32) {
         if let Some((px, py)) = self.drag {
-            self.camera.yaw -= (x - px) * 0.01;
-            self.camera.pitch = (self.camera.pitch + (y - py) * 0.01).clamp(-1.4, 1.4);
+            self.act(action_for_drag(x - px, y - py));
             self.drag = Some((x, y));
         }
     }
