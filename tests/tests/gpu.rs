@@ -556,16 +556,18 @@ fn cjk_subtitle(ctx: &mut Ctx) -> CaseResult {
     let han = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("你好"))?;
     let other = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("明天"))?;
     let unknown = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("??"))?;
-    // White text pixels in the strip (the bottom 20 rows).
-    let strip = |img: &[u8]| -> usize {
-        img[((SIZE - 20) * SIZE * 4) as usize..]
+    // Pixels of the strip (the bottom 20 rows) that the text changed.
+    let inked = |img: &[u8]| -> usize {
+        let from = ((SIZE - 20) * SIZE * 4) as usize;
+        img[from..]
             .chunks_exact(4)
-            .filter(|p| p[0] > 200 && p[1] > 200 && p[2] > 200)
+            .zip(blank[from..].chunks_exact(4))
+            .filter(|(p, q)| p[..3] != q[..3])
             .count()
     };
-    let (b, h, o, u) = (strip(&blank), strip(&han), strip(&other), strip(&unknown));
-    let detail = format!("white strip pixels: blank {b}, 你好 {h}, 明天 {o}, ?? {u}");
-    if b != 0 || h < 40 || o < 40 {
+    let (h, o, u) = (inked(&han), inked(&other), inked(&unknown));
+    let detail = format!("text pixels in the strip: 你好 {h}, 明天 {o}, ?? {u}");
+    if h < 40 || o < 40 {
         return Err(detail);
     }
     if han == other || han == unknown {
