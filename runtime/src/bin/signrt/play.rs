@@ -8,15 +8,16 @@ use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
-use signrt::kiosk::Kiosk;
+use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
 use signrt::lexicon::Lexicon;
 use signrt::output::{self, FrameWriter};
-use signrt::plan::{ItemKind, Plan, PlanOptions};
+use signrt::plan::{Plan, PlanOptions};
 use signrt::player::Player;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::retarget::Retarget;
 use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
-use signrt::text;
+use signrt::subtitle::subtitle_line;
+use signrt::text::{self, TextPlan};
 use signrt::Avatar;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
@@ -142,7 +143,8 @@ impl<'a> Signer<'a> {
     }
 
     /// Text → plan, through the archive's lexicon (segmentation, synonyms, fingerspelling).
-    pub fn plan_text(&mut self, text: &str, speed: f32) -> Result<Plan, String> {
+    /// The plan comes with its display glosses (for the subtitle).
+    pub fn plan_glossed(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
         let options = PlanOptions {
             speed,
             ..PlanOptions::default()
@@ -154,9 +156,8 @@ impl<'a> Signer<'a> {
             text,
             &options,
         )
-        .map_err(|e| e.to_string())?
-        .plan;
-        self.player.prepare(&p).map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?;
+        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
         Ok(p)
     }
 
@@ -187,27 +188,6 @@ impl<'a> Signer<'a> {
         self.sample(plan, t)?;
         Ok(self.skin())
     }
-}
-
-/// The subtitle at `t`: the word playing and whether it is signed or spelled.
-pub fn subtitle(out: &mut String, text: &str, plan: &Plan, t: f32) {
-    out.clear();
-    let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
-        return;
-    };
-    // During a transition show the word coming next.
-    while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
-        i += 1;
-    }
-    let it = &plan.items[i];
-    let how = match it.kind {
-        ItemKind::Sign | ItemKind::Synonym => "SIGNED",
-        ItemKind::Spell => "SPELLED",
-        _ => return,
-    };
-    let word = text.get(it.src.clone()).unwrap_or("");
-    use std::fmt::Write;
-    let _ = write!(out, "{}  ({how})", word.to_uppercase());
 }
 
 static FAILURE: Mutex<Option<String>> = Mutex::new(None);
@@ -289,8 +269,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
                 for t in &texts {
-                    let p = signer.plan_text(t, args.speed)?;
-                    eprintln!("plan duration: {} s", p.duration);
+                    let p = signer.plan_glossed(t, args.speed)?;
+                    eprintln!("plan duration: {} s", p.plan.duration);
                     plans.push((t.clone(), p));
                 }
                 let (w, h) = args.size;
@@ -345,6 +325,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         let mut kiosk = Kiosk::new();
         kiosk.mirror = args.mirror;
         kiosk.view = args.view;
+        kiosk.fullscreen = args.fullscreen;
         while kiosk.speed() < args.speed - 1e-3 && kiosk.speed() < 2.0 {
             kiosk.step_speed(1);
         }
@@ -361,10 +342,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             kiosk,
             plan: None,
             rx,
-            camera: Camera::preset(args.view).with_mirror(args.mirror),
             last: miniquad::date::now(),
             drag: None,
-            fullscreen: args.fullscreen,
             clear: args.background,
             subtitles: !args.no_subtitle,
             exit_when_done: args.exit_when_done,
@@ -380,7 +359,7 @@ struct Headless {
     signer: Signer<'static>,
     offscreen: Offscreen,
     writer: Option<Box<dyn FrameWriter>>,
-    plans: Vec<(String, Plan)>,
+    plans: Vec<(String, TextPlan)>,
     message: usize,
     frame: usize,
     total: usize,
@@ -399,7 +378,7 @@ pub fn frame_count(duration: f32, fps: u32) -> usize {
 
 impl Headless {
     fn step(&mut self) -> Result<bool, String> {
-        let Some((text, plan)) = self.plans.get(self.message) else {
+        let Some((text, tp)) = self.plans.get(self.message) else {
             let n = self
                 .writer
                 .take()
@@ -410,6 +389,7 @@ impl Headless {
             eprintln!("signrt play: wrote {n} frames to {}", self.out.display());
             return Ok(true);
         };
+        let plan = &tp.plan;
         if self.frame >= frame_count(plan.duration, self.fps) {
             self.message += 1;
             self.frame = 0;
@@ -417,7 +397,7 @@ impl Headless {
         }
         let t = self.frame as f32 / self.fps as f32;
         if self.subtitles {
-            subtitle(&mut self.line, text, plan, t);
+            subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
         let palette = self.signer.pose(plan, t)?;
         let style = SubtitleStyle::default();
@@ -468,12 +448,10 @@ struct Interactive {
     renderer: Renderer,
     signer: Signer<'static>,
     kiosk: Kiosk,
-    plan: Option<Plan>,
+    plan: Option<TextPlan>,
     rx: Option<Receiver<String>>,
-    camera: Camera,
     last: f64,
     drag: Option<(f32, f32)>,
-    fullscreen: bool,
     clear: [f32; 4],
     subtitles: bool,
     exit_when_done: bool,
@@ -482,9 +460,16 @@ struct Interactive {
 }
 
 impl Interactive {
-    fn set_view(&mut self, view: View) {
-        self.kiosk.view = view;
-        self.camera = Camera::preset(view).with_mirror(self.kiosk.mirror);
+    /// Keys and drags go through the GL-free state (`Kiosk::apply`, tested there); only the
+    /// window calls (fullscreen, quit) happen here.
+    fn act(&mut self, action: Action) {
+        let fullscreen = self.kiosk.fullscreen;
+        if !self.kiosk.apply(action) {
+            window::order_quit();
+        }
+        if self.kiosk.fullscreen != fullscreen {
+            window::set_fullscreen(self.kiosk.fullscreen);
+        }
     }
 }
 
@@ -507,9 +492,9 @@ impl EventHandler for Interactive {
         }
         self.kiosk.advance(dt);
         if let Some(req) = self.kiosk.plan_request() {
-            match self.signer.plan_text(&req.text, req.speed) {
+            match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
-                    self.kiosk.planned(p.duration);
+                    self.kiosk.planned(p.plan.duration);
                     self.plan = Some(p);
                 }
                 Err(e) => fail(e),
@@ -530,9 +515,15 @@ impl EventHandler for Interactive {
         let palette = match &self.plan {
             Some(p) => {
                 if self.subtitles {
-                    subtitle(&mut self.line, self.kiosk.current().unwrap_or(""), p, t);
+                    subtitle_line(
+                        &mut self.line,
+                        self.kiosk.current().unwrap_or(""),
+                        p,
+                        &self.signer.lexicon,
+                        t,
+                    );
                 }
-                self.signer.pose(p, t)
+                self.signer.pose(&p.plan, t)
             }
             None => {
                 self.line.clear();
@@ -548,7 +539,7 @@ impl EventHandler for Interactive {
         match palette {
             Ok(palette) => self
                 .renderer
-                .draw(&mut *self.ctx, palette, &self.camera, vp),
+                .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp),
             Err(e) => fail(e),
         }
         if self.subtitles {
@@ -573,28 +564,26 @@ impl EventHandler for Interactive {
     }
 
     fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
-        match key {
-            KeyCode::Space => self.kiosk.toggle_pause(),
-            KeyCode::R => self.kiosk.replay(),
-            KeyCode::Equal | KeyCode::KpAdd => self.kiosk.step_speed(1),
-            KeyCode::Minus | KeyCode::KpSubtract => self.kiosk.step_speed(-1),
-            KeyCode::Key1 => self.set_view(View::Front),
-            KeyCode::Key2 => self.set_view(View::ThreeQuarter),
-            KeyCode::Key3 => self.set_view(View::Side),
-            KeyCode::M => {
-                self.kiosk.toggle_mirror();
-                self.camera.mirror = self.kiosk.mirror;
-            }
-            KeyCode::F => {
-                self.fullscreen = !self.fullscreen;
-                window::set_fullscreen(self.fullscreen);
-            }
-            KeyCode::Left => self.camera.yaw -= 0.1,
-            KeyCode::Right => self.camera.yaw += 0.1,
-            KeyCode::Up => self.camera.pitch = (self.camera.pitch + 0.1).min(1.4),
-            KeyCode::Down => self.camera.pitch = (self.camera.pitch - 0.1).max(-1.4),
-            KeyCode::Escape | KeyCode::Q => window::order_quit(),
-            _ => {}
+        let key = match key {
+            KeyCode::Space => Key::Space,
+            KeyCode::Left => Key::Left,
+            KeyCode::Right => Key::Right,
+            KeyCode::Up => Key::Up,
+            KeyCode::Down => Key::Down,
+            KeyCode::Escape => Key::Escape,
+            KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
+            KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
+            KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
+            KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
+            KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
+            KeyCode::R => Key::Char('r'),
+            KeyCode::M => Key::Char('m'),
+            KeyCode::F => Key::Char('f'),
+            KeyCode::Q => Key::Char('q'),
+            _ => return,
+        };
+        if let Some(action) = action_for_key(key) {
+            self.act(action);
         }
     }
 
@@ -611,8 +600,7 @@ impl EventHandler for Interactive {
 
     fn mouse_motion_event(&mut self, x: f32, y: f32) {
         if let Some((px, py)) = self.drag {
-            self.camera.yaw -= (x - px) * 0.01;
-            self.camera.pitch = (self.camera.pitch + (y - py) * 0.01).clamp(-1.4, 1.4);
+            self.act(action_for_drag(x - px, y - py));
             self.drag = Some((x, y));
         }
     }
