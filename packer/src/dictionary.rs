@@ -39,14 +39,32 @@ pub enum DictionaryError {
 struct File {
     /// The avatar (a `.srav` file) the archive carries, relative to this file.
     avatar: Option<PathBuf>,
-    /// Sign descriptions to generate motion from (see assets/signs/README.md), on the avatar's skeleton.
-    signs: Option<PathBuf>,
+    /// Sign descriptions to generate motion from (see assets/signs/README.md), on the avatar's skeleton:
+    /// one file, or a list of files (a gloss may be described in only one of them).
+    signs: Option<SignFiles>,
     /// Synonyms and function words in the descriptions' format (`assets/signs/lexicon.toml`).
     lexicon_file: Option<PathBuf>,
     #[serde(default)]
     lexicon: RawLexicon,
     #[serde(default)]
     words: BTreeMap<String, RawEntry>,
+}
+
+/// `signs = "a.toml"` or `signs = ["a.toml", "b.toml"]`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged, expecting = "a path or a list of paths")]
+enum SignFiles {
+    One(PathBuf),
+    Many(Vec<PathBuf>),
+}
+
+impl SignFiles {
+    fn paths(&self) -> &[PathBuf] {
+        match self {
+            SignFiles::One(p) => std::slice::from_ref(p),
+            SignFiles::Many(ps) => ps,
+        }
+    }
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -181,23 +199,40 @@ impl Dictionary {
             message: e.to_string(),
         };
         if let Some(signs) = &file.signs {
-            for (gloss, desc) in crate::generate::load_signs(&base.join(signs)).map_err(gen_err)? {
-                if entries.iter().any(|e| e.gloss == gloss) {
-                    return Err(DictionaryError::Entry {
-                        path: path.display().to_string(),
-                        word: gloss,
-                        what: "both captured and described".into(),
+            // Which sign file described each generated gloss, to name both in a duplicate's error.
+            let mut described: BTreeMap<String, PathBuf> = BTreeMap::new();
+            for signs in signs.paths() {
+                let signs = base.join(signs);
+                for (gloss, desc) in crate::generate::load_signs(&signs).map_err(gen_err)? {
+                    if let Some(first) = described.get(&gloss) {
+                        return Err(DictionaryError::Entry {
+                            path: path.display().to_string(),
+                            word: gloss,
+                            what: format!(
+                                "described twice, in {} and in {}",
+                                first.display(),
+                                signs.display()
+                            ),
+                        });
+                    }
+                    if entries.iter().any(|e| e.gloss == gloss) {
+                        return Err(DictionaryError::Entry {
+                            path: path.display().to_string(),
+                            word: gloss,
+                            what: "both captured and described".into(),
+                        });
+                    }
+                    described.insert(gloss.clone(), signs.clone());
+                    entries.push(Entry {
+                        gloss,
+                        bvh: PathBuf::new(),
+                        generated: Some(desc),
+                        start: None,
+                        end: None,
+                        part_of_speech: String::new(),
+                        synonyms: Vec::new(),
                     });
                 }
-                entries.push(Entry {
-                    gloss,
-                    bvh: PathBuf::new(),
-                    generated: Some(desc),
-                    start: None,
-                    end: None,
-                    part_of_speech: String::new(),
-                    synonyms: Vec::new(),
-                });
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
         }
@@ -247,5 +282,172 @@ mod tests {
         assert!(e.to_string().starts_with("d.toml:"), "{e}");
         let e = Dictionary::parse("[words.a\n", Path::new("d.toml")).unwrap_err();
         assert!(matches!(e, DictionaryError::Toml { .. }));
+    }
+
+    /// A fresh folder under the system's temporary folder, for tests that need files.
+    fn temp_dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("signpack-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    const SIGN: &str = "source = \"test\"\nhandshape = \"flat\"\nlocation = \"neutral\"\npalm = \"down\"\ndirection = \"out\"\n";
+
+    #[test]
+    fn signs_may_be_one_file_or_a_list_and_a_gloss_only_once() {
+        let d = temp_dir("sign-lists");
+        std::fs::write(d.join("a.toml"), format!("[signs.\"你\"]\n{SIGN}")).unwrap();
+        std::fs::write(d.join("b.toml"), format!("[signs.\"我\"]\n{SIGN}")).unwrap();
+        std::fs::write(d.join("c.toml"), format!("[signs.\"你\"]\n{SIGN}")).unwrap();
+        let dict = d.join("dict.toml");
+
+        let one = Dictionary::parse("signs = \"a.toml\"\n", &dict).unwrap();
+        assert_eq!(one.entries.len(), 1);
+        let both = Dictionary::parse("signs = [\"b.toml\", \"a.toml\"]\n", &dict).unwrap();
+        let glosses: Vec<&str> = both.entries.iter().map(|e| e.gloss.as_str()).collect();
+        assert_eq!(
+            glosses,
+            ["你", "我"],
+            "sorted by gloss, whatever the file order"
+        );
+        assert!(both.entries.iter().all(|e| e.generated.is_some()));
+
+        let e = Dictionary::parse("signs = [\"a.toml\", \"b.toml\", \"c.toml\"]\n", &dict)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("\"你\"")
+                && e.contains("described twice")
+                && e.contains("a.toml")
+                && e.contains("c.toml"),
+            "{e}"
+        );
+        let e = Dictionary::parse("signs = 3\n", &dict)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a path or a list of paths"), "{e}");
+        let e = Dictionary::parse("signs = [\"a.toml\", \"missing.toml\"]\n", &dict)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("missing.toml"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    fn default_dictionary() -> Dictionary {
+        Dictionary::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml"))
+            .unwrap()
+    }
+
+    #[test]
+    fn the_default_dictionary_has_the_starter_vocabulary() {
+        let dict = default_dictionary();
+        let letters = dict
+            .entries
+            .iter()
+            .filter(|e| crate::lexicon_build::letter_of(&e.gloss).is_some())
+            .count();
+        assert_eq!(letters, 30 + 11, "manual letters and 0–10");
+        // Issue #5: at least 400 words besides the letters and digits; the Chinese numerals 一–十
+        // are words too, but sign as the digits do, so they are not counted here.
+        let numerals = ["一", "二", "三", "四", "五", "六", "七", "八", "九", "十"];
+        let words = dict
+            .entries
+            .iter()
+            .filter(|e| crate::lexicon_build::letter_of(&e.gloss).is_none())
+            .filter(|e| !numerals.contains(&e.gloss.as_str()))
+            .count();
+        assert!(words >= 400, "{words} words");
+        for w in [
+            "你好", "我们", "妈妈", "哥哥", "今天", "星期", "小时", "分钟", "去", "来", "吃",
+        ] {
+            assert!(dict.entries.iter().any(|e| e.gloss == w), "{w}");
+        }
+        for e in &dict.entries {
+            let g = e
+                .generated
+                .as_ref()
+                .expect("every default entry is generated");
+            assert!(
+                g.source.contains("Deaf signers"),
+                "{}: {}",
+                e.gloss,
+                g.source
+            );
+        }
+    }
+
+    #[test]
+    fn every_default_sign_is_told_apart_from_every_other() {
+        // A word with the same hands (shape, place, palm, direction, movement) as another word or
+        // a letter would look the same whatever the durations; only a numeral word may equal its
+        // digit.
+        let dict = default_dictionary();
+        let numeral = |g: &str| {
+            "一二三四五六七八九十"
+                .chars()
+                .position(|c| c.to_string() == g)
+        };
+        let signs: Vec<(&str, &crate::generate::SignDescription)> = dict
+            .entries
+            .iter()
+            .map(|e| (e.gloss.as_str(), e.generated.as_ref().unwrap()))
+            .collect();
+        let letter = |g: &str| crate::lexicon_build::letter_of(g).is_some();
+        for (i, (a, sa)) in signs.iter().enumerate() {
+            for (b, sb) in &signs[i + 1..] {
+                if letter(a) && letter(b) {
+                    continue; // letters and digits: generate::every_letter_pose_differs_from_every_other (O = 0)
+                }
+                let same = sa.hands == sb.hands
+                    && sa.dominant == sb.dominant
+                    && sa.nondominant == sb.nondominant;
+                let digit_pair =
+                    |n: &str, d: &str| numeral(n).is_some_and(|k| (k + 1).to_string() == d);
+                if same {
+                    assert!(
+                        digit_pair(a, b) || digit_pair(b, a),
+                        "{a} and {b} have the same description"
+                    );
+                }
+            }
+        }
+        // And the numeral words really are their digits' signs.
+        for (k, n) in "一二三四五六七八九十".chars().enumerate() {
+            let find = |g: &str| signs.iter().find(|(x, _)| *x == g).unwrap().1;
+            let (w, d) = (find(&n.to_string()), find(&(k + 1).to_string()));
+            assert_eq!(
+                (&w.dominant, &w.nondominant),
+                (&d.dominant, &d.nondominant),
+                "{n}"
+            );
+        }
+    }
+
+    #[test]
+    fn default_synonyms_name_words_of_the_dictionary() {
+        let dict = default_dictionary();
+        assert!(dict.synonyms.len() >= 100, "{}", dict.synonyms.len());
+        for (form, base) in &dict.synonyms {
+            assert!(
+                dict.entries.iter().any(|e| &e.gloss == base),
+                "synonym {form} → {base}: no such word"
+            );
+            assert!(
+                !dict.entries.iter().any(|e| &e.gloss == form),
+                "synonym {form} is a word of its own"
+            );
+        }
+        for (form, base) in [
+            ("您好", "你好"),
+            ("谢了", "谢谢"),
+            ("咱们", "我们"),
+            ("大伙", "大家"),
+        ] {
+            assert!(
+                dict.synonyms.iter().any(|(f, b)| f == form && b == base),
+                "{form}"
+            );
+        }
     }
 }
