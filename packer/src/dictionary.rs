@@ -380,36 +380,26 @@ mod tests {
     #[test]
     fn every_default_sign_is_told_apart_from_every_other() {
         // A word with the same hands (shape, place, palm, direction, movement) as another word or
-        // a letter would look the same whatever the durations; only a numeral word may equal its
-        // digit.
+        // a letter would look the same whatever the durations. A numeral word signs as its digit
+        // (checked below), and so like the letter that shares the digit's sign (B = 4, O = 0);
+        // letters and digits among themselves: generate::every_letter_pose_differs_from_every_other.
         let dict = default_dictionary();
-        let numeral = |g: &str| {
-            "一二三四五六七八九十"
-                .chars()
-                .position(|c| c.to_string() == g)
-        };
+        let numeral = |g: &str| "一二三四五六七八九十".chars().any(|c| c.to_string() == g);
+        let spelled = |g: &str| crate::lexicon_build::letter_of(g).is_some() || numeral(g);
         let signs: Vec<(&str, &crate::generate::SignDescription)> = dict
             .entries
             .iter()
             .map(|e| (e.gloss.as_str(), e.generated.as_ref().unwrap()))
             .collect();
-        let letter = |g: &str| crate::lexicon_build::letter_of(g).is_some();
         for (i, (a, sa)) in signs.iter().enumerate() {
             for (b, sb) in &signs[i + 1..] {
-                if letter(a) && letter(b) {
-                    continue; // letters and digits: generate::every_letter_pose_differs_from_every_other (O = 0)
+                if spelled(a) && spelled(b) && !(numeral(a) && numeral(b)) {
+                    continue;
                 }
                 let same = sa.hands == sb.hands
                     && sa.dominant == sb.dominant
                     && sa.nondominant == sb.nondominant;
-                let digit_pair =
-                    |n: &str, d: &str| numeral(n).is_some_and(|k| (k + 1).to_string() == d);
-                if same {
-                    assert!(
-                        digit_pair(a, b) || digit_pair(b, a),
-                        "{a} and {b} have the same description"
-                    );
-                }
+                assert!(!same, "{a} and {b} have the same description");
             }
         }
         // And the numeral words really are their digits' signs.
