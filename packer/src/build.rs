@@ -101,12 +101,8 @@ pub fn build_archive(
             None => skeleton.insert(s),
         };
         let frames = clip.frame_count();
-        let (auto_start, auto_end) = match entry.generated {
-            Some(_) => signing_span(skel, &clip),
-            None => (0, frames.saturating_sub(1) as u32),
-        };
-        let start = entry.start.unwrap_or(auto_start);
-        let end = entry.end.unwrap_or(auto_end);
+        let start = entry.start.unwrap_or(0);
+        let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
         if start > end || end as usize >= frames {
             return Err(BuildError::Span {
                 path: entry.bvh.display().to_string(),
@@ -167,45 +163,13 @@ pub fn build_archive(
     Ok((bytes, report))
 }
 
-/// Share of the hands' largest excursion from the rest pose at which a generated sign's useful
-/// span begins and ends: the rise from rest and the return to it are left to the planner's
-/// transitions between words.
-const SPAN_EXCURSION: f32 = 0.85;
-
-/// The useful span of a generated clip: from the first to the last frame where either wrist is at
-/// least [`SPAN_EXCURSION`] of its largest distance from where it starts.
-fn signing_span(skeleton: &Skeleton, clip: &crate::source::SourceClip) -> (u32, u32) {
-    let world = crate::metric::source_world(skeleton, clip);
-    let n = skeleton.len();
-    let frames = clip.frame_count();
-    let wrists: Vec<usize> = ["hand_r", "hand_l"]
-        .iter()
-        .filter_map(|w| skeleton.find(w))
-        .collect();
-    let excursion = |f: usize| {
-        wrists
-            .iter()
-            .map(|&j| world[f * n + j].translation.distance(world[j].translation))
-            .fold(0.0f32, f32::max)
-    };
-    let max = (0..frames).map(excursion).fold(0.0f32, f32::max);
-    if max < 1e-3 {
-        return (0, frames.saturating_sub(1) as u32);
-    }
-    let active: Vec<usize> = (0..frames)
-        .filter(|&f| excursion(f) >= SPAN_EXCURSION * max)
-        .collect();
-    (
-        active[0] as u32,
-        *active.last().unwrap_or(&active[0]) as u32,
-    )
-}
-
 /// Frame rate of generated signs.
 pub const GENERATED_FPS: f64 = 30.0;
 
 /// The source motion of one entry: read from its BVH file, or generated from its description on
-/// the avatar's skeleton.
+/// the avatar's skeleton. A generated clip is only its useful span (start hold, movement, end
+/// hold): the planner plays nothing else of a clip, and its transitions between words stand in for
+/// the generator's rise from rest and return to it, so those frames would be bytes never shown.
 pub fn load_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
@@ -217,13 +181,16 @@ pub fn load_source(
                 word: entry.gloss.clone(),
                 what: "a described sign needs an avatar (`avatar = ...` in the dictionary)".into(),
             })?;
-            let clip = crate::generate::generate(desc, skeleton, GENERATED_FPS).map_err(|e| {
-                BuildError::Generate {
-                    word: entry.gloss.clone(),
-                    what: e.to_string(),
-                }
-            })?;
-            Ok((skeleton.clone(), clip))
+            let gen_err = |e: crate::generate::GenerateError| BuildError::Generate {
+                word: entry.gloss.clone(),
+                what: e.to_string(),
+            };
+            let rig = crate::generate::Rig::new(skeleton).map_err(gen_err)?;
+            let lib = crate::generate::HandshapeLibrary::builtin();
+            let (clip, (first, last)) =
+                crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
+                    .map_err(gen_err)?;
+            Ok((skeleton.clone(), clip.span(first, last)))
         }
     }
 }

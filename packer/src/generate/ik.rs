@@ -88,7 +88,7 @@ pub fn fabrik_arm(
         let radial = (rel - along).length();
         elbow = shoulder + along + bend * radial;
         wrist = elbow + (wrist - elbow).normalize_or(axis) * fore;
-        if wrist.distance(goal) < TOLERANCE_M * 0.1 {
+        if wrist.distance(goal) < 1e-9 {
             break;
         }
     }
@@ -111,9 +111,30 @@ pub fn arm_lengths(rig: &Rig, world: &World, side: Side) -> (f64, f64) {
     )
 }
 
-/// The natural elbow direction: down, out to the arm's side, a little back.
-pub fn pole(side: Side) -> DVec3 {
-    DVec3::new(0.6 * side.sign(), -1.0, -0.25).normalize()
+/// The direction (from the shoulder) the elbow-hint field is undefined at: up and behind the
+/// shoulder, where a signing hand never goes.
+pub const POLE_SINGULAR: DVec3 = DVec3::new(0.0, 0.371_390_676_354_103_9, -0.928_476_690_885_259_4);
+
+/// The elbow hint for a wrist target `to_target` away from the shoulder, across the
+/// shoulder–wrist line: the elbow's swivel about that line.
+///
+/// Projecting one fixed "down and out" direction across the line (the usual pole vector) is
+/// undefined where the line meets it or its opposite, and the swivel spins through 180° near
+/// there: at the ear, the forehead, or folded across to the chin the hand is almost opposite the
+/// pole, and neighbouring frames got elbows up and down. Any continuous hint on the sphere of
+/// directions must be undefined somewhere (the hairy-ball theorem), so this one is undefined at a
+/// single direction, [`POLE_SINGULAR`] (up and behind the shoulder), and smooth everywhere else:
+/// the field `(1 − a·S)·Q + (a·Q)·(S − a)` (a the unit target direction, S the singular one, Q ⊥ S),
+/// the image of a constant field under the stereographic projection from S. Straight ahead it
+/// points down and out (Q is "down, out, a little back" made perpendicular to S); with the hand up
+/// at the face it turns forward and down.
+pub fn pole(side: Side, to_target: DVec3) -> DVec3 {
+    let s = POLE_SINGULAR;
+    let d = DVec3::new(0.6 * side.sign(), -1.0, -0.25).normalize();
+    let q = (d - s * d.dot(s)).normalize();
+    let a = to_target.normalize_or(DVec3::NEG_Y);
+    let v = q * (1.0 - a.dot(s)) + (s - a) * a.dot(q);
+    v.normalize_or(q)
 }
 
 /// Sets the upper and lower arm's local rotations so the elbow and wrist land on `ik`, the
@@ -131,12 +152,12 @@ pub fn pose_arm(rig: &Rig, side: Side, world_rest: &World, ik: &IkResult, local:
     let df = (ik.wrist - ik.elbow).normalize();
     // The arm's plane holds the shoulder–wrist line and the pole (FABRIK put the elbow there),
     // which stays defined when the arm is straight.
-    let sgn = if (w0 - s0).cross(pole(side)).dot(n0) >= 0.0 {
+    let sgn = if (w0 - s0).cross(pole(side, w0 - s0)).dot(n0) >= 0.0 {
         1.0
     } else {
         -1.0
     };
-    let mut n = (ik.wrist - s0).cross(pole(side)) * sgn;
+    let mut n = (ik.wrist - s0).cross(pole(side, ik.wrist - s0)) * sgn;
     if n.length_squared() < 1e-12 {
         n = du.cross(df);
     }
@@ -181,7 +202,7 @@ mod tests {
                 DVec3::new(-0.1 * sx, 1.3, 0.2),
                 DVec3::new(0.3 * sx, 1.5, 0.3),
             ] {
-                let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, target, pole(side));
+                let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, target, pole(side, target - s));
                 assert!(ik.reached, "{side:?} {target:?}: residual {}", ik.residual);
                 assert!(ik.residual < 1e-3);
                 assert!((ik.elbow.distance(s) - u).abs() < 1e-9);
@@ -195,7 +216,7 @@ mod tests {
                 let axis = (target - s).normalize();
                 let rel = ik.elbow - s;
                 let radial = rel - axis * rel.dot(axis);
-                assert!(radial.dot(pole(side)) > 0.0, "{side:?} {target:?}");
+                assert!(radial.dot(pole(side, target - s)) > 0.0, "{side:?} {target:?}");
                 // The rotations reproduce the positions.
                 let mut local = rig.rest_rotation.clone();
                 pose_arm(&rig, side, &world, &ik, &mut local);
@@ -215,7 +236,7 @@ mod tests {
         let (u, f) = arm_lengths(&rig, &world, side);
         let s = world[arm.upperarm].1;
         let far = s + DVec3::new(-0.3, 0.2, 0.6).normalize() * 1.0;
-        let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, far, pole(side));
+        let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, far, pole(side, far - s));
         assert!(!ik.reached);
         assert!(
             (ik.residual - (1.0 - u - f)).abs() < 1e-4,
@@ -227,7 +248,7 @@ mod tests {
         assert!((ik.elbow - s).normalize().dot(dir) > 0.9999);
         // Too close: the elbow cannot fold past its limit.
         let near = s + DVec3::new(0.0, 0.0, 0.02);
-        let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, near, pole(side));
+        let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, near, pole(side, near - s));
         assert!(!ik.reached && ik.residual > 0.01);
         assert!(ik.flexion.to_degrees() <= ELBOW_MAX_FLEXION_DEG + 0.01);
     }

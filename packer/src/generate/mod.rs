@@ -18,7 +18,7 @@ pub use description::{
 };
 pub use handshape::{Handshape, HandshapeLibrary};
 pub use ik::{fabrik_arm, IkResult};
-pub use motion::generate;
+pub use motion::{generate, generate_spanned};
 
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {
@@ -282,11 +282,21 @@ mod dictionary_tests {
             .join(name)
     }
 
+    /// Every described entry of the default dictionary, from whichever signs files
+    /// `assets/default.toml` names.
+    fn default_dictionary_signs() -> Vec<(String, SignDescription)> {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
+        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
+        dict.entries
+            .into_iter()
+            .filter_map(|e| e.generated.map(|d| (e.gloss, d)))
+            .collect()
+    }
+
     #[test]
-    #[ignore = "some entries (时间, 学校) still exceed the 0.25 rad/frame step at the elbow: open"]
-    fn every_csl_entry_generates_on_the_avatar() {
+    fn every_default_dictionary_entry_generates_smoothly_on_the_avatar() {
         let skeleton = avatar_skeleton();
-        let signs = load_signs(&asset("csl.toml")).unwrap();
+        let signs = default_dictionary_signs();
         assert!(signs.len() >= 30 + 11 + 40, "{}", signs.len());
         let rig = rig();
         let world_rest = rig.fk(&rig.rest_rotation);

@@ -117,6 +117,65 @@ impl Body {
     }
 }
 
+/// Share of the arm's length (shoulder to wrist, straight) from which wrist targets are eased in
+/// toward [`REACH_LIMIT`], and the limit itself: at 0.985 the elbow stays bent by about 20°. Near
+/// full extension the elbow's flexion changes ever faster for the same hand travel (its derivative
+/// grows without bound at the straight arm), so a target moving past the reach would snap the
+/// elbow straight within a frame or two; the soft limit keeps that rate bounded.
+const REACH_KNEE: f64 = 0.90;
+const REACH_LIMIT: f64 = 0.985;
+/// The same at the near end: from the elbow limit's shortest reach up to this multiple of it.
+const NEAR_KNEE: f64 = 1.15;
+
+/// A smooth (C¹) saturation of `x` above `knee` toward `limit`.
+fn soft_above(x: f64, knee: f64, limit: f64) -> f64 {
+    if x <= knee {
+        x
+    } else {
+        knee + (limit - knee) * ((x - knee) / (limit - knee)).tanh()
+    }
+}
+
+/// `wrist` moved along the line from the shoulder into the arm's comfortable range: targets the
+/// arm could only reach straight (or not at all), or only folded to its elbow limit, are eased to
+/// a distance it reaches with the elbow neither straight nor fully folded. Targets well inside
+/// the range are unchanged.
+pub fn within_comfortable_reach(shoulder: DVec3, wrist: DVec3, (upper, fore): (f64, f64)) -> DVec3 {
+    let to = wrist - shoulder;
+    let d = to.length();
+    if d < 1e-9 {
+        return wrist;
+    }
+    let max = upper + fore;
+    let interior = (180.0 - super::ik::ELBOW_MAX_FLEXION_DEG).to_radians();
+    let min = (upper * upper + fore * fore - 2.0 * upper * fore * interior.cos()).sqrt();
+    let far = soft_above(d, REACH_KNEE * max, REACH_LIMIT * max);
+    // Mirror image for the near end: saturate the distance below NEAR_KNEE·min toward min.
+    let near_knee = NEAR_KNEE * min;
+    let r = if far < near_knee {
+        2.0 * near_knee - soft_above(2.0 * near_knee - far, near_knee, 2.0 * near_knee - min * 1.02)
+    } else {
+        far
+    };
+    shoulder + to * (r / d)
+}
+
+/// From `a` to `b` at `t` ∈ [0, 1] around `centre`: the direction from the centre turns at a
+/// steady rate along the great circle while the distance changes linearly. Transitions between
+/// rest and a sign move the wrist this way around the shoulder: a straight line may pass close to
+/// the shoulder (from rest up to the ear or the chin), where the arm's direction, and with it the
+/// elbow's swivel, would turn through a large angle in a few frames.
+pub fn arc_lerp(centre: DVec3, a: DVec3, b: DVec3, t: f64) -> DVec3 {
+    let (da, db) = (a - centre, b - centre);
+    let (ra, rb) = (da.length(), db.length());
+    if ra < 1e-9 || rb < 1e-9 {
+        return a.lerp(b, t);
+    }
+    let turn = DQuat::from_rotation_arc(da / ra, db / rb);
+    let dir = DQuat::IDENTITY.slerp(turn, t) * (da / ra);
+    centre + dir * (ra + (rb - ra) * t)
+}
+
 /// One hand's resolved plan.
 struct HandPlan {
     side: Side,
@@ -285,6 +344,7 @@ fn pose_hand(
     local: &mut [DQuat],
 ) -> f64 {
     let arm = rig.arm(plan.side);
+    let shoulder = world_rest[arm.upperarm].1;
     let rest_wrist = world_rest[arm.hand].1;
     let rest_orient = world_rest[arm.hand].0;
     let sign_end = plan.wrist_start + path_offset(&plan.spec, 1.0);
@@ -292,7 +352,7 @@ fn pose_hand(
         Phase::In(u) => {
             let s = min_jerk(u);
             (
-                rest_wrist.lerp(plan.wrist_start, s),
+                arc_lerp(shoulder, rest_wrist, plan.wrist_start, s),
                 rest_orient.slerp(plan.orientation, s),
                 plan.start.scaled(s),
                 0.0,
@@ -315,7 +375,7 @@ fn pose_hand(
         Phase::Out(u) => {
             let s = min_jerk(u);
             (
-                sign_end.lerp(rest_wrist, s),
+                arc_lerp(shoulder, sign_end, rest_wrist, s),
                 plan.orientation.slerp(rest_orient, s),
                 plan.end.scaled(1.0 - s),
                 0.0,
@@ -330,14 +390,17 @@ fn pose_hand(
             angles.flex[f][0] += wiggle * WIGGLE_RAD * phase.sin();
         }
     }
-    let shoulder = world_rest[arm.upperarm].1;
+    // Into the arm's comfortable range, then (again) out of the torso: easing the reach moves
+    // the wrist along the line from the shoulder, which may lead back into the capsule.
+    let wrist = within_comfortable_reach(shoulder, wrist, plan.lengths);
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
     let ik = fabrik_arm(
         shoulder,
         plan.lengths.0,
         plan.lengths.1,
         *elbow,
         wrist,
-        pole(plan.side),
+        pole(plan.side, wrist - shoulder),
     );
     *elbow = ik.elbow;
     pose_arm(rig, plan.side, world_rest, &ik, local);
@@ -356,6 +419,19 @@ pub fn generate_on(
     lib: &HandshapeLibrary,
     fps: f64,
 ) -> Result<SourceClip, GenerateError> {
+    generate_spanned(sign, rig, lib, fps).map(|(clip, _)| clip)
+}
+
+/// Generates with a given rig and handshape table, and returns the sign's useful span with the
+/// clip: the frames from the first of the start hold to the last of the end hold, both included.
+/// The rise from rest before it and the return after it are what the planner's transitions
+/// between words replace.
+pub fn generate_spanned(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<(SourceClip, (usize, usize)), GenerateError> {
     if !(fps.is_finite() && fps >= 5.0) {
         return Err(GenerateError::Sign {
             sign: sign.name.clone(),
@@ -457,13 +533,18 @@ pub fn generate_on(
         rotations.push(local);
     }
     let joints = rig.parents.len();
-    Ok(SourceClip {
+    let span = (
+        timeline.frames_in,
+        timeline.frames_in + 2 * timeline.frames_hold + timeline.frames_move,
+    );
+    let clip = SourceClip {
         frame_time: 1.0 / fps,
         translations: vec![rig.rest_translation.clone(); n],
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; joints],
         rotations,
-    })
+    };
+    Ok((clip, span))
 }
 
 /// The frame index where the start hold begins, and the contact targets (for tests and tools).
@@ -556,6 +637,23 @@ direction = "out"
             check_clip(&rig, &body, &name, &clip);
             // The first frame of the start hold reaches the place.
             let hold = clip_hold_frame(&sign, 30.0, &rig, &lib);
+            // The useful span runs from that frame to the end hold's last frame, after which
+            // the return to rest begins.
+            let (_, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            let hold_frames = (HOLD_S * 30.0).round() as usize;
+            let moved = |a: usize, b: usize| {
+                clip.rotations[a]
+                    .iter()
+                    .zip(&clip.rotations[b])
+                    .map(|(p, q)| p.angle_between(*q))
+                    .fold(0.0, f64::max)
+            };
+            for k in (first..first + hold_frames).chain(last - hold_frames..last) {
+                // Still up to the IK's convergence (1e-6 rad moves a fingertip by under a micrometre).
+                assert!(moved(k, k + 1) < 1e-6, "{name}: a hold moves at {k}: {}", moved(k, k + 1));
+            }
+            assert!(moved(last, last + 1) > 1e-6, "{name}: no return after {last}");
+            assert!(moved(first - 1, first) > 1e-6, "{name}: span starts late");
             let world = rig.fk(&clip.rotations[hold]);
             for (side, target, c) in hold_targets(&sign, &rig, &lib).unwrap() {
                 let p = point(&rig, &world, side, c);
@@ -568,32 +666,14 @@ direction = "out"
         }
     }
 
-    /// The start hold's first frame, found as the frame after the transition in.
+    /// The start hold's first frame: the first of the generator's useful span.
     pub(crate) fn clip_hold_frame(
         sign: &SignDescription,
         fps: f64,
         rig: &Rig,
         lib: &HandshapeLibrary,
     ) -> usize {
-        let clip = generate_on(sign, rig, lib, fps).unwrap();
-        let hold = (HOLD_S * fps).round() as usize;
-        let move_frames = (sign.duration * fps).round().max(1.0) as usize;
-        // total = in + 2 hold + move + out + 1; find `in` by stillness: the first frame whose
-        // next `hold` frames do not move.
-        let n = clip.frame_count();
-        for i in 1..n - hold {
-            let still = (i..i + hold).all(|k| {
-                clip.rotations[k]
-                    .iter()
-                    .zip(&clip.rotations[k + 1])
-                    .all(|(a, b)| a.angle_between(*b) < 1e-3)
-            });
-            if still {
-                return i;
-            }
-        }
-        let _ = move_frames;
-        panic!("{}: no hold", sign.name);
+        generate_spanned(sign, rig, lib, fps).unwrap().1 .0
     }
 
     pub(crate) fn check_clip(rig: &Rig, body: &Body, name: &str, clip: &SourceClip) {
