@@ -174,6 +174,24 @@ pub fn load_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
 ) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
+    let (skeleton, mut clip) = load_base_source(entry, avatar)?;
+    // Edits state the hand's place and palm for the first frame of the useful span.
+    let reference = entry.start.unwrap_or(0) as usize;
+    for edit in &entry.edits {
+        clip = crate::edit::apply_edit(&skeleton, &clip, reference, edit).map_err(|e| {
+            BuildError::Generate {
+                word: entry.gloss.clone(),
+                what: e.to_string(),
+            }
+        })?;
+    }
+    Ok((skeleton, clip))
+}
+
+fn load_base_source(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
     match &entry.generated {
         None => Ok(read_bvh(&entry.bvh)?),
         Some(desc) => {

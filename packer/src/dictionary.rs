@@ -8,6 +8,15 @@
 //! end = 80            # optional: last frame of the useful span, inclusive
 //! pos = "interjection" # optional part of speech
 //! synonyms = ["hi"]   # optional
+//!
+//! # a new word edited from another (captured, described, or itself edited): see
+//! # assets/signs/README.md, "Editing a sign"
+//! [words.bye]
+//! base = "hello"
+//! handshape = "fist"          # optional: every joint from the wrist on
+//! rotate = "out 30"           # optional (or palm = "down"): the hand's orientation
+//! location = "chest near"     # optional: the hand moved there by IK, its orientation kept
+//! hand = "dominant"           # optional: dominant (default) | nondominant
 //! ```
 
 use std::collections::BTreeMap;
@@ -63,12 +72,19 @@ struct RawLexicon {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawEntry {
-    bvh: PathBuf,
+    bvh: Option<PathBuf>,
     start: Option<u32>,
     end: Option<u32>,
     pos: Option<String>,
     #[serde(default)]
     synonyms: Vec<String>,
+    /// Edited from this word instead of captured.
+    base: Option<String>,
+    hand: Option<String>,
+    handshape: Option<String>,
+    palm: Option<String>,
+    rotate: Option<String>,
+    location: Option<String>,
 }
 
 /// One word of the dictionary.
@@ -78,6 +94,9 @@ pub struct Entry {
     /// The captured motion; empty when the sign is generated from `generated`.
     pub bvh: PathBuf,
     pub generated: Option<crate::generate::SignDescription>,
+    /// Edits applied in order to the motion of `bvh` or `generated` (the root of a `base`
+    /// chain), the root's first.
+    pub edits: Vec<crate::edit::Edit>,
     /// Useful span, frames, both ends included; `None` ends mean the clip's own ends.
     pub start: Option<u32>,
     pub end: Option<u32>,
@@ -116,6 +135,7 @@ impl Dictionary {
                         gloss,
                         bvh: p,
                         generated: None,
+                        edits: Vec::new(),
                         start: None,
                         end: None,
                         part_of_speech: String::new(),
@@ -150,6 +170,8 @@ impl Dictionary {
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let mut entries = Vec::new();
+        // Edited words, resolved once every captured and described word is known.
+        let mut pending: Vec<(String, String, crate::edit::Edit, RawEntry)> = Vec::new();
         for (gloss, raw) in file.words {
             let bad = |what: &str| DictionaryError::Entry {
                 path: path.display().to_string(),
@@ -164,9 +186,35 @@ impl Dictionary {
                     return Err(bad("start is after end"));
                 }
             }
+            let edit_fields = RawEdit {
+                hand: raw.hand.as_deref(),
+                handshape: raw.handshape.as_deref(),
+                palm: raw.palm.as_deref(),
+                rotate: raw.rotate.as_deref(),
+                location: raw.location.as_deref(),
+            };
+            let bvh = match (&raw.base, &raw.bvh) {
+                (Some(_), Some(_)) => return Err(bad("give bvh or base, not both")),
+                (None, None) => return Err(bad("needs bvh (a capture) or base (a word to edit)")),
+                (Some(base), None) => {
+                    let edit = crate::edit::Edit::parse(base, &edit_fields).map_err(|e| bad(&e))?;
+                    pending.push((gloss.clone(), base.clone(), edit, raw));
+                    continue;
+                }
+                (None, Some(bvh)) => bvh.clone(),
+            };
+            if edit_fields.hand.is_some()
+                || edit_fields.handshape.is_some()
+                || edit_fields.palm.is_some()
+                || edit_fields.rotate.is_some()
+                || edit_fields.location.is_some()
+            {
+                return Err(bad("hand, handshape, palm, rotate and location edit a base word: they need base = \"WORD\""));
+            }
             entries.push(Entry {
-                bvh: base.join(&raw.bvh),
+                bvh: base.join(&bvh),
                 generated: None,
+                edits: Vec::new(),
                 start: raw.start,
                 end: raw.end,
                 part_of_speech: raw.pos.unwrap_or_default(),
@@ -189,10 +237,18 @@ impl Dictionary {
                         what: "both captured and described".into(),
                     });
                 }
+                if pending.iter().any(|p| p.0 == gloss) {
+                    return Err(DictionaryError::Entry {
+                        path: path.display().to_string(),
+                        word: gloss,
+                        what: "both edited and described".into(),
+                    });
+                }
                 entries.push(Entry {
                     gloss,
                     bvh: PathBuf::new(),
                     generated: Some(desc),
+                    edits: Vec::new(),
                     start: None,
                     end: None,
                     part_of_speech: String::new(),
@@ -201,6 +257,9 @@ impl Dictionary {
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
         }
+        let resolved = resolve_edits(&entries, &pending, path)?;
+        entries.extend(resolved);
+        entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
         if let Some(extras) = &file.lexicon_file {
             let x = crate::generate::load_lexicon_extras(&base.join(extras)).map_err(gen_err)?;
             synonyms.extend(x.synonyms);
@@ -213,6 +272,62 @@ impl Dictionary {
             function_words,
         })
     }
+}
+
+use crate::edit::RawEdit;
+
+/// Each edited word as an entry: the motion of the root of its `base` chain with the chain's edits
+/// in order. Unknown bases and cycles are errors naming the word.
+fn resolve_edits(
+    entries: &[Entry],
+    pending: &[(String, String, crate::edit::Edit, RawEntry)],
+    path: &Path,
+) -> Result<Vec<Entry>, DictionaryError> {
+    let mut out = Vec::new();
+    for (gloss, _, _, raw) in pending {
+        let bad = |what: String| DictionaryError::Entry {
+            path: path.display().to_string(),
+            word: gloss.clone(),
+            what,
+        };
+        let mut chain = vec![gloss.as_str()];
+        let mut edits = Vec::new();
+        let mut word = gloss.as_str();
+        let root = loop {
+            if let Some(p) = pending.iter().find(|p| p.0 == word) {
+                edits.push(p.2.clone());
+                let base = p.1.as_str();
+                if chain.contains(&base) {
+                    chain.push(base);
+                    return Err(bad(format!(
+                        "base words form a cycle: {}",
+                        chain.join(" -> ")
+                    )));
+                }
+                chain.push(base);
+                word = base;
+            } else if let Some(e) = entries.iter().find(|e| e.gloss == word) {
+                break e;
+            } else {
+                return Err(bad(format!(
+                    "base word {word:?} is not in the dictionary (captured, described or edited)"
+                )));
+            }
+        };
+        edits.extend(root.edits.iter().cloned().rev());
+        edits.reverse();
+        out.push(Entry {
+            gloss: gloss.clone(),
+            bvh: root.bvh.clone(),
+            generated: root.generated.clone(),
+            edits,
+            start: raw.start.or(root.start),
+            end: raw.end.or(root.end),
+            part_of_speech: raw.pos.clone().unwrap_or_default(),
+            synonyms: raw.synonyms.clone(),
+        });
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -247,5 +362,68 @@ mod tests {
         assert!(e.to_string().starts_with("d.toml:"), "{e}");
         let e = Dictionary::parse("[words.a\n", Path::new("d.toml")).unwrap_err();
         assert!(matches!(e, DictionaryError::Toml { .. }));
+    }
+
+    fn assets() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets")
+    }
+
+    /// A dictionary over the default avatar and signs, with extra `[words]` tables.
+    fn with_words(words: &str) -> Result<Dictionary, DictionaryError> {
+        let a = assets();
+        let text = format!(
+            "avatar = {:?}\nsigns = {:?}\n{words}",
+            a.join("avatar/mpfb2-body.srav").display().to_string(),
+            a.join("signs/csl.toml").display().to_string()
+        );
+        Dictionary::parse(&text, &a.join("edited.toml"))
+    }
+
+    #[test]
+    fn edited_words_resolve_their_base_chain_and_report_bad_bases() {
+        let d = with_words(
+            "[words.a]\nbase = \"你好\"\nhandshape = \"fist\"\n[words.b]\nbase = \"a\"\nrotate = \"up 20\"\n",
+        )
+        .unwrap();
+        let b = d.entries.iter().find(|e| e.gloss == "b").unwrap();
+        assert_eq!(b.generated.as_ref().unwrap().name, "你好");
+        assert_eq!(b.edits.len(), 2);
+        assert_eq!(b.edits[0].handshape.as_deref(), Some("fist"));
+        assert!(b.edits[1].orientation.is_some());
+        let e = with_words("[words.a]\nbase = \"不存在\"\nhandshape = \"fist\"\n").unwrap_err();
+        assert!(e.to_string().contains("is not in the dictionary"), "{e}");
+        let e = with_words(
+            "[words.a]\nbase = \"b\"\nhandshape = \"fist\"\n[words.b]\nbase = \"a\"\nhandshape = \"flat\"\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("cycle"), "{e}");
+        let e = with_words("[words.a]\nbvh = \"x.bvh\"\nhandshape = \"fist\"\n").unwrap_err();
+        assert!(e.to_string().contains("need base"), "{e}");
+        let e =
+            with_words("[words.\"你好\"]\nbase = \"再见\"\nhandshape = \"fist\"\n").unwrap_err();
+        assert!(e.to_string().contains("both edited and described"), "{e}");
+    }
+
+    #[test]
+    fn an_edited_word_builds_into_an_archive() {
+        let d = with_words(
+            "[words.\"你好-拳\"]\nbase = \"你好\"\nhandshape = \"fist\"\nlocation = \"chest near\"\nrotate = \"out 20\"\n",
+        )
+        .unwrap();
+        let mut d2 = d.clone();
+        d2.entries
+            .retain(|e| e.gloss == "你好-拳" || e.gloss == "你好");
+        let options = crate::build::BuildOptions {
+            compress: crate::compress::CompressOptions::default(),
+            progress: false,
+        };
+        let (bytes, report) = crate::build::build_archive(&d2, &options).unwrap();
+        assert_eq!(report.clips.len(), 2);
+        let a = signrt::format::Archive::open(&bytes).unwrap();
+        let i = a.find_clip("你好-拳").unwrap();
+        let j = a.find_clip("你好").unwrap();
+        assert!(a.decode_clip(i).is_ok());
+        assert_ne!(a.clips()[i].byte_len(), 0);
+        assert_ne!(a.clip_bytes(i), a.clip_bytes(j));
     }
 }

@@ -6,6 +6,7 @@
 pub mod build;
 pub mod compress;
 pub mod dictionary;
+pub mod edit;
 pub mod export;
 pub mod generate;
 pub mod import;

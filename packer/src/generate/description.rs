@@ -264,7 +264,7 @@ pub fn parse_movement(text: &str) -> Result<Movement, String> {
     Ok(m)
 }
 
-fn parse_location(text: &str) -> Result<Location, String> {
+pub fn parse_location(text: &str) -> Result<Location, String> {
     let mut words = text.split_whitespace();
     let place = words.next().ok_or("empty location")?;
     if !PLACES.contains(&place) {

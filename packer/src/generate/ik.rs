@@ -202,7 +202,14 @@ mod tests {
                 DVec3::new(-0.1 * sx, 1.3, 0.2),
                 DVec3::new(0.3 * sx, 1.5, 0.3),
             ] {
-                let ik = fabrik_arm(s, u, f, world[arm.lowerarm].1, target, pole(side, target - s));
+                let ik = fabrik_arm(
+                    s,
+                    u,
+                    f,
+                    world[arm.lowerarm].1,
+                    target,
+                    pole(side, target - s),
+                );
                 assert!(ik.reached, "{side:?} {target:?}: residual {}", ik.residual);
                 assert!(ik.residual < 1e-3);
                 assert!((ik.elbow.distance(s) - u).abs() < 1e-9);
@@ -216,7 +223,10 @@ mod tests {
                 let axis = (target - s).normalize();
                 let rel = ik.elbow - s;
                 let radial = rel - axis * rel.dot(axis);
-                assert!(radial.dot(pole(side, target - s)) > 0.0, "{side:?} {target:?}");
+                assert!(
+                    radial.dot(pole(side, target - s)) > 0.0,
+                    "{side:?} {target:?}"
+                );
                 // The rotations reproduce the positions.
                 let mut local = rig.rest_rotation.clone();
                 pose_arm(&rig, side, &world, &ik, &mut local);

@@ -153,7 +153,12 @@ pub fn within_comfortable_reach(shoulder: DVec3, wrist: DVec3, (upper, fore): (f
     // Mirror image for the near end: saturate the distance below NEAR_KNEE·min toward min.
     let near_knee = NEAR_KNEE * min;
     let r = if far < near_knee {
-        2.0 * near_knee - soft_above(2.0 * near_knee - far, near_knee, 2.0 * near_knee - min * 1.02)
+        2.0 * near_knee
+            - soft_above(
+                2.0 * near_knee - far,
+                near_knee,
+                2.0 * near_knee - min * 1.02,
+            )
     } else {
         far
     };
@@ -650,9 +655,16 @@ direction = "out"
             };
             for k in (first..first + hold_frames).chain(last - hold_frames..last) {
                 // Still up to the IK's convergence (1e-6 rad moves a fingertip by under a micrometre).
-                assert!(moved(k, k + 1) < 1e-6, "{name}: a hold moves at {k}: {}", moved(k, k + 1));
+                assert!(
+                    moved(k, k + 1) < 1e-6,
+                    "{name}: a hold moves at {k}: {}",
+                    moved(k, k + 1)
+                );
             }
-            assert!(moved(last, last + 1) > 1e-6, "{name}: no return after {last}");
+            assert!(
+                moved(last, last + 1) > 1e-6,
+                "{name}: no return after {last}"
+            );
             assert!(moved(first - 1, first) > 1e-6, "{name}: span starts late");
             let world = rig.fk(&clip.rotations[hold]);
             for (side, target, c) in hold_targets(&sign, &rig, &lib).unwrap() {
