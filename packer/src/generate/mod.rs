@@ -309,6 +309,63 @@ mod dictionary_tests {
         }
     }
 
+    /// Distance from `p` to the segment `a`–`b`.
+    fn to_segment(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+        p.distance(a + ab * t)
+    }
+
+    /// Coarse body capsules against the hand: palm centre and the five fingertips of each hand
+    /// on every frame of every entry must stay outside the torso (spine_01 → spine_03, 11 cm),
+    /// the neck (neck_01 → head, 6 cm), the head (a 9 cm sphere 7 cm above the head joint) and the other arm's upper and lower
+    /// arm (4 cm). Intended contact (touching the chest, chin, cheek) puts a fingertip on the
+    /// skin, which these capsules approximate only to a few centimetres: 3 cm of penetration
+    /// is allowed for that.
+    #[test]
+    #[ignore = "吃 passes a fingertip ~5.8 cm into the neck capsule during its transition in (the hand rises through the chin): open"]
+    fn hands_stay_out_of_the_body() {
+        const ALLOWANCE_M: f64 = 0.03;
+        let skeleton = avatar_skeleton();
+        let rig = rig();
+        let mut worst = (0.0f64, String::new());
+        for (name, sign) in default_dictionary_signs() {
+            let clip = generate(&sign, &skeleton, 30.0).unwrap();
+            for (i, frame) in clip.rotations.iter().enumerate() {
+                let w = rig.fk(frame);
+                let head = w[rig.head].1 + DVec3::new(0.0, 0.07, 0.0);
+                for side in [Side::Left, Side::Right] {
+                    let other = rig.arm(if side == Side::Left {
+                        Side::Right
+                    } else {
+                        Side::Left
+                    });
+                    let mut points: Vec<DVec3> = (0..5).map(|f| rig.tip_in(&w, side, f)).collect();
+                    points.push(rig.palm_centre(&w, side));
+                    for p in points {
+                        let depths = [
+                            0.11 - to_segment(p, w[rig.spine[0]].1, w[rig.spine[2]].1),
+                            0.06 - to_segment(p, w[rig.neck].1, w[rig.head].1),
+                            0.09 - p.distance(head),
+                            0.04 - to_segment(p, w[other.upperarm].1, w[other.lowerarm].1),
+                            0.04 - to_segment(p, w[other.lowerarm].1, w[other.hand].1),
+                        ];
+                        let d = depths.iter().copied().fold(f64::MIN, f64::max);
+                        if d > worst.0 {
+                            worst = (d, format!("{name} frame {i} {side:?} {depths:.3?}"));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            worst.0 <= ALLOWANCE_M,
+            "{} m into the body: {}",
+            worst.0,
+            worst.1
+        );
+    }
+
     #[test]
     fn every_csl_entry_generates_without_error() {
         let skeleton = avatar_skeleton();
