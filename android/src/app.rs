@@ -70,8 +70,9 @@ impl Signer {
         let archive: &'static Archive<'static> = Box::leak(Box::new(archive));
         let avatar = archive
             .avatar_bytes()
+            .map_err(|e| err(format!("avatar: {e}")))?
             .ok_or_else(|| err("the archive holds no avatar".into()))?;
-        let avatar = Avatar::decode(avatar).map_err(|e| err(format!("avatar: {e}")))?;
+        let avatar = Avatar::decode(&avatar).map_err(|e| err(format!("avatar: {e}")))?;
         let lexicon = archive
             .lexicon_bytes()
             .ok_or_else(|| err("the archive holds no lexicon".into()))?;

@@ -1,5 +1,8 @@
 //! Pose sampling with forward kinematics and palette on the 53-joint test rig (µs per frame), and
-//! planning time for a 20-item input. Prints figures; asserts nothing about time.
+//! planning time for a 20-item input; then the same sampling on the built-in dictionary's avatar
+//! (53 joints) for a real sentence, in µs and, when valgrind is installed, in instructions per frame
+//! counted by callgrind (the stable figure: the bench runs itself under `valgrind --tool=callgrind`
+//! with collection switched on inside `Player::pose_at` only). Prints figures; asserts nothing about time.
 //!
 //! `cargo bench -p signrt --features write --bench pose`
 
@@ -10,7 +13,63 @@ use signrt::format::Archive;
 use signrt::plan::{plan, PlanInput, PlanOptions, SignKind};
 use signrt::player::Player;
 
+static DICT: &[u8] = include_bytes!("../../assets/default.sign");
+const SENTENCE: &str = "你好，我明天去北京看朋友。我们一起吃饭，好吗？";
+/// Frames the callgrind child samples.
+const COUNTED_FRAMES: usize = 2000;
+const CHILD_ENV: &str = "SIGNRT_POSE_CALLGRIND_CHILD";
+
+/// The built-in dictionary, a planned sentence, every clip decoded: what the frame loop sees.
+fn sample_default(frames: usize) -> (usize, f32, f64) {
+    let archive = Archive::open(DICT).expect("built-in dictionary");
+    let lexicon = signrt::lexicon::Lexicon::parse(archive.lexicon_bytes().expect("lexicon"))
+        .expect("lexicon parses");
+    let mut player = Player::new(&archive, None).expect("player");
+    let tp = signrt::text::plan_text(
+        &mut player,
+        &lexicon,
+        &archive,
+        SENTENCE,
+        &PlanOptions::default(),
+    )
+    .expect("plan");
+    player.prepare(&tp.plan).expect("prepare");
+    let t0 = Instant::now();
+    for f in 0..frames {
+        let t = (f % 6000) as f32 / 6000.0 * tp.plan.duration;
+        black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+    }
+    let us = t0.elapsed().as_secs_f64() * 1e6 / frames as f64;
+    (archive.skeleton().len(), tp.plan.duration, us)
+}
+
+/// Instructions per `pose_at` from a callgrind run of this binary, or why there is none.
+fn callgrind_per_frame() -> Result<f64, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let out = std::process::Command::new("valgrind")
+        .args([
+            "--tool=callgrind",
+            "--callgrind-out-file=/dev/null",
+            "--toggle-collect=*Player*pose_at*",
+        ])
+        .arg(&exe)
+        .env(CHILD_ENV, "1")
+        .output()
+        .map_err(|e| format!("valgrind not runnable ({e}); install it for this figure"))?;
+    let err = String::from_utf8_lossy(&out.stderr);
+    let collected = err
+        .lines()
+        .find_map(|l| l.split("Collected :").nth(1))
+        .and_then(|n| n.trim().parse::<f64>().ok())
+        .ok_or_else(|| format!("no 'Collected' line from callgrind: {}", err.trim()))?;
+    Ok(collected / COUNTED_FRAMES as f64)
+}
+
 fn main() {
+    if std::env::var_os(CHILD_ENV).is_some() {
+        sample_default(COUNTED_FRAMES);
+        return;
+    }
     let (skeleton, bytes) = signrt::testkit::demo_archive();
     let archive = Archive::open(&bytes).expect("demo archive");
     let c = |g: &str| archive.find_clip(g).expect("gloss");
@@ -43,6 +102,7 @@ fn main() {
     let mut player = Player::new(&archive, None).expect("player");
     let p = plan(&mut player, &input, &opts).expect("plan");
     let cold = t0.elapsed();
+    let decoded_planning = player.decode_count();
     player.prepare(&p).expect("prepare");
 
     let runs = 2000;
@@ -68,11 +128,22 @@ fn main() {
         p.duration
     );
     println!(
-        "plan, cold cache (decodes {} clips): {:.1} µs",
+        "plan, cold cache ({} clips, {} decoded while planning): {:.1} µs",
         p.clips().len(),
+        decoded_planning,
         cold.as_secs_f64() * 1e6
     );
     println!("plan, warm cache: {:.1} µs", warm.as_secs_f64() * 1e6);
     println!("pose_at (sample + FK + palette): {per_frame:.3} µs per frame");
     println!("cached clip bytes: {}", player.cached_bytes());
+
+    let (joints, duration, us) = sample_default(200_000);
+    println!(
+        "built-in dictionary ({joints} joints), {:?} ({duration:.1} s): pose_at {us:.3} µs per frame",
+        SENTENCE
+    );
+    match callgrind_per_frame() {
+        Ok(n) => println!("callgrind: {n:.0} instructions per pose_at (sample + FK + palette), {COUNTED_FRAMES} frames"),
+        Err(e) => println!("callgrind: skipped: {e}"),
+    }
 }

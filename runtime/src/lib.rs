@@ -26,5 +26,11 @@ pub mod testkit;
 pub mod text;
 
 pub use avatar::Avatar;
+
+/// Heap the runtime core may hold beyond the archive's own bytes (which are mapped or embedded) while it
+/// plans and plays messages one after another: the parsed index, the inflated lexicon and anchors, the
+/// player with its clip cache ([`player::CLIP_CACHE_BYTES`]) and the current plan. Held by
+/// `tests/heap_budget.rs`; `cargo bench -p signrt --bench sms` prints the figure.
+pub const CORE_HEAP_BUDGET_BYTES: usize = 1_000_000;
 pub use skeleton::{Skeleton, Transform, MAX_JOINTS};
 pub mod lexicon;

@@ -25,5 +25,5 @@ fn default_archive_is_rebuilt_byte_identical_from_its_sources() {
     assert!(report.clips.len() >= 100);
     assert!(report.clips.iter().all(|c| c.max_error_m <= 0.001 * 1.0001));
     let a = signrt::format::Archive::open(&committed).unwrap();
-    assert!(a.lexicon_bytes().is_some() && a.avatar_bytes().is_some());
+    assert!(a.lexicon_bytes().is_some() && a.avatar_bytes().unwrap().is_some());
 }

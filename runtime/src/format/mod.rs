@@ -94,7 +94,9 @@ pub struct Archive<'a> {
     clips: Vec<ClipInfo>,
     clip_data: &'a [u8],
     lexicon: Option<Cow<'a, [u8]>>,
-    avatar: Option<Cow<'a, [u8]>>,
+    /// Whether there is an `avatar` entry; its bytes are read (and checked) only on request, since
+    /// only a renderer needs them.
+    has_avatar: bool,
     anchors: Option<Anchors<'a>>,
 }
 
@@ -194,7 +196,7 @@ impl<'a> Archive<'a> {
             entry(&mut zip, bytes, ENTRY_INDEX)?.ok_or(ArchiveError::MissingEntry(ENTRY_INDEX))?;
         let clips = read_index(&index, clip_data.len())?;
         let lexicon = entry(&mut zip, bytes, ENTRY_LEXICON)?;
-        let avatar = entry(&mut zip, bytes, ENTRY_AVATAR)?;
+        let has_avatar = zip.index_for_name(ENTRY_AVATAR).is_some();
         let anchors = match entry(&mut zip, bytes, ENTRY_ANCHORS)? {
             Some(a) => Some(Anchors::read(a, clips.len(), skeleton.len())?),
             None => None,
@@ -205,7 +207,7 @@ impl<'a> Archive<'a> {
             clips,
             clip_data,
             lexicon,
-            avatar,
+            has_avatar,
             anchors,
         })
     }
@@ -257,15 +259,27 @@ impl<'a> Archive<'a> {
         self.lexicon.as_deref()
     }
 
-    /// The avatar entry's bytes, if the archive has one.
-    pub fn avatar_bytes(&self) -> Option<&[u8]> {
-        self.avatar.as_deref()
+    /// The avatar entry's bytes, if the archive has one: borrowed when stored, inflated when
+    /// deflated, CRC-checked either way. Read on each call and not kept by the archive, so a
+    /// planner that draws nothing never holds the mesh; a renderer reads it once to upload.
+    pub fn avatar_bytes(&self) -> Result<Option<Cow<'a, [u8]>>, ArchiveError> {
+        if !self.has_avatar {
+            return Ok(None);
+        }
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
+            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        entry(&mut zip, self.bytes, ENTRY_AVATAR)
     }
 
     /// The stored world positions of joints `[elbow_l, wrist_l, elbow_r, wrist_r]` at the start
     /// (`end = false`) or end of `clip`'s useful span, when the archive has an `anchors` entry for
     /// exactly these joints.
-    pub fn span_anchor(&self, clip: usize, end: bool, joints: [usize; 4]) -> Option<[glam::Vec3; 4]> {
+    pub fn span_anchor(
+        &self,
+        clip: usize,
+        end: bool,
+        joints: [usize; 4],
+    ) -> Option<[glam::Vec3; 4]> {
         let a = self.anchors.as_ref()?;
         if a.joints != joints {
             return None;
@@ -452,7 +466,7 @@ mod tests {
         let clip = a.decode_clip(i).unwrap();
         assert_eq!(clip.frame_count(), 31);
         assert_eq!(a.lexicon_bytes(), Some(&b"lexicon bytes"[..]));
-        assert!(a.avatar_bytes().is_none());
+        assert!(a.avatar_bytes().unwrap().is_none());
     }
 
     #[test]
@@ -480,7 +494,10 @@ mod tests {
         let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
         assert!(a.span_anchor(0, false, joints).is_some());
         assert!(a.span_anchor(0, false, [0, 1, 2, 3]).is_none());
-        assert!(a.span_anchor(n, false, joints).is_none(), "past the last clip");
+        assert!(
+            a.span_anchor(n, false, joints).is_none(),
+            "past the last clip"
+        );
     }
 
     #[test]

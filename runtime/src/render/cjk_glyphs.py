@@ -46,7 +46,7 @@ def main():
     out.write("//! Glyphs: Droid Sans Fallback, Copyright (C) 2008 The Android Open Source Project,\n")
     out.write("//! Apache License 2.0; rasterised at 16 px, one bit per pixel, row-major, bit 15 = left.\n\n")
     out.write("#[rustfmt::skip]\n")
-    out.write("pub const CJK_GLYPHS: [(char, [u16; 16]); %d] = [\n" % len(chars))
+    out.write("pub static CJK_GLYPHS: [(char, [u16; 16]); %d] = [\n" % len(chars))
     for c in sorted(chars):
         img = Image.new("L", (16, 16), 0)
         d = ImageDraw.Draw(img)

@@ -119,8 +119,9 @@ impl<'a> Signer<'a> {
     pub fn new(archive: &'a Archive<'a>) -> Result<Signer<'a>, String> {
         let bytes = archive
             .avatar_bytes()
+            .map_err(|e| format!("avatar: {e}"))?
             .ok_or("the dictionary archive holds no avatar")?;
-        let avatar = Avatar::decode(bytes).map_err(|e| format!("avatar: {e}"))?;
+        let avatar = Avatar::decode(&bytes).map_err(|e| format!("avatar: {e}"))?;
         let lexicon = archive
             .lexicon_bytes()
             .ok_or("the dictionary archive holds no lexicon")?;
