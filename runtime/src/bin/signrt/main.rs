@@ -105,9 +105,14 @@ fn run(cli: Cli) -> Result<(), String> {
     let owned;
     let (dict, name): (&[u8], String) = match &cli.dict {
         Some(path) => {
-            owned = std::fs::read(path)
+            let file = std::fs::File::open(path)
                 .map_err(|e| format!("cannot read dictionary {}: {e}", path.display()))?;
-            (&owned, path.display().to_string())
+            // Read in place, as the phone reads its APK asset: pages load as clips are decoded.
+            // SAFETY: the map is read-only; a file truncated by another process while we run
+            // could fault, which is the accepted trade-off of every mmap reader.
+            owned = unsafe { memmap2::Mmap::map(&file) }
+                .map_err(|e| format!("cannot map dictionary {}: {e}", path.display()))?;
+            (&owned[..], path.display().to_string())
         }
         None => (DEFAULT_DICT, "built-in dictionary".to_string()),
     };
