@@ -323,14 +323,14 @@ mod dictionary_tests {
     /// skin, which these capsules approximate only to a few centimetres: 3 cm of penetration
     /// is allowed for that.
     #[test]
-    #[ignore = "吃 passes a fingertip ~5.8 cm into the neck capsule during its transition in (the hand rises through the chin): open"]
     fn hands_stay_out_of_the_body() {
         const ALLOWANCE_M: f64 = 0.03;
-        let skeleton = avatar_skeleton();
         let rig = rig();
-        let mut worst = (0.0f64, String::new());
+        let lib = HandshapeLibrary::builtin();
+        let mut failures = Vec::new();
         for (name, sign) in default_dictionary_signs() {
-            let clip = generate(&sign, &skeleton, 30.0).unwrap();
+            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            let mut worst = (0.0f64, String::new());
             for (i, frame) in clip.rotations.iter().enumerate() {
                 let w = rig.fk(frame);
                 let head = w[rig.head].1 + DVec3::new(0.0, 0.07, 0.0);
@@ -342,7 +342,7 @@ mod dictionary_tests {
                     });
                     let mut points: Vec<DVec3> = (0..5).map(|f| rig.tip_in(&w, side, f)).collect();
                     points.push(rig.palm_centre(&w, side));
-                    for p in points {
+                    for (k, p) in points.into_iter().enumerate() {
                         let depths = [
                             0.11 - to_segment(p, w[rig.spine[0]].1, w[rig.spine[2]].1),
                             0.06 - to_segment(p, w[rig.neck].1, w[rig.head].1),
@@ -352,17 +352,36 @@ mod dictionary_tests {
                         ];
                         let d = depths.iter().copied().fold(f64::MIN, f64::max);
                         if d > worst.0 {
-                            worst = (d, format!("{name} frame {i} {side:?} {depths:.3?}"));
+                            let point = if k < 5 { FINGERS[k] } else { "palm" };
+                            let phase = if i < first {
+                                "transition in"
+                            } else if i > last {
+                                "transition out"
+                            } else {
+                                "sign"
+                            };
+                            worst = (
+                                d,
+                                format!(
+                                    "{phase}, frame {i} (span {first}..={last} of {}), \
+                                     {side:?} {point} {depths:.3?}",
+                                    clip.rotations.len()
+                                ),
+                            );
                         }
                     }
                 }
             }
+            if worst.0 > ALLOWANCE_M {
+                failures.push(format!("{name}: {:.3} m, {}", worst.0, worst.1));
+            }
         }
         assert!(
-            worst.0 <= ALLOWANCE_M,
-            "{} m into the body: {}",
-            worst.0,
-            worst.1
+            failures.is_empty(),
+            "{} entries go more than {ALLOWANCE_M} m into the body \
+             [torso, neck, head, other upper arm, other forearm]:\n{}",
+            failures.len(),
+            failures.join("\n")
         );
     }
 

@@ -10,7 +10,7 @@
 use glam::{DMat3, DQuat, DVec3};
 use signrt::Skeleton;
 
-use super::description::{Contact, HandSpec, Path3, SignDescription};
+use super::description::{Contact, HandSpec, Hands, Path3, SignDescription};
 use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
 use super::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
 use super::{GenerateError, Rig, Side, World};
@@ -102,6 +102,38 @@ impl Body {
         })
     }
 
+    /// The coarse body the hands are kept out of while signing: the torso (spine_01 → spine_03,
+    /// 11 cm), the neck (neck_01 → head, 6 cm) and the head (a 9 cm sphere 7 cm above the head
+    /// joint), on the rest pose (the generator does not move the spine or the head).
+    pub fn volumes(&self) -> [Volume; 3] {
+        let skull = self.head + DVec3::new(0.0, 0.07, 0.0);
+        [
+            Volume {
+                a: self.spine_bottom,
+                b: self.chest,
+                radius: 0.11,
+            },
+            Volume {
+                a: self.neck,
+                b: self.head,
+                radius: 0.06,
+            },
+            Volume {
+                a: skull,
+                b: skull,
+                radius: 0.09,
+            },
+        ]
+    }
+
+    /// How deep `p` is inside the body volumes (negative: outside, by that much), metres.
+    pub fn depth(&self, p: DVec3) -> f64 {
+        self.volumes()
+            .iter()
+            .map(|v| v.depth(p))
+            .fold(f64::MIN, f64::max)
+    }
+
     /// Pushes `p` out of the torso capsule.
     pub fn outside_torso(&self, p: DVec3, radius: f64) -> DVec3 {
         let (a, b) = (self.spine_bottom, self.neck);
@@ -116,6 +148,37 @@ impl Body {
         }
     }
 }
+
+/// A capsule (a sphere where `a == b`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Volume {
+    pub a: DVec3,
+    pub b: DVec3,
+    pub radius: f64,
+}
+
+impl Volume {
+    /// How far `p` is inside (negative: outside), metres.
+    pub fn depth(&self, p: DVec3) -> f64 {
+        let ab = self.b - self.a;
+        let t = if ab.length_squared() < 1e-12 {
+            0.0
+        } else {
+            ((p - self.a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        };
+        self.radius - p.distance(self.a + ab * t)
+    }
+}
+
+/// How far a hand point may go into the [`Body::volumes`] while signing: intended contact (a
+/// fingertip on the chin or the forehead) puts it on the skin, which the volumes approximate only
+/// to a few centimetres. Half the body check's allowance, leaving room for the transitions.
+pub const CONTACT_ALLOWANCE_M: f64 = 0.015;
+/// Half the thickness of the hand and fingers, from the bone line to the skin (coarse), metres.
+pub const HAND_HALF_THICKNESS_M: f64 = 0.012;
+/// The steepest tilt [`keep_clear`] gives a hand about its contact point before it moves the
+/// hand away from the body instead.
+const MAX_TILT_DEG: f64 = 60.0;
 
 /// Share of the arm's length (shoulder to wrist, straight) from which wrist targets are eased in
 /// toward [`REACH_LIMIT`], and the limit itself: at 0.985 the elbow stays bent by about 20°. Near
@@ -195,6 +258,18 @@ struct HandPlan {
     target: DVec3,
     spec: HandSpec,
     lengths: (f64, f64),
+    /// In the hand's frame, from the wrist: the contact point.
+    offset: DVec3,
+    /// In the hand's frame, from the wrist: the finger joints, fingertips and palm centre with
+    /// the start handshape, then the same with the end handshape.
+    points: Vec<DVec3>,
+    /// Away from the body at the place.
+    out: DVec3,
+    /// The upper arm's and the lower arm's joints.
+    arm_joints: (usize, usize),
+    /// Hands that meet (both at `other-hand`) part sideways by this offset on the way in and out:
+    /// the wrist's path bulges by it at the transition's middle. Zero otherwise.
+    part: DVec3,
 }
 
 /// The movement's offset at `u` ∈ [0, 1] of the movement phase.
@@ -284,6 +359,21 @@ fn plan_hand(
         Contact::Tip(f) => rig.tip_in(&w, side, f),
     };
     let offset = hr.conjugate() * (point - hp);
+    let mut points = Vec::new();
+    for shape in [&start, &end] {
+        let mut local = rig.rest_rotation.clone();
+        axes.apply(rig, side, shape, &mut local);
+        let w = rig.fk(&local);
+        let (hr, hp) = w[arm.hand];
+        let joints = arm.fingers.iter().flatten().map(|&j| w[j].1);
+        let tips = (0..5).map(|f| rig.tip_in(&w, side, f));
+        for p in joints
+            .chain(tips)
+            .chain(std::iter::once(rig.palm_centre(&w, side)))
+        {
+            points.push(hr.conjugate() * (p - hp));
+        }
+    }
     let (base, out) = body
         .place(&spec.location.place, side)
         .ok_or_else(|| err(format!("unknown place {:?}", spec.location.place)))?;
@@ -299,7 +389,201 @@ fn plan_hand(
         target,
         spec: spec.clone(),
         lengths: arm_lengths(rig, world_rest, side),
+        offset,
+        points,
+        out,
+        arm_joints: (arm.upperarm, arm.lowerarm),
+        part: DVec3::ZERO,
     })
+}
+
+/// Both hands' plans: each hand on its place, then the dominant hand put against the
+/// non-dominant one when both are at `other-hand`, then each kept clear of the body.
+fn plan_hands(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    world_rest: &World,
+    body: &Body,
+) -> Result<Vec<HandPlan>, GenerateError> {
+    let mut plans = vec![plan_hand(
+        sign,
+        &sign.dominant,
+        Side::Right,
+        rig,
+        lib,
+        world_rest,
+        body,
+    )?];
+    if let Some(nd) = &sign.nondominant {
+        plans.push(plan_hand(sign, nd, Side::Left, rig, lib, world_rest, body)?);
+    }
+    if sign.hands == Hands::Both
+        && plans.len() == 2
+        && plans.iter().all(|p| p.spec.location.place == "other-hand")
+    {
+        let (d, nd) = plans.split_at_mut(1);
+        place_on_other_hand(rig, &mut d[0], &mut nd[0], world_rest, body);
+    }
+    for p in &mut plans {
+        keep_clear(p, body);
+    }
+    Ok(plans)
+}
+
+/// Puts the dominant hand against the non-dominant one (both at `other-hand`, which is one
+/// point for both): on the side of the non-dominant hand the dominant palm faces when the palms
+/// face each other or the same way (stacked hands: 火车, 寄), otherwise on the non-dominant
+/// palm's side (the index pointing at a palm held up like a page: 读). The hands' surfaces are
+/// the description's distance apart along that side, whatever part of either hand sticks out
+/// toward the other (the fingers of a fist, fingers pointing at the other palm).
+fn place_on_other_hand(
+    rig: &Rig,
+    d: &mut HandPlan,
+    nd: &mut HandPlan,
+    world_rest: &World,
+    body: &Body,
+) {
+    let d_palm = d.orientation * rig.arm(d.side).palm_normal_local;
+    let nd_palm = nd.orientation * rig.arm(nd.side).palm_normal_local;
+    let out = if d_palm.dot(nd_palm).abs() > 0.5 {
+        -d_palm
+    } else {
+        nd_palm
+    };
+    let half = nd.points.len() / 2;
+    let nd_extent = nd.points[..half]
+        .iter()
+        .map(|&p| (nd.orientation * (p - nd.offset)).dot(out))
+        .fold(0.0, f64::max);
+    let d_extent = d.points[..half]
+        .iter()
+        .map(|&p| (d.orientation * (d.offset - p)).dot(out))
+        .fold(0.0, f64::max);
+    let gap = d.spec.location.distance.offset();
+    d.target = nd.target + out * (nd_extent + d_extent + 2.0 * HAND_HALF_THICKNESS_M + gap);
+    d.wrist_start = d.target - d.orientation * d.offset;
+    // Neither hand in the other arm (the fingers of a hand held across, 外面, lie where the other
+    // forearm comes in): farther apart along the same side until both clear; and the pair
+    // away from the body together where that pushes the dominant hand into it (a hand between
+    // the body and a palm held up like a page, 读).
+    // Each toward its own side: the way back to rest, without one passing the other's arm.
+    d.part = DVec3::X * (d.side.sign() * PART_M);
+    nd.part = DVec3::X * (nd.side.sign() * PART_M);
+    let mut total = 0.0;
+    for _ in 0..64 {
+        let apart = arms_excess(d, nd, world_rest, body);
+        let (into_body, _) = excess(d, body, d.orientation, d.target);
+        if (apart <= 0.0 || total > MAX_SEPARATION_M) && into_body <= 0.0 {
+            break;
+        }
+        if apart > 0.0 && total <= MAX_SEPARATION_M {
+            let step = apart + 2e-3;
+            total += step;
+            d.target += out * step;
+        }
+        let (into_body, _) = excess(d, body, d.orientation, d.target);
+        if into_body > 0.0 {
+            let shift = d.out * (into_body + 2e-3);
+            d.target += shift;
+            nd.target += shift;
+            nd.wrist_start = nd.target - nd.orientation * nd.offset;
+        }
+        d.wrist_start = d.target - d.orientation * d.offset;
+    }
+}
+
+/// How far apart hands that meet move on their way in and out (each), at most.
+const PART_M: f64 = 0.05;
+/// Radius of the arm capsules (shoulder → elbow → wrist) the other hand is kept out of.
+pub const ARM_RADIUS_M: f64 = 0.04;
+/// How much farther [`place_on_other_hand`] may move the hands apart to keep them out of the
+/// other arm.
+const MAX_SEPARATION_M: f64 = 0.15;
+
+/// How far the deepest point of either hand goes past [`CONTACT_ALLOWANCE_M`] into the other
+/// arm over the sign's movement.
+fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f64 {
+    const SAMPLES: usize = 12;
+    let segment = |p: DVec3, s: DVec3, e: DVec3| {
+        let se = e - s;
+        let t = ((p - s).dot(se) / se.length_squared()).clamp(0.0, 1.0);
+        p.distance(s + se * t)
+    };
+    let mut worst = f64::MIN;
+    for k in 0..=SAMPLES {
+        let u = k as f64 / SAMPLES as f64;
+        let solve = |plan: &HandPlan| {
+            let wrist = plan.wrist_start + path_offset(&plan.spec, u);
+            let elbow = world_rest[plan.arm_joints.1].1;
+            solve_arm(plan, world_rest, body, elbow, wrist)
+        };
+        let (ia, ib) = (solve(a), solve(b));
+        for ((x, ix), (y, iy)) in [((a, ia), (b, ib)), ((b, ib), (a, ia))] {
+            // y's arm against x's hand (where the IK put x's wrist).
+            let shoulder = world_rest[y.arm_joints.0].1;
+            for &p in &x.points {
+                let q = ix.wrist + x.orientation * p;
+                let d = segment(q, shoulder, iy.elbow).min(segment(q, iy.elbow, iy.wrist));
+                worst = worst.max(ARM_RADIUS_M - d - CONTACT_ALLOWANCE_M);
+            }
+        }
+    }
+    worst
+}
+
+/// How far the deepest point of the hand goes past [`CONTACT_ALLOWANCE_M`] into the body over
+/// the sign's movement, with the hand turned to `orientation` and its contact point at `target`.
+fn excess(plan: &HandPlan, body: &Body, orientation: DQuat, target: DVec3) -> (f64, DVec3) {
+    const SAMPLES: usize = 24;
+    let wrist = target - orientation * plan.offset;
+    let mut worst = (f64::MIN, DVec3::ZERO);
+    for k in 0..=SAMPLES {
+        let along = path_offset(&plan.spec, k as f64 / SAMPLES as f64);
+        for &p in &plan.points {
+            let q = wrist + along + orientation * p;
+            let d = body.depth(q) - CONTACT_ALLOWANCE_M;
+            if d > worst.0 {
+                worst = (d, orientation * (p - plan.offset));
+            }
+        }
+    }
+    worst
+}
+
+/// Keeps the hand out of the body during the sign. A hand that the description puts into the
+/// head or the torso (an index tip on the forehead with the finger straight up puts the curled
+/// fingers in the nose) is tilted about its contact point, away from the body, by the smallest
+/// angle (in 3° steps, up to [`MAX_TILT_DEG`]) that clears it, so the contact stays where the
+/// description puts it; where no tilt clears it the hand is moved away along the place's
+/// outward direction instead.
+fn keep_clear(plan: &mut HandPlan, body: &Body) {
+    let (mut over, deepest) = excess(plan, body, plan.orientation, plan.target);
+    if over <= 0.0 {
+        return;
+    }
+    let axis = deepest.cross(plan.out);
+    if axis.length() > 1e-6 {
+        let axis = axis.normalize();
+        let steps = (MAX_TILT_DEG / 3.0) as usize;
+        for k in 1..=steps {
+            let turn = DQuat::from_axis_angle(axis, (3.0 * k as f64).to_radians());
+            let orientation = (turn * plan.orientation).normalize();
+            if excess(plan, body, orientation, plan.target).0 <= 0.0 {
+                plan.orientation = orientation;
+                plan.wrist_start = plan.target - orientation * plan.offset;
+                return;
+            }
+        }
+    }
+    for _ in 0..32 {
+        if over <= 0.0 {
+            break;
+        }
+        plan.target += plan.out * (over + 1e-3);
+        over = excess(plan, body, plan.orientation, plan.target).0;
+    }
+    plan.wrist_start = plan.target - plan.orientation * plan.offset;
 }
 
 /// The phase a frame is in, with its local parameter.
@@ -336,6 +620,30 @@ impl Timeline {
     }
 }
 
+/// The arm's IK for a wrist target: out of the torso, into the arm's comfortable range, then
+/// (again) out of the torso (easing the reach moves the wrist along the line from the shoulder,
+/// which may lead back into the capsule).
+fn solve_arm(
+    plan: &HandPlan,
+    world_rest: &World,
+    body: &Body,
+    elbow: DVec3,
+    wrist: DVec3,
+) -> super::ik::IkResult {
+    let shoulder = world_rest[plan.arm_joints.0].1;
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
+    let wrist = within_comfortable_reach(shoulder, wrist, plan.lengths);
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
+    fabrik_arm(
+        shoulder,
+        plan.lengths.0,
+        plan.lengths.1,
+        elbow,
+        wrist,
+        pole(plan.side, wrist - shoulder),
+    )
+}
+
 /// Pose of one hand on the arm at a phase: writes the arm, hand and finger locals.
 #[allow(clippy::too_many_arguments)]
 fn pose_hand(
@@ -357,7 +665,8 @@ fn pose_hand(
         Phase::In(u) => {
             let s = min_jerk(u);
             (
-                arc_lerp(shoulder, rest_wrist, plan.wrist_start, s),
+                arc_lerp(shoulder, rest_wrist, plan.wrist_start, s)
+                    + plan.part * (std::f64::consts::PI * s).sin(),
                 rest_orient.slerp(plan.orientation, s),
                 plan.start.scaled(s),
                 0.0,
@@ -380,14 +689,14 @@ fn pose_hand(
         Phase::Out(u) => {
             let s = min_jerk(u);
             (
-                arc_lerp(shoulder, sign_end, rest_wrist, s),
+                arc_lerp(shoulder, sign_end, rest_wrist, s)
+                    + plan.part * (std::f64::consts::PI * s).sin(),
                 plan.orientation.slerp(rest_orient, s),
                 plan.end.scaled(1.0 - s),
                 0.0,
             )
         }
     };
-    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
     let mut angles = angles;
     if wiggle != 0.0 {
         for f in 1..5 {
@@ -395,18 +704,7 @@ fn pose_hand(
             angles.flex[f][0] += wiggle * WIGGLE_RAD * phase.sin();
         }
     }
-    // Into the arm's comfortable range, then (again) out of the torso: easing the reach moves
-    // the wrist along the line from the shoulder, which may lead back into the capsule.
-    let wrist = within_comfortable_reach(shoulder, wrist, plan.lengths);
-    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
-    let ik = fabrik_arm(
-        shoulder,
-        plan.lengths.0,
-        plan.lengths.1,
-        *elbow,
-        wrist,
-        pole(plan.side, wrist - shoulder),
-    );
+    let ik = solve_arm(plan, world_rest, body, *elbow, wrist);
     *elbow = ik.elbow;
     pose_arm(rig, plan.side, world_rest, &ik, local);
     // The hand's world rotation → local under the posed lower arm.
@@ -445,26 +743,7 @@ pub fn generate_spanned(
     }
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let mut plans = vec![plan_hand(
-        sign,
-        &sign.dominant,
-        Side::Right,
-        rig,
-        lib,
-        &world_rest,
-        &body,
-    )?];
-    if let Some(nd) = &sign.nondominant {
-        plans.push(plan_hand(
-            sign,
-            nd,
-            Side::Left,
-            rig,
-            lib,
-            &world_rest,
-            &body,
-        )?);
-    }
+    let plans = plan_hands(sign, rig, lib, &world_rest, &body)?;
     // Transition lengths from the largest joint rotation between rest and the sign's poses.
     let pose_at = |phase: Phase| {
         let mut local = rig.rest_rotation.clone();
@@ -560,22 +839,10 @@ pub fn hold_targets(
 ) -> Result<Vec<(Side, DVec3, Contact)>, GenerateError> {
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let mut out = Vec::new();
-    let dom = plan_hand(
-        sign,
-        &sign.dominant,
-        Side::Right,
-        rig,
-        lib,
-        &world_rest,
-        &body,
-    )?;
-    out.push((Side::Right, dom.target, sign.dominant.contact));
-    if let Some(nd) = &sign.nondominant {
-        let p = plan_hand(sign, nd, Side::Left, rig, lib, &world_rest, &body)?;
-        out.push((Side::Left, p.target, nd.contact));
-    }
-    Ok(out)
+    Ok(plan_hands(sign, rig, lib, &world_rest, &body)?
+        .into_iter()
+        .map(|p| (p.side, p.target, p.spec.contact))
+        .collect())
 }
 
 #[cfg(test)]
