@@ -8,6 +8,7 @@
 pub mod description;
 pub mod handshape;
 pub mod ik;
+pub mod limits;
 pub mod motion;
 
 use glam::{DQuat, DVec3};
@@ -380,6 +381,54 @@ mod dictionary_tests {
             failures.is_empty(),
             "{} entries go more than {ALLOWANCE_M} m into the body \
              [torso, neck, head, other upper arm, other forearm]:\n{}",
+            failures.len(),
+            failures.join("\n")
+        );
+    }
+
+    /// Every arm and hand joint of every frame of every entry within the anatomical limits of
+    /// [`limits`] (elbow, wrist, fingers, thumb), measured on the rig's rest pose. All violations
+    /// are reported: entry, frame, joint and the worst angle past its limit.
+    #[test]
+    fn every_default_dictionary_entry_keeps_its_joints_within_the_limits() {
+        let rig = rig();
+        let lib = HandshapeLibrary::builtin();
+        let joints = [
+            limits::limited_joints(&rig, Side::Left),
+            limits::limited_joints(&rig, Side::Right),
+        ];
+        let mut failures = Vec::new();
+        for (name, sign) in default_dictionary_signs() {
+            let (clip, _) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            let mut worst = (1e-6, String::new());
+            for (i, frame) in clip.rotations.iter().enumerate() {
+                for (side, js) in [Side::Left, Side::Right].iter().zip(&joints) {
+                    for j in js {
+                        let m = j.measure(&rig, frame[j.joint]);
+                        let l = &j.limits;
+                        let past = |v: f64, r: limits::Range| (r.lo - v).max(v - r.hi);
+                        let over = past(m.flexion, l.flexion)
+                            .max(past(m.deviation, l.deviation))
+                            .max(past(m.twist, l.twist));
+                        if over > worst.0 {
+                            worst = (
+                                over,
+                                format!(
+                                    "frame {i}, {side:?} {} (joint {}): {m:.1?}",
+                                    l.name, j.joint
+                                ),
+                            );
+                        }
+                    }
+                }
+            }
+            if !worst.1.is_empty() {
+                failures.push(format!("{name}: {:.1}° past, {}", worst.0, worst.1));
+            }
+        }
+        assert!(
+            failures.is_empty(),
+            "{} entries go past a joint limit:\n{}",
             failures.len(),
             failures.join("\n")
         );
