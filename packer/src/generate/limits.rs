@@ -132,13 +132,7 @@ pub struct JointAngles {
 }
 
 impl LimitedJoint {
-    fn new(
-        joint: usize,
-        limits: JointLimits,
-        bone: DVec3,
-        axis: DVec3,
-        rest_flexion: f64,
-    ) -> Self {
+    fn new(joint: usize, limits: JointLimits, bone: DVec3, axis: DVec3, rest_flexion: f64) -> Self {
         let bone = bone.normalize();
         let axis = (axis - bone * axis.dot(bone)).normalize();
         LimitedJoint {
@@ -263,7 +257,11 @@ mod tests {
             for j in limited_joints(&rig, side) {
                 let m = j.measure(&rig, rig.rest_rotation[j.joint]);
                 assert!(m.deviation.abs() < 1e-6 && m.twist.abs() < 1e-6, "{m:?}");
-                assert!(j.limits.flexion.contains(m.flexion), "{}: {m:?}", j.limits.name);
+                assert!(
+                    j.limits.flexion.contains(m.flexion),
+                    "{}: {m:?}",
+                    j.limits.name
+                );
                 // A rotation far past every limit comes back onto them, and clamping again
                 // changes nothing.
                 let wild = rig.rest_rotation[j.joint]
@@ -273,7 +271,8 @@ mod tests {
                 let m = j.measure(&rig, c);
                 let l = j.limits;
                 assert!(
-                    (m.flexion - l.flexion.hi).abs() < 1e-6 || (m.flexion - l.flexion.lo).abs() < 1e-6,
+                    (m.flexion - l.flexion.hi).abs() < 1e-6
+                        || (m.flexion - l.flexion.lo).abs() < 1e-6,
                     "{}: {m:?}",
                     l.name
                 );

@@ -13,6 +13,7 @@ use signrt::Skeleton;
 use super::description::{Contact, HandSpec, Hands, Path3, SignDescription};
 use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
 use super::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
+use super::limits::{clamp_arm, limited_joints, LimitedJoint};
 use super::{GenerateError, Rig, Side, World};
 use crate::source::SourceClip;
 
@@ -134,6 +135,15 @@ impl Body {
             .fold(f64::MIN, f64::max)
     }
 
+    /// The deepest of the body volumes at `p`: how deep `p` is inside it (negative: outside) and
+    /// the direction out of it there.
+    pub fn deepest(&self, p: DVec3) -> (f64, DVec3) {
+        self.volumes()
+            .iter()
+            .map(|v| (v.depth(p), v.outward(p)))
+            .fold((f64::MIN, DVec3::Z), |a, b| if b.0 > a.0 { b } else { a })
+    }
+
     /// Pushes `p` out of the torso capsule.
     pub fn outside_torso(&self, p: DVec3, radius: f64) -> DVec3 {
         let (a, b) = (self.spine_bottom, self.neck);
@@ -167,6 +177,17 @@ impl Volume {
             ((p - self.a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
         };
         self.radius - p.distance(self.a + ab * t)
+    }
+
+    /// The direction out of the capsule at `p` (away from its axis).
+    pub fn outward(&self, p: DVec3) -> DVec3 {
+        let ab = self.b - self.a;
+        let t = if ab.length_squared() < 1e-12 {
+            0.0
+        } else {
+            ((p - self.a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        };
+        (p - (self.a + ab * t)).normalize_or(DVec3::Z)
     }
 }
 
@@ -267,6 +288,10 @@ struct HandPlan {
     out: DVec3,
     /// The upper arm's and the lower arm's joints.
     arm_joints: (usize, usize),
+    /// The arm's and hand's joint limits.
+    limits: Vec<LimitedJoint>,
+    /// The hand's local rotation (under the forearm) at the movement's start and end.
+    hand_local: (DQuat, DQuat),
     /// Hands that meet (both at `other-hand`) part sideways by this offset on the way in and out:
     /// the wrist's path bulges by it at the transition's middle. Zero otherwise.
     part: DVec3,
@@ -394,6 +419,8 @@ fn plan_hand(
         out,
         arm_joints: (arm.upperarm, arm.lowerarm),
         part: DVec3::ZERO,
+        limits: limited_joints(rig, side),
+        hand_local: (DQuat::IDENTITY, DQuat::IDENTITY),
     })
 }
 
@@ -418,6 +445,9 @@ fn plan_hands(
     if let Some(nd) = &sign.nondominant {
         plans.push(plan_hand(sign, nd, Side::Left, rig, lib, world_rest, body)?);
     }
+    for p in &mut plans {
+        fit_wrist(rig, p, world_rest, body);
+    }
     if sign.hands == Hands::Both
         && plans.len() == 2
         && plans.iter().all(|p| p.spec.location.place == "other-hand")
@@ -426,9 +456,37 @@ fn plan_hands(
         place_on_other_hand(rig, &mut d[0], &mut nd[0], world_rest, body);
     }
     for p in &mut plans {
-        keep_clear(p, body);
+        keep_clear(rig, p, world_rest, body);
     }
     Ok(plans)
+}
+
+/// Turns the planned hand orientation into the wrist's range for the forearm the arm takes at
+/// the movement's start: what the description asks of the hand is met as nearly as the wrist
+/// allows (the contact point stays on its target; the forearm moves with the wrist, hence a
+/// few rounds).
+fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
+    let arm = rig.arm(plan.side);
+    let wrist_limits = plan
+        .limits
+        .iter()
+        .find(|j| j.joint == arm.hand)
+        .copied()
+        .expect("the wrist is limited");
+    for _ in 0..4 {
+        let wrist = plan.target - plan.orientation * plan.offset;
+        let ik = solve_arm(plan, world_rest, body, world_rest[arm.lowerarm].1, wrist);
+        let mut local = rig.rest_rotation.clone();
+        pose_arm(rig, plan.side, world_rest, &ik, &mut local);
+        let lower_world = world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm];
+        let hand = (lower_world.conjugate() * plan.orientation).normalize();
+        let clamped = wrist_limits.clamp(rig, hand);
+        if clamped.angle_between(hand) < 1e-6 {
+            break;
+        }
+        plan.orientation = (lower_world * clamped).normalize();
+    }
+    plan.wrist_start = plan.target - plan.orientation * plan.offset;
 }
 
 /// Puts the dominant hand against the non-dominant one (both at `other-hand`, which is one
@@ -557,30 +615,33 @@ fn excess(plan: &HandPlan, body: &Body, orientation: DQuat, target: DVec3) -> (f
 /// angle (in 3° steps, up to [`MAX_TILT_DEG`]) that clears it, so the contact stays where the
 /// description puts it; where no tilt clears it the hand is moved away along the place's
 /// outward direction instead.
-fn keep_clear(plan: &mut HandPlan, body: &Body) {
+fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
     let (mut over, deepest) = excess(plan, body, plan.orientation, plan.target);
     if over <= 0.0 {
         return;
     }
+    let original = plan.orientation;
     let axis = deepest.cross(plan.out);
     if axis.length() > 1e-6 {
         let axis = axis.normalize();
         let steps = (MAX_TILT_DEG / 3.0) as usize;
         for k in 1..=steps {
             let turn = DQuat::from_axis_angle(axis, (3.0 * k as f64).to_radians());
-            let orientation = (turn * plan.orientation).normalize();
-            if excess(plan, body, orientation, plan.target).0 <= 0.0 {
-                plan.orientation = orientation;
-                plan.wrist_start = plan.target - orientation * plan.offset;
+            // The tilted hand as the wrist's range lets the forearm hold it.
+            plan.orientation = (turn * original).normalize();
+            fit_wrist(rig, plan, world_rest, body);
+            if excess(plan, body, plan.orientation, plan.target).0 <= 0.0 {
                 return;
             }
         }
     }
+    plan.orientation = original;
     for _ in 0..32 {
         if over <= 0.0 {
             break;
         }
         plan.target += plan.out * (over + 1e-3);
+        fit_wrist(rig, plan, world_rest, body);
         over = excess(plan, body, plan.orientation, plan.target).0;
     }
     plan.wrist_start = plan.target - plan.orientation * plan.offset;
@@ -704,14 +765,54 @@ fn pose_hand(
             angles.flex[f][0] += wiggle * WIGGLE_RAD * phase.sin();
         }
     }
-    let ik = solve_arm(plan, world_rest, body, *elbow, wrist);
+    let elbow_guess = *elbow;
+    let mut wrist = wrist;
+    let mut round = 0;
+    let ik = loop {
+        let ik = solve_arm(plan, world_rest, body, elbow_guess, wrist);
+        pose_arm(rig, plan.side, world_rest, &ik, local);
+        // The hand's world rotation → local under the posed lower arm.
+        let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
+        let lower_world = upper_world * local[arm.lowerarm];
+        local[arm.hand] = match phase {
+            // On the way in and out the wrist turns from its rest angle to the sign's (relative
+            // to the forearm), so it stays within its range when both ends are.
+            Phase::In(u) => rig.rest_rotation[arm.hand].slerp(plan.hand_local.0, min_jerk(u)),
+            Phase::Out(u) => plan
+                .hand_local
+                .1
+                .slerp(rig.rest_rotation[arm.hand], min_jerk(u)),
+            Phase::Sign(_) => (lower_world.conjugate() * orient).normalize(),
+        };
+        plan.axes.apply(rig, plan.side, &angles, local);
+        // Every joint within its anatomical range: an orientation the forearm cannot give the
+        // hand is met as nearly as the wrist allows.
+        clamp_arm(rig, &plan.limits, local);
+        round += 1;
+        if matches!(phase, Phase::Sign(_)) || round == 4 {
+            break ik;
+        }
+        // On the way in and out, fingers that would pass through the body (the hand turning
+        // while it rises past the chest) move the wrist out of it, along the body's outward
+        // direction at the deepest point.
+        let world = rig.fk(local);
+        let points = arm
+            .fingers
+            .iter()
+            .flatten()
+            .map(|&j| world[j].1)
+            .chain((0..5).map(|f| rig.tip_in(&world, plan.side, f)))
+            .chain(std::iter::once(rig.palm_centre(&world, plan.side)));
+        let (depth, outward) = points
+            .map(|p| body.deepest(p))
+            .fold((f64::MIN, DVec3::Z), |a, b| if b.0 > a.0 { b } else { a });
+        let over = depth - CONTACT_ALLOWANCE_M;
+        if over <= 0.0 {
+            break ik;
+        }
+        wrist += outward * (over + 2e-3);
+    };
     *elbow = ik.elbow;
-    pose_arm(rig, plan.side, world_rest, &ik, local);
-    // The hand's world rotation → local under the posed lower arm.
-    let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
-    let lower_world = upper_world * local[arm.lowerarm];
-    local[arm.hand] = (lower_world.conjugate() * orient).normalize();
-    plan.axes.apply(rig, plan.side, &angles, local);
     ik.residual
 }
 
@@ -774,6 +875,11 @@ pub fn generate_spanned(
     };
     let start = pose_at(Phase::Sign(0.0));
     let end = pose_at(Phase::Sign(1.0));
+    let mut plans = plans;
+    for p in &mut plans {
+        let hand = rig.arm(p.side).hand;
+        p.hand_local = (start[hand], end[hand]);
+    }
     let timeline = Timeline {
         frames_in: transition(largest(&rig.rest_rotation, &start)),
         frames_hold: (HOLD_S * fps).round() as usize,
