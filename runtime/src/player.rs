@@ -6,11 +6,11 @@
 //! [`CLIP_CACHE_BYTES`] still plays correctly: a missing clip is decoded on demand (allocating),
 //! evicting the least recently used ones.
 
+use glam::Vec3;
 use crate::clip::{slerp_shortest, Clip};
 use crate::format::{Archive, ArchiveError};
 use crate::plan::{ClipSource, HandJoints, ItemKind, Plan};
 use crate::skeleton::{skinning_palette, Skeleton, Transform, MAX_JOINTS};
-use glam::Vec3;
 
 /// Budget of decoded clips held, by [`Clip::heap_bytes`]. A 1.5 s sign on a 53-joint rig with
 /// all frames kept and 20 animated tracks is about 20 KiB, so a sentence fits many times over.
@@ -362,11 +362,7 @@ mod tests {
         let mut p = Player::new(&a, None).unwrap();
         let pl = plan(&mut p, &input(&a), &PlanOptions::default()).unwrap();
         assert!(a.has_anchors());
-        assert_eq!(
-            p.decode_count(),
-            0,
-            "the anchors entry spares planning every decode"
-        );
+        assert_eq!(p.decode_count(), 0, "the anchors entry spares planning every decode");
         let prep = p.prepare(&pl).unwrap();
         assert_eq!(prep.clips, 4);
         assert_eq!(prep.decoded, 4);

@@ -265,12 +265,7 @@ impl<'a> Archive<'a> {
     /// The stored world positions of joints `[elbow_l, wrist_l, elbow_r, wrist_r]` at the start
     /// (`end = false`) or end of `clip`'s useful span, when the archive has an `anchors` entry for
     /// exactly these joints.
-    pub fn span_anchor(
-        &self,
-        clip: usize,
-        end: bool,
-        joints: [usize; 4],
-    ) -> Option<[glam::Vec3; 4]> {
+    pub fn span_anchor(&self, clip: usize, end: bool, joints: [usize; 4]) -> Option<[glam::Vec3; 4]> {
         let a = self.anchors.as_ref()?;
         if a.joints != joints {
             return None;
@@ -485,10 +480,7 @@ mod tests {
         let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
         assert!(a.span_anchor(0, false, joints).is_some());
         assert!(a.span_anchor(0, false, [0, 1, 2, 3]).is_none());
-        assert!(
-            a.span_anchor(n, false, joints).is_none(),
-            "past the last clip"
-        );
+        assert!(a.span_anchor(n, false, joints).is_none(), "past the last clip");
     }
 
     #[test]

@@ -4,8 +4,8 @@
 use std::io::{Cursor, Write};
 
 use super::bytes::Writer;
-use super::*;
 use crate::skeleton::Transform;
+use super::*;
 
 /// One clip to store: its gloss, the coded stream and its index fields.
 #[derive(Clone, Debug)]
