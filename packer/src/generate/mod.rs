@@ -85,6 +85,9 @@ pub struct Arm {
     pub palm_centre_local: DVec3,
 }
 
+/// Forward bend of the elbow in [`Rig::idle_rotation`]: a relaxed arm is not locked straight.
+pub const IDLE_ELBOW_BEND_RAD: f64 = 0.35;
+
 /// The skeleton in f64, with the joints the generator drives.
 #[derive(Clone, Debug)]
 pub struct Rig {
@@ -162,6 +165,36 @@ impl Rig {
             rig.measure_hand(side);
         }
         Ok(rig)
+    }
+
+    /// The pose a sign starts from for every joint it does not drive: the rest pose with both arms
+    /// hanging relaxed beside the body (upper arm down, slightly out and forward; elbow bent
+    /// [`IDLE_ELBOW_BEND_RAD`] forward) instead of the rig's A-pose, so the hand a one-handed sign
+    /// does not use rests at the side rather than sticking out.
+    pub fn idle_rotation(&self) -> Vec<DQuat> {
+        let mut local = self.rest_rotation.clone();
+        for side in [Side::Left, Side::Right] {
+            let arm = self.arms[side as usize].clone();
+            let sx = if side == Side::Left { 1.0 } else { -1.0 };
+            let world = self.fk(&local);
+            let (shoulder, elbow) = (world[arm.upperarm].1, world[arm.lowerarm].1);
+            let upper_to = DVec3::new(0.18 * sx, -1.0, 0.12).normalize();
+            let turn = DQuat::from_rotation_arc((elbow - shoulder).normalize(), upper_to);
+            let parent = self.parents[arm.upperarm].map_or(DQuat::IDENTITY, |p| world[p].0);
+            local[arm.upperarm] =
+                (parent.conjugate() * turn * parent * local[arm.upperarm]).normalize();
+            let world = self.fk(&local);
+            let (elbow, wrist) = (world[arm.lowerarm].1, world[arm.hand].1);
+            let forward = (DVec3::Z - upper_to * DVec3::Z.dot(upper_to)).normalize();
+            let fore_to = (upper_to * IDLE_ELBOW_BEND_RAD.cos()
+                + forward * IDLE_ELBOW_BEND_RAD.sin())
+            .normalize();
+            let bend = DQuat::from_rotation_arc((wrist - elbow).normalize(), fore_to);
+            let upper = world[arm.upperarm].0;
+            local[arm.lowerarm] =
+                (upper.conjugate() * bend * upper * local[arm.lowerarm]).normalize();
+        }
+        local
     }
 
     fn placeholder_arm() -> Arm {
@@ -268,6 +301,35 @@ pub(crate) mod test_rig {
 
     pub fn rig() -> Rig {
         Rig::new(&avatar_skeleton()).expect("avatar rig has the generator's joints")
+    }
+
+    #[test]
+    fn idle_arms_hang_beside_the_body() {
+        let rig = rig();
+        let rest = rig.fk(&rig.rest_rotation);
+        let idle = rig.fk(&rig.idle_rotation());
+        for side in [Side::Left, Side::Right] {
+            let arm = &rig.arms[side as usize];
+            let (s, e, w) = (idle[arm.upperarm].1, idle[arm.lowerarm].1, idle[arm.hand].1);
+            let upper = (e - s).length();
+            // Shoulder and lengths unchanged; the elbow well below the shoulder, the wrist below
+            // and a little in front of the elbow, on its own side of the body.
+            assert!(s.distance(rest[arm.upperarm].1) < 1e-9);
+            assert!((upper - (rest[arm.lowerarm].1 - rest[arm.upperarm].1).length()).abs() < 1e-9);
+            assert!(s.y - e.y > 0.9 * upper, "{side:?}: elbow {e} shoulder {s}");
+            assert!(w.y < e.y && w.z > e.z, "{side:?}: wrist {w} elbow {e}");
+            let sx = if side == Side::Left { 1.0 } else { -1.0 };
+            assert!(w.x * sx > 0.1, "{side:?}: wrist {w} crosses the midline");
+            // Only the arms move.
+            for j in 0..rig.parents.len() {
+                if j != arm.upperarm && j != arm.lowerarm {
+                    let other = &rig.arms[1 - side as usize];
+                    if j != other.upperarm && j != other.lowerarm {
+                        assert_eq!(rig.idle_rotation()[j], rig.rest_rotation[j]);
+                    }
+                }
+            }
+        }
     }
 }
 

@@ -846,8 +846,10 @@ pub fn generate_spanned(
     let body = Body::new(rig, &world_rest);
     let plans = plan_hands(sign, rig, lib, &world_rest, &body)?;
     // Transition lengths from the largest joint rotation between rest and the sign's poses.
+    // Joints no hand drives (the idle arm of a one-handed sign) stay at the relaxed idle pose.
+    let idle = rig.idle_rotation();
     let pose_at = |phase: Phase| {
-        let mut local = rig.rest_rotation.clone();
+        let mut local = idle.clone();
         for p in &plans {
             let mut elbow = world_rest[rig.arm(p.side).lowerarm].1;
             pose_hand(
@@ -881,10 +883,10 @@ pub fn generate_spanned(
         p.hand_local = (start[hand], end[hand]);
     }
     let timeline = Timeline {
-        frames_in: transition(largest(&rig.rest_rotation, &start)),
+        frames_in: transition(largest(&idle, &start)),
         frames_hold: (HOLD_S * fps).round() as usize,
         frames_move: (sign.duration * fps).round().max(1.0) as usize,
-        frames_out: transition(largest(&end, &rig.rest_rotation)),
+        frames_out: transition(largest(&end, &idle)),
     };
     let n = timeline.total();
     let mut rotations: Vec<Vec<DQuat>> = Vec::with_capacity(n);
@@ -893,7 +895,7 @@ pub fn generate_spanned(
         .map(|p| world_rest[rig.arm(p.side).lowerarm].1)
         .collect();
     for i in 0..n {
-        let mut local = rig.rest_rotation.clone();
+        let mut local = idle.clone();
         let phase = timeline.phase(i);
         for (p, elbow) in plans.iter().zip(elbows.iter_mut()) {
             pose_hand(
