@@ -286,14 +286,17 @@ mod tests {
 
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../shared/data/text/tatoeba-cmn-en.tsv");
-        let data = match std::fs::read_to_string(&path) {
-            Ok(d) => d,
+        let (data, corpus) = match std::fs::read_to_string(&path) {
+            Ok(d) => (d, true),
             Err(_) => {
                 eprintln!(
                     "skipped: {} not found; using a built-in sample",
                     path.display()
                 );
-                "Hi.\t你好。\tx\nx\t研究生命起源。\tx\nx\t他说的确实在理。\tx\n".to_string()
+                (
+                    "Hi.\t你好。\tx\nx\t研究生命起源。\tx\nx\t他说的确实在理。\tx\n".to_string(),
+                    false,
+                )
             }
         };
         let lines: Vec<&str> = data
@@ -302,7 +305,8 @@ mod tests {
             .take(3000)
             .collect();
         let mut words = src.words_in(lines.iter().copied(), 800);
-        assert!(words.len() > 500, "{}", words.len());
+        // 3,000 real sentences hold far more than 500 distinct words; the sample only a few.
+        assert!(words.len() > if corpus { 500 } else { 5 }, "{}", words.len());
         for w in [
             "研究",
             "生命",
