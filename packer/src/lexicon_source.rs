@@ -306,7 +306,11 @@ mod tests {
             .collect();
         let mut words = src.words_in(lines.iter().copied(), 800);
         // 3,000 real sentences hold far more than 500 distinct words; the sample only a few.
-        assert!(words.len() > if corpus { 500 } else { 5 }, "{}", words.len());
+        assert!(
+            words.len() > if corpus { 500 } else { 5 },
+            "{}",
+            words.len()
+        );
         for w in [
             "研究",
             "生命",

@@ -55,18 +55,21 @@ fn planning_and_playing_messages_stays_within_the_heap_budget() {
     // bench runs the whole column), else a fixed mix that still exercises signs, spelling, digits and pauses.
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../shared/data/text/tatoeba-cmn-en.tsv");
-    let data = std::fs::read_to_string(&path).unwrap_or_else(|_| {
-        eprintln!(
-            "note: {} not found; using fixed messages instead of Tatoeba",
-            path.display()
-        );
-        "x\t你好，我明天去北京。\nx\t张先生的电话是13812345678吗？\nx\tHello world, 2026!\n"
-            .repeat(50)
-    });
+    let (data, corpus) = match std::fs::read_to_string(&path) {
+        Ok(d) => (d, true),
+        Err(_) => {
+            eprintln!(
+                "note: {} not found; using fixed messages instead of Tatoeba (the cache will not fill)",
+                path.display()
+            );
+            let fixed = "x\t你好，我明天去北京。\nx\t张先生的电话是13812345678吗？\nx\tHello world, 2026!\n";
+            (fixed.repeat(300), false)
+        }
+    };
     let lines: Vec<String> = data
         .lines()
         .filter_map(|l| l.split('\t').nth(1))
-        .step_by(7)
+        .step_by(if corpus { 7 } else { 1 })
         .map(str::to_owned)
         .collect();
     assert!(lines.len() >= 100);
@@ -92,10 +95,12 @@ fn planning_and_playing_messages_stays_within_the_heap_budget() {
         lines.len(),
         signrt::CORE_HEAP_BUDGET_BYTES
     );
-    assert!(
-        player.cached_bytes() > signrt::player::CLIP_CACHE_BYTES / 2,
-        "the cache filled up, so the budget was really exercised"
-    );
+    if corpus {
+        assert!(
+            player.cached_bytes() > signrt::player::CLIP_CACHE_BYTES / 2,
+            "the cache filled up, so the budget was really exercised"
+        );
+    }
     assert!(
         peak <= signrt::CORE_HEAP_BUDGET_BYTES,
         "peak heap {peak} bytes > budget {}",
