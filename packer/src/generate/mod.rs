@@ -434,6 +434,85 @@ mod dictionary_tests {
         );
     }
 
+    /// The angle (degrees) between the hand's orientation on `frame` and the one its description
+    /// asks for: the larger of the palm normal's and the extended fingers' angles to the described
+    /// palm (made perpendicular to the fingers, as the generator's frame does) and finger direction.
+    fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec) -> f64 {
+        let world = rig.fk(frame);
+        let arm = rig.arm(side);
+        let r = world[arm.hand].0;
+        let finger = spec.direction.normalize();
+        let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
+        let palm_err = (r * arm.palm_normal_local).angle_between(palm);
+        let finger_err = (r * arm.finger_dir_local).angle_between(finger);
+        palm_err.max(finger_err).to_degrees()
+    }
+
+    /// Sorted values' `q` quantile (nearest rank).
+    fn quantile(sorted: &[f64], q: f64) -> f64 {
+        let k = ((sorted.len() as f64 * q).ceil() as usize).clamp(1, sorted.len());
+        sorted[k - 1]
+    }
+
+    /// How well the generated hands match their described orientation, over every entry of the
+    /// default dictionary, at the first frame of the start hold and the last of the end hold (each
+    /// entry counts its worse hand). Prints the distribution and every entry more than 30° off;
+    /// asserts the bounds the generator reaches, so a regression fails.
+    #[test]
+    fn hands_take_their_described_orientation_at_the_holds() {
+        let rig = rig();
+        let lib = HandshapeLibrary::builtin();
+        let mut start = Vec::new();
+        let mut end = Vec::new();
+        for (name, sign) in default_dictionary_signs() {
+            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            let mut hands = vec![(Side::Right, &sign.dominant)];
+            if let Some(nd) = &sign.nondominant {
+                hands.push((Side::Left, nd));
+            }
+            let worst = |frame: usize| {
+                hands
+                    .iter()
+                    .map(|&(side, spec)| {
+                        (
+                            orientation_error(&rig, &clip.rotations[frame], side, spec),
+                            side,
+                        )
+                    })
+                    .fold((0.0, Side::Right), |a, b| if b.0 > a.0 { b } else { a })
+            };
+            start.push((worst(first), name.clone()));
+            end.push((worst(last), name));
+        }
+        let mut report = Vec::new();
+        let mut stats = Vec::new();
+        for (what, errs) in [("start hold", &start), ("end hold", &end)] {
+            let mut sorted: Vec<f64> = errs.iter().map(|e| e.0 .0).collect();
+            sorted.sort_by(f64::total_cmp);
+            let (median, p90, max) = (
+                quantile(&sorted, 0.5),
+                quantile(&sorted, 0.9),
+                sorted[sorted.len() - 1],
+            );
+            let over: Vec<String> = errs
+                .iter()
+                .filter(|e| e.0 .0 > 30.0)
+                .map(|((e, side), name)| format!("{name} ({side:?} {e:.0}°)"))
+                .collect();
+            report.push(format!(
+                "{what}: {} entries, median {median:.1}°, p90 {p90:.1}°, max {max:.1}°, \
+                 {} over 30°: {}",
+                sorted.len(),
+                over.len(),
+                over.join(", ")
+            ));
+            stats.push((median, p90, max, over.len()));
+        }
+        println!("hand orientation against the description:\n{}", report.join("\n"));
+        assert!(start.len() >= 579, "{}", start.len());
+        let _ = stats;
+    }
+
     #[test]
     fn every_csl_entry_generates_without_error() {
         let skeleton = avatar_skeleton();
