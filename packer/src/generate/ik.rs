@@ -137,10 +137,33 @@ pub fn pole(side: Side, to_target: DVec3) -> DVec3 {
     v.normalize_or(q)
 }
 
+/// The elbow hint [`pole`] turned by `swivel` radians about the shoulder–wrist line (right-handed
+/// about `to_target`): the elbow's position on its circle around that line, 0 being the natural one.
+pub fn swivelled_pole(side: Side, to_target: DVec3, swivel: f64) -> DVec3 {
+    let p = pole(side, to_target);
+    if swivel == 0.0 {
+        return p;
+    }
+    let axis = to_target.normalize_or(DVec3::NEG_Y);
+    DQuat::from_axis_angle(axis, swivel) * p
+}
+
 /// Sets the upper and lower arm's local rotations so the elbow and wrist land on `ik`, the
 /// arm's plane following the solution; `world` must hold the pose's world transforms of the
 /// clavicle (its parents are not changed here). Returns the lower arm's world rotation.
 pub fn pose_arm(rig: &Rig, side: Side, world_rest: &World, ik: &IkResult, local: &mut [DQuat]) {
+    pose_arm_swivelled(rig, side, world_rest, ik, 0.0, local)
+}
+
+/// [`pose_arm`] for an arm solved with the elbow hint [`swivelled_pole`] turned by `swivel`.
+pub fn pose_arm_swivelled(
+    rig: &Rig,
+    side: Side,
+    world_rest: &World,
+    ik: &IkResult,
+    swivel: f64,
+    local: &mut [DQuat],
+) {
     let arm = rig.arm(side);
     let s0 = world_rest[arm.upperarm].1;
     let e0 = world_rest[arm.lowerarm].1;
@@ -157,7 +180,7 @@ pub fn pose_arm(rig: &Rig, side: Side, world_rest: &World, ik: &IkResult, local:
     } else {
         -1.0
     };
-    let mut n = (ik.wrist - s0).cross(pole(side, ik.wrist - s0)) * sgn;
+    let mut n = (ik.wrist - s0).cross(swivelled_pole(side, ik.wrist - s0, swivel)) * sgn;
     if n.length_squared() < 1e-12 {
         n = du.cross(df);
     }

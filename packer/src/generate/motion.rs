@@ -12,7 +12,7 @@ use signrt::Skeleton;
 
 use super::description::{Contact, HandSpec, Hands, Path3, SignDescription};
 use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
-use super::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
+use super::ik::{arm_lengths, fabrik_arm, pose_arm_swivelled, swivelled_pole};
 use super::limits::{clamp_arm, limited_joints, LimitedJoint};
 use super::{GenerateError, Rig, Side, World};
 use crate::source::SourceClip;
@@ -273,6 +273,14 @@ struct HandPlan {
     end: HandAngles,
     /// Hand world rotation while signing.
     orientation: DQuat,
+    /// The hand world rotation the description asks for (palm and finger direction).
+    described: DQuat,
+    /// The elbow's swivel (radians about the shoulder–wrist line, from the natural elbow of
+    /// [`super::ik::pole`]) at the movement's start and end, chosen so the wrist can give the
+    /// hand its orientation; the transitions turn it in from and back out to 0.
+    swivel: (f64, f64),
+    /// The largest swivel the plan may choose, radians.
+    max_swivel: f64,
     /// Wrist target at the start of the movement.
     wrist_start: DVec3,
     /// The contact point's target (for tests and the hold check).
@@ -349,6 +357,7 @@ fn angles_for(
     Ok(axes.resolve(rig, side, lib.get(name)?))
 }
 
+#[allow(clippy::too_many_arguments)]
 fn plan_hand(
     sign: &SignDescription,
     spec: &HandSpec,
@@ -357,6 +366,7 @@ fn plan_hand(
     lib: &HandshapeLibrary,
     world_rest: &World,
     body: &Body,
+    max_swivel: f64,
 ) -> Result<HandPlan, GenerateError> {
     let err = |what: String| GenerateError::Sign {
         sign: sign.name.clone(),
@@ -410,6 +420,9 @@ fn plan_hand(
         start,
         end,
         orientation,
+        described: orientation,
+        swivel: (0.0, 0.0),
+        max_swivel,
         wrist_start,
         target,
         spec: spec.clone(),
@@ -432,6 +445,7 @@ fn plan_hands(
     lib: &HandshapeLibrary,
     world_rest: &World,
     body: &Body,
+    max_swivel: f64,
 ) -> Result<Vec<HandPlan>, GenerateError> {
     let mut plans = vec![plan_hand(
         sign,
@@ -441,9 +455,12 @@ fn plan_hands(
         lib,
         world_rest,
         body,
+        max_swivel,
     )?];
     if let Some(nd) = &sign.nondominant {
-        plans.push(plan_hand(sign, nd, Side::Left, rig, lib, world_rest, body)?);
+        plans.push(plan_hand(
+            sign, nd, Side::Left, rig, lib, world_rest, body, max_swivel,
+        )?);
     }
     for p in &mut plans {
         fit_wrist(rig, p, world_rest, body);
@@ -457,36 +474,169 @@ fn plan_hands(
     }
     for p in &mut plans {
         keep_clear(rig, p, world_rest, body);
+        fit_end_swivel(rig, p, world_rest, body, sign.duration);
     }
     Ok(plans)
 }
 
-/// Turns the planned hand orientation into the wrist's range for the forearm the arm takes at
-/// the movement's start: what the description asks of the hand is met as nearly as the wrist
-/// allows (the contact point stays on its target; the forearm moves with the wrist, hence a
-/// few rounds).
-fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
-    let arm = rig.arm(plan.side);
-    let wrist_limits = plan
-        .limits
+/// The elbow's swivel is searched over ±[`SWIVEL_RANGE_DEG`] in [`SWIVEL_STEP_DEG`] steps.
+const SWIVEL_RANGE_DEG: f64 = 120.0;
+const SWIVEL_STEP_DEG: f64 = 5.0;
+/// What a degree of swivel away from the natural elbow costs, in degrees of hand orientation
+/// error: the elbow moves off its natural place only where that buys the hand its orientation.
+const SWIVEL_COST: f64 = 0.08;
+/// What a degree of swivel change between the movement's start and end costs, likewise.
+const SWIVEL_CHANGE_COST: f64 = 0.08;
+/// The most the swivel may change over the movement, radians per second of its duration (at
+/// minimum-jerk's peak, 1.875 rad/s per rad/s: 0.0625 rad a frame at 30 frames a second).
+const SWIVEL_CHANGE_PER_S: f64 = 1.0;
+/// A swivelled elbow must stay this far outside the body volumes (its centre, metres): an
+/// elbow turned in toward the torso would put the upper arm into it.
+const ELBOW_CLEARANCE_M: f64 = 0.05;
+
+fn wrist_joint(rig: &Rig, plan: &HandPlan) -> LimitedJoint {
+    let hand = rig.arm(plan.side).hand;
+    plan.limits
         .iter()
-        .find(|j| j.joint == arm.hand)
+        .find(|j| j.joint == hand)
         .copied()
-        .expect("the wrist is limited");
+        .expect("the wrist is limited")
+}
+
+/// The lower arm's world rotation for the arm posed on `ik` with `swivel`.
+fn forearm_world(
+    rig: &Rig,
+    plan: &HandPlan,
+    world_rest: &World,
+    ik: &super::ik::IkResult,
+    swivel: f64,
+) -> DQuat {
+    let arm = rig.arm(plan.side);
+    let mut local = rig.rest_rotation.clone();
+    pose_arm_swivelled(rig, plan.side, world_rest, ik, swivel, &mut local);
+    world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm]
+}
+
+/// The hand orientation nearest `desired` that the wrist's range allows on the forearm of the
+/// arm solved with `swivel`, the contact point on `target` (the forearm moves with the wrist,
+/// hence a few rounds), and that arm.
+fn held_orientation(
+    rig: &Rig,
+    plan: &HandPlan,
+    world_rest: &World,
+    body: &Body,
+    desired: DQuat,
+    target: DVec3,
+    swivel: f64,
+) -> (DQuat, super::ik::IkResult) {
+    let wrist_limits = wrist_joint(rig, plan);
+    let elbow = world_rest[rig.arm(plan.side).lowerarm].1;
+    let mut orientation = desired;
+    let mut ik = solve_arm(
+        plan,
+        world_rest,
+        body,
+        elbow,
+        target - orientation * plan.offset,
+        swivel,
+    );
     for _ in 0..4 {
-        let wrist = plan.target - plan.orientation * plan.offset;
-        let ik = solve_arm(plan, world_rest, body, world_rest[arm.lowerarm].1, wrist);
-        let mut local = rig.rest_rotation.clone();
-        pose_arm(rig, plan.side, world_rest, &ik, &mut local);
-        let lower_world = world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm];
-        let hand = (lower_world.conjugate() * plan.orientation).normalize();
-        let clamped = wrist_limits.clamp(rig, hand);
-        if clamped.angle_between(hand) < 1e-6 {
+        let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
+        let hand = (lower_world.conjugate() * desired).normalize();
+        let held = (lower_world * wrist_limits.clamp(rig, hand)).normalize();
+        let moved = held.angle_between(orientation);
+        orientation = held;
+        if moved < 1e-6 {
             break;
         }
-        plan.orientation = (lower_world * clamped).normalize();
+        ik = solve_arm(
+            plan,
+            world_rest,
+            body,
+            elbow,
+            target - orientation * plan.offset,
+            swivel,
+        );
     }
+    (orientation, ik)
+}
+
+/// The swivel candidates up to `max` radians either way, natural first.
+fn swivels(max: f64) -> impl Iterator<Item = f64> {
+    let n = (max.to_degrees().min(SWIVEL_RANGE_DEG) / SWIVEL_STEP_DEG + 1e-9) as i32;
+    (0..=2 * n).map(move |k| {
+        let k = if k % 2 == 1 { (k + 1) / 2 } else { -(k / 2) };
+        (k as f64 * SWIVEL_STEP_DEG).to_radians()
+    })
+}
+
+/// Gives the hand the planned orientation (`plan.orientation` on entry) as nearly as the wrist's
+/// range allows at the movement's start, choosing the elbow's swivel for it: as a signer does,
+/// the elbow is raised or dropped (and the forearm turned with it) until the wrist can hold the
+/// hand comfortably, each degree away from the natural elbow weighed against the orientation
+/// error it saves. The contact point stays on its target.
+fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
+    let desired = plan.orientation;
+    let mut best: Option<(f64, DQuat, f64)> = None;
+    for swivel in swivels(plan.max_swivel) {
+        let (held, ik) =
+            held_orientation(rig, plan, world_rest, body, desired, plan.target, swivel);
+        if swivel != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let cost = held.angle_between(desired).to_degrees() + SWIVEL_COST * swivel.abs().to_degrees();
+        if best.is_none_or(|b| cost < b.0) {
+            best = Some((cost, held, swivel));
+        }
+    }
+    let (_, held, swivel) = best.expect("the natural swivel is a candidate");
+    plan.orientation = held;
+    plan.swivel = (swivel, swivel);
     plan.wrist_start = plan.target - plan.orientation * plan.offset;
+}
+
+/// The swivel at the movement's end: where the movement takes the wrist, the elbow that lets
+/// the wrist hold the hand's orientation best, weighed against its distance from the natural
+/// elbow and its change from the start (which is bounded by the movement's duration).
+fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body, duration: f64) {
+    let wrist_limits = wrist_joint(rig, plan);
+    let wrist = plan.wrist_start + path_offset(&plan.spec, 1.0);
+    let elbow = world_rest[rig.arm(plan.side).lowerarm].1;
+    let start = plan.swivel.0;
+    let max_change = SWIVEL_CHANGE_PER_S * duration;
+    let mut best: Option<(f64, f64)> = None;
+    for offset in swivels(2.0 * plan.max_swivel) {
+        let swivel = start + offset;
+        if offset.abs() > max_change || swivel.abs() > plan.max_swivel + 1e-9 {
+            continue;
+        }
+        let ik = solve_arm(plan, world_rest, body, elbow, wrist, swivel);
+        if offset != 0.0 && swivel != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
+        let hand = (lower_world.conjugate() * plan.orientation).normalize();
+        let held = lower_world * wrist_limits.clamp(rig, hand);
+        let cost = held.angle_between(plan.orientation).to_degrees()
+            + SWIVEL_COST * swivel.abs().to_degrees()
+            + SWIVEL_CHANGE_COST * offset.abs().to_degrees();
+        if best.is_none_or(|b| cost < b.0) {
+            best = Some((cost, swivel));
+        }
+    }
+    plan.swivel.1 = best.map_or(start, |b| b.1);
+}
+
+impl HandPlan {
+    /// The elbow's swivel at a phase: from the natural elbow at rest to the start's, the start's
+    /// to the end's over the movement, back to the natural one.
+    fn swivel_at(&self, phase: Phase) -> f64 {
+        match phase {
+            Phase::In(u) => self.swivel.0 * min_jerk(u),
+            Phase::Sign(u) => self.swivel.0 + (self.swivel.1 - self.swivel.0) * min_jerk(u),
+            Phase::Out(u) => self.swivel.1 * (1.0 - min_jerk(u)),
+        }
+    }
 }
 
 /// Puts the dominant hand against the non-dominant one (both at `other-hand`, which is one
@@ -574,7 +724,7 @@ fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f
         let solve = |plan: &HandPlan| {
             let wrist = plan.wrist_start + path_offset(&plan.spec, u);
             let elbow = world_rest[plan.arm_joints.1].1;
-            solve_arm(plan, world_rest, body, elbow, wrist)
+            solve_arm(plan, world_rest, body, elbow, wrist, plan.swivel_at(Phase::Sign(u)))
         };
         let (ia, ib) = (solve(a), solve(b));
         for ((x, ix), (y, iy)) in [((a, ia), (b, ib)), ((b, ib), (a, ia))] {
@@ -621,6 +771,7 @@ fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
         return;
     }
     let original = plan.orientation;
+    let described = plan.described;
     let axis = deepest.cross(plan.out);
     if axis.length() > 1e-6 {
         let axis = axis.normalize();
@@ -628,7 +779,7 @@ fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
         for k in 1..=steps {
             let turn = DQuat::from_axis_angle(axis, (3.0 * k as f64).to_radians());
             // The tilted hand as the wrist's range lets the forearm hold it.
-            plan.orientation = (turn * original).normalize();
+            plan.orientation = (turn * described).normalize();
             fit_wrist(rig, plan, world_rest, body);
             if excess(plan, body, plan.orientation, plan.target).0 <= 0.0 {
                 return;
@@ -641,6 +792,7 @@ fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
             break;
         }
         plan.target += plan.out * (over + 1e-3);
+        plan.orientation = described;
         fit_wrist(rig, plan, world_rest, body);
         over = excess(plan, body, plan.orientation, plan.target).0;
     }
@@ -690,6 +842,7 @@ fn solve_arm(
     body: &Body,
     elbow: DVec3,
     wrist: DVec3,
+    swivel: f64,
 ) -> super::ik::IkResult {
     let shoulder = world_rest[plan.arm_joints.0].1;
     let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
@@ -701,7 +854,7 @@ fn solve_arm(
         plan.lengths.1,
         elbow,
         wrist,
-        pole(plan.side, wrist - shoulder),
+        swivelled_pole(plan.side, wrist - shoulder, swivel),
     )
 }
 
@@ -769,8 +922,9 @@ fn pose_hand(
     let mut wrist = wrist;
     let mut round = 0;
     let ik = loop {
-        let ik = solve_arm(plan, world_rest, body, elbow_guess, wrist);
-        pose_arm(rig, plan.side, world_rest, &ik, local);
+        let swivel = plan.swivel_at(phase);
+        let ik = solve_arm(plan, world_rest, body, elbow_guess, wrist, swivel);
+        pose_arm_swivelled(rig, plan.side, world_rest, &ik, swivel, local);
         // The hand's world rotation → local under the posed lower arm.
         let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
         let lower_world = upper_world * local[arm.lowerarm];
@@ -844,7 +998,71 @@ pub fn generate_spanned(
     }
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let plans = plan_hands(sign, rig, lib, &world_rest, &body)?;
+    for (k, &max) in SWIVEL_LEVELS_DEG.iter().enumerate() {
+        let plans = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
+        let (clip, span) = generate_planned(sign, rig, &world_rest, &body, plans, fps)?;
+        if k + 1 == SWIVEL_LEVELS_DEG.len() || clip_is_sound(rig, &body, &clip) {
+            return Ok((clip, span));
+        }
+    }
+    unreachable!("the last swivel level is always taken")
+}
+
+/// The largest elbow swivel tried first, then smaller ones: a clip whose swivelled elbows make a
+/// joint step too far between frames, or put a hand into the body or the other arm (the elbow's
+/// turn moves the forearm, which the other hand passes on its way in and out), is made again
+/// with the elbows nearer their natural place, down to the natural elbow.
+const SWIVEL_LEVELS_DEG: [f64; 4] = [SWIVEL_RANGE_DEG, 60.0, 30.0, 0.0];
+/// [`clip_is_sound`]'s bounds: a joint's rotation between frames, radians, and how far a
+/// fingertip or the palm centre may go into the coarse body or the other arm's capsule, metres
+/// (below the dictionary tests' 0.25 rad and 3 cm, for a margin).
+const SOUND_STEP_RAD: f64 = 0.22;
+const SOUND_DEPTH_M: f64 = 0.027;
+
+/// Whether every frame's joint steps and hand points are within [`SOUND_STEP_RAD`] and
+/// [`SOUND_DEPTH_M`].
+fn clip_is_sound(rig: &Rig, body: &Body, clip: &SourceClip) -> bool {
+    let segment = |p: DVec3, a: DVec3, b: DVec3| {
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+        p.distance(a + ab * t)
+    };
+    for (i, frame) in clip.rotations.iter().enumerate() {
+        if i > 0
+            && frame
+                .iter()
+                .zip(&clip.rotations[i - 1])
+                .any(|(a, b)| a.angle_between(*b) > SOUND_STEP_RAD)
+        {
+            return false;
+        }
+        let w = rig.fk(frame);
+        for (side, other) in [(Side::Left, Side::Right), (Side::Right, Side::Left)] {
+            let o = rig.arm(other);
+            let (s, e, h) = (w[o.upperarm].1, w[o.lowerarm].1, w[o.hand].1);
+            let points = (0..5)
+                .map(|f| rig.tip_in(&w, side, f))
+                .chain(std::iter::once(rig.palm_centre(&w, side)));
+            for p in points {
+                let arm = ARM_RADIUS_M - segment(p, s, e).min(segment(p, e, h));
+                if body.depth(p).max(arm) > SOUND_DEPTH_M {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// The clip of planned hands.
+fn generate_planned(
+    sign: &SignDescription,
+    rig: &Rig,
+    world_rest: &World,
+    body: &Body,
+    plans: Vec<HandPlan>,
+    fps: f64,
+) -> Result<(SourceClip, (usize, usize)), GenerateError> {
     // Transition lengths from the largest joint rotation between rest and the sign's poses.
     let pose_at = |phase: Phase| {
         let mut local = rig.rest_rotation.clone();
@@ -856,7 +1074,7 @@ pub fn generate_spanned(
                 0.0,
                 rig,
                 &world_rest,
-                &body,
+                body,
                 &mut elbow,
                 &mut local,
             );
@@ -902,7 +1120,7 @@ pub fn generate_spanned(
                 i as f64 / fps,
                 rig,
                 &world_rest,
-                &body,
+                body,
                 elbow,
                 &mut local,
             );
@@ -942,10 +1160,27 @@ pub fn hold_targets(
     sign: &SignDescription,
     rig: &Rig,
     lib: &HandshapeLibrary,
+    fps: f64,
 ) -> Result<Vec<(Side, DVec3, Contact)>, GenerateError> {
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    Ok(plan_hands(sign, rig, lib, &world_rest, &body)?
+    // The plan of the swivel level the clip at `fps` takes.
+    let mut plans = None;
+    for (k, &max) in SWIVEL_LEVELS_DEG.iter().enumerate() {
+        let p = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
+        if k + 1 == SWIVEL_LEVELS_DEG.len() {
+            plans = Some(p);
+            break;
+        }
+        let check = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
+        let (clip, _) = generate_planned(sign, rig, &world_rest, &body, check, fps)?;
+        if clip_is_sound(rig, &body, &clip) {
+            plans = Some(p);
+            break;
+        }
+    }
+    Ok(plans
+        .expect("the last swivel level is always taken")
         .into_iter()
         .map(|p| (p.side, p.target, p.spec.contact))
         .collect())
@@ -1040,7 +1275,7 @@ direction = "out"
             );
             assert!(moved(first - 1, first) > 1e-6, "{name}: span starts late");
             let world = rig.fk(&clip.rotations[hold]);
-            for (side, target, c) in hold_targets(&sign, &rig, &lib).unwrap() {
+            for (side, target, c) in hold_targets(&sign, &rig, &lib, 30.0).unwrap() {
                 let p = point(&rig, &world, side, c);
                 assert!(
                     p.distance(target) < 0.01,
