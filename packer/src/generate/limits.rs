@@ -189,6 +189,69 @@ impl LimitedJoint {
     }
 }
 
+impl LimitedJoint {
+    /// The local rotation with the given angles (the inverse of [`LimitedJoint::measure`]).
+    pub fn compose(&self, rig: &Rig, k: JointAngles) -> DQuat {
+        let (b, a) = (self.bone, self.axis);
+        let c = a.cross(b);
+        let (f, d) = (
+            (k.flexion - self.rest_flexion).to_radians(),
+            k.deviation.to_radians(),
+        );
+        let bent = (b * f.cos() + c * f.sin()) * d.cos() + a * d.sin();
+        let swing = DQuat::from_rotation_arc(b, bent.normalize());
+        let twist = DQuat::from_axis_angle(b, k.twist.to_radians());
+        (rig.rest_rotation[self.joint] * swing * twist).normalize()
+    }
+
+    /// The local rotation within the limits that turns the child nearest to `local` (the least
+    /// rotation angle between them, as `parent · result` against `parent · local` in the world):
+    /// [`LimitedJoint::clamp`] clamps each angle on its own, which for a rotation far past two
+    /// limits is not the nearest one; this refines the clamp by a pattern search over the three
+    /// angles within their ranges (to a quarter degree).
+    pub fn nearest(&self, rig: &Rig, local: DQuat) -> DQuat {
+        let clamped = self.clamp(rig, local);
+        if clamped.angle_between(local) < 1e-9 {
+            return local;
+        }
+        let l = &self.limits;
+        let m = self.measure(rig, clamped);
+        let mut k = [m.flexion, m.deviation, m.twist];
+        let ranges = [l.flexion, l.deviation, l.twist];
+        let eval = |k: &[f64; 3]| {
+            let q = self.compose(
+                rig,
+                JointAngles {
+                    flexion: k[0],
+                    deviation: k[1],
+                    twist: k[2],
+                },
+            );
+            (q.angle_between(local), q)
+        };
+        let (mut best, mut q) = (clamped.angle_between(local), clamped);
+        let mut step = 8.0;
+        while step >= 0.25 {
+            let mut improved = false;
+            for i in 0..3 {
+                for sgn in [-1.0, 1.0] {
+                    let mut t = k;
+                    t[i] = (t[i] + sgn * step).clamp(ranges[i].lo, ranges[i].hi);
+                    let (e, tq) = eval(&t);
+                    if e < best - 1e-12 {
+                        (best, q, k) = (e, tq, t);
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        q
+    }
+}
+
 /// The limited joints of one arm: elbow, wrist, then each finger's three joints, thumb first.
 pub fn limited_joints(rig: &Rig, side: Side) -> Vec<LimitedJoint> {
     let world = rig.fk(&rig.rest_rotation);

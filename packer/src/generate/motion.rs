@@ -484,9 +484,9 @@ const SWIVEL_RANGE_DEG: f64 = 120.0;
 const SWIVEL_STEP_DEG: f64 = 5.0;
 /// What a degree of swivel away from the natural elbow costs, in degrees of hand orientation
 /// error: the elbow moves off its natural place only where that buys the hand its orientation.
-const SWIVEL_COST: f64 = 0.08;
+const SWIVEL_COST: f64 = 0.03;
 /// What a degree of swivel change between the movement's start and end costs, likewise.
-const SWIVEL_CHANGE_COST: f64 = 0.08;
+const SWIVEL_CHANGE_COST: f64 = 0.03;
 /// The most the swivel may change over the movement, radians per second of its duration (at
 /// minimum-jerk's peak, 1.875 rad/s per rad/s: 0.0625 rad a frame at 30 frames a second).
 const SWIVEL_CHANGE_PER_S: f64 = 1.0;
@@ -543,7 +543,7 @@ fn held_orientation(
     for _ in 0..4 {
         let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
         let hand = (lower_world.conjugate() * desired).normalize();
-        let held = (lower_world * wrist_limits.clamp(rig, hand)).normalize();
+        let held = (lower_world * wrist_limits.nearest(rig, hand)).normalize();
         let moved = held.angle_between(orientation);
         orientation = held;
         if moved < 1e-6 {
@@ -616,7 +616,7 @@ fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Bod
         }
         let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
         let hand = (lower_world.conjugate() * plan.orientation).normalize();
-        let held = lower_world * wrist_limits.clamp(rig, hand);
+        let held = lower_world * wrist_limits.nearest(rig, hand);
         let cost = held.angle_between(plan.orientation).to_degrees()
             + SWIVEL_COST * swivel.abs().to_degrees()
             + SWIVEL_CHANGE_COST * offset.abs().to_degrees();
@@ -936,7 +936,13 @@ fn pose_hand(
                 .hand_local
                 .1
                 .slerp(rig.rest_rotation[arm.hand], min_jerk(u)),
-            Phase::Sign(_) => (lower_world.conjugate() * orient).normalize(),
+            // The nearest the wrist's range allows, which the clamp below leaves as it is.
+            Phase::Sign(_) => plan
+                .limits
+                .iter()
+                .find(|j| j.joint == arm.hand)
+                .expect("the wrist is limited")
+                .nearest(rig, (lower_world.conjugate() * orient).normalize()),
         };
         plan.axes.apply(rig, plan.side, &angles, local);
         // Every joint within its anatomical range: an orientation the forearm cannot give the
