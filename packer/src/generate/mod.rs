@@ -508,7 +508,10 @@ mod dictionary_tests {
             ));
             stats.push((median, p90, max, over.len()));
         }
-        println!("hand orientation against the description:\n{}", report.join("\n"));
+        println!(
+            "hand orientation against the description:\n{}",
+            report.join("\n")
+        );
         assert!(start.len() >= 579, "{}", start.len());
         // What the swivelled elbow and the wrist's nearest in-range orientation reach (before
         // them: start median 15.7°, p90 60.4°, max 100.6°, 203 entries over 30°). Most of what

@@ -459,7 +459,14 @@ fn plan_hands(
     )?];
     if let Some(nd) = &sign.nondominant {
         plans.push(plan_hand(
-            sign, nd, Side::Left, rig, lib, world_rest, body, max_swivel,
+            sign,
+            nd,
+            Side::Left,
+            rig,
+            lib,
+            world_rest,
+            body,
+            max_swivel,
         )?);
     }
     for p in &mut plans {
@@ -584,7 +591,8 @@ fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
         if swivel != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
             continue;
         }
-        let cost = held.angle_between(desired).to_degrees() + SWIVEL_COST * swivel.abs().to_degrees();
+        let cost =
+            held.angle_between(desired).to_degrees() + SWIVEL_COST * swivel.abs().to_degrees();
         if best.is_none_or(|b| cost < b.0) {
             best = Some((cost, held, swivel));
         }
@@ -724,7 +732,14 @@ fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f
         let solve = |plan: &HandPlan| {
             let wrist = plan.wrist_start + path_offset(&plan.spec, u);
             let elbow = world_rest[plan.arm_joints.1].1;
-            solve_arm(plan, world_rest, body, elbow, wrist, plan.swivel_at(Phase::Sign(u)))
+            solve_arm(
+                plan,
+                world_rest,
+                body,
+                elbow,
+                wrist,
+                plan.swivel_at(Phase::Sign(u)),
+            )
         };
         let (ia, ib) = (solve(a), solve(b));
         for ((x, ix), (y, iy)) in [((a, ia), (b, ib)), ((b, ib), (a, ia))] {
@@ -1074,16 +1089,7 @@ fn generate_planned(
         let mut local = rig.rest_rotation.clone();
         for p in &plans {
             let mut elbow = world_rest[rig.arm(p.side).lowerarm].1;
-            pose_hand(
-                p,
-                phase,
-                0.0,
-                rig,
-                &world_rest,
-                body,
-                &mut elbow,
-                &mut local,
-            );
+            pose_hand(p, phase, 0.0, rig, world_rest, body, &mut elbow, &mut local);
         }
         local
     };
@@ -1125,7 +1131,7 @@ fn generate_planned(
                 phase,
                 i as f64 / fps,
                 rig,
-                &world_rest,
+                world_rest,
                 body,
                 elbow,
                 &mut local,
