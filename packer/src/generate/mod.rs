@@ -576,18 +576,18 @@ mod dictionary_tests {
         );
         assert!(start.len() >= 579, "{}", start.len());
         // What the swivelled elbow and the wrist's nearest in-range orientation reach (before
-        // them: start median 15.7°, p90 60.4°, max 100.6°, 203 entries over 30°). Most of what
-        // stays over 30° is "neutral" with the palm out and the fingers up (49 entries): the
-        // place is far enough from the shoulder that the arm is nearly straight and the forearm
-        // points forward and down, so fingers up would need about 100° of wrist extension (70°).
-        for ((what, (median, p90, max, over)), (max_bound, over_bound)) in
+        // them: start median 15.7°, p90 60.4°, max 100.6°, 203 entries over 30°). With neutral
+        // space 34 cm in front of the chest the arm was nearly straight and "palm out, fingers
+        // up" (most letters and digits, 49 entries) stayed 40° off; neutral space now sits closer
+        // and higher, where fingerspelling happens (start p90 39.9° -> 26.1°, 89 -> 40 over 30°).
+        for ((what, (median, p90, max, over)), (p90_bound, max_bound, over_bound)) in
             ["start hold", "end hold"]
                 .iter()
                 .zip(&stats)
-                .zip([(70.0, 89), (72.0, 94)])
+                .zip([(27.0, 70.0, 40), (30.0, 72.0, 53)])
         {
             assert!(*median <= 5.0, "{what}: median {median:.1}°");
-            assert!(*p90 <= 40.0, "{what}: p90 {p90:.1}°");
+            assert!(*p90 <= p90_bound, "{what}: p90 {p90:.1}°");
             assert!(*max <= max_bound, "{what}: max {max:.1}°");
             assert!(*over <= over_bound, "{what}: {over} entries over 30°");
         }

@@ -91,7 +91,7 @@ impl Body {
             "shoulder" => (self.shoulders[side as usize] + v(0.0, 0.03, 0.09), DVec3::Z),
             "chest" => (self.chest + v(0.0, 0.15, 0.16), DVec3::Z),
             "belly" => (self.belly + v(0.0, 0.07, 0.17), DVec3::Z),
-            "neutral" => (self.chest + v(0.10 * sx, 0.08, 0.34), DVec3::Z),
+            "neutral" => (self.chest + v(0.10 * sx, 0.14, 0.25), DVec3::Z),
             "neutral-high" => (self.chest + v(0.10 * sx, 0.28, 0.32), DVec3::Z),
             "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.32), DVec3::Z),
             "side" => (

@@ -616,19 +616,36 @@ impl Subtitle {
 
     fn layout(&mut self, text: &str, vp: Viewport, style: &SubtitleStyle) {
         let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
+        // CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height,
+        // against 35 px ASCII capitals): Han characters need the extra detail.
+        let cjk_scale = |s: u32| s.div_ceil(2).max(1) as f32;
+        let advance_at = |g: Option<font::Glyph>, s: u32| match g {
+            Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cjk_scale(s),
+            _ => (font::CELL_W as u32 * s) as f32,
+        };
         let s = if style.scale > 0 {
             style.scale
         } else {
-            (vp.height.max(1) as u32 / 160).max(1)
-        } as f32;
-        let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
-        // CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height,
-        // against 35 px ASCII capitals): Han characters need the extra detail.
-        let cs = ((s as u32).div_ceil(2)).max(1) as f32;
-        let advance = |g: Option<font::Glyph>| match g {
-            Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cs,
-            _ => font::CELL_W as f32 * s,
+            // The largest scale up to the height's that fits the whole line (a long spelled
+            // word and its tag shrink rather than lose their end).
+            let mut s = (vp.height.max(1) as u32 / 160).max(1);
+            while s > 1 {
+                let need: f32 = text
+                    .chars()
+                    .take(MAX_SUBTITLE_CHARS)
+                    .map(|c| advance_at(font::glyph(c), s))
+                    .sum();
+                if need <= w - 4.0 * s as f32 {
+                    break;
+                }
+                s -= 1;
+            }
+            s
         };
+        let cs = cjk_scale(s);
+        let s = s as f32;
+        let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
+        let advance = |g: Option<font::Glyph>| advance_at(g, s as u32);
         // Characters that fit (the strip keeps 2 px-scale margins), and their width.
         let (mut count, mut width, mut cjk) = (0usize, 0.0f32, false);
         for c in text.chars().take(MAX_SUBTITLE_CHARS) {
