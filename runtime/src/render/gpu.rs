@@ -115,6 +115,42 @@ struct SubVertex {
     color: [u8; 4],
 }
 
+/// CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height, against
+/// 35 px ASCII capitals): Han characters need the extra detail.
+fn cjk_scale(s: u32) -> f32 {
+    s.div_ceil(2).max(1) as f32
+}
+
+/// Horizontal advance of a glyph at pixel scale `s`.
+fn glyph_advance(g: Option<font::Glyph>, s: u32) -> f32 {
+    match g {
+        Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cjk_scale(s),
+        _ => (font::CELL_W as u32 * s) as f32,
+    }
+}
+
+/// The subtitle's pixel scale: the style's, or else the largest up to the viewport height's
+/// that fits the whole line (a long spelled word and its tag shrink rather than lose their end).
+pub(crate) fn subtitle_scale(text: &str, vp: Viewport, style: &SubtitleStyle) -> u32 {
+    if style.scale > 0 {
+        return style.scale;
+    }
+    let w = vp.width.max(1) as f32;
+    let mut s = (vp.height.max(1) as u32 / 160).max(1);
+    while s > 1 {
+        let need: f32 = text
+            .chars()
+            .take(MAX_SUBTITLE_CHARS)
+            .map(|c| glyph_advance(font::glyph(c), s))
+            .sum();
+        if need <= w - 4.0 * s as f32 {
+            break;
+        }
+        s -= 1;
+    }
+    s
+}
+
 struct Subtitle {
     pipeline: Pipeline,
     font: TextureId,
@@ -616,36 +652,11 @@ impl Subtitle {
 
     fn layout(&mut self, text: &str, vp: Viewport, style: &SubtitleStyle) {
         let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
-        // CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height,
-        // against 35 px ASCII capitals): Han characters need the extra detail.
-        let cjk_scale = |s: u32| s.div_ceil(2).max(1) as f32;
-        let advance_at = |g: Option<font::Glyph>, s: u32| match g {
-            Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cjk_scale(s),
-            _ => (font::CELL_W as u32 * s) as f32,
-        };
-        let s = if style.scale > 0 {
-            style.scale
-        } else {
-            // The largest scale up to the height's that fits the whole line (a long spelled
-            // word and its tag shrink rather than lose their end).
-            let mut s = (vp.height.max(1) as u32 / 160).max(1);
-            while s > 1 {
-                let need: f32 = text
-                    .chars()
-                    .take(MAX_SUBTITLE_CHARS)
-                    .map(|c| advance_at(font::glyph(c), s))
-                    .sum();
-                if need <= w - 4.0 * s as f32 {
-                    break;
-                }
-                s -= 1;
-            }
-            s
-        };
+        let s = subtitle_scale(text, vp, style);
         let cs = cjk_scale(s);
-        let s = s as f32;
         let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
-        let advance = |g: Option<font::Glyph>| advance_at(g, s as u32);
+        let advance = |g: Option<font::Glyph>| glyph_advance(g, s);
+        let s = s as f32;
         // Characters that fit (the strip keeps 2 px-scale margins), and their width.
         let (mut count, mut width, mut cjk) = (0usize, 0.0f32, false);
         for c in text.chars().take(MAX_SUBTITLE_CHARS) {
@@ -850,4 +861,33 @@ pub fn render_offscreen(
         .to_vec();
     target.delete(ctx);
     out
+}
+
+#[cfg(test)]
+mod subtitle_tests {
+    use super::*;
+
+    fn fits(text: &str, width: i32, height: i32) -> (u32, bool) {
+        let vp = Viewport {
+            x: 0,
+            y: 0,
+            width,
+            height,
+        };
+        let s = subtitle_scale(text, vp, &SubtitleStyle::default());
+        let need: f32 = text.chars().map(|c| glyph_advance(font::glyph(c), s)).sum();
+        (s, need <= width as f32 - 4.0 * s as f32)
+    }
+
+    #[test]
+    fn long_lines_shrink_to_fit_and_short_ones_keep_the_height_scale() {
+        let (s_short, ok) = fits("你好  (SIGNED)", 480, 800);
+        assert!(ok);
+        assert_eq!(s_short, 5, "800 px height picks scale 5");
+        let (s_long, ok) = fits("ZH-A-NG  (SPELLED)", 480, 800);
+        assert!(ok, "the whole spelled line fits 480 px");
+        assert!(s_long < s_short);
+        // Nothing fits a 10 px strip: the floor is scale 1, never 0.
+        assert_eq!(fits("ZH-A-NG  (SPELLED)", 10, 800).0, 1);
+    }
 }
