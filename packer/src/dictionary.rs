@@ -501,11 +501,18 @@ mod tests {
         let dict = default_dictionary();
         let numeral = |g: &str| "一二三四五六七八九十".chars().any(|c| c.to_string() == g);
         let spelled = |g: &str| crate::lexicon_build::letter_of(g).is_some() || numeral(g);
+        // An edited word (`base = ...`) carries its base's description and its edits.
         let signs: Vec<(&str, &crate::generate::SignDescription)> = dict
             .entries
             .iter()
             .map(|e| (e.gloss.as_str(), e.generated.as_ref().unwrap()))
             .collect();
+        let edits = |g: &str| {
+            dict.entries
+                .iter()
+                .find(|e| e.gloss == g)
+                .map(|e| e.edits.as_slice())
+        };
         for (i, (a, sa)) in signs.iter().enumerate() {
             for (b, sb) in &signs[i + 1..] {
                 if spelled(a) && spelled(b) && !(numeral(a) && numeral(b)) {
@@ -513,7 +520,8 @@ mod tests {
                 }
                 let same = sa.hands == sb.hands
                     && sa.dominant == sb.dominant
-                    && sa.nondominant == sb.nondominant;
+                    && sa.nondominant == sb.nondominant
+                    && edits(a) == edits(b);
                 assert!(!same, "{a} and {b} have the same description");
             }
         }

@@ -234,8 +234,14 @@ pub fn apply_edit(
         let lib = HandshapeLibrary::builtin();
         let axes = HandAxes::new(&rig, side);
         let angles = axes.resolve(&rig, side, lib.get(name)?);
+        // Within the finger joints' limits, as the generator keeps its own handshapes.
+        let fingers: Vec<_> = crate::generate::limits::limited_joints(&rig, side)
+            .into_iter()
+            .filter(|j| arm.fingers.iter().flatten().any(|&f| f == j.joint))
+            .collect();
         for frame in &mut out.rotations {
             axes.apply(&rig, side, &angles, frame);
+            crate::generate::limits::clamp_arm(&rig, &fingers, frame);
         }
     }
 

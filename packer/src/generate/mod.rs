@@ -460,10 +460,9 @@ mod dictionary_tests {
             limits::limited_joints(&rig, Side::Right),
         ];
         let mut failures = Vec::new();
-        for (name, sign) in default_dictionary_signs() {
-            let (clip, _) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+        let mut check = |name: &str, rotations: &[Vec<DQuat>]| {
             let mut worst = (1e-6, String::new());
-            for (i, frame) in clip.rotations.iter().enumerate() {
+            for (i, frame) in rotations.iter().enumerate() {
                 for (side, js) in [Side::Left, Side::Right].iter().zip(&joints) {
                     for j in js {
                         let m = j.measure(&rig, frame[j.joint]);
@@ -487,7 +486,25 @@ mod dictionary_tests {
             if !worst.1.is_empty() {
                 failures.push(format!("{name}: {:.1}° past, {}", worst.0, worst.1));
             }
+        };
+        for (name, sign) in default_dictionary_signs() {
+            let (clip, _) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            check(&name, &clip.rotations);
         }
+        // Words made by editing another (`base = ...`): the edited motion as the packer builds it.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
+        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
+        let skeleton = avatar_skeleton();
+        let mut edited = 0;
+        for e in dict.entries.iter().filter(|e| !e.edits.is_empty()) {
+            let (_, clip) = crate::build::load_source(e, Some(&skeleton)).unwrap();
+            check(&e.gloss, &clip.rotations);
+            edited += 1;
+        }
+        assert!(
+            edited >= 2,
+            "the default dictionary's edited words were checked"
+        );
         assert!(
             failures.is_empty(),
             "{} entries go past a joint limit:\n{}",
