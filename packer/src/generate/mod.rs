@@ -391,10 +391,9 @@ mod dictionary_tests {
         let rig = rig();
         let lib = HandshapeLibrary::builtin();
         let mut failures = Vec::new();
-        for (name, sign) in default_dictionary_signs() {
-            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+        let mut check = |name: &str, rotations: &[Vec<DQuat>], first: usize, last: usize| {
             let mut worst = (0.0f64, String::new());
-            for (i, frame) in clip.rotations.iter().enumerate() {
+            for (i, frame) in rotations.iter().enumerate() {
                 let w = rig.fk(frame);
                 let head = w[rig.head].1 + DVec3::new(0.0, 0.07, 0.0);
                 for side in [Side::Left, Side::Right] {
@@ -428,7 +427,7 @@ mod dictionary_tests {
                                 format!(
                                     "{phase}, frame {i} (span {first}..={last} of {}), \
                                      {side:?} {point} {depths:.3?}",
-                                    clip.rotations.len()
+                                    rotations.len()
                                 ),
                             );
                         }
@@ -438,6 +437,19 @@ mod dictionary_tests {
             if worst.0 > ALLOWANCE_M {
                 failures.push(format!("{name}: {:.3} m, {}", worst.0, worst.1));
             }
+        };
+        for (name, sign) in default_dictionary_signs() {
+            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
+            check(&name, &clip.rotations, first, last);
+        }
+        // Words made by editing another: their motion as built (the useful span only).
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
+        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
+        let skeleton = avatar_skeleton();
+        for e in dict.entries.iter().filter(|e| !e.edits.is_empty()) {
+            let (_, clip) = crate::build::load_source(e, Some(&skeleton)).unwrap();
+            let n = clip.rotations.len();
+            check(&e.gloss, &clip.rotations, 0, n - 1);
         }
         assert!(
             failures.is_empty(),
