@@ -10,12 +10,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use signrt::format::Archive;
 use signrt::kiosk::Kiosk;
-use signrt::lexicon::Lexicon;
-use signrt::plan::{ItemKind, Plan, PlanOptions};
-use signrt::player::Player;
-use signrt::retarget::Retarget;
-use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
-use signrt::text::{self, TextPlan};
+use signrt::plan::{ItemKind, Plan};
+use signrt::skeleton::Transform;
+use signrt::text::TextPlan;
 use signrt::Avatar;
 
 use crate::inbox::{Inbox, Message};
@@ -48,16 +45,10 @@ impl std::fmt::Display for AppError {
     }
 }
 
-/// The archive's motion on the avatar (the same chain as `signrt play`).
+/// The archive's motion on the avatar: `signrt::signer::Signer` (the chain `signrt play` uses) on
+/// a process-wide archive.
 pub struct Signer {
-    archive: &'static Archive<'static>,
-    lexicon: Lexicon<'static>,
-    player: Player<'static>,
-    pub avatar: Avatar,
-    retarget: Retarget,
-    local: [Transform; MAX_JOINTS],
-    world: [Transform; MAX_JOINTS],
-    palette: [Transform; MAX_JOINTS],
+    inner: signrt::signer::Signer<'static>,
 }
 
 impl Signer {
@@ -68,71 +59,28 @@ impl Signer {
         let archive = Archive::open(bytes).map_err(|e| err(e.to_string()))?;
         // One archive per process, reached from the player for the rest of it.
         let archive: &'static Archive<'static> = Box::leak(Box::new(archive));
-        let avatar = archive
-            .avatar_bytes()
-            .map_err(|e| err(format!("avatar: {e}")))?
-            .ok_or_else(|| err("the archive holds no avatar".into()))?;
-        let avatar = Avatar::decode(&avatar).map_err(|e| err(format!("avatar: {e}")))?;
-        let lexicon = archive
-            .lexicon_bytes()
-            .ok_or_else(|| err("the archive holds no lexicon".into()))?;
-        let lexicon = Lexicon::parse(lexicon).map_err(|e| err(format!("lexicon: {e}")))?;
-        let player = Player::new(archive, None).map_err(|e| err(e.to_string()))?;
-        let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
-        if retarget.matched() == 0 {
-            return Err(err(
-                "no joint of the archive's skeleton matches the avatar".into()
-            ));
-        }
+        let inner = signrt::signer::Signer::new(archive).map_err(|e| err(e.to_string()))?;
         OPENS.fetch_add(1, Ordering::SeqCst);
-        Ok(Signer {
-            archive,
-            lexicon,
-            player,
-            avatar,
-            retarget,
-            local: [Transform::IDENTITY; MAX_JOINTS],
-            world: [Transform::IDENTITY; MAX_JOINTS],
-            palette: [Transform::IDENTITY; MAX_JOINTS],
-        })
+        Ok(Signer { inner })
+    }
+
+    /// The avatar the palette is for (its mesh goes to the GPU on each new GL context).
+    pub fn avatar(&self) -> &Avatar {
+        &self.inner.avatar
     }
 
     pub fn plan(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
-        let options = PlanOptions {
-            speed,
-            ..PlanOptions::default()
-        };
-        let p = text::plan_text(
-            &mut self.player,
-            &self.lexicon,
-            self.archive,
-            text,
-            &options,
-        )
-        .map_err(|e| e.to_string())?;
-        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
-        Ok(p)
+        self.inner.plan_glossed(text, speed)
     }
 
     /// Skinning palette of the avatar at `t` seconds into `plan`.
     pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
-        self.player.pose_at(plan, t).map_err(|e| e.to_string())?;
-        let n = self.avatar.skeleton.len();
-        self.retarget.apply(self.player.local(), &mut self.local);
-        self.avatar
-            .skeleton
-            .local_to_world(&self.local[..n], &mut self.world[..n]);
-        skinning_palette(
-            &self.world[..n],
-            &self.avatar.inverse_bind,
-            &mut self.palette[..n],
-        );
-        Ok(&self.palette[..n])
+        self.inner.pose(plan, t)
     }
 
     /// Bytes of decoded clips the player holds (bounded by its cache).
     pub fn cached_bytes(&self) -> usize {
-        self.player.cached_bytes()
+        self.inner.player.cached_bytes()
     }
 }
 

@@ -49,7 +49,7 @@ impl Stage {
         let renderer = with_app(dictionary, |app| {
             let n = app.attach_gl();
             log(&format!("GL context {n}: creating renderer"));
-            Renderer::new(&mut *ctx, &app.signer.avatar.mesh)
+            Renderer::new(&mut *ctx, &app.signer.avatar().mesh)
         })?
         .map_err(|e| format!("renderer: {e}"))?;
         Ok(Stage {

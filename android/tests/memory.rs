@@ -3,54 +3,20 @@
 //! queue of the longest possible messages. Prints the figures; fails over the budget.
 //! (GL buffers live in the driver and are not counted; the dictionary's pages are file-backed.)
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use signrt_android::app::{App, Signer, HEAP_BUDGET_BYTES};
 use signrt_android::inbox::{Inbox, SmsPart, MAX_MESSAGE_CHARS, MAX_PENDING};
 
-struct Counting;
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-fn grow(n: usize) {
-    let live = LIVE.fetch_add(n, Ordering::Relaxed) + n;
-    PEAK.fetch_max(live, Ordering::Relaxed);
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc(l) };
-        if !p.is_null() {
-            grow(l.size());
-        }
-        p
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) };
-        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        let q = unsafe { System.realloc(p, l, n) };
-        if !q.is_null() {
-            LIVE.fetch_sub(l.size(), Ordering::Relaxed);
-            grow(n);
-        }
-        q
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
+static A: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 static DICT: &[u8] = include_bytes!("../../assets/default.sign");
 
 #[test]
 fn phone_app_heap_stays_in_budget() {
-    let base = LIVE.load(Ordering::Relaxed);
-    PEAK.store(base, Ordering::Relaxed);
+    let base = signrt::alloc_stats::live();
+    signrt::alloc_stats::reset_peak();
     let mut app = App::new(Signer::open(DICT).expect("open"));
-    let opened = LIVE.load(Ordering::Relaxed) - base;
+    let opened = signrt::alloc_stats::live() - base;
     assert!(
         opened < DICT.len() * 8,
         "opening holds {opened} bytes: is the archive being copied?"
@@ -70,14 +36,14 @@ fn phone_app_heap_stays_in_budget() {
             signrt_android::inbox::Delivery::Queued { .. }
         ));
     }
-    let queued = LIVE.load(Ordering::Relaxed) - base - opened;
+    let queued = signrt::alloc_stats::live() - base - opened;
     // Sign for a while (plans, clip cache fill), as on the phone.
     for _ in 0..(30 * 20) {
         app.update(1.0 / 30.0, &mut inbox);
         app.pose().expect("pose");
     }
-    let live = LIVE.load(Ordering::Relaxed) - base;
-    let peak = PEAK.load(Ordering::Relaxed) - base;
+    let live = signrt::alloc_stats::live() - base;
+    let peak = signrt::alloc_stats::peak() - base;
     println!(
         "phone heap: dictionary opened {opened} B (archive {} B mapped, not copied), \
          full queue {queued} B, live after 20 s of signing {live} B, peak {peak} B, \

@@ -3,41 +3,14 @@
 //!
 //! `cargo bench -p signpack --bench segment`
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::{Duration, Instant};
 
 use signpack::lexicon_source::JiebaSource;
 use signrt::lexicon::{Lexicon, Segment};
 
-/// Counts live heap bytes.
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        LIVE.fetch_add(l.size(), Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        LIVE.fetch_sub(l.size(), Relaxed);
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        LIVE.fetch_add(l.size(), Relaxed);
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-        LIVE.fetch_add(new, Relaxed);
-        LIVE.fetch_sub(l.size(), Relaxed);
-        unsafe { System.realloc(p, l, new) }
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
+static A: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 /// Run `f` over all lines until at least `min` has passed; MB/s.
 fn throughput(lines: &[&str], bytes: usize, min: Duration, mut f: impl FnMut(&str)) -> f64 {
@@ -74,7 +47,7 @@ fn main() {
     drop(src);
 
     // Load: the entry bytes as read from the archive, then parse (checks everything).
-    let before = LIVE.load(Relaxed);
+    let before = signrt::alloc_stats::live();
     let t = Instant::now();
     let n = 50;
     for _ in 0..n {
@@ -84,7 +57,7 @@ fn main() {
     let our_load = t.elapsed().as_secs_f64() * 1e3 / n as f64;
     let owned = bytes.clone();
     let lex = Lexicon::parse(&owned).expect("parses");
-    let our_heap = LIVE.load(Relaxed) - before + std::mem::size_of::<Lexicon>();
+    let our_heap = signrt::alloc_stats::live() - before + std::mem::size_of::<Lexicon>();
     println!(
         "signrt lexicon: {} words + {} function words/synonyms, {} trie nodes, {} pinyin chars, {} t2s pairs: {} bytes",
         words.len(),
@@ -95,11 +68,11 @@ fn main() {
         bytes.len()
     );
 
-    let before = LIVE.load(Relaxed);
+    let before = signrt::alloc_stats::live();
     let t = Instant::now();
     let jieba = jieba_rs::Jieba::new();
     let jieba_load = t.elapsed().as_secs_f64() * 1e3;
-    let jieba_heap = LIVE.load(Relaxed) - before;
+    let jieba_heap = signrt::alloc_stats::live() - before;
 
     // Rounds alternate between the three so that load from other processes hits all of them alike; the best
     // round of each is reported (the least disturbed one).

@@ -12,9 +12,7 @@
 //! - **Peak heap**: live heap above what was live before the archive was opened, over planning each sentence and
 //!   sampling its whole plan at 30 fps; the archive bytes themselves are static (`include_bytes!`), not heap.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use std::time::Instant;
 
 use signrt::format::Archive;
@@ -23,42 +21,8 @@ use signrt::plan::PlanOptions;
 use signrt::player::Player;
 use signrt::text::plan_text;
 
-/// Live heap bytes and their peak.
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-fn grew(n: usize) {
-    let now = LIVE.fetch_add(n, Relaxed) + n;
-    PEAK.fetch_max(now, Relaxed);
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        grew(l.size());
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        LIVE.fetch_sub(l.size(), Relaxed);
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        grew(l.size());
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-        if new >= l.size() {
-            grew(new - l.size());
-        } else {
-            LIVE.fetch_sub(l.size() - new, Relaxed);
-        }
-        unsafe { System.realloc(p, l, new) }
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
+static A: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 static DICT: &[u8] = include_bytes!("../../assets/default.sign");
 
@@ -104,7 +68,7 @@ fn main() {
         messages.push(fixed.chars().cycle().take(SMS_CHARS).collect());
     }
 
-    let base = LIVE.load(Relaxed);
+    let base = signrt::alloc_stats::live();
     let t = Instant::now();
     let archive = Archive::open(DICT).expect("built-in dictionary opens");
     let lexicon = Lexicon::parse(archive.lexicon_bytes().expect("lexicon entry")).expect("lexicon");
@@ -179,7 +143,7 @@ fn main() {
         return;
     }
     // The whole column, sentence by sentence, as a phone would play it: one player, its bounded cache.
-    PEAK.store(LIVE.load(Relaxed), Relaxed);
+    signrt::alloc_stats::reset_peak();
     let mut player = Player::new(&archive, None).expect("player");
     let (mut frames, mut seconds) = (0u64, 0f64);
     let t = Instant::now();
@@ -193,7 +157,7 @@ fn main() {
         seconds += tp.plan.duration as f64;
     }
     let wall = t.elapsed().as_secs_f64();
-    let peak = PEAK.load(Relaxed) - base;
+    let peak = signrt::alloc_stats::peak() - base;
     println!(
         "whole Tatoeba column: {} sentences, {:.0} s of signing, {} frames at 30 fps, in {:.1} s",
         lines.len(),

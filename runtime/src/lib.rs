@@ -6,6 +6,7 @@
 //! palette per frame, bounded clip cache) → optionally [`export`] (BVH). [`text`] joins the
 //! lexicon's segmentation to the planner; the `signrt` binary (feature `cli`) drives it all.
 
+pub mod alloc_stats;
 pub mod avatar;
 pub mod clip;
 pub mod codec;
@@ -18,6 +19,7 @@ pub mod plan;
 pub mod player;
 pub mod render;
 pub mod retarget;
+pub mod signer;
 pub mod skeleton;
 pub mod subtitle;
 #[cfg(feature = "write")]

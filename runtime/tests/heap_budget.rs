@@ -2,50 +2,14 @@
 //! opens the built-in dictionary and plans and plays real messages one after another (a counting global
 //! allocator, per test binary, hence its own file).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
-
 use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
 use signrt::plan::PlanOptions;
 use signrt::player::Player;
 use signrt::text::plan_text;
 
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-fn grew(n: usize) {
-    let now = LIVE.fetch_add(n, Relaxed) + n;
-    PEAK.fetch_max(now, Relaxed);
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        grew(l.size());
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        LIVE.fetch_sub(l.size(), Relaxed);
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        grew(l.size());
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
-        if new >= l.size() {
-            grew(new - l.size());
-        } else {
-            LIVE.fetch_sub(l.size() - new, Relaxed);
-        }
-        unsafe { System.realloc(p, l, new) }
-    }
-}
-
 #[global_allocator]
-static A: Counting = Counting;
+static A: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 static DICT: &[u8] = include_bytes!("../../assets/default.sign");
 
@@ -74,8 +38,8 @@ fn planning_and_playing_messages_stays_within_the_heap_budget() {
         .collect();
     assert!(lines.len() >= 100);
 
-    let base = LIVE.load(Relaxed);
-    PEAK.store(base, Relaxed);
+    let base = signrt::alloc_stats::live();
+    signrt::alloc_stats::reset_peak();
     let archive = Archive::open(DICT).unwrap();
     let lexicon = Lexicon::parse(archive.lexicon_bytes().unwrap()).unwrap();
     let mut player = Player::new(&archive, None).unwrap();
@@ -89,7 +53,7 @@ fn planning_and_playing_messages_stays_within_the_heap_budget() {
         }
         frames += n + 1;
     }
-    let peak = PEAK.load(Relaxed) - base;
+    let peak = signrt::alloc_stats::peak() - base;
     eprintln!(
         "{} messages, {frames} frames: peak heap {peak} bytes beyond the archive (budget {})",
         lines.len(),

@@ -1,40 +1,12 @@
 //! The per-frame path allocates nothing: a counting global allocator (per test binary, hence its
 //! own file) sees zero allocations while a prepared plan is sampled at 60 fps.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-
 use signrt::format::Archive;
 use signrt::plan::{plan, PlanInput, PlanOptions, SignKind};
 use signrt::player::Player;
 
-struct Counting;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 #[test]
 fn pose_at_allocates_nothing_per_frame() {
@@ -74,26 +46,22 @@ fn pose_at_allocates_nothing_per_frame() {
     let frames = (p.duration * 60.0).ceil() as usize + 30;
     assert!(frames > 60);
 
-    COUNTING.store(true, Ordering::SeqCst);
+    let before = signrt::alloc_stats::allocations();
     let mut checksum = 0.0f32;
     for f in 0..frames {
         let palette = player.pose_at(&p, f as f32 / 60.0).unwrap();
         checksum += palette[10].translation.x;
         checksum += player.world()[12].translation.y;
     }
-    COUNTING.store(false, Ordering::SeqCst);
+    let in_loop = signrt::alloc_stats::allocations() - before;
 
     assert!(checksum.is_finite());
-    assert_eq!(
-        ALLOCATIONS.load(Ordering::SeqCst),
-        0,
-        "allocations in the frame loop"
-    );
+    assert_eq!(in_loop, 0, "allocations in the frame loop");
 
-    // The counter is live: one boxed value while counting is one allocation.
-    COUNTING.store(true, Ordering::SeqCst);
+    // The counter is live: one boxed value is one allocation.
+    let before = signrt::alloc_stats::allocations();
     let b = std::hint::black_box(Box::new(checksum));
-    COUNTING.store(false, Ordering::SeqCst);
+    let boxed = signrt::alloc_stats::allocations() - before;
     drop(b);
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 1);
+    assert_eq!(boxed, 1);
 }

@@ -16,29 +16,12 @@ use signrt::render::{
     self, skin_cpu_dq, synth, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport,
 };
 use signrt::skeleton::Transform;
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-// ---- allocation counting (for the allocation-free draw case) ----
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+// Allocation counting (for the allocation-free draw case).
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 const MODE_VAR: &str = "SIGNRT_GPU_MODE";
 const RESULT_TAG: &str = "SIGNRT-GPU-RESULT";
@@ -718,12 +701,12 @@ fn allocation_free(ctx: &mut Ctx) -> CaseResult {
     r.draw_subtitle(ctx, "WARM UP", vp, &style);
     ctx.end_render_pass();
     t.begin(ctx, BG);
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = signrt::alloc_stats::allocations();
     for _ in 0..10 {
         r.draw(ctx, &pal, &cam, vp);
         r.draw_subtitle(ctx, "HELLO WORLD", vp, &style);
     }
-    let after = ALLOCS.load(Ordering::Relaxed);
+    let after = signrt::alloc_stats::allocations();
     ctx.end_render_pass();
     t.delete(ctx);
     r.delete(ctx);

@@ -347,13 +347,34 @@ mod dictionary_tests {
 
     /// Every described entry of the default dictionary, from whichever signs files
     /// `assets/default.toml` names.
-    fn default_dictionary_signs() -> Vec<(String, SignDescription)> {
+    fn default_dictionary() -> crate::dictionary::Dictionary {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
-        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
-        dict.entries
+        crate::dictionary::Dictionary::load(&path).unwrap()
+    }
+
+    fn default_dictionary_signs() -> Vec<(String, SignDescription)> {
+        default_dictionary()
+            .entries
             .into_iter()
             .filter_map(|e| e.generated.map(|d| (e.gloss, d)))
             .collect()
+    }
+
+    /// The default dictionary's words made by editing another (`base = ...`), their motion as the
+    /// packer builds it (the useful span only).
+    fn default_dictionary_edited() -> Vec<(String, crate::source::SourceClip)> {
+        let skeleton = avatar_skeleton();
+        let edited: Vec<_> = default_dictionary()
+            .entries
+            .iter()
+            .filter(|e| !e.edits.is_empty())
+            .map(|e| {
+                let (_, clip) = crate::build::load_source(e, Some(&skeleton)).unwrap();
+                (e.gloss.clone(), clip)
+            })
+            .collect();
+        assert!(edited.len() >= 2, "the default dictionary's edited words");
+        edited
     }
 
     #[test]
@@ -442,14 +463,8 @@ mod dictionary_tests {
             let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
             check(&name, &clip.rotations, first, last);
         }
-        // Words made by editing another: their motion as built (the useful span only).
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
-        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
-        let skeleton = avatar_skeleton();
-        for e in dict.entries.iter().filter(|e| !e.edits.is_empty()) {
-            let (_, clip) = crate::build::load_source(e, Some(&skeleton)).unwrap();
-            let n = clip.rotations.len();
-            check(&e.gloss, &clip.rotations, 0, n - 1);
+        for (name, clip) in default_dictionary_edited() {
+            check(&name, &clip.rotations, 0, clip.rotations.len() - 1);
         }
         assert!(
             failures.is_empty(),
@@ -503,20 +518,9 @@ mod dictionary_tests {
             let (clip, _) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
             check(&name, &clip.rotations);
         }
-        // Words made by editing another (`base = ...`): the edited motion as the packer builds it.
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml");
-        let dict = crate::dictionary::Dictionary::load(&path).unwrap();
-        let skeleton = avatar_skeleton();
-        let mut edited = 0;
-        for e in dict.entries.iter().filter(|e| !e.edits.is_empty()) {
-            let (_, clip) = crate::build::load_source(e, Some(&skeleton)).unwrap();
-            check(&e.gloss, &clip.rotations);
-            edited += 1;
+        for (name, clip) in default_dictionary_edited() {
+            check(&name, &clip.rotations);
         }
-        assert!(
-            edited >= 2,
-            "the default dictionary's edited words were checked"
-        );
         assert!(
             failures.is_empty(),
             "{} entries go past a joint limit:\n{}",

@@ -126,32 +126,30 @@ fn predict(order: u32, prev1: i64, prev2: i64, index: usize) -> i64 {
 }
 
 /// Decodes one clip stream on `skeleton`.
-/// The frame time (seconds) coded in a clip stream's header, without decoding the rest.
-pub fn peek_frame_time(bytes: &[u8]) -> Result<f32, CodecError> {
-    let mut io = Decoder::new(bytes).ok_or(CodecError::OddLength)?;
-    let mut cx = Contexts::default();
-    let frame_count = code_uint(&mut io, &mut cx.header, 0).saturating_add(1);
+/// The stream header (§6.4 fields 1–2): frame count and frame time in microseconds, range-checked.
+fn read_header(io: &mut Decoder, cx: &mut Contexts) -> Result<(u32, u32), CodecError> {
+    let frame_count = code_uint(io, &mut cx.header, 0).saturating_add(1);
     if frame_count > MAX_CLIP_FRAMES {
         return Err(CodecError::Corrupt("frame count out of range"));
     }
-    let frame_time_us = code_uint(&mut io, &mut cx.header, 0);
+    let frame_time_us = code_uint(io, &mut cx.header, 0);
     if frame_time_us == 0 || frame_time_us > 1_000_000 {
         return Err(CodecError::Corrupt("frame time out of range"));
     }
+    Ok((frame_count, frame_time_us))
+}
+
+/// The frame time (seconds) coded in a clip stream's header, without decoding the rest.
+pub fn peek_frame_time(bytes: &[u8]) -> Result<f32, CodecError> {
+    let mut io = Decoder::new(bytes).ok_or(CodecError::OddLength)?;
+    let (_, frame_time_us) = read_header(&mut io, &mut Contexts::default())?;
     Ok(frame_time_us as f32 * 1e-6)
 }
 
 pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError> {
     let mut io = Decoder::new(bytes).ok_or(CodecError::OddLength)?;
     let mut cx = Contexts::default();
-    let frame_count = code_uint(&mut io, &mut cx.header, 0).saturating_add(1);
-    if frame_count > MAX_CLIP_FRAMES {
-        return Err(CodecError::Corrupt("frame count out of range"));
-    }
-    let frame_time_us = code_uint(&mut io, &mut cx.header, 0);
-    if frame_time_us == 0 || frame_time_us > 1_000_000 {
-        return Err(CodecError::Corrupt("frame time out of range"));
-    }
+    let (frame_count, frame_time_us) = read_header(&mut io, &mut cx)?;
     let mut keys = Vec::with_capacity(frame_count as usize);
     keys.push(0u16);
     let mut kept = true;

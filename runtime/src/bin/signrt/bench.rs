@@ -1,57 +1,16 @@
 //! `signrt bench`: archive size per word and per second of motion, clip decode and pose times,
 //! CPU time per frame, headless frames per second at 480×800, peak heap and resident memory.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use miniquad::RenderingBackend;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 
-use crate::play::{run_miniquad, Signer};
-
-/// The system allocator, counting live and peak bytes (for the peak heap figure).
-pub struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-fn grow(n: usize) {
-    let live = LIVE.fetch_add(n, Ordering::Relaxed) + n;
-    PEAK.fetch_max(live, Ordering::Relaxed);
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc(layout) };
-        if !p.is_null() {
-            grow(layout.size());
-        }
-        p
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) };
-        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        let p = unsafe { System.alloc_zeroed(layout) };
-        if !p.is_null() {
-            grow(layout.size());
-        }
-        p
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let p = unsafe { System.realloc(ptr, layout, new_size) };
-        if !p.is_null() {
-            LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-            grow(new_size);
-        }
-        p
-    }
-}
+use crate::play::run_miniquad;
+use signrt::signer::Signer;
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
 
 /// Measure the runtime on a dictionary (the one given with --dict, else the demo).
 #[derive(clap::Args, Debug)]
@@ -346,7 +305,7 @@ fn measure(
     }
     let decode_us = t0.elapsed().as_secs_f64() * 1e6 / (reps * n) as f64;
 
-    let mut signer = Signer::new(archive)?;
+    let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
     let (text, sentence_words) = sentence(archive);
     let tp = signer.plan_glossed(&text, 1.0)?;
     let plan = tp.plan.clone();
@@ -409,7 +368,7 @@ fn measure(
         renderer: ctx.info().gl_version_string.clone(),
         cpus: allowed_cpus(),
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
-        peak_heap: PEAK.load(Ordering::Relaxed),
+        peak_heap: signrt::alloc_stats::peak(),
         vm_hwm_kib: vm_hwm_kib(),
         joints_matched: signer.retarget.matched(),
         avatar_joints: signer.avatar.skeleton.len(),

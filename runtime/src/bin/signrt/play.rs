@@ -9,16 +9,12 @@ use std::sync::Mutex;
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
 use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
-use signrt::lexicon::Lexicon;
 use signrt::output::{self, FrameWriter};
-use signrt::plan::{Plan, PlanOptions};
-use signrt::player::Player;
+use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
-use signrt::retarget::Retarget;
-use signrt::skeleton::{skinning_palette, Transform, MAX_JOINTS};
+use signrt::signer::Signer;
 use signrt::subtitle::subtitle_line;
-use signrt::text::{self, TextPlan};
-use signrt::Avatar;
+use signrt::text::TextPlan;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
 3 side, M mirror, F fullscreen, arrows or mouse drag / touch orbit, Esc or Q quit.";
@@ -103,94 +99,6 @@ fn parse_view(s: &str) -> Result<View, String> {
     }
 }
 
-/// The archive's motion on the avatar: player (archive rig) → retarget → avatar palette.
-pub struct Signer<'a> {
-    pub archive: &'a Archive<'a>,
-    pub lexicon: Lexicon<'a>,
-    pub player: Player<'a>,
-    pub avatar: Avatar,
-    pub retarget: Retarget,
-    local: [Transform; MAX_JOINTS],
-    world: [Transform; MAX_JOINTS],
-    palette: [Transform; MAX_JOINTS],
-}
-
-impl<'a> Signer<'a> {
-    pub fn new(archive: &'a Archive<'a>) -> Result<Signer<'a>, String> {
-        let bytes = archive
-            .avatar_bytes()
-            .map_err(|e| format!("avatar: {e}"))?
-            .ok_or("the dictionary archive holds no avatar")?;
-        let avatar = Avatar::decode(&bytes).map_err(|e| format!("avatar: {e}"))?;
-        let lexicon = archive
-            .lexicon_bytes()
-            .ok_or("the dictionary archive holds no lexicon")?;
-        let lexicon = Lexicon::parse(lexicon).map_err(|e| format!("lexicon: {e}"))?;
-        let player = Player::new(archive, None).map_err(|e| e.to_string())?;
-        let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
-        if retarget.matched() == 0 {
-            return Err("no joint of the dictionary's skeleton matches the avatar's".into());
-        }
-        Ok(Signer {
-            archive,
-            lexicon,
-            player,
-            avatar,
-            retarget,
-            local: [Transform::IDENTITY; MAX_JOINTS],
-            world: [Transform::IDENTITY; MAX_JOINTS],
-            palette: [Transform::IDENTITY; MAX_JOINTS],
-        })
-    }
-
-    /// Text → plan, through the archive's lexicon (segmentation, synonyms, fingerspelling).
-    /// The plan comes with its display glosses (for the subtitle).
-    pub fn plan_glossed(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
-        let options = PlanOptions {
-            speed,
-            ..PlanOptions::default()
-        };
-        let p = text::plan_text(
-            &mut self.player,
-            &self.lexicon,
-            self.archive,
-            text,
-            &options,
-        )
-        .map_err(|e| e.to_string())?;
-        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
-        Ok(p)
-    }
-
-    /// Sample the plan on the archive's rig (local pose in the player).
-    pub fn sample(&mut self, plan: &Plan, t: f32) -> Result<(), String> {
-        self.player
-            .pose_at(plan, t)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
-    }
-
-    /// Retarget the last sample onto the avatar and build its skinning palette.
-    pub fn skin(&mut self) -> &[Transform] {
-        let n = self.avatar.skeleton.len();
-        self.retarget.apply(self.player.local(), &mut self.local);
-        self.avatar
-            .skeleton
-            .local_to_world(&self.local[..n], &mut self.world[..n]);
-        skinning_palette(
-            &self.world[..n],
-            &self.avatar.inverse_bind,
-            &mut self.palette[..n],
-        );
-        &self.palette[..n]
-    }
-
-    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
-        self.sample(plan, t)?;
-        Ok(self.skin())
-    }
-}
-
 static FAILURE: Mutex<Option<String>> = Mutex::new(None);
 
 pub fn fail_now(msg: String) {
@@ -265,7 +173,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                 ..window_conf("signrt play (headless)", 64, 64)
             },
             move |mut ctx| {
-                let mut signer = Signer::new(archive)?;
+                let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
                 let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
@@ -320,7 +228,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         ..window_conf("signrt", w as i32, h as i32)
     };
     run_miniquad(conf, move |mut ctx| {
-        let signer = Signer::new(archive)?;
+        let signer = Signer::new(archive).map_err(|e| e.to_string())?;
         let renderer =
             Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
         let mut kiosk = Kiosk::new();
