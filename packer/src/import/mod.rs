@@ -1,2 +1,3 @@
 pub mod bvh;
 pub mod mpfb;
+pub mod pose;
