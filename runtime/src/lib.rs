@@ -11,6 +11,7 @@ pub mod avatar;
 pub mod clip;
 pub mod codec;
 pub mod export;
+pub mod face;
 pub mod format;
 pub mod kiosk;
 pub mod mesh;

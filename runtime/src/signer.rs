@@ -2,6 +2,7 @@
 //! plays it: text → plan through the lexicon, then per frame player (archive rig) → retarget →
 //! the avatar's skinning palette. GL-free; the renderer draws the palette.
 
+use crate::face::{FaceWeights, NEUTRAL_FACE};
 use crate::format::{Archive, ArchiveError};
 use crate::lexicon::Lexicon;
 use crate::plan::{Plan, PlanOptions};
@@ -39,6 +40,7 @@ pub struct Signer<'a> {
     local: [Transform; MAX_JOINTS],
     world: [Transform; MAX_JOINTS],
     palette: [Transform; MAX_JOINTS],
+    face: FaceWeights,
 }
 
 impl<'a> Signer<'a> {
@@ -62,6 +64,7 @@ impl<'a> Signer<'a> {
             local: [Transform::IDENTITY; MAX_JOINTS],
             world: [Transform::IDENTITY; MAX_JOINTS],
             palette: [Transform::IDENTITY; MAX_JOINTS],
+            face: NEUTRAL_FACE,
         })
     }
 
@@ -111,5 +114,11 @@ impl<'a> Signer<'a> {
     pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
         self.sample(plan, t)?;
         Ok(self.skin())
+    }
+
+    /// The face's weights at the last sample ([`crate::face`] channel order). Neutral until
+    /// clips and the planner carry face channels.
+    pub fn face(&self) -> &FaceWeights {
+        &self.face
     }
 }
