@@ -8,6 +8,8 @@
 
 pub mod alloc_stats;
 pub mod avatar;
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod clip;
 pub mod codec;
 pub mod export;

@@ -8,7 +8,7 @@
 //! The dictionary is the archive given with `--dict`, else the one built into the binary.
 //! Errors are one line on stderr and exit code 1.
 
-mod bench;
+mod bench_command;
 mod play;
 
 use std::io::{BufRead, Write};
@@ -52,7 +52,7 @@ enum Command {
     /// Play text on the avatar.
     Play(play::PlayArgs),
     /// Benchmark the runtime.
-    Bench(bench::BenchArgs),
+    Bench(bench_command::BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -120,7 +120,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Plan(args) => cmd_plan(args, dict, &name),
         Command::Export(args) => cmd_export(args, dict, &name),
         Command::Play(args) => play::run(args, dict),
-        Command::Bench(args) => bench::run(args, dict),
+        Command::Bench(args) => bench_command::run(args, dict),
     }
 }
 

@@ -3,26 +3,10 @@
 
 use std::time::Instant;
 
+use crate::render::{Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use miniquad::RenderingBackend;
-use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 
-use crate::play::run_miniquad;
-use signrt::signer::Signer;
-
-#[global_allocator]
-static ALLOCATOR: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
-
-/// Measure the runtime on a dictionary (the one given with --dict, else the demo).
-#[derive(clap::Args, Debug)]
-pub struct BenchArgs {
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Frames rendered in each timed loop (render and export, with and without MSAA, and two
-    /// profiling loops).
-    #[arg(long, default_value_t = 300)]
-    pub frames: usize,
-}
+use crate::signer::Signer;
 
 fn vm_hwm_kib() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -52,7 +36,7 @@ pub const SENTENCE_WORDS: usize = 20;
 
 /// The benchmark sentence: the first [`SENTENCE_WORDS`] signed words of the dictionary that are
 /// not letters or numbers (so each is one sign, not a spelling), separated by spaces.
-pub fn sentence(archive: &signrt::format::Archive) -> (String, usize) {
+pub fn sentence(archive: &crate::format::Archive) -> (String, usize) {
     let words: Vec<&str> = archive
         .clips()
         .iter()
@@ -167,7 +151,7 @@ impl Timed {
     }
 }
 
-struct Figures {
+pub struct Figures {
     archive_bytes: usize,
     clip_bytes: usize,
     words: usize,
@@ -197,7 +181,7 @@ fn timed(
     ctx: &mut dyn RenderingBackend,
     signer: &mut Signer,
     renderer: &mut Renderer,
-    tp: &signrt::text::TextPlan,
+    tp: &crate::text::TextPlan,
     text: &str,
     run: &Run,
     size: (u32, u32),
@@ -217,7 +201,7 @@ fn timed(
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
         let s0 = Instant::now();
-        signrt::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
+        crate::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
         let a = Instant::now();
         signer.sample(plan, time)?;
         let b = Instant::now();
@@ -277,9 +261,9 @@ fn timed(
     })
 }
 
-fn measure(
+pub fn measure(
     ctx: &mut dyn RenderingBackend,
-    dict: &'static signrt::format::Archive<'static>,
+    dict: &'static crate::format::Archive<'static>,
     frames: usize,
 ) -> Result<Figures, String> {
     let archive = dict;
@@ -368,7 +352,7 @@ fn measure(
         renderer: ctx.info().gl_version_string.clone(),
         cpus: allowed_cpus(),
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
-        peak_heap: signrt::alloc_stats::peak(),
+        peak_heap: crate::alloc_stats::peak(),
         vm_hwm_kib: vm_hwm_kib(),
         joints_matched: signer.retarget.matched(),
         avatar_joints: signer.avatar.skeleton.len(),
@@ -389,7 +373,7 @@ fn json_str(s: &str) -> String {
     o
 }
 
-fn report(f: &Figures, json: bool) -> String {
+pub fn report(f: &Figures, json: bool) -> String {
     let per_word = f.clip_bytes as f64 / f.words as f64;
     let per_second = f.clip_bytes as f64 / f.motion_s.max(1e-9);
     // The headline run: render-only, no MSAA.
@@ -528,43 +512,4 @@ fn report(f: &Figures, json: bool) -> String {
         ));
         s
     }
-}
-
-struct Bench {
-    ctx: Box<dyn RenderingBackend>,
-    dict: &'static signrt::format::Archive<'static>,
-    args: BenchArgs,
-    done: bool,
-}
-
-impl miniquad::EventHandler for Bench {
-    fn update(&mut self) {}
-
-    fn draw(&mut self) {
-        if self.done {
-            return;
-        }
-        self.done = true;
-        match measure(&mut *self.ctx, self.dict, self.args.frames) {
-            Ok(f) => println!("{}", report(&f, self.args.json)),
-            Err(e) => crate::play::fail_now(e),
-        }
-        miniquad::window::order_quit();
-    }
-}
-
-pub fn run(args: BenchArgs, dict: &[u8]) -> Result<(), String> {
-    let archive = crate::play::leak_archive(dict)?;
-    let conf = miniquad::conf::Conf {
-        sample_count: 1,
-        ..window_conf("signrt bench", 64, 64)
-    };
-    run_miniquad(conf, move |ctx| {
-        Ok(Box::new(Bench {
-            ctx,
-            dict: archive,
-            args,
-            done: false,
-        }))
-    })
 }
