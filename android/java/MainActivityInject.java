@@ -5,6 +5,7 @@
 import android.Manifest;
 import android.content.IntentFilter;
 import android.content.pm.PackageManager;
+import org.signrt.bench.BenchBridge;
 import org.signrt.sms.SignNotifier;
 import org.signrt.sms.SmsBridge;
 import org.signrt.sms.SmsReceiver;
@@ -24,11 +25,27 @@ import org.signrt.sms.SmsReceiver;
         intent.removeExtra(SignNotifier.EXTRA_ID);
     }
 
+    /** `am start ... --ez bench true [--ei frames N]`: run the bench mode (once per intent). */
+    private void signrtBench(Intent intent) {
+        if (intent == null || !intent.getBooleanExtra(BenchBridge.EXTRA_BENCH, false)) {
+            return;
+        }
+        // The external files folder is readable with `adb pull` without root; else the private one.
+        java.io.File dir = getExternalFilesDir(null);
+        if (dir == null) {
+            dir = getFilesDir();
+        }
+        BenchBridge.onIntent(true, intent.getIntExtra(BenchBridge.EXTRA_FRAMES, 0),
+                dir == null ? null : dir.getAbsolutePath());
+        intent.removeExtra(BenchBridge.EXTRA_BENCH);
+    }
+
     @Override
     protected void onNewIntent(Intent intent) {
         super.onNewIntent(intent);
         setIntent(intent);
         signrtOpen(intent);
+        signrtBench(intent);
     }
 //% END
 
@@ -58,4 +75,5 @@ import org.signrt.sms.SmsReceiver;
             }
         }
         signrtOpen(getIntent());
+        signrtBench(getIntent());
 //% END

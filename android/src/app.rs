@@ -64,6 +64,11 @@ impl Signer {
         Ok(Signer { inner })
     }
 
+    /// The dictionary (the bench mode measures the same one).
+    pub fn archive(&self) -> &'static Archive<'static> {
+        self.inner.archive
+    }
+
     /// The avatar the palette is for (its mesh goes to the GPU on each new GL context).
     pub fn avatar(&self) -> &Avatar {
         &self.inner.avatar

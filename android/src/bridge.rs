@@ -1,6 +1,7 @@
 //! JNI functions behind `org.signrt.sms.SmsBridge` (android/java/org/signrt/sms/SmsBridge.java):
 //! the SMS receiver hands over the PDUs of a broadcast, the notification tap asks for a message
-//! to be signed at once. They run on Android's UI thread and only touch the inbox.
+//! to be signed at once. They run on Android's UI thread and only touch the inbox. And behind
+//! `org.signrt.bench.BenchBridge`: the launching intent asks for the bench mode.
 //!
 //! Errors never cross JNI as panics: bad arguments throw `IllegalArgumentException` in Java and
 //! the function returns null / 0 / false.
@@ -9,6 +10,7 @@ use jni::objects::{JClass, JLongArray, JObjectArray, JString};
 use jni::sys::{jboolean, jint, jlong, jlongArray, jstring, JNI_FALSE, JNI_TRUE};
 use jni::JNIEnv;
 
+use crate::bench::{self, BenchRequest};
 use crate::inbox::{Delivery, SmsPart};
 use crate::shared::with_inbox;
 
@@ -194,4 +196,25 @@ pub extern "system" fn Java_org_signrt_sms_SmsBridge_nativePending<'l>(
     _class: JClass<'l>,
 ) -> jint {
     with_inbox(|inbox| inbox.pending() as jint)
+}
+
+/// `static native boolean nativeRequest(int frames, String filesDir)`: queue the bench mode
+/// (see [`crate::bench`]); `filesDir` may be null (the JSON then goes to logcat only).
+#[no_mangle]
+pub extern "system" fn Java_org_signrt_bench_BenchBridge_nativeRequest<'l>(
+    mut env: JNIEnv<'l>,
+    _class: JClass<'l>,
+    frames: jint,
+    files_dir: JString<'l>,
+) -> jboolean {
+    match optional_string(&mut env, &files_dir) {
+        Ok(dir) => {
+            bench::request(BenchRequest::from_intent(frames, Some(&dir)));
+            JNI_TRUE
+        }
+        Err(e) => {
+            throw(&mut env, &format!("BenchBridge.onIntent: {e}"));
+            JNI_FALSE
+        }
+    }
 }

@@ -5,12 +5,15 @@
 //!   touch, pause and resume do to them (host-tested).
 //! - [`bridge`]: the JNI functions the Java side calls (SMS receiver, notification tap);
 //!   host-tested against OpenJDK.
+//! - [`bench`]: the bench mode (`--ez bench true` on the launching intent): `signrt::bench` on
+//!   the phone, its JSON to logcat and the files folder, its figures on screen (host-tested).
 //! - [`stage`]: the miniquad event handler holding the GL resources (recreated with each GL
 //!   context).
 //! - `android` (only `target_os = "android"`): the dictionary read in place from the APK's
 //!   assets and the entry point.
 
 pub mod app;
+pub mod bench;
 pub mod bridge;
 pub mod inbox;
 pub mod shared;

@@ -123,7 +123,7 @@ fn quad_toml_and_inject_are_well_formed() {
         .filter_map(|l| l.trim().strip_prefix('"'))
         .map(|l| l.trim_end_matches(',').trim_end_matches('"'))
         .collect();
-    assert_eq!(files.len(), 3, "{files:?}");
+    assert_eq!(files.len(), 4, "{files:?}");
     for f in files.iter().chain(["java/MainActivityInject.java"].iter()) {
         assert!(root().join(f).exists(), "{f} listed but missing");
     }

@@ -3,8 +3,12 @@
 //! with RegisterNatives and calls the Java side the way the SMS receiver does.
 //! Prints "skipped: no JVM" when no JDK is installed (CI installs default-jdk-headless).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
+
+use common::which;
 
 use jni::objects::{JObject, JString, JValue};
 use jni::{InitArgsBuilder, JNIVersion, JavaVM, NativeMethod};
@@ -70,20 +74,6 @@ public class BridgeDriver {
     }
 }
 "#;
-
-fn which(tool: &str) -> Option<PathBuf> {
-    if let Some(home) = std::env::var_os("JAVA_HOME") {
-        let p = Path::new(&home).join("bin").join(tool);
-        if p.exists() {
-            return Some(p);
-        }
-    }
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join(tool))
-            .find(|p| p.exists())
-    })
-}
 
 fn call_string(env: &mut jni::JNIEnv, class: &str, name: &str, args: &[JValue]) -> String {
     let sig = match args.len() {

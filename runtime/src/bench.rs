@@ -269,12 +269,14 @@ impl Figures {
         &self.sizes[0]
     }
 
-    /// Figures of the shape `profile` gives, with made-up numbers and the longest strings a
-    /// device reports, for tests of what is done with them (JSON, screen lines, log lines)
+    /// Figures of the shape `profile` gives, with made-up numbers and device strings as long as
+    /// phones report them, for tests of what is done with them (JSON, screen lines, log lines)
     /// without a GL context. Not a measurement.
     #[doc(hidden)]
     pub fn example(profile: Profile) -> Figures {
-        let long = |what: &str| format!("{what} {}", "x".repeat(120 - what.len()));
+        // Padded to `n` characters: Adreno's GL_VERSION is 79, its CPU line with the SoC 66.
+        let long =
+            |what: &str, n: usize| format!("{what}{}", "x".repeat(n.saturating_sub(what.len())));
         let sizes = profile
             .sizes
             .iter()
@@ -311,14 +313,14 @@ impl Figures {
             frames: profile.frames,
             vertices: 6006,
             triangles: 12000,
-            renderer: long("OpenGL ES 3.2"),
-            gl_renderer: Some(long("Adreno (TM) 610")),
-            gl_vendor: Some(long("Qualcomm")),
+            renderer: long("OpenGL ES 3.2 ", 100),
+            gl_renderer: Some(long("Adreno (TM) 610 ", 40)),
+            gl_vendor: Some(long("Qualcomm ", 20)),
             device: Device {
                 os: "android",
                 arch: "aarch64",
-                model: Some(long("Xiaomi")),
-                cpu_model: Some(long("4x Cortex-A53 + 4x Cortex-A73")),
+                model: Some(long("Xiaomi ", 40)),
+                cpu_model: Some(long("4x Cortex-A53 + 4x Cortex-A73 ", 80)),
                 cpus_online: Some(8),
                 cpus_allowed: Some(8),
             },
