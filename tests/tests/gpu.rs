@@ -295,6 +295,10 @@ impl Tests {
         });
         self.case("offscreen MSAA when offered", || msaa(ctx, gles2));
         self.case("per-frame draw allocates nothing", || allocation_free(ctx));
+        self.case(
+            "bench, phone profile: every loop at 480x800 and 96x160, the device named",
+            || bench_phone_profile(ctx, gles2),
+        );
         if let Some(dir) = std::env::var_os("SIGNRT_GPU_PREVIEW") {
             // Not a test: larger pictures to look at.
             for (name, cam) in [
@@ -715,4 +719,62 @@ fn allocation_free(ctx: &mut Ctx) -> CaseResult {
         return Err(format!("{} allocations in 10 draws", after - before));
     }
     Ok("0 allocations in 10 draw + subtitle calls".into())
+}
+
+/// The phone app's bench (the library's, profile `phone`) in this context: at the phone floor
+/// (gles2) the MSAA loops fall back to one sample and say so; the GL strings and the loops'
+/// figures are there. Few frames: what is measured, not how fast.
+fn bench_phone_profile(ctx: &mut Ctx, gles2: bool) -> CaseResult {
+    use signrt::bench::{measure, report, Profile};
+    static DICT: &[u8] = include_bytes!("../../assets/default.sign");
+    let archive: &'static signrt::format::Archive<'static> = Box::leak(Box::new(
+        signrt::format::Archive::open(DICT).map_err(|e| e.to_string())?,
+    ));
+    let f = measure(ctx, archive, Profile::phone((96, 160), 3)).map_err(|e| e.to_string())?;
+    let sizes: Vec<(u32, u32)> = f.sizes.iter().map(|s| (s.width, s.height)).collect();
+    if sizes != [(480, 800), (96, 160)] {
+        return Err(format!("sizes {sizes:?}"));
+    }
+    for size in &f.sizes {
+        if size.runs.len() != 6 {
+            return Err(format!(
+                "{} loops at {}x{}",
+                size.runs.len(),
+                size.width,
+                size.height
+            ));
+        }
+        for t in &size.runs {
+            if !(t.fps > 0.0 && t.fps <= 60.5) || t.frame_ms.len() != f.frames {
+                return Err(format!(
+                    "{}: {} fps, {} frames",
+                    t.run.key,
+                    t.fps,
+                    t.frame_ms.len()
+                ));
+            }
+            let resolve = ctx.info().features.resolve_attachments;
+            let want = if resolve { t.run.samples } else { 1 };
+            if t.samples != want || (gles2 && t.samples != 1) {
+                return Err(format!(
+                    "{}: {} samples (resolve {resolve})",
+                    t.run.key, t.samples
+                ));
+            }
+        }
+    }
+    let renderer = f.gl_renderer.clone().ok_or("no GL_RENDERER")?;
+    if gles2 && !f.renderer.starts_with("OpenGL ES 2") {
+        return Err(format!("GL_VERSION {:?}", f.renderer));
+    }
+    let json = report(&f, true);
+    if !json.contains("\"other_sizes\":[{\"width\":96,\"height\":160") {
+        return Err(format!("JSON: {json}"));
+    }
+    Ok(format!(
+        "{renderer}; {} ({}), {} bytes of JSON",
+        f.renderer,
+        f.reference().runs[1].samples,
+        json.len()
+    ))
 }
