@@ -403,10 +403,20 @@ impl EventHandler for Interactive {
         if let Some(req) = self.kiosk.plan_request() {
             match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
+                    // One line per message: a kiosk's journal says what it signed, and when.
+                    eprintln!(
+                        "signrt play: signing {:?} ({:.2} s)",
+                        req.text, p.plan.duration
+                    );
                     self.kiosk.planned(p.plan.duration);
                     self.plan = Some(p);
                 }
-                Err(e) => fail(e),
+                // A message that cannot be signed is skipped, not the player (a kiosk stays up).
+                Err(e) => {
+                    eprintln!("signrt play: cannot sign {:?}: {e}", req.text);
+                    self.plan = None;
+                    self.kiosk.planned(0.0);
+                }
             }
         }
         if self.exit_when_done && !self.stdin_open && self.kiosk.idle() {
