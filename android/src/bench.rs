@@ -206,6 +206,7 @@ mod tests {
         // Two sizes, every loop, and device strings as long as phones give.
         let f = Figures::example(Profile::phone((1440, 3200), PHONE_FRAMES));
         let json = report(&f, true);
+        println!("phone JSON: {} bytes of {LOGCAT_LINE_MAX}", json.len());
         assert!(json.len() <= LOGCAT_LINE_MAX, "{} bytes", json.len());
         assert_eq!(log_lines(&json), vec![json.clone()]);
     }

@@ -51,7 +51,8 @@ enum Command {
     Export(ExportArgs),
     /// Play text on the avatar.
     Play(play::PlayArgs),
-    /// Benchmark the runtime.
+    /// Benchmark the runtime: archive size, decode and pose times, CPU per frame, offscreen
+    /// frames per second, peak heap (the same bench and JSON as the phone app's bench mode).
     Bench(bench_command::BenchArgs),
 }
 
