@@ -731,11 +731,11 @@ fn bench_phone_profile(ctx: &mut Ctx, gles2: bool) -> CaseResult {
         signrt::format::Archive::open(DICT).map_err(|e| e.to_string())?,
     ));
     let f = measure(ctx, archive, Profile::phone((96, 160), 3)).map_err(|e| e.to_string())?;
-    let sizes: Vec<(u32, u32)> = f.sizes.iter().map(|s| (s.width, s.height)).collect();
+    let sizes: Vec<(u32, u32)> = f.sizes().iter().map(|s| (s.width, s.height)).collect();
     if sizes != [(480, 800), (96, 160)] {
         return Err(format!("sizes {sizes:?}"));
     }
-    for size in &f.sizes {
+    for size in f.sizes() {
         if size.runs.len() != 6 {
             return Err(format!(
                 "{} loops at {}x{}",
@@ -745,27 +745,28 @@ fn bench_phone_profile(ctx: &mut Ctx, gles2: bool) -> CaseResult {
             ));
         }
         for t in &size.runs {
-            if !(t.fps > 0.0 && t.fps <= 60.5) || t.frame_ms.len() != f.frames {
+            if !(t.fps() > 0.0 && t.fps() <= 60.5) || t.frame_ms().len() != f.frames() {
                 return Err(format!(
                     "{}: {} fps, {} frames",
-                    t.run.key,
-                    t.fps,
-                    t.frame_ms.len()
+                    t.run().key(),
+                    t.fps(),
+                    t.frame_ms().len()
                 ));
             }
             let resolve = ctx.info().features.resolve_attachments;
-            let want = if resolve { t.run.samples } else { 1 };
-            if t.samples != want || (gles2 && t.samples != 1) {
+            let want = if resolve { t.run().samples() } else { 1 };
+            if t.samples() != want || (gles2 && t.samples() != 1) {
                 return Err(format!(
                     "{}: {} samples (resolve {resolve})",
-                    t.run.key, t.samples
+                    t.run().key(),
+                    t.samples()
                 ));
             }
         }
     }
-    let renderer = f.gl_renderer.clone().ok_or("no GL_RENDERER")?;
-    if gles2 && !f.renderer.starts_with("OpenGL ES 2") {
-        return Err(format!("GL_VERSION {:?}", f.renderer));
+    let renderer = f.gl_renderer().ok_or("no GL_RENDERER")?;
+    if gles2 && !f.gl_version().starts_with("OpenGL ES 2") {
+        return Err(format!("GL_VERSION {:?}", f.gl_version()));
     }
     let json = report(&f, true);
     if !json.contains("\"other_sizes\":[{\"width\":96,\"height\":160") {
@@ -773,8 +774,8 @@ fn bench_phone_profile(ctx: &mut Ctx, gles2: bool) -> CaseResult {
     }
     Ok(format!(
         "{renderer}; {} ({}), {} bytes of JSON",
-        f.renderer,
-        f.reference().runs[1].samples,
+        f.gl_version(),
+        f.reference().runs[1].samples(),
         json.len()
     ))
 }

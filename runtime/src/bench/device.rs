@@ -1,5 +1,5 @@
 //! What the bench ran on, without GL: operating system, board or phone model, CPU model and core
-//! counts, resident memory; and pinning the process to one core for the low-end profile.
+//! count; and pinning the process to one core for the low-end profile.
 //!
 //! The parsers take the text of `/proc/cpuinfo` and the kernel's CPU lists, so they are tested on
 //! samples from the devices people have (x86 desktops, Raspberry Pi, Android phones).
@@ -15,10 +15,8 @@ pub struct Device {
     pub model: Option<String>,
     /// CPU: "Intel(R) Xeon(R) Processor", "4x Cortex-A72 (BCM2835)"; `None` if unknown.
     pub cpu_model: Option<String>,
-    /// CPUs the system has online.
+    /// CPUs the system has online (the process may be allowed fewer: the report's `cpus`).
     pub cpus_online: Option<usize>,
-    /// CPUs this process may run on (1 when pinned, or under `taskset -c 0`).
-    pub cpus_allowed: Option<usize>,
 }
 
 impl Device {
@@ -37,26 +35,8 @@ impl Device {
             cpus_online: std::fs::read_to_string("/sys/devices/system/cpu/online")
                 .ok()
                 .and_then(|s| cpu_list_len(s.trim())),
-            cpus_allowed: allowed_cpus(),
         }
     }
-}
-
-/// Peak resident memory of this process (`VmHWM`), KiB.
-pub fn vm_hwm_kib() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
-}
-
-/// CPUs this process may run on (1 under `taskset -c 0`).
-pub fn allowed_cpus() -> Option<usize> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let list = s
-        .lines()
-        .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?
-        .trim();
-    cpu_list_len(list)
 }
 
 /// How many CPUs a kernel CPU list names: `0-3,6` → 5.
@@ -338,7 +318,6 @@ CPU part\t: 0xd0b\nprocessor\t: 3\nCPU implementer\t: 0x48\nCPU part\t: 0xd40\n"
         assert_eq!(d.os, std::env::consts::OS);
         if cfg!(target_os = "linux") {
             assert!(d.cpus_online.is_some_and(|n| n >= 1), "{d:?}");
-            assert!(d.cpus_allowed.is_some_and(|n| n >= 1), "{d:?}");
             assert!(d.cpu_model.is_some(), "{d:?}");
         }
     }

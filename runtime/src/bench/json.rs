@@ -156,7 +156,7 @@ pub fn to_json(f: &Figures) -> String {
         vertices: f.vertices,
         triangles: f.triangles,
         gl: &f.renderer,
-        cpus: f.device.cpus_allowed,
+        cpus: f.cpus,
         lp_num_threads: f.lp_num_threads.as_deref(),
         runs: Runs(&reference.runs),
         peak_heap_bytes: f.peak_heap,

@@ -79,7 +79,7 @@ impl Stepper {
             return Ok(true);
         };
         let mut f = bench.finish(&mut *self.ctx).map_err(|e| e.to_string())?;
-        f.pinned_cpu = self.pinned_cpu;
+        f.set_pinned_cpu(self.pinned_cpu);
         println!("{}", report(&f, self.json));
         Ok(true)
     }

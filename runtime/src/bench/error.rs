@@ -1,0 +1,31 @@
+//! Why a bench could not run.
+
+use crate::signer::SignerError;
+
+/// Why a bench could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    #[error("the dictionary has no clips")]
+    NoClips,
+    #[error("clip {index}: {source}")]
+    Decode {
+        index: usize,
+        #[source]
+        source: crate::format::ArchiveError,
+    },
+    #[error(transparent)]
+    Signer(#[from] SignerError),
+    /// Planning or sampling the benchmark sentence.
+    #[error("{0}")]
+    Motion(String),
+    #[error("renderer: {0}")]
+    Renderer(#[from] crate::render::RenderError),
+    #[error("the bench has {0} loops still to run")]
+    Unfinished(usize),
+}
+
+impl From<String> for BenchError {
+    fn from(e: String) -> BenchError {
+        BenchError::Motion(e)
+    }
+}
