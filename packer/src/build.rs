@@ -65,6 +65,10 @@ pub struct BuildReport {
     pub clips: Vec<ClipReport>,
     pub archive_bytes: usize,
     pub joints: usize,
+    /// Verdicts of the dictionary's review file stored in the lexicon: (right, wrong, unsure).
+    pub reviewed: (usize, usize, usize),
+    /// Glosses the review file judges that the dictionary does not have (their verdicts are not stored).
+    pub unmatched_reviews: Vec<String>,
 }
 
 /// Builds the archive bytes for a dictionary.
@@ -155,10 +159,29 @@ pub fn build_archive(
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
     let bytes = writer.to_bytes()?;
+    let unmatched_reviews: Vec<String> = dict
+        .unmatched_reviews()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let matched = |v| {
+        dict.reviews
+            .reviews
+            .iter()
+            .filter(|(g, x)| x.verdict == v && !unmatched_reviews.contains(g))
+            .count()
+    };
+    let reviewed = (
+        matched(signrt::lexicon::Verdict::Right),
+        matched(signrt::lexicon::Verdict::Wrong),
+        matched(signrt::lexicon::Verdict::Unsure),
+    );
     let report = BuildReport {
         clips: reports,
         archive_bytes: bytes.len(),
         joints,
+        reviewed,
+        unmatched_reviews,
     };
     Ok((bytes, report))
 }

@@ -18,6 +18,9 @@
 //! location = "chest near"     # optional: the hand moved there by IK, its orientation kept
 //! hand = "dominant"           # optional: dominant (default) | nondominant
 //! ```
+//!
+//! A top-level `review = "review.toml"` names the verdicts of Deaf signers on the signs (the file the
+//! review page exports, [`signrt::review`]); the build stores each sign's verdict in the lexicon.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -41,6 +44,11 @@ pub enum DictionaryError {
     },
     #[error("{path}: no words (expected `[words.NAME]` tables, or .bvh files in a folder)")]
     Empty { path: String },
+    #[error("{path}: {source}")]
+    Review {
+        path: String,
+        source: signrt::review::ReviewError,
+    },
 }
 
 #[derive(Debug, Deserialize)]
@@ -53,6 +61,8 @@ struct File {
     signs: Option<SignFiles>,
     /// Synonyms and function words in the descriptions' format (`assets/signs/lexicon.toml`).
     lexicon_file: Option<PathBuf>,
+    /// Verdicts of Deaf signers on the signs (`review.toml`, written by the review page).
+    review: Option<PathBuf>,
     #[serde(default)]
     lexicon: RawLexicon,
     #[serde(default)]
@@ -130,6 +140,22 @@ pub struct Dictionary {
     /// Extra variant → base word mappings.
     pub synonyms: Vec<(String, String)>,
     pub function_words: Vec<String>,
+    /// The review file the dictionary names, if any, and its verdicts (empty without one).
+    pub review_path: Option<PathBuf>,
+    pub reviews: signrt::review::ReviewFile,
+}
+
+impl Dictionary {
+    /// Glosses the review file judges that are no entry of the dictionary (a word renamed or
+    /// removed since it was reviewed): their verdicts go nowhere, so the build warns about them.
+    pub fn unmatched_reviews(&self) -> Vec<&str> {
+        self.reviews
+            .reviews
+            .keys()
+            .filter(|g| !self.entries.iter().any(|e| &e.gloss == *g))
+            .map(String::as_str)
+            .collect()
+    }
 }
 
 impl Dictionary {
@@ -167,6 +193,8 @@ impl Dictionary {
                 avatar: None,
                 synonyms: Vec::new(),
                 function_words: Vec::new(),
+                review_path: None,
+                reviews: Default::default(),
             }
         } else {
             let text = std::fs::read_to_string(path).map_err(io)?;
@@ -300,11 +328,30 @@ impl Dictionary {
             synonyms.extend(x.synonyms);
             function_words.extend(x.function_words);
         }
+        let review_path = file.review.map(|r| base.join(r));
+        let reviews = match &review_path {
+            Some(p) => {
+                let shown = p.display().to_string();
+                let text = std::fs::read_to_string(p).map_err(|source| DictionaryError::Io {
+                    path: shown.clone(),
+                    source,
+                })?;
+                signrt::review::ReviewFile::parse(&text).map_err(|source| {
+                    DictionaryError::Review {
+                        path: shown,
+                        source,
+                    }
+                })?
+            }
+            None => Default::default(),
+        };
         Ok(Dictionary {
             entries,
             avatar: file.avatar.map(|a| base.join(a)),
             synonyms,
             function_words,
+            review_path,
+            reviews,
         })
     }
 }

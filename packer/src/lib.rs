@@ -13,6 +13,7 @@ pub mod import;
 pub mod lexicon_build;
 pub mod lexicon_source;
 pub mod metric;
+pub mod notes;
 pub mod quantize;
 pub mod reduce;
 pub mod source;

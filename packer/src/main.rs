@@ -107,6 +107,21 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress: !quiet,
             };
             let report = build(&source, &output, &options)?;
+            if !report.unmatched_reviews.is_empty() {
+                eprintln!(
+                    "warning: the review file judges {} gloss(es) the dictionary does not have (not stored): {}",
+                    report.unmatched_reviews.len(),
+                    report.unmatched_reviews.join(", ")
+                );
+            }
+            let (right, wrong, unsure) = report.reviewed;
+            if right + wrong + unsure > 0 {
+                eprintln!(
+                    "review: {} of {} signs reviewed ({right} right, {wrong} wrong, {unsure} unsure)",
+                    right + wrong + unsure,
+                    report.clips.len()
+                );
+            }
             let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
             let max = report
                 .clips

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 use signrt::format::Archive;
+use signrt::lexicon::Verdict;
 use signrt::Transform;
 
 use crate::dictionary::Dictionary;
@@ -28,6 +29,18 @@ pub struct ClipStats {
     pub ratio: f64,
     pub max_error_mm: Option<f32>,
     pub p99_error_mm: Option<f32>,
+    /// The review verdict stored in the lexicon (`right`, `wrong`, `unsure`); null when not reviewed.
+    pub verdict: Option<&'static str>,
+}
+
+/// How many of the archive's signs Deaf signers have reviewed, from the lexicon's sign notes.
+#[derive(Serialize, Clone, Debug, Default, PartialEq, Eq)]
+pub struct ReviewCounts {
+    pub signs: usize,
+    pub reviewed: usize,
+    pub right: usize,
+    pub wrong: usize,
+    pub unsure: usize,
 }
 
 #[derive(Serialize, Clone, Debug)]
@@ -46,6 +59,7 @@ pub struct Totals {
     pub ratio: f64,
     pub max_error_mm: Option<f32>,
     pub p99_error_mm: Option<f32>,
+    pub review: ReviewCounts,
 }
 
 #[derive(Serialize, Clone, Debug)]
@@ -64,6 +78,8 @@ pub enum StatsError {
     Source(#[from] crate::source::SourceError),
     #[error(transparent)]
     Build(#[from] Box<crate::build::BuildError>),
+    #[error(transparent)]
+    Lexicon(#[from] signrt::lexicon::LexiconError),
 }
 
 pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> {
@@ -76,6 +92,14 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
             .map(|e| (e.gloss.clone(), e))
             .collect(),
         None => HashMap::new(),
+    };
+    let lexicon = archive
+        .lexicon_bytes()
+        .map(signrt::lexicon::Lexicon::parse)
+        .transpose()?;
+    let mut review = ReviewCounts {
+        signs: archive.clips().len(),
+        ..Default::default()
     };
     let mut clips = Vec::new();
     let mut all = ErrorStats::default();
@@ -98,7 +122,16 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
             all.extend(&e);
             measured = true;
         }
+        let verdict = lexicon.as_ref().and_then(|l| l.verdict(i as u32));
+        match verdict {
+            Some(Verdict::Right) => review.right += 1,
+            Some(Verdict::Wrong) => review.wrong += 1,
+            Some(Verdict::Unsure) => review.unsure += 1,
+            None => {}
+        }
+        review.reviewed += verdict.is_some() as usize;
         clips.push(ClipStats {
+            verdict: verdict.map(Verdict::name),
             word: info.gloss.clone(),
             frames: clip.frame_count(),
             frames_kept: clip.key_frames().len(),
@@ -126,6 +159,7 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
         ratio: frames as f64 * skeleton.len() as f64 * 40.0 / bytes.len() as f64,
         max_error_mm: measured.then(|| all.max() * 1000.0),
         p99_error_mm: measured.then(|| all.p99() * 1000.0),
+        review,
     };
     Ok(Stats { clips, total })
 }
@@ -138,12 +172,12 @@ impl Stats {
     pub fn to_table(&self) -> String {
         let mm = |v: Option<f32>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
         let mut s = format!(
-            "{:<32} {:>6} {:>6} {:>8} {:>7} {:>6} {:>8} {:>8}\n",
-            "word", "frames", "kept", "bytes", "B/s", "ratio", "max mm", "p99 mm"
+            "{:<32} {:>6} {:>6} {:>8} {:>7} {:>6} {:>8} {:>8} {:>7}\n",
+            "word", "frames", "kept", "bytes", "B/s", "ratio", "max mm", "p99 mm", "review"
         );
         for c in &self.clips {
             s += &format!(
-                "{:<32} {:>6} {:>6} {:>8} {:>7.0} {:>6.1} {:>8} {:>8}\n",
+                "{:<32} {:>6} {:>6} {:>8} {:>7.0} {:>6.1} {:>8} {:>8} {:>7}\n",
                 c.word,
                 c.frames,
                 c.frames_kept,
@@ -151,7 +185,8 @@ impl Stats {
                 c.bytes_per_second,
                 c.ratio,
                 mm(c.max_error_mm),
-                mm(c.p99_error_mm)
+                mm(c.p99_error_mm),
+                c.verdict.unwrap_or("-")
             );
         }
         let t = &self.total;
@@ -159,6 +194,11 @@ impl Stats {
             "total: {} words, {} joints, {:.1} s, {} frames ({} kept); clips {} B; archive {} B = {:.0} B/s, {:.0} B/word, {:.1}:1 against raw; max {} mm, p99 {} mm\n",
             t.words, t.joints, t.seconds, t.frames, t.frames_kept, t.clip_bytes, t.archive_bytes,
             t.archive_bytes_per_second, t.archive_bytes_per_word, t.ratio, mm(t.max_error_mm), mm(t.p99_error_mm)
+        );
+        let r = &t.review;
+        s += &format!(
+            "review: {} of {} signs reviewed by Deaf signers: {} right, {} wrong, {} unsure\n",
+            r.reviewed, r.signs, r.right, r.wrong, r.unsure
         );
         s
     }

@@ -20,6 +20,8 @@ pub mod plan;
 pub mod player;
 pub mod render;
 pub mod retarget;
+#[cfg(feature = "review")]
+pub mod review;
 pub mod signer;
 pub mod skeleton;
 pub mod subtitle;

@@ -9,7 +9,7 @@ use crate::plan::{Plan, PlanOptions};
 use crate::player::Player;
 use crate::retarget::Retarget;
 use crate::skeleton::{skinning_palette, Transform, MAX_JOINTS};
-use crate::text::{self, TextPlan};
+use crate::text::{self, TextOptions, TextPlan};
 use crate::Avatar;
 
 #[derive(Debug, thiserror::Error)]
@@ -37,6 +37,8 @@ pub struct Signer<'a> {
     pub player: Player<'a>,
     pub avatar: Avatar,
     pub retarget: Retarget,
+    /// How text becomes plan inputs (e.g. spelling words whose sign reviewers judged wrong).
+    pub text_options: TextOptions,
     local: [Transform; MAX_JOINTS],
     world: [Transform; MAX_JOINTS],
     palette: [Transform; MAX_JOINTS],
@@ -61,6 +63,7 @@ impl<'a> Signer<'a> {
             player,
             avatar,
             retarget,
+            text_options: TextOptions::default(),
             local: [Transform::IDENTITY; MAX_JOINTS],
             world: [Transform::IDENTITY; MAX_JOINTS],
             palette: [Transform::IDENTITY; MAX_JOINTS],
@@ -75,12 +78,13 @@ impl<'a> Signer<'a> {
             speed,
             ..PlanOptions::default()
         };
-        let p = text::plan_text(
+        let p = text::plan_text_with(
             &mut self.player,
             &self.lexicon,
             self.archive,
             text,
             &options,
+            &self.text_options,
         )
         .map_err(|e| e.to_string())?;
         self.player.prepare(&p.plan).map_err(|e| e.to_string())?;

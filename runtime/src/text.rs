@@ -12,6 +12,10 @@
 //! | `Space` | folded into the `src` of the input before it (or, at the start, the one after it); a text of spaces only is one `Skip` |
 //! | `Skip` | `Skip` |
 //!
+//! With [`TextOptions::spell_rejected`], a `Sign` or `Synonym` whose sign reviewers judged wrong
+//! ([`Lexicon::verdict`]) is spelled instead, as [`Lexicon::spell`] spells it (each Han character
+//! by its pinyin, Latin words by their letters).
+//!
 //! The segmenter's ranges cover the text exactly and the planner keeps every input's range
 //! (transitions and later letters get empty ranges), so the `src` ranges of a plan's items,
 //! concatenated in order, reproduce the input text.
@@ -25,7 +29,7 @@
 use std::ops::Range;
 
 use crate::format::Archive;
-use crate::lexicon::{Letter, Lexicon, Overflow, Segment, Strength, Unit};
+use crate::lexicon::{Letter, Lexicon, Overflow, Segment, Strength, Unit, Verdict};
 use crate::plan::{plan, ClipSource, ItemKind, Plan, PlanError, PlanInput, PlanOptions, SignKind};
 
 #[derive(Debug, thiserror::Error)]
@@ -34,6 +38,13 @@ pub enum TextError {
     Segment(#[from] Overflow),
     #[error(transparent)]
     Plan(#[from] PlanError),
+}
+
+/// Choices of the text → plan adapter, beyond the planner's own [`PlanOptions`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TextOptions {
+    /// Spell a word whose sign reviewers judged wrong instead of signing it.
+    pub spell_rejected: bool,
 }
 
 /// What the display needs of an input beyond the [`PlanInput`].
@@ -62,18 +73,66 @@ pub fn plan_inputs(
     text: &str,
     out: &mut Vec<PlanInput>,
 ) -> Result<(), TextError> {
-    inputs_with_meta(lexicon, archive, text, out, &mut Vec::new())
+    inputs_with_meta(
+        lexicon,
+        archive,
+        text,
+        &TextOptions::default(),
+        out,
+        &mut Vec::new(),
+    )
+}
+
+/// [`plan_inputs`] with [`TextOptions`].
+pub fn plan_inputs_with(
+    lexicon: &Lexicon,
+    archive: &Archive,
+    text: &str,
+    text_options: &TextOptions,
+    out: &mut Vec<PlanInput>,
+) -> Result<(), TextError> {
+    inputs_with_meta(lexicon, archive, text, text_options, out, &mut Vec::new())
+}
+
+/// The segments of `text`, with rejected words spelled when `text_options` asks for it.
+fn segments(
+    lexicon: &Lexicon,
+    text: &str,
+    text_options: &TextOptions,
+) -> Result<Vec<Segment>, TextError> {
+    let mut segments: Vec<Segment> = Vec::new();
+    lexicon.segment(text, &mut segments)?;
+    if !text_options.spell_rejected {
+        return Ok(segments);
+    }
+    let rejected = |word| {
+        lexicon
+            .word(word)
+            .and_then(|w| w.sign)
+            .is_some_and(|s| lexicon.verdict(s) == Some(Verdict::Wrong))
+    };
+    let mut out = Vec::with_capacity(segments.len());
+    for seg in segments {
+        match seg.unit {
+            Unit::Sign { word } | Unit::Synonym { base: word, .. } if rejected(word) => {
+                let src = seg.src.clone();
+                lexicon.spell(text.get(src.clone()).unwrap_or(""), src.start, &mut out)?;
+            }
+            _ => out.push(seg),
+        }
+    }
+    Ok(out)
 }
 
 fn inputs_with_meta(
     lexicon: &Lexicon,
     archive: &Archive,
     text: &str,
+    text_options: &TextOptions,
     out: &mut Vec<PlanInput>,
     meta: &mut Vec<Meta>,
 ) -> Result<(), TextError> {
-    let mut segments: Vec<Segment> = Vec::new();
-    lexicon.segment(text, &mut segments)?;
+    let segments = segments(lexicon, text, text_options)?;
     let count = archive.clips().len();
     let clip_of = |sign: Option<u32>| sign.map(|s| s as usize).filter(|&c| c < count);
     let first = out.len();
@@ -191,9 +250,28 @@ pub fn plan_text<S: ClipSource>(
     text: &str,
     options: &PlanOptions,
 ) -> Result<TextPlan, TextError> {
+    plan_text_with(
+        source,
+        lexicon,
+        archive,
+        text,
+        options,
+        &TextOptions::default(),
+    )
+}
+
+/// [`plan_text`] with [`TextOptions`] (e.g. spelling words whose sign was judged wrong).
+pub fn plan_text_with<S: ClipSource>(
+    source: &mut S,
+    lexicon: &Lexicon,
+    archive: &Archive,
+    text: &str,
+    options: &PlanOptions,
+    text_options: &TextOptions,
+) -> Result<TextPlan, TextError> {
     let mut inputs = Vec::new();
     let mut meta = Vec::new();
-    inputs_with_meta(lexicon, archive, text, &mut inputs, &mut meta)?;
+    inputs_with_meta(lexicon, archive, text, text_options, &mut inputs, &mut meta)?;
     let plan = plan(source, &inputs, options)?;
     let (glosses, letters) = glosses(archive, text, &inputs, &meta, &plan);
     Ok(TextPlan {
@@ -413,6 +491,90 @@ mod tests {
             assert_eq!(last.kind, ItemKind::Skip);
             assert_eq!(tp.glosses.last().unwrap(), text[last.src.clone()].trim());
         });
+    }
+
+    #[test]
+    fn rejected_words_are_spelled_only_when_asked() {
+        let (s, clips) = testkit::demo_clips();
+        let mut w = testkit::archive_writer(&s, &clips);
+        let mut lex = testkit::demo_lexicon();
+        // 好 (sign 1, also the sign of `hello` and of the synonym 棒) and 学习 judged wrong, 大家 right.
+        lex.sign_note(0, Some(Verdict::Right), "", "")
+            .sign_note(1, Some(Verdict::Wrong), "", "")
+            .sign_note(3, Some(Verdict::Wrong), "", "");
+        w.lexicon = Some(lex.build().unwrap());
+        let bytes = w.to_bytes().unwrap();
+        let archive = Archive::open(&bytes).unwrap();
+        let lexicon = Lexicon::parse(archive.lexicon_bytes().unwrap()).unwrap();
+        let text = "大家好，AB棒 hello学习";
+        let spell = TextOptions {
+            spell_rejected: true,
+        };
+        let mut signed = Vec::new();
+        plan_inputs(&lexicon, &archive, text, &mut signed).unwrap();
+        let clips: Vec<usize> = signed
+            .iter()
+            .filter_map(|i| match i {
+                PlanInput::Sign { clip, .. } => Some(*clip),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(
+            clips,
+            [0, 1, 1, 1, 3],
+            "without the option every word is signed"
+        );
+        let mut spelled = Vec::new();
+        plan_inputs_with(&lexicon, &archive, text, &spell, &mut spelled).unwrap();
+        let (a, b) = (Some(4), Some(5));
+        assert_eq!(
+            spelled,
+            vec![
+                PlanInput::Sign {
+                    clip: 0,
+                    src: 0..6,
+                    kind: SignKind::Sign
+                },
+                // 好 has no pinyin in the demo lexicon: it cannot be spelled either.
+                PlanInput::Skip { src: 6..9 },
+                PlanInput::Pause {
+                    long: false,
+                    question: false,
+                    src: 9..12
+                },
+                PlanInput::Spell {
+                    letters: vec![a, b],
+                    src: 12..14
+                },
+                // 棒 is a synonym of 好 and has no pinyin here: nothing to spell it with.
+                PlanInput::Skip { src: 14..18 },
+                PlanInput::Spell {
+                    letters: vec![None, None, None, None, None],
+                    src: 18..23
+                },
+                // 学习: X-U-E, X-I (the demo dictionary has no sign for these letters).
+                PlanInput::Spell {
+                    letters: vec![None, None, None],
+                    src: 23..26
+                },
+                PlanInput::Spell {
+                    letters: vec![None, None],
+                    src: 26..29
+                },
+            ]
+        );
+        let mut player = Player::new(&archive, None).unwrap();
+        let tp = plan_text_with(
+            &mut player,
+            &lexicon,
+            &archive,
+            text,
+            &PlanOptions::default(),
+            &spell,
+        )
+        .unwrap();
+        assert_eq!(concat(text, &tp.plan), text);
+        assert!(tp.glosses.iter().any(|g| g == "X-U-E"), "{:?}", tp.glosses);
     }
 
     #[test]

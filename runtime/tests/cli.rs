@@ -209,6 +209,63 @@ fn export_writes_bvh_with_the_plan_frame_count() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// The demo archive with 学习 (sign 3) judged wrong by its reviewers.
+fn rejected_dict(dir: &std::path::Path) -> PathBuf {
+    let (s, clips) = signrt::testkit::demo_clips();
+    let mut w = signrt::testkit::archive_writer(&s, &clips);
+    let mut lex = signrt::testkit::demo_lexicon();
+    lex.sign_note(3, Some(signrt::lexicon::Verdict::Wrong), "", "");
+    w.lexicon = Some(lex.build().unwrap());
+    let p = dir.join("rejected.sign");
+    std::fs::write(&p, w.to_bytes().unwrap()).unwrap();
+    p
+}
+
+#[test]
+fn spell_rejected_spells_words_judged_wrong_in_plan_and_export() {
+    let dir = scratch("rejected");
+    let dict = rejected_dict(&dir);
+    let plan = |extra: &[&str]| {
+        let out = Command::new(BIN)
+            .args(["plan", "--json", "大家学习"])
+            .args(extra)
+            .arg("--dict")
+            .arg(&dict)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let signed = plan(&[]);
+    let spelled = plan(&["--spell-rejected"]);
+    assert!(
+        strings_of(&signed, "gloss").contains(&"学习".to_string()),
+        "{signed}"
+    );
+    let glosses = strings_of(&spelled, "gloss");
+    assert!(!glosses.contains(&"学习".to_string()), "{spelled}");
+    assert!(glosses.contains(&"X-U-E".to_string()) && glosses.contains(&"X-I".to_string()));
+    assert!(strings_of(&spelled, "gloss").contains(&"大家".to_string()));
+    assert_eq!(strings_of(&spelled, "src").concat(), "大家学习");
+    let out = Command::new(BIN)
+        .args(["export", "大家学习", "--spell-rejected", "-o"])
+        .arg(dir.join("out.bvh"))
+        .arg("--dict")
+        .arg(&dict)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn default_dictionary_plans_without_dict() {
     let out = Command::new(BIN)

@@ -7,9 +7,12 @@ use thiserror::Error;
 
 use super::normalize::fold;
 use super::{
-    is_han, Letter, COST_SCALE, HEADER_LEN, LETTER_COUNT, MAGIC, MAX_FORM_CHARS, NONE16, NONE32,
-    NO_POS, SECTION_COUNT, VERSION,
+    is_han, Letter, Verdict, COST_SCALE, HEADER_LEN, LETTER_COUNT, MAGIC, MAX_FORM_CHARS, NONE16,
+    NONE32, NO_POS, SECTION_COUNT, VERSION,
 };
+
+/// Most sign ids the `signs` section may cover: a note on sign `n` makes a table of `n + 1` records.
+pub const MAX_NOTED_SIGNS: u32 = 1 << 20;
 
 /// Why a lexicon could not be built, naming the form at fault.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -40,6 +43,14 @@ pub struct LexiconBuilder {
     t2s: BTreeMap<char, char>,
     letters: [u32; LETTER_COUNT],
     total: Option<u64>,
+    notes: BTreeMap<u32, Note>,
+}
+
+#[derive(Debug, Clone)]
+struct Note {
+    verdict: Option<Verdict>,
+    description: String,
+    source: String,
 }
 
 impl Default for LexiconBuilder {
@@ -52,6 +63,7 @@ impl Default for LexiconBuilder {
             t2s: BTreeMap::new(),
             letters: [NONE32; LETTER_COUNT],
             total: None,
+            notes: BTreeMap::new(),
         }
     }
 }
@@ -62,6 +74,27 @@ struct Entry {
     pos: u8,
     cost: u16,
     value: u32,
+}
+
+/// The string ref of a note's text: empty text is (0, 0); a text already stored is not stored again.
+fn note_text<'s>(
+    strings: &mut Vec<u8>,
+    seen: &mut BTreeMap<&'s str, (u32, u16)>,
+    text: &'s str,
+) -> Result<(u32, u16), BuildError> {
+    if text.is_empty() {
+        return Ok((0, 0));
+    }
+    if let Some(&r) = seen.get(text) {
+        return Ok(r);
+    }
+    let len = u16::try_from(text.len()).map_err(|_| BuildError::TooLarge {
+        what: "sign note text (65535 bytes at most)",
+    })?;
+    let r = (strings.len() as u32, len);
+    strings.extend_from_slice(text.as_bytes());
+    seen.insert(text, r);
+    Ok(r)
 }
 
 fn put_u16(b: &mut Vec<u8>, v: u16) {
@@ -121,6 +154,27 @@ impl LexiconBuilder {
     /// The sign of a manual-alphabet letter or number.
     pub fn letter(&mut self, l: Letter, sign: u32) -> &mut Self {
         self.letters[l as usize] = sign;
+        self
+    }
+
+    /// The notes on sign `sign` (a clip index): a one-line summary of its description, its source and its
+    /// review verdict. A later call for the same sign wins; signs without a call get empty notes when a later
+    /// sign has one.
+    pub fn sign_note(
+        &mut self,
+        sign: u32,
+        verdict: Option<Verdict>,
+        description: &str,
+        source: &str,
+    ) -> &mut Self {
+        self.notes.insert(
+            sign,
+            Note {
+                verdict,
+                description: description.to_owned(),
+                source: source.to_owned(),
+            },
+        );
         self
     }
 
@@ -384,6 +438,38 @@ impl LexiconBuilder {
         for &v in &self.letters {
             put_u32(&mut letters, v);
         }
+        // Sign notes: one record per sign id up to the last noted one; each distinct text stored once.
+        let n_notes = self.notes.keys().next_back().map_or(0, |&k| k as u64 + 1);
+        if n_notes > MAX_NOTED_SIGNS as u64 {
+            return Err(BuildError::TooLarge {
+                what: "sign id of a note",
+            });
+        }
+        let mut note_bytes = Vec::with_capacity(n_notes as usize * super::NOTE_LEN);
+        let mut seen: BTreeMap<&str, (u32, u16)> = BTreeMap::new();
+        let mut refs = Vec::with_capacity(self.notes.len());
+        for note in self.notes.values() {
+            let d = note_text(&mut strings, &mut seen, &note.description)?;
+            let s = note_text(&mut strings, &mut seen, &note.source)?;
+            refs.push((d, s));
+        }
+        let mut noted = self.notes.iter().zip(&refs).peekable();
+        for sign in 0..n_notes as u32 {
+            let (verdict, (d, s)) = match noted.peek() {
+                Some(((&k, note), r)) if k == sign => {
+                    let v = (note.verdict, **r);
+                    noted.next();
+                    v
+                }
+                _ => (None, ((0, 0), (0, 0))),
+            };
+            note_bytes.push(Verdict::code(verdict));
+            note_bytes.push(0);
+            put_u32(&mut note_bytes, d.0);
+            put_u16(&mut note_bytes, d.1);
+            put_u32(&mut note_bytes, s.0);
+            put_u16(&mut note_bytes, s.1);
+        }
         if strings.len() > u32::MAX as usize / 2 {
             return Err(BuildError::TooLarge {
                 what: "string pool",
@@ -400,6 +486,7 @@ impl LexiconBuilder {
             &index_bytes,
             &t2s,
             &letters,
+            &note_bytes,
         ];
         let mut out =
             Vec::with_capacity(HEADER_LEN + sections.iter().map(|s| s.len()).sum::<usize>());

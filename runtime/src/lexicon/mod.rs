@@ -1,5 +1,6 @@
 //! The lexicon: vocabulary (glosses → sign ids), synonyms, omitted function words, the character → pinyin table,
-//! the traditional → simplified table, the manual alphabet's letter signs, and [`Lexicon::segment`].
+//! the traditional → simplified table, the manual alphabet's letter signs, each sign's notes (a summary of its
+//! description, its source and the Deaf signers' review verdict), and [`Lexicon::segment`].
 //!
 //! A [`Lexicon`] reads its archive entry in place: [`Lexicon::parse`] checks every offset, index and string once,
 //! then lookups read the bytes directly (no allocation; the only index built at open is a 512-byte filter of the
@@ -8,6 +9,7 @@
 
 mod fingerspell;
 mod normalize;
+mod notes;
 mod segment;
 
 #[cfg(feature = "write")]
@@ -17,17 +19,22 @@ mod encode;
 pub use encode::{BuildError, LexiconBuilder};
 pub use fingerspell::{Letter, Letters, LETTER_COUNT, MAX_LETTERS};
 pub use normalize::{class, fold, is_han, Class};
+pub use notes::{SignNote, Verdict};
 pub use segment::{Overflow, Report, Segment, SegmentSink, Strength, Unit};
 
 use thiserror::Error;
 
 /// The four bytes every lexicon entry starts with.
 pub const MAGIC: [u8; 4] = *b"SLEX";
-/// The layout version this code reads and writes.
-pub const VERSION: u16 = 1;
-/// Number of sections in the section table.
-pub const SECTION_COUNT: usize = 9;
-/// Bytes before the first section: magic, version, count, total, unknown cost, reserved, section table.
+/// The layout version this code writes. It reads this one and every older one (see [`OLDEST_VERSION`]).
+pub const VERSION: u16 = 2;
+/// The oldest layout version this code reads: version 1 is version 2 without the `signs` section.
+pub const OLDEST_VERSION: u16 = 1;
+/// Number of sections in the section table (version 2).
+pub const SECTION_COUNT: usize = 10;
+/// Number of sections in a version 1 lexicon (no `signs`).
+pub const SECTION_COUNT_V1: usize = 9;
+/// Bytes before the first section (version 2): magic, version, count, total, unknown cost, reserved, section table.
 pub const HEADER_LEN: usize = 16 + 8 * SECTION_COUNT;
 /// Longest form, in characters, that the builder accepts and the matcher follows.
 pub const MAX_FORM_CHARS: usize = 32;
@@ -45,6 +52,7 @@ pub(crate) const NODE_LEN: usize = 12;
 pub(crate) const STRREF_LEN: usize = 6;
 pub(crate) const RUN_LEN: usize = 12;
 pub(crate) const T2S_LEN: usize = 8;
+pub(crate) const NOTE_LEN: usize = 14;
 
 /// Section indices, in table order.
 pub(crate) mod sec {
@@ -57,6 +65,7 @@ pub(crate) mod sec {
     pub const PINYIN_INDEX: usize = 6;
     pub const T2S: usize = 7;
     pub const LETTERS: usize = 8;
+    pub const SIGNS: usize = 9;
     pub const NAMES: [&str; super::SECTION_COUNT] = [
         "strings",
         "entries",
@@ -67,6 +76,7 @@ pub(crate) mod sec {
         "pinyin index",
         "t2s",
         "letters",
+        "signs",
     ];
 }
 
@@ -77,9 +87,11 @@ pub enum LexiconError {
     Truncated { need: usize, have: usize },
     #[error("lexicon: bad magic {0:?}, expected \"SLEX\"")]
     BadMagic([u8; 4]),
-    #[error("lexicon: version {0} not supported (this reader knows {VERSION})")]
+    #[error(
+        "lexicon: version {0} not supported (this reader knows {OLDEST_VERSION} to {VERSION})"
+    )]
     Version(u16),
-    #[error("lexicon: {0} sections, expected {SECTION_COUNT}")]
+    #[error("lexicon: {0} sections, expected {SECTION_COUNT_V1} (version 1) or {SECTION_COUNT} (version 2)")]
     SectionCount(u16),
     #[error("lexicon: section {name} at {offset}+{len} lies outside the {size}-byte entry")]
     SectionBounds {
@@ -151,6 +163,8 @@ pub struct Lexicon<'a> {
     pinyin: &'a [u8],
     t2s: &'a [u8],
     letters: &'a [u8],
+    /// Sign notes, [`NOTE_LEN`] bytes per sign id (empty in a version 1 lexicon).
+    signs: &'a [u8],
     n_entries: u32,
     n_nodes: u32,
     total: u32,
@@ -174,6 +188,7 @@ impl core::fmt::Debug for Lexicon<'_> {
             .field("trie_nodes", &self.n_nodes)
             .field("pinyin_chars", &(self.pinyin.len() / 2))
             .field("t2s", &(self.t2s.len() / T2S_LEN))
+            .field("sign_notes", &(self.signs.len() / NOTE_LEN))
             .field("total", &self.total)
             .finish()
     }
@@ -204,9 +219,11 @@ fn str_at(strings: &[u8], off: u32, len: usize) -> Option<&str> {
 impl<'a> Lexicon<'a> {
     /// Read a lexicon from its entry bytes, checking everything later reads rely on. Never panics.
     pub fn parse(bytes: &'a [u8]) -> Result<Lexicon<'a>, LexiconError> {
-        if bytes.len() < HEADER_LEN {
+        // The shortest header (version 1) first, then the version's own length.
+        let v1_header = 16 + 8 * SECTION_COUNT_V1;
+        if bytes.len() < v1_header {
             return Err(LexiconError::Truncated {
-                need: HEADER_LEN,
+                need: v1_header,
                 have: bytes.len(),
             });
         }
@@ -215,17 +232,29 @@ impl<'a> Lexicon<'a> {
             return Err(LexiconError::BadMagic(magic));
         }
         let version = rd_u16(bytes, 4);
-        if version != VERSION {
+        if !(OLDEST_VERSION..=VERSION).contains(&version) {
             return Err(LexiconError::Version(version));
         }
+        let sections = if version == 1 {
+            SECTION_COUNT_V1
+        } else {
+            SECTION_COUNT
+        };
         let count = rd_u16(bytes, 6);
-        if count as usize != SECTION_COUNT {
+        if count as usize != sections {
             return Err(LexiconError::SectionCount(count));
+        }
+        let header = 16 + 8 * sections;
+        if bytes.len() < header {
+            return Err(LexiconError::Truncated {
+                need: header,
+                have: bytes.len(),
+            });
         }
         let total = rd_u32(bytes, 8);
         let unknown_cost = rd_u16(bytes, 12);
         let mut s: [&[u8]; SECTION_COUNT] = [&[]; SECTION_COUNT];
-        for (i, slot) in s.iter_mut().enumerate() {
+        for (i, slot) in s.iter_mut().enumerate().take(sections) {
             let offset = rd_u32(bytes, 16 + 8 * i);
             let len = rd_u32(bytes, 20 + 8 * i);
             let range = (offset as usize)..(offset as usize).saturating_add(len as usize);
@@ -254,6 +283,7 @@ impl<'a> Lexicon<'a> {
         record(sec::PINYIN_RUNS, RUN_LEN)?;
         record(sec::PINYIN_INDEX, 2)?;
         record(sec::T2S, T2S_LEN)?;
+        let n_notes = record(sec::SIGNS, NOTE_LEN)?;
         if s[sec::LETTERS].len() != 4 * LETTER_COUNT {
             return Err(LexiconError::SectionSize {
                 name: "letters",
@@ -271,6 +301,7 @@ impl<'a> Lexicon<'a> {
             pinyin: s[sec::PINYIN_INDEX],
             t2s: s[sec::T2S],
             letters: s[sec::LETTERS],
+            signs: s[sec::SIGNS],
             n_entries,
             n_nodes,
             total,
@@ -293,6 +324,7 @@ impl<'a> Lexicon<'a> {
         lex.check_entries(n_pos)?;
         lex.check_trie()?;
         lex.check_pinyin(n_syll)?;
+        lex.check_notes(n_notes)?;
         let mut lex = lex;
         lex.check_t2s()?;
         lex.index_root();
@@ -427,6 +459,32 @@ impl<'a> Lexicon<'a> {
                     index: i,
                     what: "syllable out of range",
                 });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_notes(&self, n: u32) -> Result<(), LexiconError> {
+        for i in 0..n {
+            let err = |what| LexiconError::Table {
+                table: "sign note",
+                index: i,
+                what,
+            };
+            let o = i as usize * NOTE_LEN;
+            if Verdict::from_code(self.signs[o]).is_none() {
+                return Err(err("unknown review status"));
+            }
+            for f in [o + 2, o + 8] {
+                if str_at(
+                    self.strings,
+                    rd_u32(self.signs, f),
+                    rd_u16(self.signs, f + 4) as usize,
+                )
+                .is_none()
+                {
+                    return Err(err("text outside strings or not UTF-8"));
+                }
             }
         }
         Ok(())
@@ -757,6 +815,31 @@ impl<'a> Lexicon<'a> {
         )
     }
 
+    /// Number of signs with a note (sign ids `0..n`; zero for a version 1 lexicon).
+    pub fn sign_notes(&self) -> usize {
+        self.signs.len() / NOTE_LEN
+    }
+
+    /// The notes on sign `sign` (a clip index): its description summary, source and review verdict. `None`
+    /// when the lexicon has no note for it (a version 1 lexicon has none).
+    pub fn sign_note(&self, sign: u32) -> Option<SignNote<'a>> {
+        let o = (sign as usize).checked_mul(NOTE_LEN)?;
+        let r = self.signs.get(o..o + NOTE_LEN)?;
+        let text = |f: usize| str_at(self.strings, rd_u32(r, f), rd_u16(r, f + 4) as usize);
+        Some(SignNote {
+            verdict: Verdict::from_code(r[0]).flatten(),
+            description: text(2).unwrap_or(""),
+            source: text(8).unwrap_or(""),
+        })
+    }
+
+    /// The review verdict on sign `sign`, if it has been reviewed.
+    #[inline]
+    pub fn verdict(&self, sign: u32) -> Option<Verdict> {
+        let o = (sign as usize).checked_mul(NOTE_LEN)?;
+        Verdict::from_code(*self.signs.get(o)?).flatten()
+    }
+
     /// The sign of a manual-alphabet letter or number, if the dictionary has it.
     pub fn letter_sign(&self, l: Letter) -> Option<u32> {
         let v = rd_u32(self.letters, l as usize * 4);
@@ -800,6 +883,98 @@ mod tests {
         assert_eq!(lex.word(id).unwrap().pos, Some("l"));
     }
 
+    /// A version 1 lexicon of the same content: no `signs` section, a 9-entry section table.
+    fn as_version_1(v2: &[u8]) -> Vec<u8> {
+        let mut out = v2[..16].to_vec();
+        out[4..6].copy_from_slice(&1u16.to_le_bytes());
+        out[6..8].copy_from_slice(&(SECTION_COUNT_V1 as u16).to_le_bytes());
+        for i in 0..SECTION_COUNT_V1 {
+            let off = rd_u32(v2, 16 + 8 * i) - 8;
+            out.extend_from_slice(&off.to_le_bytes());
+            out.extend_from_slice(&v2[20 + 8 * i..24 + 8 * i]);
+        }
+        let signs = rd_u32(v2, 16 + 8 * sec::SIGNS) as usize;
+        out.extend_from_slice(&v2[HEADER_LEN..signs]);
+        out
+    }
+
+    #[test]
+    fn sign_notes_round_trip_and_version_1_still_reads() {
+        let mut b = testlex::builder();
+        let source = "general knowledge of CSL; awaits review by Deaf signers";
+        b.sign_note(100, Some(Verdict::Right), "finger2 · chest near", source)
+            .sign_note(
+                102,
+                Some(Verdict::Wrong),
+                "flat · neutral · \"quoted\"",
+                source,
+            )
+            .sign_note(1003, None, "", "")
+            .sign_note(101, Some(Verdict::Unsure), "", source);
+        let bytes = b.build().unwrap();
+        let lex = Lexicon::parse(&bytes).unwrap();
+        assert_eq!(lex.sign_notes(), 1004);
+        let n = lex.sign_note(100).unwrap();
+        assert_eq!(n.verdict, Some(Verdict::Right));
+        assert_eq!(n.description, "finger2 · chest near");
+        assert_eq!(n.source, source);
+        assert_eq!(lex.verdict(102), Some(Verdict::Wrong));
+        assert_eq!(
+            lex.sign_note(102).unwrap().description,
+            "flat · neutral · \"quoted\""
+        );
+        assert_eq!(lex.verdict(101), Some(Verdict::Unsure));
+        // Signs below the last noted one without a note of their own read as empty and unreviewed.
+        assert_eq!(
+            lex.sign_note(5),
+            Some(SignNote {
+                verdict: None,
+                description: "",
+                source: ""
+            })
+        );
+        assert_eq!(lex.sign_note(1004), None);
+        assert_eq!(lex.verdict(u32::MAX), None);
+        // The repeated source is stored once.
+        let pool = &bytes[rd_u32(&bytes, 16) as usize..][..rd_u32(&bytes, 20) as usize];
+        let count = pool
+            .windows(source.len())
+            .filter(|w| *w == source.as_bytes())
+            .count();
+        assert_eq!(count, 1);
+
+        // Version 1 (no notes) parses and segments exactly as before.
+        let v1 = as_version_1(&bytes);
+        let old = Lexicon::parse(&v1).unwrap();
+        assert_eq!(old.sign_notes(), 0);
+        assert_eq!(old.sign_note(100), None);
+        assert_eq!(old.verdict(102), None);
+        assert_eq!(old.len(), lex.len());
+        let (mut a, mut c) = (Vec::new(), Vec::new());
+        let text = "研究生命起源。Thank you, 謝謝 张三";
+        lex.segment(text, &mut a).unwrap();
+        old.segment(text, &mut c).unwrap();
+        assert_eq!(a, c);
+        // A version 1 header that claims 10 sections, and a note with an unknown status, are refused.
+        let mut bad = v1.clone();
+        bad[6] = SECTION_COUNT as u8;
+        assert!(matches!(
+            Lexicon::parse(&bad),
+            Err(LexiconError::SectionCount(10))
+        ));
+        let mut bad = bytes.clone();
+        let notes = rd_u32(&bytes, 16 + 8 * sec::SIGNS) as usize;
+        bad[notes + 100 * NOTE_LEN] = 7;
+        assert!(matches!(
+            Lexicon::parse(&bad),
+            Err(LexiconError::Table {
+                table: "sign note",
+                index: 100,
+                ..
+            })
+        ));
+    }
+
     #[test]
     fn deterministic() {
         assert_eq!(testlex::build(), testlex::build());
@@ -818,6 +993,8 @@ mod tests {
         let mut b = bytes.clone();
         b[4] = 9;
         assert!(matches!(Lexicon::parse(&b), Err(LexiconError::Version(9))));
+        b[4] = 0;
+        assert!(matches!(Lexicon::parse(&b), Err(LexiconError::Version(0))));
         let mut b = bytes.clone();
         b[16 + 8 * sec::TRIE + 4] = 0xFF;
         assert!(Lexicon::parse(&b).is_err());

@@ -268,6 +268,63 @@ impl<'a> Lexicon<'a> {
         Ok(out.report)
     }
 
+    /// Spell `text` as the segmenter spells what it has no word for, without looking any word up (a word the
+    /// caller will not sign, such as one whose sign reviewers judged wrong): each Han character by its pinyin
+    /// (skipped without one), Latin words by their letters, digits by number signs, whitespace as `Space`,
+    /// anything else as `Skip`. The segments cover `text`, their ranges offset by `base`.
+    pub fn spell<S: SegmentSink>(
+        &self,
+        text: &str,
+        base: usize,
+        sink: &mut S,
+    ) -> Result<Report, Overflow> {
+        let mut local: Vec<Segment> = Vec::new();
+        let mut out = Out {
+            sink: &mut local,
+            report: Report::default(),
+        };
+        let mut pos = 0usize;
+        while let Some(c) = char_at(text, pos) {
+            let f = self.normalize(c);
+            let start = pos;
+            match class(f) {
+                Class::Han => {
+                    pos += c.len_utf8();
+                    let unit = match self.pinyin(f).and_then(Letters::from_pinyin) {
+                        Some(letters) if !letters.is_empty() => Unit::Spell { letters },
+                        _ => Unit::Skip,
+                    };
+                    out.push(start..pos, unit)?;
+                }
+                Class::Letter | Class::Digit => {
+                    pos = self.spell_latin(text, pos, &mut out)?;
+                    if pos == start {
+                        // A letter with no manual-alphabet letter: nothing to spell it with.
+                        pos += c.len_utf8();
+                        out.push(start..pos, Unit::Skip)?;
+                    }
+                }
+                Class::Space => {
+                    pos = self.take_while(text, pos, |cl| cl == Class::Space);
+                    out.push(start..pos, Unit::Space)?;
+                }
+                _ => {
+                    pos += c.len_utf8();
+                    out.push(start..pos, Unit::Skip)?;
+                }
+            }
+        }
+        let mut out = Out {
+            sink,
+            report: Report::default(),
+        };
+        // (An empty range is a Latin letter without a manual letter, skipped above.)
+        for seg in local.into_iter().filter(|s| !s.src.is_empty()) {
+            out.push(seg.src.start + base..seg.src.end + base, seg.unit)?;
+        }
+        Ok(out.report)
+    }
+
     fn take_while(&self, text: &str, mut pos: usize, keep: impl Fn(Class) -> bool) -> usize {
         while let Some(c) = char_at(text, pos) {
             if !keep(class(self.normalize(c))) {
@@ -517,7 +574,16 @@ impl<'a> Lexicon<'a> {
             out.push(pos..end, self.unit_of(e))?;
             return Ok(end);
         }
-        // Spell the word: letters (with inner apostrophes) or digits.
+        self.spell_latin(text, pos, out)
+    }
+
+    /// Spell the Latin token at `pos`: letters (with inner apostrophes) or digits; returns where it ends.
+    fn spell_latin<S: SegmentSink>(
+        &self,
+        text: &str,
+        pos: usize,
+        out: &mut Out<'_, S>,
+    ) -> Result<usize, Overflow> {
         let first = char_at(text, pos).map(|c| class(self.normalize(c)));
         let digits = first == Some(Class::Digit);
         let mut p = pos;
@@ -662,6 +728,40 @@ mod tests {
         assert_eq!(seg("绿"), ["L-V"]);
         // A Han character with no pinyin in the table cannot be signed.
         assert_eq!(seg("龘"), ["!龘"]);
+    }
+
+    #[test]
+    fn spell_ignores_words_and_covers_the_text() {
+        let bytes = testlex::build();
+        let lex = Lexicon::parse(&bytes).unwrap();
+        let text = "你好 Thank you2 😀10 謝龘";
+        let mut out = Vec::new();
+        let report = lex.spell(text, 0, &mut out).unwrap();
+        assert_eq!(
+            show(&lex, text, &out),
+            [
+                "N-I",
+                "H-A-O",
+                " ",
+                "T-H-A-N-K",
+                " ",
+                "Y-O-U",
+                "2",
+                " ",
+                "!😀",
+                "10",
+                " ",
+                "X-I-E",
+                "!龘"
+            ]
+        );
+        assert_eq!(report.spelled, 7);
+        assert_eq!(report.skipped, 2);
+        // Ranges are shifted by `base`, for a word inside a longer message.
+        let mut shifted = Vec::new();
+        lex.spell("你好", 6, &mut shifted).unwrap();
+        assert_eq!(shifted[0].src, 6..9);
+        assert_eq!(shifted[1].src, 9..12);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! A small test lexicon: common Chinese words with their jieba frequencies, a few English glosses, synonyms,
 //! function words, pinyin for the characters the tests spell, and the common traditional characters.
 
-use super::{Letter, LexiconBuilder};
+use super::{Letter, LexiconBuilder, Verdict};
 
 /// `form freq pos` (frequencies from jieba's default dictionary; 在理 is not in it and gets a plausible 500).
 const WORDS: &str = "研究 35029 vn|研究生 1816 n|生命 6986 vn|命 11603 n|起源 1504 n|他 401339 r|说 219817 v|\
@@ -65,5 +65,9 @@ pub(crate) fn builder() -> LexiconBuilder {
     for l in Letter::ALL {
         b.letter(l, 1000 + l as u32);
     }
+    // Notes on a few signs, so that the corruption tests reach the `signs` section too.
+    b.sign_note(100, Some(Verdict::Right), "finger2 · neutral", "test")
+        .sign_note(103, Some(Verdict::Wrong), "flat · chest", "test")
+        .sign_note(104, None, "", "a source");
     b
 }

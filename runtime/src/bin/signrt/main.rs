@@ -21,7 +21,7 @@ use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
 use signrt::plan::{ItemKind, PlanOptions};
 use signrt::player::Player;
-use signrt::text::{plan_text, TextPlan};
+use signrt::text::{plan_text_with, TextOptions, TextPlan};
 
 /// The dictionary compiled into the binary.
 static DEFAULT_DICT: &[u8] = include_bytes!(concat!(
@@ -66,6 +66,10 @@ struct PlanArgs {
     /// "dur_s"}], "duration_s"}; the items' "src" concatenate to "text".
     #[arg(long)]
     json: bool,
+    /// Spell words whose sign Deaf reviewers judged wrong (the archive's review verdicts)
+    /// instead of signing them.
+    #[arg(long)]
+    spell_rejected: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -81,6 +85,9 @@ struct ExportArgs {
     /// Signing speed, clamped to 0.5..=2.
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     speed: f32,
+    /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
+    #[arg(long)]
+    spell_rejected: bool,
 }
 
 fn main() -> ExitCode {
@@ -151,11 +158,14 @@ fn options(speed: f32) -> Result<PlanOptions, String> {
 
 fn cmd_plan(args: PlanArgs, dict: &[u8], name: &str) -> Result<(), String> {
     let opts = options(args.speed)?;
+    let text_opts = TextOptions {
+        spell_rejected: args.spell_rejected,
+    };
     with_dict(dict, name, |archive, lexicon, player| {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         let mut one = |text: &str, out: &mut dyn Write| -> Result<(), String> {
-            let tp = plan_text(player, lexicon, archive, text, &opts)
+            let tp = plan_text_with(player, lexicon, archive, text, &opts, &text_opts)
                 .map_err(|e| format!("planning {text:?}: {e}"))?;
             let s = if args.json {
                 json_line(text, &tp)
@@ -186,8 +196,11 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
         return Err(format!("--fps {} must be in (0, 1000]", args.fps));
     }
     let opts = options(args.speed)?;
+    let text_opts = TextOptions {
+        spell_rejected: args.spell_rejected,
+    };
     let bvh = with_dict(dict, name, |archive, lexicon, player| {
-        let tp = plan_text(player, lexicon, archive, &args.text, &opts)
+        let tp = plan_text_with(player, lexicon, archive, &args.text, &opts, &text_opts)
             .map_err(|e| format!("planning {:?}: {e}", args.text))?;
         export_plan_bvh(player, &tp.plan, args.fps).map_err(|e| format!("{name}: {e}"))
     })?;

@@ -59,6 +59,9 @@ pub struct PlayArgs {
     /// No subtitle strip.
     #[arg(long)]
     pub no_subtitle: bool,
+    /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
+    #[arg(long)]
+    pub spell_rejected: bool,
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -174,6 +177,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             },
             move |mut ctx| {
                 let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+                signer.text_options.spell_rejected = args.spell_rejected;
                 let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
@@ -228,7 +232,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         ..window_conf("signrt", w as i32, h as i32)
     };
     run_miniquad(conf, move |mut ctx| {
-        let signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        signer.text_options.spell_rejected = args.spell_rejected;
         let renderer =
             Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
         let mut kiosk = Kiosk::new();

@@ -1,0 +1,221 @@
+//! The notes the archive's lexicon carries on each sign (FORMAT-lexicon.md, `signs` section): a one-line
+//! summary of its description and where it comes from, for the review page and for `signpack stats`.
+
+use glam::DVec3;
+
+use crate::dictionary::Entry;
+use crate::edit::{Edit, Orientation};
+use crate::generate::description::{
+    Contact, Distance, HandSpec, Hands, Location, Path3, SignDescription, Size,
+};
+
+/// Longest summary or source stored, in bytes (cut at a character boundary with `…`).
+pub const MAX_NOTE_BYTES: usize = 600;
+
+/// (summary of the description, source) for one dictionary entry.
+pub fn entry_note(entry: &Entry) -> (String, String) {
+    let (mut summary, mut source) = match &entry.generated {
+        Some(desc) => (describe(desc), desc.source.trim().to_string()),
+        None => {
+            let file = entry
+                .bvh
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let span = match (entry.start, entry.end) {
+                (None, None) => String::new(),
+                (s, e) => format!(
+                    ", frames {}–{}",
+                    s.map_or("start".into(), |s| s.to_string()),
+                    e.map_or("end".into(), |e| e.to_string())
+                ),
+            };
+            (
+                format!("motion capture {file}{span}"),
+                format!("motion capture ({file})"),
+            )
+        }
+    };
+    if let Some(first) = entry.edits.first() {
+        let edits: Vec<String> = entry.edits.iter().map(describe_edit).collect();
+        summary = format!(
+            "{}, edited from {}: {summary}",
+            edits.join("; "),
+            first.base
+        );
+        source = format!("edited from {} (signpack edit); {source}", first.base);
+    }
+    (cut(summary), cut(source))
+}
+
+fn cut(mut s: String) -> String {
+    if s.len() > MAX_NOTE_BYTES {
+        let mut end = MAX_NOTE_BYTES - '…'.len_utf8();
+        while !s.is_char_boundary(end) {
+            end -= 1;
+        }
+        s.truncate(end);
+        s.push('…');
+    }
+    s
+}
+
+/// A direction as the description's words (`up-left`, `out`), from its unit vector.
+fn direction_words(v: DVec3) -> String {
+    let mut parts = Vec::new();
+    for (c, pos, neg) in [
+        (v.y, "up", "down"),
+        (v.z, "out", "in"),
+        (v.x, "left", "right"),
+    ] {
+        if c > 0.2 {
+            parts.push(pos);
+        } else if c < -0.2 {
+            parts.push(neg);
+        }
+    }
+    if parts.is_empty() {
+        "none".into()
+    } else {
+        parts.join("-")
+    }
+}
+
+fn location_words(l: &Location) -> String {
+    let d = match l.distance {
+        Distance::Touch => "touch",
+        Distance::Near => "near",
+        Distance::Far => "far",
+    };
+    format!("{} {d}", l.place)
+}
+
+fn size_word(s: Size) -> &'static str {
+    match s {
+        Size::Small => "small",
+        Size::Medium => "medium",
+        Size::Large => "large",
+    }
+}
+
+fn hand_words(h: &HandSpec) -> String {
+    let mut s = h.handshape.clone();
+    if let Some(end) = &h.end_handshape {
+        s += &format!("→{end}");
+    }
+    s += &format!(" at {}", location_words(&h.location));
+    if let Contact::Tip(f) = h.contact {
+        let finger = ["thumb", "index", "middle", "ring", "pinky"]
+            .get(f)
+            .copied()
+            .unwrap_or("finger");
+        s += &format!(" ({finger} tip)");
+    }
+    s += &format!(
+        ", palm {}, fingers {}",
+        direction_words(h.palm),
+        direction_words(h.direction)
+    );
+    let path = match &h.movement.path {
+        Path3::None => None,
+        Path3::Straight(d, z) => Some(format!(
+            "straight {} {}",
+            direction_words(*d),
+            size_word(*z)
+        )),
+        Path3::Arc(d, z) => Some(format!("arc {} {}", direction_words(*d), size_word(*z))),
+        Path3::Circle(d, z) => Some(format!("circle {} {}", direction_words(*d), size_word(*z))),
+    };
+    let mut moves: Vec<String> = path.into_iter().collect();
+    if h.movement.wiggle {
+        moves.push("wiggle".into());
+    }
+    if h.movement.repeat > 1 {
+        moves.push(format!("×{}", h.movement.repeat));
+    }
+    if moves.is_empty() {
+        s += ", held";
+    } else {
+        s += &format!(", {}", moves.join(" "));
+    }
+    s
+}
+
+/// One line saying how a described sign is made: `finger2 at chest near (index tip), palm down,
+/// fingers in, circle up small; 0.7 s`.
+pub fn describe(d: &SignDescription) -> String {
+    let body = match (d.hands, &d.nondominant) {
+        (Hands::Both, Some(nd)) => format!(
+            "right hand: {}; left hand: {}",
+            hand_words(&d.dominant),
+            hand_words(nd)
+        ),
+        (Hands::Symmetric, _) => format!("both hands, mirrored: {}", hand_words(&d.dominant)),
+        _ => hand_words(&d.dominant),
+    };
+    format!("{body}; {} s", d.duration)
+}
+
+fn describe_edit(e: &Edit) -> String {
+    let mut parts = Vec::new();
+    if let Some(l) = &e.location {
+        parts.push(format!("moved to {}", location_words(l)));
+    }
+    match &e.orientation {
+        Some(Orientation::Palm(p)) => parts.push(format!("palm {}", direction_words(*p))),
+        Some(Orientation::Rotate(axis, a)) => parts.push(format!(
+            "turned {:.0}° about {}",
+            a.to_degrees(),
+            direction_words(*axis)
+        )),
+        None => {}
+    }
+    if let Some(h) = &e.handshape {
+        parts.push(format!("handshape {h}"));
+    }
+    parts.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dictionary::Dictionary;
+    use std::path::Path;
+
+    fn default_entry(gloss: &str) -> Entry {
+        let d =
+            Dictionary::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml"))
+                .unwrap();
+        d.entries.into_iter().find(|e| e.gloss == gloss).unwrap()
+    }
+
+    #[test]
+    fn summaries_say_what_the_description_says() {
+        // [signs."我们"]: finger2, chest near, contact index, palm down, direction in,
+        // movement "circle up small", duration 0.7.
+        let (summary, source) = entry_note(&default_entry("我们"));
+        assert_eq!(
+            summary,
+            "finger2 at chest near (index tip), palm down, fingers in, circle up small; 0.7 s"
+        );
+        assert!(source.contains("awaits review by Deaf signers"), "{source}");
+        // An edited word names its edit and its base.
+        let (summary, source) = entry_note(&default_entry("两天"));
+        assert!(
+            summary.starts_with("handshape finger23spread, edited from 天: "),
+            "{summary}"
+        );
+        assert!(source.starts_with("edited from 天"), "{source}");
+    }
+
+    #[test]
+    fn long_text_is_cut_at_a_character() {
+        let s = cut("字".repeat(400));
+        assert!(s.len() <= MAX_NOTE_BYTES && s.ends_with('…'));
+        assert_eq!(
+            direction_words(DVec3::new(1.0, 1.0, 0.0).normalize()),
+            "up-left"
+        );
+        assert_eq!(direction_words(DVec3::NEG_Z), "in");
+    }
+}
