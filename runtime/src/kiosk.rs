@@ -279,6 +279,31 @@ pub fn action_for_key(key: Key) -> Option<Action> {
     })
 }
 
+/// The [`Key`] of a miniquad key code: the key map every miniquad front end (the desktop window,
+/// the browser page) shares.
+#[cfg(feature = "render")]
+pub fn key_of(code: miniquad::KeyCode) -> Option<Key> {
+    use miniquad::KeyCode;
+    Some(match code {
+        KeyCode::Space => Key::Space,
+        KeyCode::Left => Key::Left,
+        KeyCode::Right => Key::Right,
+        KeyCode::Up => Key::Up,
+        KeyCode::Down => Key::Down,
+        KeyCode::Escape => Key::Escape,
+        KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
+        KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
+        KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
+        KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
+        KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
+        KeyCode::R => Key::Char('r'),
+        KeyCode::M => Key::Char('m'),
+        KeyCode::F => Key::Char('f'),
+        KeyCode::Q => Key::Char('q'),
+        _ => return None,
+    })
+}
+
 /// A mouse or touch drag of (dx, dy) pixels: dragging right turns the avatar with the pointer
 /// (camera yaw decreases), dragging down raises the camera.
 pub fn action_for_drag(dx: f32, dy: f32) -> Action {

@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
-use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
+use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk};
 use signrt::output::{self, FrameWriter};
 use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
@@ -478,25 +478,7 @@ impl EventHandler for Interactive {
     }
 
     fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
-        let key = match key {
-            KeyCode::Space => Key::Space,
-            KeyCode::Left => Key::Left,
-            KeyCode::Right => Key::Right,
-            KeyCode::Up => Key::Up,
-            KeyCode::Down => Key::Down,
-            KeyCode::Escape => Key::Escape,
-            KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
-            KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
-            KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
-            KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
-            KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
-            KeyCode::R => Key::Char('r'),
-            KeyCode::M => Key::Char('m'),
-            KeyCode::F => Key::Char('f'),
-            KeyCode::Q => Key::Char('q'),
-            _ => return,
-        };
-        if let Some(action) = action_for_key(key) {
+        if let Some(action) = key_of(key).and_then(action_for_key) {
             self.act(action);
         }
     }
