@@ -158,6 +158,8 @@ pub fn build_archive(
     writer.clips = records;
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
+    let notes: Vec<(String, String)> = dict.entries.iter().map(crate::notes::entry_note).collect();
+    writer.notes = Some(signrt::format::encode_notes(&notes));
     let bytes = writer.to_bytes()?;
     let unmatched_reviews: Vec<String> = dict
         .unmatched_reviews()

@@ -1,6 +1,6 @@
 //! The archive's lexicon from a dictionary: every word with its frequency (jieba's, for Chinese),
-//! synonyms, function words, letter signs, the pinyin and traditional tables, and each sign's notes
-//! (description summary, source, review verdict).
+//! synonyms, function words, letter signs, the pinyin and traditional tables, and each sign's review
+//! verdict (from the dictionary's review file).
 
 use signrt::lexicon::{Letter, LexiconBuilder};
 
@@ -44,9 +44,7 @@ pub fn build_lexicon(dict: &Dictionary) -> Result<Vec<u8>, signrt::lexicon::Buil
     }
     let mut words = std::collections::BTreeSet::new();
     for (i, e) in dict.entries.iter().enumerate() {
-        let (summary, source) = crate::notes::entry_note(e);
-        let verdict = dict.reviews.get(&e.gloss).map(|r| r.verdict);
-        b.sign_note(i as u32, verdict, &summary, &source);
+        b.sign_verdict(i as u32, dict.reviews.get(&e.gloss).map(|r| r.verdict));
         if let Some(l) = letter_of(&e.gloss) {
             b.letter(l, i as u32);
             continue;

@@ -1,5 +1,5 @@
-//! The notes the archive's lexicon carries on each sign (FORMAT-lexicon.md, `signs` section): a one-line
-//! summary of its description and where it comes from, for the review page and for `signpack stats`.
+//! The archive's `notes` entry (FORMAT.md §11) for each sign: a one-line summary of its description and
+//! where it comes from, for the review page.
 
 use glam::DVec3;
 

@@ -499,9 +499,9 @@ mod tests {
         let mut w = testkit::archive_writer(&s, &clips);
         let mut lex = testkit::demo_lexicon();
         // 好 (sign 1, also the sign of `hello` and of the synonym 棒) and 学习 judged wrong, 大家 right.
-        lex.sign_note(0, Some(Verdict::Right), "", "")
-            .sign_note(1, Some(Verdict::Wrong), "", "")
-            .sign_note(3, Some(Verdict::Wrong), "", "");
+        lex.sign_verdict(0, Some(Verdict::Right))
+            .sign_verdict(1, Some(Verdict::Wrong))
+            .sign_verdict(3, Some(Verdict::Wrong));
         w.lexicon = Some(lex.build().unwrap());
         let bytes = w.to_bytes().unwrap();
         let archive = Archive::open(&bytes).unwrap();

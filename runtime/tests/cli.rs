@@ -214,7 +214,7 @@ fn rejected_dict(dir: &std::path::Path) -> PathBuf {
     let (s, clips) = signrt::testkit::demo_clips();
     let mut w = signrt::testkit::archive_writer(&s, &clips);
     let mut lex = signrt::testkit::demo_lexicon();
-    lex.sign_note(3, Some(signrt::lexicon::Verdict::Wrong), "", "");
+    lex.sign_verdict(3, Some(signrt::lexicon::Verdict::Wrong));
     w.lexicon = Some(lex.build().unwrap());
     let p = dir.join("rejected.sign");
     std::fs::write(&p, w.to_bytes().unwrap()).unwrap();

@@ -106,9 +106,8 @@ fn verdicts_flow_from_the_review_file_into_the_archive_and_the_planner() {
     assert_eq!(verdict("N"), Some(Verdict::Right));
     assert_eq!(verdict("I"), Some(Verdict::Unsure));
     assert_eq!(verdict("我"), None);
-    let note = lexicon
-        .sign_note(archive.find_clip("我").unwrap() as u32)
-        .unwrap();
+    let notes = archive.notes().unwrap().expect("the packer writes notes");
+    let note = notes.get(archive.find_clip("我").unwrap()).unwrap();
     assert_eq!(note.source, "test word");
     assert_eq!(
         note.description,

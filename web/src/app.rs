@@ -157,7 +157,7 @@ pub fn entries() -> Result<String, String> {
             .lexicon_bytes()
             .ok_or("the dictionary has no lexicon")?;
         let lexicon = Lexicon::parse(bytes).map_err(|e| e.to_string())?;
-        Ok(entries_json(archive, &lexicon).to_string())
+        Ok(entries_json(archive, &lexicon)?.to_string())
     })
 }
 

@@ -5,10 +5,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
 
-use clap::{Parser, Subcommand};
 use crate::cdp::{find_chromium, Browser};
 use crate::serve::Server;
 use crate::site::{build_site, default_out, SiteOptions, WasmOpt};
+use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
 #[command(

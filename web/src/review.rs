@@ -1,5 +1,6 @@
-//! The review page's data, without GL: every entry of the archive with what its lexicon says of
-//! it (description summary, source, the verdict stored at build time), and the reviewer's verdicts
+//! The review page's data, without GL: every entry of the archive with what the archive says of
+//! it (description summary and source from its `notes`, the verdict its lexicon was built with),
+//! and the reviewer's verdicts
 //! of this session, kept as a [`ReviewFile`] (the page stores its TOML text in the browser's
 //! `localStorage` and exports it as `review.toml`; [`ReviewSession::load`] reads one back).
 
@@ -10,9 +11,12 @@ use signrt::review::{Review, ReviewFile};
 
 /// Every clip of `archive`, in index order: `index`, `gloss`, `kind` (`letter` for the manual
 /// alphabet and numbers, else `word`), `pos`, `forms` (the lexicon's synonyms signed with it),
-/// `description`, `source` and `status` (the verdict the archive was built with, or null).
-pub fn entries_json(archive: &Archive, lexicon: &Lexicon) -> Value {
+/// `description`, `source` (from the archive's `notes`; empty without them) and `status` (the
+/// verdict the archive was built with, or null).
+pub fn entries_json(archive: &Archive, lexicon: &Lexicon) -> Result<Value, String> {
     let n = archive.clips().len();
+    // An archive without notes (built before they existed) lists its entries without them.
+    let notes = archive.notes().map_err(|e| format!("notes: {e}"))?;
     let mut letter = vec![false; n];
     for l in Letter::ALL {
         if let Some(s) = lexicon.letter_sign(l).filter(|&s| (s as usize) < n) {
@@ -34,7 +38,7 @@ pub fn entries_json(archive: &Archive, lexicon: &Lexicon) -> Value {
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            let note = lexicon.sign_note(i as u32);
+            let note = notes.as_ref().and_then(|n| n.get(i));
             json!({
                 "index": i,
                 "gloss": c.gloss,
@@ -43,11 +47,11 @@ pub fn entries_json(archive: &Archive, lexicon: &Lexicon) -> Value {
                 "synonyms": synonyms[i],
                 "description": note.map_or("", |n| n.description),
                 "source": note.map_or("", |n| n.source),
-                "status": note.and_then(|n| n.verdict).map(Verdict::name),
+                "status": lexicon.verdict(i as u32).map(Verdict::name),
             })
         })
         .collect();
-    Value::Array(entries)
+    Ok(Value::Array(entries))
 }
 
 /// This reviewer's verdicts, as the review file they will export.
@@ -129,7 +133,7 @@ mod tests {
     fn every_entry_is_listed_with_its_notes() {
         let archive = crate::default_archive();
         let lexicon = Lexicon::parse(archive.lexicon_bytes().unwrap()).unwrap();
-        let v = entries_json(archive, &lexicon);
+        let v = entries_json(archive, &lexicon).unwrap();
         let list = v.as_array().unwrap();
         assert_eq!(list.len(), archive.clips().len());
         let find = |g: &str| list.iter().find(|e| e["gloss"] == g).unwrap();

@@ -2,14 +2,18 @@
 //!
 //! An archive is a zip file. Its entries, each with the zip CRC-32 that [`Archive::open`] checks:
 //! `header` (magic and version), `skeleton`, `index` (one record per clip), `clips` (the clip
-//! streams back to back, stored uncompressed so they are read in place), and optionally `lexicon`
-//! and `avatar`.
+//! streams back to back, stored uncompressed so they are read in place), and optionally `lexicon`,
+//! `avatar`, `anchors` and `notes` (each sign's description summary and source, for review).
 
 mod bytes;
+mod notes;
 mod skeleton;
 #[cfg(feature = "write")]
 mod write;
 
+#[cfg(feature = "write")]
+pub use notes::encode_notes;
+pub use notes::{SignNote, SignNotes};
 #[cfg(feature = "write")]
 pub use write::{ArchiveWriter, ClipRecord, WriteError};
 
@@ -24,8 +28,11 @@ use bytes::Reader;
 
 /// The first eight bytes of the `header` entry.
 pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
-/// The format version this runtime reads and writes.
-pub const VERSION: u16 = 2;
+/// The newest format version this runtime reads and writes: version 2 with the optional `notes`
+/// entry (FORMAT.md §11). The writer writes it exactly when the archive has notes.
+pub const VERSION: u16 = 3;
+/// The oldest format version this runtime reads (and writes, for an archive without notes).
+pub const OLDEST_VERSION: u16 = 2;
 
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
@@ -34,6 +41,7 @@ pub(crate) const ENTRY_CLIPS: &str = "clips";
 pub(crate) const ENTRY_LEXICON: &str = "lexicon";
 pub(crate) const ENTRY_AVATAR: &str = "avatar";
 pub(crate) const ENTRY_ANCHORS: &str = "anchors";
+pub(crate) const ENTRY_NOTES: &str = "notes";
 
 #[derive(Debug, thiserror::Error)]
 pub enum ArchiveError {
@@ -48,7 +56,7 @@ pub enum ArchiveError {
         found: u32,
     },
     #[error(
-        "archive format version {found} is not supported (this runtime reads version {VERSION})"
+        "archive format version {found} is not supported (this runtime reads versions {OLDEST_VERSION} to {VERSION})"
     )]
     Version { found: u16 },
     #[error("archive entry `{entry}` is malformed at byte {offset}: {what}")]
@@ -97,6 +105,8 @@ pub struct Archive<'a> {
     /// Whether there is an `avatar` entry; its bytes are read (and checked) only on request, since
     /// only a renderer needs them.
     has_avatar: bool,
+    /// Whether there is a `notes` entry; read only on request (the review page).
+    has_notes: bool,
     anchors: Option<Anchors<'a>>,
 }
 
@@ -160,7 +170,7 @@ impl<'a> Archive<'a> {
         read_header(&header)?;
         // An unknown name is corruption (a newer writer is caught by the version above): a renamed optional entry must not
         // vanish silently.
-        const KNOWN: [&str; 7] = [
+        const KNOWN: [&str; 8] = [
             ENTRY_HEADER,
             ENTRY_SKELETON,
             ENTRY_INDEX,
@@ -168,6 +178,7 @@ impl<'a> Archive<'a> {
             ENTRY_LEXICON,
             ENTRY_AVATAR,
             ENTRY_ANCHORS,
+            ENTRY_NOTES,
         ];
         if let Some(name) = zip
             .file_names_raw()
@@ -197,6 +208,7 @@ impl<'a> Archive<'a> {
         let clips = read_index(&index, clip_data.len())?;
         let lexicon = entry(&mut zip, bytes, ENTRY_LEXICON)?;
         let has_avatar = zip.index_for_name(ENTRY_AVATAR).is_some();
+        let has_notes = zip.index_for_name(ENTRY_NOTES).is_some();
         let anchors = match entry(&mut zip, bytes, ENTRY_ANCHORS)? {
             Some(a) => Some(Anchors::read(a, clips.len(), skeleton.len())?),
             None => None,
@@ -208,6 +220,7 @@ impl<'a> Archive<'a> {
             clip_data,
             lexicon,
             has_avatar,
+            has_notes,
             anchors,
         })
     }
@@ -269,6 +282,21 @@ impl<'a> Archive<'a> {
         let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
             .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
         entry(&mut zip, self.bytes, ENTRY_AVATAR)
+    }
+
+    /// The `notes` entry (each clip's description summary and source), if the archive has one:
+    /// inflated, CRC-checked and validated on each call, not kept by the archive (only the review
+    /// page asks for it).
+    pub fn notes(&self) -> Result<Option<SignNotes<'a>>, ArchiveError> {
+        if !self.has_notes {
+            return Ok(None);
+        }
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
+            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        match entry(&mut zip, self.bytes, ENTRY_NOTES)? {
+            Some(data) => Ok(Some(SignNotes::read(data, self.clips.len())?)),
+            None => Ok(None),
+        }
     }
 
     /// The stored world positions of joints `[elbow_l, wrist_l, elbow_r, wrist_r]` at the start
@@ -366,7 +394,7 @@ fn read_header(b: &[u8]) -> Result<(), ArchiveError> {
         return Err(ArchiveError::NotAnArchive("bad magic in header".into()));
     }
     let version = r.u16()?;
-    if version != VERSION {
+    if !(OLDEST_VERSION..=VERSION).contains(&version) {
         return Err(ArchiveError::Version { found: version });
     }
     r.finish()
@@ -467,6 +495,46 @@ mod tests {
         assert_eq!(clip.frame_count(), 31);
         assert_eq!(a.lexicon_bytes(), Some(&b"lexicon bytes"[..]));
         assert!(a.avatar_bytes().unwrap().is_none());
+    }
+
+    #[test]
+    fn notes_make_a_version_3_archive_read_on_request() {
+        let (_, plain) = archive();
+        let at = plain.windows(8).position(|w| w == MAGIC).unwrap();
+        assert_eq!(&plain[at + 8..at + 10], &[2, 0], "no notes: version 2");
+        assert!(Archive::open(&plain).unwrap().notes().unwrap().is_none());
+
+        let (s, _) = archive();
+        let mut w = ArchiveWriter::new(s);
+        w.clips = {
+            let (_, b) = archive();
+            let a = Archive::open(&b).unwrap();
+            (0..a.clips().len())
+                .map(|i| ClipRecord {
+                    gloss: a.clips()[i].gloss.clone(),
+                    part_of_speech: String::new(),
+                    frame_count: a.clips()[i].frame_count,
+                    span: a.clips()[i].span,
+                    data: a.clip_bytes(i).to_vec(),
+                })
+                .collect()
+        };
+        w.notes = Some(encode_notes(&[("one".into(), "src".into())]));
+        assert!(
+            matches!(w.to_bytes(), Err(WriteError::Notes(_))),
+            "one note for two clips"
+        );
+        w.notes = Some(encode_notes(&[
+            ("flat at chest".into(), "src".into()),
+            ("fist at neutral".into(), "src".into()),
+        ]));
+        let bytes = w.to_bytes().unwrap();
+        let at = bytes.windows(8).position(|w| w == MAGIC).unwrap();
+        assert_eq!(&bytes[at + 8..at + 10], &[3, 0], "notes: version 3");
+        let a = Archive::open(&bytes).unwrap();
+        let notes = a.notes().unwrap().unwrap();
+        assert_eq!(notes.get(1).unwrap().description, "fist at neutral");
+        assert_eq!(notes.get(0).unwrap().source, "src");
     }
 
     #[test]

@@ -34,6 +34,8 @@ pub enum WriteError {
         gloss: String,
         source: crate::codec::CodecError,
     },
+    #[error("notes: {0}")]
+    Notes(ArchiveError),
     #[error("zip: {0}")]
     Zip(#[from] zip::result::ZipError),
     #[error("io: {0}")]
@@ -46,6 +48,9 @@ pub struct ArchiveWriter {
     pub clips: Vec<ClipRecord>,
     pub lexicon: Option<Vec<u8>>,
     pub avatar: Option<Vec<u8>>,
+    /// The `notes` entry ([`super::encode_notes`], one note per clip); with it the archive is
+    /// version 3, without it version 2.
+    pub notes: Option<Vec<u8>>,
 }
 
 impl ArchiveWriter {
@@ -55,6 +60,7 @@ impl ArchiveWriter {
             clips: Vec::new(),
             lexicon: None,
             avatar: None,
+            notes: None,
         }
     }
 
@@ -74,10 +80,18 @@ impl ArchiveWriter {
                 });
             }
         }
+        if let Some(n) = &self.notes {
+            super::SignNotes::read(std::borrow::Cow::Borrowed(n), self.clips.len())
+                .map_err(WriteError::Notes)?;
+        }
         let anchors = self.anchors()?;
         let mut header = Writer::default();
         header.out.extend_from_slice(&MAGIC);
-        header.u16(VERSION);
+        header.u16(if self.notes.is_some() {
+            VERSION
+        } else {
+            OLDEST_VERSION
+        });
 
         let mut index = Writer::default();
         index.u32(self.clips.len() as u32);
@@ -120,6 +134,9 @@ impl ArchiveWriter {
         }
         if let Some(a) = &anchors {
             put(ENTRY_ANCHORS, a, true)?;
+        }
+        if let Some(n) = &self.notes {
+            put(ENTRY_NOTES, n, true)?;
         }
         Ok(zip.finish()?.into_inner())
     }

@@ -11,8 +11,8 @@ use super::{
     NONE32, NO_POS, SECTION_COUNT, VERSION,
 };
 
-/// Most sign ids the `signs` section may cover: a note on sign `n` makes a table of `n + 1` records.
-pub const MAX_NOTED_SIGNS: u32 = 1 << 20;
+/// Most sign ids the `signs` section may cover: a verdict on sign `n` makes a table of `n + 1` statuses.
+pub const MAX_REVIEWED_SIGNS: u32 = 1 << 20;
 
 /// Why a lexicon could not be built, naming the form at fault.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -43,14 +43,7 @@ pub struct LexiconBuilder {
     t2s: BTreeMap<char, char>,
     letters: [u32; LETTER_COUNT],
     total: Option<u64>,
-    notes: BTreeMap<u32, Note>,
-}
-
-#[derive(Debug, Clone)]
-struct Note {
-    verdict: Option<Verdict>,
-    description: String,
-    source: String,
+    verdicts: BTreeMap<u32, Option<Verdict>>,
 }
 
 impl Default for LexiconBuilder {
@@ -63,7 +56,7 @@ impl Default for LexiconBuilder {
             t2s: BTreeMap::new(),
             letters: [NONE32; LETTER_COUNT],
             total: None,
-            notes: BTreeMap::new(),
+            verdicts: BTreeMap::new(),
         }
     }
 }
@@ -74,27 +67,6 @@ struct Entry {
     pos: u8,
     cost: u16,
     value: u32,
-}
-
-/// The string ref of a note's text: empty text is (0, 0); a text already stored is not stored again.
-fn note_text<'s>(
-    strings: &mut Vec<u8>,
-    seen: &mut BTreeMap<&'s str, (u32, u16)>,
-    text: &'s str,
-) -> Result<(u32, u16), BuildError> {
-    if text.is_empty() {
-        return Ok((0, 0));
-    }
-    if let Some(&r) = seen.get(text) {
-        return Ok(r);
-    }
-    let len = u16::try_from(text.len()).map_err(|_| BuildError::TooLarge {
-        what: "sign note text (65535 bytes at most)",
-    })?;
-    let r = (strings.len() as u32, len);
-    strings.extend_from_slice(text.as_bytes());
-    seen.insert(text, r);
-    Ok(r)
 }
 
 fn put_u16(b: &mut Vec<u8>, v: u16) {
@@ -157,24 +129,10 @@ impl LexiconBuilder {
         self
     }
 
-    /// The notes on sign `sign` (a clip index): a one-line summary of its description, its source and its
-    /// review verdict. A later call for the same sign wins; signs without a call get empty notes when a later
-    /// sign has one.
-    pub fn sign_note(
-        &mut self,
-        sign: u32,
-        verdict: Option<Verdict>,
-        description: &str,
-        source: &str,
-    ) -> &mut Self {
-        self.notes.insert(
-            sign,
-            Note {
-                verdict,
-                description: description.to_owned(),
-                source: source.to_owned(),
-            },
-        );
+    /// The review verdict on sign `sign` (a clip index); `None` records it as not reviewed. A later call for
+    /// the same sign wins; signs below the last one given read as not reviewed.
+    pub fn sign_verdict(&mut self, sign: u32, verdict: Option<Verdict>) -> &mut Self {
+        self.verdicts.insert(sign, verdict);
         self
     }
 
@@ -438,37 +396,20 @@ impl LexiconBuilder {
         for &v in &self.letters {
             put_u32(&mut letters, v);
         }
-        // Sign notes: one record per sign id up to the last noted one; each distinct text stored once.
-        let n_notes = self.notes.keys().next_back().map_or(0, |&k| k as u64 + 1);
-        if n_notes > MAX_NOTED_SIGNS as u64 {
+        // Review statuses: one byte per sign id up to the last one given a verdict.
+        let n_statuses = self
+            .verdicts
+            .keys()
+            .next_back()
+            .map_or(0, |&k| k as u64 + 1);
+        if n_statuses > MAX_REVIEWED_SIGNS as u64 {
             return Err(BuildError::TooLarge {
-                what: "sign id of a note",
+                what: "sign id of a review verdict",
             });
         }
-        let mut note_bytes = Vec::with_capacity(n_notes as usize * super::NOTE_LEN);
-        let mut seen: BTreeMap<&str, (u32, u16)> = BTreeMap::new();
-        let mut refs = Vec::with_capacity(self.notes.len());
-        for note in self.notes.values() {
-            let d = note_text(&mut strings, &mut seen, &note.description)?;
-            let s = note_text(&mut strings, &mut seen, &note.source)?;
-            refs.push((d, s));
-        }
-        let mut noted = self.notes.iter().zip(&refs).peekable();
-        for sign in 0..n_notes as u32 {
-            let (verdict, (d, s)) = match noted.peek() {
-                Some(((&k, note), r)) if k == sign => {
-                    let v = (note.verdict, **r);
-                    noted.next();
-                    v
-                }
-                _ => (None, ((0, 0), (0, 0))),
-            };
-            note_bytes.push(Verdict::code(verdict));
-            note_bytes.push(0);
-            put_u32(&mut note_bytes, d.0);
-            put_u16(&mut note_bytes, d.1);
-            put_u32(&mut note_bytes, s.0);
-            put_u16(&mut note_bytes, s.1);
+        let mut statuses = vec![Verdict::code(None); n_statuses as usize];
+        for (&sign, &v) in &self.verdicts {
+            statuses[sign as usize] = Verdict::code(v);
         }
         if strings.len() > u32::MAX as usize / 2 {
             return Err(BuildError::TooLarge {
@@ -486,7 +427,7 @@ impl LexiconBuilder {
             &index_bytes,
             &t2s,
             &letters,
-            &note_bytes,
+            &statuses,
         ];
         let mut out =
             Vec::with_capacity(HEADER_LEN + sections.iter().map(|s| s.len()).sum::<usize>());

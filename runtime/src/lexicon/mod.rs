@@ -1,6 +1,6 @@
 //! The lexicon: vocabulary (glosses → sign ids), synonyms, omitted function words, the character → pinyin table,
-//! the traditional → simplified table, the manual alphabet's letter signs, each sign's notes (a summary of its
-//! description, its source and the Deaf signers' review verdict), and [`Lexicon::segment`].
+//! the traditional → simplified table, the manual alphabet's letter signs, each sign's review verdict (by Deaf
+//! signers), and [`Lexicon::segment`].
 //!
 //! A [`Lexicon`] reads its archive entry in place: [`Lexicon::parse`] checks every offset, index and string once,
 //! then lookups read the bytes directly (no allocation; the only index built at open is a 512-byte filter of the
@@ -9,8 +9,8 @@
 
 mod fingerspell;
 mod normalize;
-mod notes;
 mod segment;
+mod verdict;
 
 #[cfg(feature = "write")]
 mod encode;
@@ -19,8 +19,8 @@ mod encode;
 pub use encode::{BuildError, LexiconBuilder};
 pub use fingerspell::{Letter, Letters, LETTER_COUNT, MAX_LETTERS};
 pub use normalize::{class, fold, is_han, Class};
-pub use notes::{SignNote, Verdict};
 pub use segment::{Overflow, Report, Segment, SegmentSink, Strength, Unit};
+pub use verdict::Verdict;
 
 use thiserror::Error;
 
@@ -52,7 +52,6 @@ pub(crate) const NODE_LEN: usize = 12;
 pub(crate) const STRREF_LEN: usize = 6;
 pub(crate) const RUN_LEN: usize = 12;
 pub(crate) const T2S_LEN: usize = 8;
-pub(crate) const NOTE_LEN: usize = 14;
 
 /// Section indices, in table order.
 pub(crate) mod sec {
@@ -163,7 +162,7 @@ pub struct Lexicon<'a> {
     pinyin: &'a [u8],
     t2s: &'a [u8],
     letters: &'a [u8],
-    /// Sign notes, [`NOTE_LEN`] bytes per sign id (empty in a version 1 lexicon).
+    /// Review status, one byte per sign id (empty in a version 1 lexicon).
     signs: &'a [u8],
     n_entries: u32,
     n_nodes: u32,
@@ -188,7 +187,7 @@ impl core::fmt::Debug for Lexicon<'_> {
             .field("trie_nodes", &self.n_nodes)
             .field("pinyin_chars", &(self.pinyin.len() / 2))
             .field("t2s", &(self.t2s.len() / T2S_LEN))
-            .field("sign_notes", &(self.signs.len() / NOTE_LEN))
+            .field("review_statuses", &self.signs.len())
             .field("total", &self.total)
             .finish()
     }
@@ -283,7 +282,7 @@ impl<'a> Lexicon<'a> {
         record(sec::PINYIN_RUNS, RUN_LEN)?;
         record(sec::PINYIN_INDEX, 2)?;
         record(sec::T2S, T2S_LEN)?;
-        let n_notes = record(sec::SIGNS, NOTE_LEN)?;
+        record(sec::SIGNS, 1)?;
         if s[sec::LETTERS].len() != 4 * LETTER_COUNT {
             return Err(LexiconError::SectionSize {
                 name: "letters",
@@ -324,7 +323,7 @@ impl<'a> Lexicon<'a> {
         lex.check_entries(n_pos)?;
         lex.check_trie()?;
         lex.check_pinyin(n_syll)?;
-        lex.check_notes(n_notes)?;
+        lex.check_statuses()?;
         let mut lex = lex;
         lex.check_t2s()?;
         lex.index_root();
@@ -464,30 +463,19 @@ impl<'a> Lexicon<'a> {
         Ok(())
     }
 
-    fn check_notes(&self, n: u32) -> Result<(), LexiconError> {
-        for i in 0..n {
-            let err = |what| LexiconError::Table {
-                table: "sign note",
-                index: i,
-                what,
-            };
-            let o = i as usize * NOTE_LEN;
-            if Verdict::from_code(self.signs[o]).is_none() {
-                return Err(err("unknown review status"));
-            }
-            for f in [o + 2, o + 8] {
-                if str_at(
-                    self.strings,
-                    rd_u32(self.signs, f),
-                    rd_u16(self.signs, f + 4) as usize,
-                )
-                .is_none()
-                {
-                    return Err(err("text outside strings or not UTF-8"));
-                }
-            }
+    fn check_statuses(&self) -> Result<(), LexiconError> {
+        match self
+            .signs
+            .iter()
+            .position(|&b| Verdict::from_code(b).is_none())
+        {
+            Some(i) => Err(LexiconError::Table {
+                table: "review status",
+                index: i as u32,
+                what: "unknown review status",
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     fn index_root(&mut self) {
@@ -815,29 +803,15 @@ impl<'a> Lexicon<'a> {
         )
     }
 
-    /// Number of signs with a note (sign ids `0..n`; zero for a version 1 lexicon).
-    pub fn sign_notes(&self) -> usize {
-        self.signs.len() / NOTE_LEN
+    /// Number of signs with a review status (sign ids `0..n`; zero for a version 1 lexicon).
+    pub fn review_statuses(&self) -> usize {
+        self.signs.len()
     }
 
-    /// The notes on sign `sign` (a clip index): its description summary, source and review verdict. `None`
-    /// when the lexicon has no note for it (a version 1 lexicon has none).
-    pub fn sign_note(&self, sign: u32) -> Option<SignNote<'a>> {
-        let o = (sign as usize).checked_mul(NOTE_LEN)?;
-        let r = self.signs.get(o..o + NOTE_LEN)?;
-        let text = |f: usize| str_at(self.strings, rd_u32(r, f), rd_u16(r, f + 4) as usize);
-        Some(SignNote {
-            verdict: Verdict::from_code(r[0]).flatten(),
-            description: text(2).unwrap_or(""),
-            source: text(8).unwrap_or(""),
-        })
-    }
-
-    /// The review verdict on sign `sign`, if it has been reviewed.
+    /// The review verdict on sign `sign` (a clip index), if Deaf signers have judged it.
     #[inline]
     pub fn verdict(&self, sign: u32) -> Option<Verdict> {
-        let o = (sign as usize).checked_mul(NOTE_LEN)?;
-        Verdict::from_code(*self.signs.get(o)?).flatten()
+        Verdict::from_code(*self.signs.get(sign as usize)?).flatten()
     }
 
     /// The sign of a manual-alphabet letter or number, if the dictionary has it.
@@ -899,55 +873,28 @@ mod tests {
     }
 
     #[test]
-    fn sign_notes_round_trip_and_version_1_still_reads() {
+    fn review_statuses_round_trip_and_version_1_still_reads() {
         let mut b = testlex::builder();
-        let source = "general knowledge of CSL; awaits review by Deaf signers";
-        b.sign_note(100, Some(Verdict::Right), "finger2 · chest near", source)
-            .sign_note(
-                102,
-                Some(Verdict::Wrong),
-                "flat · neutral · \"quoted\"",
-                source,
-            )
-            .sign_note(1003, None, "", "")
-            .sign_note(101, Some(Verdict::Unsure), "", source);
+        b.sign_verdict(100, Some(Verdict::Right))
+            .sign_verdict(102, Some(Verdict::Wrong))
+            .sign_verdict(1003, None)
+            .sign_verdict(101, Some(Verdict::Unsure));
         let bytes = b.build().unwrap();
         let lex = Lexicon::parse(&bytes).unwrap();
-        assert_eq!(lex.sign_notes(), 1004);
-        let n = lex.sign_note(100).unwrap();
-        assert_eq!(n.verdict, Some(Verdict::Right));
-        assert_eq!(n.description, "finger2 · chest near");
-        assert_eq!(n.source, source);
-        assert_eq!(lex.verdict(102), Some(Verdict::Wrong));
-        assert_eq!(
-            lex.sign_note(102).unwrap().description,
-            "flat · neutral · \"quoted\""
-        );
+        assert_eq!(lex.review_statuses(), 1004);
+        assert_eq!(lex.verdict(100), Some(Verdict::Right));
         assert_eq!(lex.verdict(101), Some(Verdict::Unsure));
-        // Signs below the last noted one without a note of their own read as empty and unreviewed.
-        assert_eq!(
-            lex.sign_note(5),
-            Some(SignNote {
-                verdict: None,
-                description: "",
-                source: ""
-            })
-        );
-        assert_eq!(lex.sign_note(1004), None);
+        assert_eq!(lex.verdict(102), Some(Verdict::Wrong));
+        // Signs without a verdict of their own, and past the table, are unreviewed.
+        assert_eq!(lex.verdict(5), None);
+        assert_eq!(lex.verdict(1003), None);
+        assert_eq!(lex.verdict(1004), None);
         assert_eq!(lex.verdict(u32::MAX), None);
-        // The repeated source is stored once.
-        let pool = &bytes[rd_u32(&bytes, 16) as usize..][..rd_u32(&bytes, 20) as usize];
-        let count = pool
-            .windows(source.len())
-            .filter(|w| *w == source.as_bytes())
-            .count();
-        assert_eq!(count, 1);
 
-        // Version 1 (no notes) parses and segments exactly as before.
+        // Version 1 (no statuses) parses and segments exactly as before.
         let v1 = as_version_1(&bytes);
         let old = Lexicon::parse(&v1).unwrap();
-        assert_eq!(old.sign_notes(), 0);
-        assert_eq!(old.sign_note(100), None);
+        assert_eq!(old.review_statuses(), 0);
         assert_eq!(old.verdict(102), None);
         assert_eq!(old.len(), lex.len());
         let (mut a, mut c) = (Vec::new(), Vec::new());
@@ -955,7 +902,7 @@ mod tests {
         lex.segment(text, &mut a).unwrap();
         old.segment(text, &mut c).unwrap();
         assert_eq!(a, c);
-        // A version 1 header that claims 10 sections, and a note with an unknown status, are refused.
+        // A version 1 header that claims 10 sections, and an unknown status, are refused.
         let mut bad = v1.clone();
         bad[6] = SECTION_COUNT as u8;
         assert!(matches!(
@@ -963,12 +910,12 @@ mod tests {
             Err(LexiconError::SectionCount(10))
         ));
         let mut bad = bytes.clone();
-        let notes = rd_u32(&bytes, 16 + 8 * sec::SIGNS) as usize;
-        bad[notes + 100 * NOTE_LEN] = 7;
+        let statuses = rd_u32(&bytes, 16 + 8 * sec::SIGNS) as usize;
+        bad[statuses + 100] = 7;
         assert!(matches!(
             Lexicon::parse(&bad),
             Err(LexiconError::Table {
-                table: "sign note",
+                table: "review status",
                 index: 100,
                 ..
             })

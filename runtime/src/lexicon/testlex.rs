@@ -65,9 +65,9 @@ pub(crate) fn builder() -> LexiconBuilder {
     for l in Letter::ALL {
         b.letter(l, 1000 + l as u32);
     }
-    // Notes on a few signs, so that the corruption tests reach the `signs` section too.
-    b.sign_note(100, Some(Verdict::Right), "finger2 · neutral", "test")
-        .sign_note(103, Some(Verdict::Wrong), "flat · chest", "test")
-        .sign_note(104, None, "", "a source");
+    // Verdicts on a few signs, so that the corruption tests reach the `signs` section too.
+    b.sign_verdict(100, Some(Verdict::Right))
+        .sign_verdict(103, Some(Verdict::Wrong))
+        .sign_verdict(104, None);
     b
 }

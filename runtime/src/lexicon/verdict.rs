@@ -1,7 +1,7 @@
-//! What the lexicon says about each sign besides its forms: a one-line summary of how it is described, where
-//! the description comes from, and the verdict of the Deaf signers who reviewed it (`signs` section,
-//! FORMAT-lexicon.md). The review page shows them; `signrt --spell-rejected` spells words whose sign was judged
-//! wrong.
+//! The verdict of the Deaf signers who reviewed a sign, as the lexicon stores it for each sign id (`signs`
+//! section, FORMAT-lexicon.md): `signrt --spell-rejected` spells words whose sign was judged wrong, the review page
+//! shows it. (The sign's description summary and source are in the archive's `notes` entry, which only the review
+//! page reads.)
 
 /// A reviewer's judgement of a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -31,7 +31,7 @@ impl Verdict {
         Verdict::ALL.into_iter().find(|v| v.name() == name)
     }
 
-    /// The status byte of a sign note: 0 not reviewed, 1 right, 2 wrong, 3 unsure.
+    /// The review status byte of the lexicon's `signs` section: 0 not reviewed, 1 right, 2 wrong, 3 unsure.
     pub fn code(verdict: Option<Verdict>) -> u8 {
         match verdict {
             None => 0,
@@ -41,7 +41,7 @@ impl Verdict {
         }
     }
 
-    /// The status a note's byte stands for; `None` for a byte no version gives a meaning.
+    /// The status a byte stands for; `None` for a byte no version gives a meaning.
     pub fn from_code(code: u8) -> Option<Option<Verdict>> {
         match code {
             0 => Some(None),
@@ -57,15 +57,4 @@ impl core::fmt::Display for Verdict {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(self.name())
     }
-}
-
-/// One sign's note, read in place.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SignNote<'a> {
-    /// The review verdict stored at build time; `None` until a reviewer has judged the sign.
-    pub verdict: Option<Verdict>,
-    /// A one-line summary of the sign's description (handshape, place, palm, movement…); may be empty.
-    pub description: &'a str,
-    /// Where the description or motion comes from; may be empty.
-    pub source: &'a str,
 }
