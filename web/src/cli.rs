@@ -167,10 +167,13 @@ fn bench(dir: &std::path::Path, frames: u32, json: bool) -> Result<(), String> {
         }
         let gl = b.eval("signrt.glRenderer()").map_err(|e| e.to_string())?;
         let got = b.eval("signrt.antialias()").map_err(|e| e.to_string())?;
+        let samples = b.eval("signrt.samples()").map_err(|e| e.to_string())?;
         b.close();
         if got.as_bool() != Some(aa) {
             return Err(format!("asked for antialias {aa}, the canvas has {got}"));
         }
+        let mut r = r;
+        r["samples"] = samples;
         results.push((aa, r, gl.as_str().unwrap_or("").to_string()));
     }
     let _ = std::fs::remove_dir_all(&profile);
@@ -178,8 +181,8 @@ fn bench(dir: &std::path::Path, frames: u32, json: bool) -> Result<(), String> {
         let runs: Vec<serde_json::Value> = results
             .iter()
             .map(|(aa, r, gl)| {
-                serde_json::json!({ "antialias": aa, "bench": r["bench"], "renderer": gl,
-                                    "canvas": r["canvas"] })
+                serde_json::json!({ "antialias": aa, "samples": r["samples"], "bench": r["bench"],
+                                    "renderer": gl, "canvas": r["canvas"] })
             })
             .collect();
         println!(
@@ -191,10 +194,11 @@ fn bench(dir: &std::path::Path, frames: u32, json: bool) -> Result<(), String> {
         for (aa, r, _) in &results {
             let b = &r["bench"];
             println!(
-                "  {}x{} canvas, antialias {:<3}: {:>7.1} fps ({:.2} ms per frame, slowest {:.2} ms) over {} frames",
+                "  {}x{} canvas, antialias {:<3} ({} samples): {:>7.1} fps ({:.2} ms per frame, slowest {:.2} ms) over {} frames",
                 b["width"],
                 b["height"],
                 if *aa { "on" } else { "off" },
+                r["samples"],
                 b["fps"].as_f64().unwrap_or(0.0),
                 b["ms_per_frame"].as_f64().unwrap_or(0.0),
                 b["max_ms"].as_f64().unwrap_or(0.0),

@@ -116,6 +116,10 @@ const signrt = (() => {
     antialias() {
       return gl.getContextAttributes().antialias;
     },
+    // Samples per pixel of the canvas (1 without antialiasing).
+    samples() {
+      return Math.max(1, gl.getParameter(gl.SAMPLES));
+    },
     // The benchmark sentence of `signrt bench`: the first 20 glosses that are not letters or
     // numbers, separated by spaces.
     benchSentence() {

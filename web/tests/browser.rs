@@ -226,6 +226,19 @@ fn player_page(chromium: &Path, dir: &Path, work: &Path) {
     );
     click(&mut b, "spell-rejected");
     assert_eq!(status(&mut b)["spell_rejected"], true);
+    // The desktop player's keys, on the focused canvas: M mirror, 1 front view.
+    for code in ["KeyM", "Digit1"] {
+        b.eval(&format!(
+            "document.getElementById('glcanvas').dispatchEvent(new KeyboardEvent('keydown', {{code: '{code}', bubbles: true}}))"
+        ))
+        .unwrap();
+    }
+    let s = status(&mut b);
+    assert_eq!(
+        (s["mirror"].as_bool(), s["view"].as_str()),
+        (Some(false), Some("front")),
+        "{s}"
+    );
 
     // Nothing was fetched after the first load.
     assert_eq!(
