@@ -146,6 +146,7 @@ pub fn encode_arm_clip(skeleton: &Skeleton, frame_time: f32, frames: &[ArmFrame]
         kept: vec![true; frames.len()],
         rotations,
         translations: vec![QuantTrack::default(); n],
+        face: Vec::new(),
     })
 }
 

@@ -1,8 +1,9 @@
 //! The clip stream encoder (feature `write`): the mirror image of [`super::decode_clip`].
 
-use super::binary::{code_int, code_uint, BitIo, Encoder};
-use super::{predict, Contexts, ANIMATED, CONSTANT, MAX_QUANT, MAX_STEP_EXPONENT, REST};
+use super::binary::{code_int, code_uint, BitIo, Encoder, IntContext};
+use super::{predict, Contexts, FaceContexts, ANIMATED, CONSTANT, MAX_QUANT, MAX_STEP_EXPONENT, REST};
 use crate::clip::MAX_CLIP_FRAMES;
+use crate::face::FACE_CHANNELS;
 
 /// One quantised track: an integer triple per source frame in units of `2^(−step_exponent/4)`.
 /// An empty `values` means the track stays at the rest pose.
@@ -10,6 +11,16 @@ use crate::clip::MAX_CLIP_FRAMES;
 pub struct QuantTrack {
     pub step_exponent: u8,
     pub values: Vec<[i32; 3]>,
+}
+
+/// One quantised face channel: an integer per source frame in units of `2^(−step_exponent/4)`
+/// of weight. A track whose kept values are all 0 is not written (the channel stays neutral).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FaceTrack {
+    /// The channel, in [`crate::face`] order.
+    pub channel: u8,
+    pub step_exponent: u8,
+    pub values: Vec<i32>,
 }
 
 /// Everything the encoder needs: which frames are kept and every track quantised.
@@ -21,6 +32,8 @@ pub struct QuantizedClip {
     /// One per joint.
     pub rotations: Vec<QuantTrack>,
     pub translations: Vec<QuantTrack>,
+    /// Face channels that move, in ascending channel order; empty for most clips.
+    pub face: Vec<FaceTrack>,
 }
 
 impl QuantizedClip {
@@ -66,10 +79,16 @@ fn cost(r: i64) -> u32 {
 }
 
 fn best_order(values: &[[i32; 3]]) -> u32 {
+    best_order_of(values, 3)
+}
+
+/// The predictor order of 0, 1, 2 that codes the first `axes` components of `values` in the
+/// fewest estimated bits (ties to the lowest).
+fn best_order_of(values: &[[i32; 3]], axes: usize) -> u32 {
     (0..=2u32)
         .min_by_key(|&order| {
             let mut total = 0u32;
-            for axis in 0..3 {
+            for axis in 0..axes {
                 let (mut p1, mut p2) = (0i64, 0i64);
                 for (i, v) in values.iter().enumerate() {
                     let v = v[axis] as i64;
@@ -84,7 +103,8 @@ fn best_order(values: &[[i32; 3]]) -> u32 {
 }
 
 /// Encodes a quantised clip. Panics only on a caller bug: track counts that differ, a track whose
-/// length is not the frame count, or values beyond ±[`MAX_QUANT`].
+/// length is not the frame count, values beyond ±[`MAX_QUANT`], or face channels out of range or
+/// not strictly ascending.
 pub fn encode_clip(clip: &QuantizedClip) -> Vec<u8> {
     let n = clip.rotations.len();
     assert_eq!(
@@ -109,6 +129,13 @@ pub fn encode_clip(clip: &QuantizedClip) -> Vec<u8> {
             .iter()
             .flatten()
             .all(|v| v.unsigned_abs() <= MAX_QUANT as u32));
+    }
+    for (i, t) in clip.face.iter().enumerate() {
+        assert!((t.channel as usize) < FACE_CHANNELS, "face channel in range");
+        assert!(i == 0 || clip.face[i - 1].channel < t.channel, "face channels ascending");
+        assert_eq!(t.values.len(), clip.frame_count(), "one face value per frame");
+        assert!(t.step_exponent <= MAX_STEP_EXPONENT);
+        assert!(t.values.iter().all(|v| v.unsigned_abs() <= MAX_QUANT as u32));
     }
     let mut io = Encoder::new();
     let mut cx = Contexts::default();
@@ -170,28 +197,83 @@ pub fn encode_clip(clip: &QuantizedClip) -> Vec<u8> {
             }
         }
     }
+    encode_face(&mut io, &mut cx.face, clip);
     io.finish()
+}
+
+/// Stream elements 7–8: the face tracks whose kept values are not all 0.
+fn encode_face(io: &mut impl BitIo, cx: &mut FaceContexts, clip: &QuantizedClip) {
+    let kept: Vec<(u8, u8, Vec<[i32; 3]>)> = clip
+        .face
+        .iter()
+        .map(|t| {
+            let values = (0..clip.frame_count())
+                .filter(|&f| clip.is_kept(f))
+                .map(|f| [t.values[f], 0, 0])
+                .collect::<Vec<_>>();
+            (t.channel, t.step_exponent, values)
+        })
+        .filter(|(_, _, v)| v.iter().any(|x| x[0] != 0))
+        .collect();
+    code_uint(io, &mut cx.count, kept.len() as u32);
+    let mut next_channel = 0u32;
+    for (channel, exponent, values) in &kept {
+        code_uint(io, &mut cx.channel, *channel as u32 - next_channel);
+        next_channel = *channel as u32 + 1;
+        let animated = values.iter().any(|v| v[0] != values[0][0]);
+        io.bit(&mut cx.animated, animated);
+        code_uint(io, &mut cx.step, *exponent as u32);
+        if animated {
+            let order = best_order_of(values, 1);
+            code_uint(io, &mut cx.order, order);
+            encode_axis(io, &mut cx.first, &mut cx.residual, order, 0, values);
+        } else {
+            code_int(io, &mut cx.constant, values[0][0], 0);
+        }
+    }
 }
 
 fn encode_track(io: &mut impl BitIo, cx: &mut Contexts, c: usize, order: u32, values: &[[i32; 3]]) {
     for axis in 0..3 {
-        let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
-        for (i, v) in values.iter().enumerate() {
-            let v = v[axis] as i64;
-            let r = (v - predict(order, p1, p2, i)) as i32;
-            let ctx = if i == 0 {
-                &mut cx.first[c]
-            } else {
-                &mut cx.residual[c][axis]
-            };
-            code_int(io, ctx, r, prev_r);
-            if i > 0 {
-                prev_r = r;
-            }
-            p2 = p1;
-            p1 = v;
-        }
+        encode_axis(
+            io,
+            &mut cx.first[c],
+            &mut cx.residual[c][axis],
+            order,
+            axis,
+            values,
+        );
     }
+}
+
+/// The mirror of `decode_axis`: one component of an animated track.
+fn encode_axis(
+    io: &mut impl BitIo,
+    first: &mut IntContext,
+    residual: &mut IntContext,
+    order: u32,
+    axis: usize,
+    values: &[[i32; 3]],
+) {
+    let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
+    for (i, v) in values.iter().enumerate() {
+        let v = v[axis] as i64;
+        let r = (v - predict(order, p1, p2, i)) as i32;
+        let ctx = if i == 0 { &mut *first } else { &mut *residual };
+        code_int(io, ctx, r, prev_r);
+        if i > 0 {
+            prev_r = r;
+        }
+        p2 = p1;
+        p1 = v;
+    }
+}
+
+/// The integer of a face weight at `step`, or `None` when it is not finite or the step is too
+/// fine for [`MAX_QUANT`].
+pub fn quantize_face(weight: f64, step: f64) -> Option<i32> {
+    let k = (weight / step).round();
+    (k.is_finite() && k.abs() <= MAX_QUANT as f64).then_some(k as i32)
 }
 
 /// The integer triple of a local rotation `q` (f64 w, x, y, z) relative to the joint's rest

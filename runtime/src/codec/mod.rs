@@ -8,23 +8,32 @@
 //! 4. per non-rest track: its quantisation step exponent, and for animated tracks the order of the
 //!    time predictor (0: none, 1: previous key, 2: linear extrapolation);
 //! 5. the values, track by track, component by component: a constant's integer triple, or each
-//!    kept key's prediction residual.
+//!    kept key's prediction residual;
+//! 6. the face tracks: their count (0 for most clips, one bit), then per track its channel
+//!    ([`crate::face`] order, ascending, as the gap from the previous one), whether it is animated,
+//!    its step exponent, its predictor order, and its values as above with one component.
 //!
 //! Rotations are stored as the rotation vector (log map) of `rest⁻¹ · q`, quantised per component
 //! with the track's step: accurate at any angle (no w = 0 trouble), and smooth along time so that
 //! prediction leaves small residuals. Translations are stored as the offset from the rest
-//! translation. A track's step is `2^(−exponent/4)` radians or metres.
+//! translation. A track's step is `2^(−exponent/4)` radians or metres. Face weights (0 neutral …
+//! 1 the full shape) are stored as they are, with a step of `2^(−exponent/4)` in weight units, and
+//! interpolated linearly between keys.
 
 pub mod binary;
 #[cfg(feature = "write")]
 mod encode;
 
 #[cfg(feature = "write")]
-pub use encode::{encode_clip, quantize_rotation, quantize_translation, QuantTrack, QuantizedClip};
+pub use encode::{
+    encode_clip, quantize_face, quantize_rotation, quantize_translation, FaceTrack, QuantTrack,
+    QuantizedClip,
+};
 
 use glam::{Quat, Vec3};
 
 use crate::clip::{Clip, MAX_CLIP_FRAMES};
+use crate::face::FACE_CHANNELS;
 use crate::skeleton::Skeleton;
 use binary::{code_int, code_uint, Bit, BitIo, Decoder, IntContext, UintContext};
 
@@ -86,6 +95,20 @@ struct Contexts {
     constant: [IntContext; 2],
     first: [IntContext; 2],
     residual: [[IntContext; 3]; 2],
+    face: FaceContexts,
+}
+
+/// The contexts of a clip's face tracks (stream element 7 on, FORMAT.md §6.4).
+#[derive(Default)]
+struct FaceContexts {
+    count: UintContext,
+    channel: UintContext,
+    animated: Bit,
+    step: UintContext,
+    order: UintContext,
+    constant: IntContext,
+    first: IntContext,
+    residual: IntContext,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
@@ -237,6 +260,7 @@ pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError
             }
         }
     }
+    let face = decode_face(&mut io, &mut cx.face, nk)?;
     if io.failed() {
         return Err(CodecError::Corrupt("range coder out of sync"));
     }
@@ -249,7 +273,79 @@ pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError
         rot,
         trans_joints,
         trans,
+        face_constant: face.constant,
+        face_channels: face.channels,
+        face: face.values,
     })
+}
+
+/// A clip's decoded face tracks.
+struct DecodedFace {
+    constant: Vec<(u8, f32)>,
+    channels: Vec<u8>,
+    /// Key-major, as [`Clip`] holds them.
+    values: Vec<f32>,
+}
+
+/// Stream elements 7–8: the face tracks, for a clip of `keys` kept keys.
+fn decode_face(
+    io: &mut impl BitIo,
+    cx: &mut FaceContexts,
+    keys: usize,
+) -> Result<DecodedFace, CodecError> {
+    let count = code_uint(io, &mut cx.count, 0) as usize;
+    if count > FACE_CHANNELS {
+        return Err(CodecError::Corrupt("more face tracks than face channels"));
+    }
+    let mut out = DecodedFace {
+        constant: Vec::new(),
+        channels: Vec::new(),
+        values: Vec::new(),
+    };
+    // Track-major while decoding; transposed to key-major at the end.
+    let mut animated: Vec<f32> = Vec::new();
+    let mut values = vec![[0i32; 3]; keys];
+    let mut next_channel = 0u32;
+    for _ in 0..count {
+        let channel = next_channel.saturating_add(code_uint(io, &mut cx.channel, 0));
+        if channel >= FACE_CHANNELS as u32 {
+            return Err(CodecError::Corrupt("face channel out of range"));
+        }
+        next_channel = channel + 1;
+        let is_animated = io.bit(&mut cx.animated, false);
+        let e = code_uint(io, &mut cx.step, 0);
+        if e > MAX_STEP_EXPONENT as u32 {
+            return Err(CodecError::Corrupt("step out of range"));
+        }
+        let st = step(e as u8);
+        if is_animated {
+            let order = code_uint(io, &mut cx.order, 0);
+            if order > 2 {
+                return Err(CodecError::Corrupt("predictor order out of range"));
+            }
+            decode_axis(io, &mut cx.first, &mut cx.residual, order, 0, &mut values)?;
+            out.channels.push(channel as u8);
+            animated.extend(values.iter().map(|v| dequantize_face(v[0], st)));
+        } else {
+            let k = code_int(io, &mut cx.constant, 0, 0);
+            check_range(k)?;
+            out.constant.push((channel as u8, dequantize_face(k, st)));
+        }
+    }
+    let nf = out.channels.len();
+    out.values = vec![0.0; keys * nf];
+    for (track, column) in animated.chunks_exact(keys.max(1)).enumerate() {
+        for (key, &w) in column.iter().enumerate() {
+            out.values[key * nf + track] = w;
+        }
+    }
+    Ok(out)
+}
+
+/// The face weight a quantised value stands for. Shared by the decoder and the packer's error
+/// estimates.
+pub fn dequantize_face(k: i32, step: f64) -> f32 {
+    (k as f64 * step) as f32
 }
 
 fn check_range(v: i32) -> Result<(), CodecError> {
@@ -268,25 +364,42 @@ fn decode_track(
     values: &mut [[i32; 3]],
 ) -> Result<(), CodecError> {
     for axis in 0..3 {
-        let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
-        for (i, value) in values.iter_mut().enumerate() {
-            let ctx = if i == 0 {
-                &mut cx.first[c]
-            } else {
-                &mut cx.residual[c][axis]
-            };
-            let r = code_int(io, ctx, 0, prev_r);
-            let v = predict(order, p1, p2, i) + r as i64;
-            if v.unsigned_abs() > MAX_QUANT as u64 {
-                return Err(CodecError::Corrupt("quantised value out of range"));
-            }
-            value[axis] = v as i32;
-            if i > 0 {
-                prev_r = r;
-            }
-            p2 = p1;
-            p1 = v;
+        decode_axis(
+            io,
+            &mut cx.first[c],
+            &mut cx.residual[c][axis],
+            order,
+            axis,
+            values,
+        )?;
+    }
+    Ok(())
+}
+
+/// One component of an animated track: the first key's value with `first`, then each later
+/// key's prediction residual with `residual` (the previous residual choosing its bucket).
+fn decode_axis(
+    io: &mut impl BitIo,
+    first: &mut IntContext,
+    residual: &mut IntContext,
+    order: u32,
+    axis: usize,
+    values: &mut [[i32; 3]],
+) -> Result<(), CodecError> {
+    let (mut p1, mut p2, mut prev_r) = (0i64, 0i64, 0i32);
+    for (i, value) in values.iter_mut().enumerate() {
+        let ctx = if i == 0 { &mut *first } else { &mut *residual };
+        let r = code_int(io, ctx, 0, prev_r);
+        let v = predict(order, p1, p2, i) + r as i64;
+        if v.unsigned_abs() > MAX_QUANT as u64 {
+            return Err(CodecError::Corrupt("quantised value out of range"));
         }
+        value[axis] = v as i32;
+        if i > 0 {
+            prev_r = r;
+        }
+        p2 = p1;
+        p1 = v;
     }
     Ok(())
 }
@@ -349,6 +462,7 @@ mod tests {
                 .collect(),
             rotations,
             translations,
+            face: Vec::new(),
         }
     }
 
@@ -401,6 +515,70 @@ mod tests {
         }
     }
 
+    /// Face tracks of `frames` frames: a constant channel, two animated ones (one a ramp, one a
+    /// blink-like bump), and an all-zero one that the encoder leaves out.
+    fn face_tracks(frames: usize) -> Vec<FaceTrack> {
+        let e = 32u8; // 2^-8 of weight
+        let q = |w: f64| quantize_face(w, step(e)).unwrap();
+        vec![
+            FaceTrack {
+                channel: 2,
+                step_exponent: e,
+                values: vec![q(0.7); frames],
+            },
+            FaceTrack {
+                channel: 8,
+                step_exponent: e,
+                values: (0..frames)
+                    .map(|f| q((-(f as f64 - 20.0).powi(2) / 8.0).exp()))
+                    .collect(),
+            },
+            FaceTrack {
+                channel: 24,
+                step_exponent: e + 4,
+                values: (0..frames).map(|f| q(f as f64 / frames as f64)).collect(),
+            },
+            FaceTrack {
+                channel: 51,
+                step_exponent: e,
+                values: vec![0; frames],
+            },
+        ]
+    }
+
+    #[test]
+    fn face_tracks_round_trip_exactly_at_kept_frames() {
+        let n = 6;
+        let s = skeleton(n);
+        for drop_every in [0, 3] {
+            let mut q = quantized(60, n, drop_every);
+            q.face = face_tracks(60);
+            let clip = decode_clip(&encode_clip(&q), &s).unwrap();
+            assert!(clip.has_face());
+            assert_eq!(clip.face_constant, vec![(2, dequantize_face(q.face[0].values[0], step(32)))]);
+            assert_eq!(clip.face_channels, vec![8, 24], "the all-zero channel is left out");
+            let mut face = crate::face::NEUTRAL_FACE;
+            for &f in clip.key_frames() {
+                clip.sample_face_frame(f as f32, &mut face);
+                for t in &q.face {
+                    let want = dequantize_face(t.values[f as usize], step(t.step_exponent));
+                    assert_eq!(face[t.channel as usize], want, "channel {} frame {f}", t.channel);
+                }
+                for (c, w) in face.iter().enumerate() {
+                    assert!([2, 8, 24].contains(&c) || *w == 0.0, "channel {c} frame {f}");
+                }
+            }
+            // The joints decode as without a face.
+            let mut plain = q.clone();
+            plain.face.clear();
+            let without = decode_clip(&encode_clip(&plain), &s).unwrap();
+            assert!(!without.has_face());
+            assert_eq!(without.rot, clip.rot);
+            assert_eq!(without.trans, clip.trans);
+            assert_eq!(without.base, clip.base);
+        }
+    }
+
     #[test]
     fn quantisation_error_is_bounded_by_the_step() {
         let rest = Quat::from_rotation_y(0.7);
@@ -428,7 +606,9 @@ mod tests {
     fn corrupt_streams_are_errors_not_panics() {
         let n = 6;
         let s = skeleton(n);
-        let bytes = encode_clip(&quantized(60, n, 3));
+        let mut q = quantized(60, n, 3);
+        q.face = face_tracks(60);
+        let bytes = encode_clip(&q);
         let mut seed = 99u64;
         for i in 0..3000 {
             seed ^= seed << 13;

@@ -25,7 +25,7 @@ use bytes::Reader;
 /// The first eight bytes of the `header` entry.
 pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
 /// The format version this runtime reads and writes.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
@@ -441,6 +441,7 @@ mod tests {
                     },
                 ],
                 translations: vec![QuantTrack::default(); 2],
+                face: Vec::new(),
             };
             w.clips.push(ClipRecord {
                 gloss: g.into(),
