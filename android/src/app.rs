@@ -173,12 +173,7 @@ impl App {
             background: false,
             gl_contexts: 0,
             error: None,
-            empty: Plan {
-                items: Vec::new(),
-                duration: 0.0,
-                speed: 1.0,
-                truncated: false,
-            },
+            empty: Plan::empty(),
         }
     }
 

@@ -58,6 +58,8 @@ pub struct ClipReport {
     pub seconds: f64,
     pub max_error_m: f32,
     pub p99_error_m: f32,
+    /// Largest face weight error (0 for a clip without a face).
+    pub face_max_error: f32,
 }
 
 #[derive(Clone, Debug)]
@@ -125,10 +127,16 @@ pub fn build_archive(
             seconds: clip.frame_count() as f64 * clip.frame_time,
             max_error_m: out.errors.max(),
             p99_error_m: out.errors.p99(),
+            face_max_error: out.face_max_error,
         };
         if options.progress {
+            let face = if clip.face.is_some() {
+                format!(", face max {:.4}", report.face_max_error)
+            } else {
+                String::new()
+            };
             eprintln!(
-                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm ({:.1} s)",
+                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm{face} ({:.1} s)",
                 i + 1,
                 report.gloss,
                 report.frames,
@@ -208,7 +216,9 @@ fn load_base_source(
             let (clip, (first, last)) =
                 crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
                     .map_err(gen_err)?;
-            Ok((skeleton.clone(), clip.span(first, last)))
+            let mut clip = clip.span(first, last);
+            crate::generate::nonmanual::apply_nonmanual(&desc.nonmanual, skeleton, &mut clip);
+            Ok((skeleton.clone(), clip))
         }
     }
 }

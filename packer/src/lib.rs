@@ -8,6 +8,7 @@ pub mod compress;
 pub mod dictionary;
 pub mod edit;
 pub mod export;
+pub mod face;
 pub mod generate;
 pub mod import;
 pub mod lexicon_build;

@@ -7,6 +7,7 @@ use std::collections::BinaryHeap;
 use signrt::clip::slerp_shortest;
 use signrt::{Skeleton, Transform};
 
+use crate::face::FaceBound;
 use crate::metric::joint_error;
 
 /// The local pose at frame `g` rebuilt from kept frames `a < g < b` of `local` (`[frame * n + joint]`),
@@ -54,12 +55,15 @@ fn span_error(
 
 /// Error-bounded reduction: drop whole frames, cheapest first, while the SLERP reconstruction from
 /// the kept neighbours stays within `tolerance_m` of the source. `local` holds the decoded
-/// (quantised) pose of every frame, so the bound covers quantisation and dropping together.
+/// (quantised) pose of every frame, so the bound covers quantisation and dropping together. With
+/// a `face`, a frame is dropped only if the face's linear reconstruction also stays within its
+/// tolerance (its error counts as the same share of `tolerance_m`).
 pub fn error_bounded(
     skeleton: &Skeleton,
     source_world: &[Transform],
     local: &[Transform],
     tolerance_m: f32,
+    face: Option<FaceBound>,
 ) -> Vec<bool> {
     let n = skeleton.len();
     let frames = local.len() / n.max(1);
@@ -70,7 +74,14 @@ pub fn error_bounded(
     let mut prev: Vec<usize> = (0..frames).map(|f| f.saturating_sub(1)).collect();
     let mut next: Vec<usize> = (0..frames).map(|f| (f + 1).min(frames - 1)).collect();
     let cost = |prev: &[usize], next: &[usize], f: usize| {
-        span_error(skeleton, source_world, local, prev[f], next[f])
+        let joints = span_error(skeleton, source_world, local, prev[f], next[f]);
+        match &face {
+            Some(b) if b.tolerance > 0.0 => {
+                let face = b.span_error(prev[f], next[f]) / b.tolerance * tolerance_m;
+                joints.max(face)
+            }
+            _ => joints,
+        }
     };
     // Costs as ordered integers (nanometres) so the heap is deterministic; stale entries are skipped.
     let key = |c: f32| (c as f64 * 1e9) as u64;

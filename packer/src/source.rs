@@ -4,6 +4,7 @@
 use std::path::Path;
 
 use glam::{DQuat, DVec3, Quat, Vec3};
+use signrt::face::FaceWeights;
 use signrt::{Skeleton, Transform};
 
 use crate::import::bvh::{euler_to_quat, Bvh, BvhError, Channel};
@@ -24,6 +25,11 @@ pub struct SourceClip {
     /// Per joint: whether position channels drive its translation (then its rest offset is only
     /// a default, and clips may differ there).
     pub translation_channels: Vec<bool>,
+    /// `[frame]` the face's weights ([`signrt::face`] channel order, 0 neutral … 1 the full
+    /// shape; values outside are clamped when packed), or `None` for a clip that does not move
+    /// the face. Importers fill it from face capture (brows, blinks, jaw from face landmarks);
+    /// the generator from a sign's described face, mouth and head gestures.
+    pub face: Option<Vec<FaceWeights>>,
 }
 
 impl SourceClip {
@@ -55,6 +61,7 @@ impl SourceClip {
             translations: self.translations[first..=last].to_vec(),
             rotation_dofs: self.rotation_dofs[first..=last].to_vec(),
             translation_channels: self.translation_channels.clone(),
+            face: self.face.as_ref().map(|f| f[first..=last].to_vec()),
         }
     }
 }
@@ -200,6 +207,7 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
         translations,
         rotation_dofs,
         translation_channels,
+        face: None,
     })
 }
 

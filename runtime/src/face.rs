@@ -76,6 +76,27 @@ pub fn face_channel(name: &str) -> Option<usize> {
     FACE_CHANNEL_NAMES.iter().position(|n| *n == name)
 }
 
+/// [`face_channel`] at compile time, for constants: a name that is not a channel fails the build
+/// (or panics when called at run time).
+pub const fn face_channel_index(name: &str) -> usize {
+    let b = name.as_bytes();
+    let mut i = 0;
+    while i < FACE_CHANNELS {
+        let a = FACE_CHANNEL_NAMES[i].as_bytes();
+        if a.len() == b.len() {
+            let mut k = 0;
+            while k < a.len() && a[k] == b[k] {
+                k += 1;
+            }
+            if k == a.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("not a face channel name")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -89,6 +110,8 @@ mod tests {
             assert_eq!(face_channel(n), Some(i));
         }
         assert_eq!(face_channel("jawopen"), None);
+        const JAW: usize = face_channel_index("jawOpen");
+        assert_eq!(Some(JAW), face_channel("jawOpen"));
     }
 
     /// The shared Face Units pack has exactly these 52 shapes.

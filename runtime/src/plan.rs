@@ -204,9 +204,24 @@ pub struct Plan {
     pub speed: f32,
     /// The input exceeded [`MAX_PLAN_ITEMS`]; the last item is a Skip over the rest.
     pub truncated: bool,
+    /// Face and head markers over spans of the timeline, sorted by start
+    /// ([`crate::nonmanual`]). [`plan`] leaves it empty; [`crate::text::plan_text`] fills it
+    /// from the words of the message.
+    pub nonmanual: Vec<crate::nonmanual::NonManualSpan>,
 }
 
 impl Plan {
+    /// A plan of nothing: the rest pose.
+    pub fn empty() -> Plan {
+        Plan {
+            items: Vec::new(),
+            duration: 0.0,
+            speed: 1.0,
+            truncated: false,
+            nonmanual: Vec::new(),
+        }
+    }
+
     /// The item playing at `t`: the first with `start ≤ t < end` (zero-time items are never
     /// playing); `None` before 0, at or after the end.
     pub fn item_at(&self, t: f32) -> Option<usize> {
@@ -643,6 +658,7 @@ pub fn plan<S: ClipSource>(
         duration,
         speed,
         truncated,
+        nonmanual: Vec::new(),
     })
 }
 

@@ -1,4 +1,10 @@
-//! Time → pose → skinning palette, over a bounded cache of decoded clips.
+//! Time → pose and face → skinning palette, over a bounded cache of decoded clips.
+//!
+//! One frame is: the manual motion sampled from the plan's clips (joints by SLERP, face weights
+//! linearly, transitions blending both), then the plan's non-manual layer
+//! ([`crate::nonmanual::apply`]), then — with [`Player::pose_live`] — the life layer
+//! ([`crate::life`]), then forward kinematics and the palette. The face comes out in
+//! [`Player::face`], clamped to 0 … 1.
 //!
 //! The per-frame path ([`Player::pose_at`]) writes into fixed `[Transform; MAX_JOINTS]` buffers
 //! made when the player is built and allocates nothing as long as the clips it needs are cached:
@@ -7,7 +13,10 @@
 //! evicting the least recently used ones.
 
 use crate::clip::{slerp_shortest, Clip};
+use crate::face::{FaceWeights, NEUTRAL_FACE};
 use crate::format::{Archive, ArchiveError};
+use crate::life::Life;
+use crate::nonmanual::BodyJoints;
 use crate::plan::{ClipSource, HandJoints, ItemKind, Plan};
 use crate::skeleton::{skinning_palette, Skeleton, Transform, MAX_JOINTS};
 use glam::Vec3;
@@ -102,6 +111,10 @@ pub struct Player<'a> {
     target: [Transform; MAX_JOINTS],
     world: [Transform; MAX_JOINTS],
     palette: [Transform; MAX_JOINTS],
+    face: FaceWeights,
+    target_face: FaceWeights,
+    body: BodyJoints,
+    life: Life,
 }
 
 impl<'a> Player<'a> {
@@ -150,6 +163,10 @@ impl<'a> Player<'a> {
             target: local,
             world: [Transform::IDENTITY; MAX_JOINTS],
             palette: [Transform::IDENTITY; MAX_JOINTS],
+            face: NEUTRAL_FACE,
+            target_face: NEUTRAL_FACE,
+            body: BodyJoints::resolve(skeleton),
+            life: Life::default(),
         })
     }
 
@@ -195,54 +212,63 @@ impl<'a> Player<'a> {
     }
 
     /// Samples `plan` at `t` seconds (clamped to the plan: before 0 the first pose, after the
-    /// end the last) into the local pose, forward kinematics into the world pose, and the
-    /// skinning palette, which it returns. Allocates nothing when the clips are cached.
+    /// end the last) into the local pose and the face, with the plan's non-manual layer; forward
+    /// kinematics into the world pose, and the skinning palette, which it returns. Allocates
+    /// nothing when the clips are cached. No life layer: the message's motion only.
     pub fn pose_at(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], ArchiveError> {
+        self.pose(plan, t, None)
+    }
+
+    /// [`Player::pose_at`] with the life layer (blinks, breathing) at `clock` seconds of the
+    /// player's own clock (which, unlike `t`, runs on between messages). The life layer keeps
+    /// state: call it with a clock that does not go back (one that does restarts the blinks).
+    pub fn pose_live(
+        &mut self,
+        plan: &Plan,
+        t: f32,
+        clock: f32,
+    ) -> Result<&[Transform], ArchiveError> {
+        self.pose(plan, t, Some(clock))
+    }
+
+    /// Restarts the life layer (its blink schedule), as a new player would have it.
+    pub fn reset_life(&mut self) {
+        self.life.reset();
+    }
+
+    /// The life layer's state.
+    pub fn life(&self) -> &Life {
+        &self.life
+    }
+
+    fn pose(
+        &mut self,
+        plan: &Plan,
+        t: f32,
+        clock: Option<f32>,
+    ) -> Result<&[Transform], ArchiveError> {
         let n = self.joints;
         let t = if t.is_finite() { t } else { 0.0 };
-        let found = plan.item_at(t).or_else(|| {
-            // Outside the plan: the end of the last timed item, or the start of the first.
-            let timed = |it: &&crate::plan::PlanItem| it.dur > 0.0;
-            if t <= 0.0 {
-                plan.items.iter().position(|it| timed(&it))
-            } else {
-                plan.items.iter().rposition(|it| timed(&it))
-            }
-        });
-        match found {
-            None => self.local[..n].copy_from_slice(self.archive.skeleton().rest()),
-            Some(i) => {
-                let it = &plan.items[i];
-                let u = (t - it.start).clamp(0.0, it.dur);
-                match (it.clip, it.kind) {
-                    (None, _) => self.local[..n].copy_from_slice(self.archive.skeleton().rest()),
-                    (Some(c), ItemKind::Transition) => {
-                        let mut a = if it.dur > 0.0 { u / it.dur } else { 1.0 };
-                        if it.eased {
-                            a = a * a * (3.0 - 2.0 * a);
-                        }
-                        self.cache
-                            .get(self.archive, c)?
-                            .sample(it.clip_from, &mut self.local);
-                        let (tc, tt) = it.target.unwrap_or((c, it.clip_from));
-                        self.cache
-                            .get(self.archive, tc)?
-                            .sample(tt, &mut self.target);
-                        for (l, g) in self.local[..n].iter_mut().zip(&self.target[..n]) {
-                            l.rotation = slerp_shortest(l.rotation, g.rotation, a);
-                            l.translation = l.translation.lerp(g.translation, a);
-                        }
-                    }
-                    (Some(c), _) => {
-                        let ct = if it.play > 0.0 && u < it.play {
-                            it.clip_from + (it.clip_to - it.clip_from) * (u / it.play)
-                        } else {
-                            it.clip_to
-                        };
-                        self.cache.get(self.archive, c)?.sample(ct, &mut self.local);
-                    }
-                }
-            }
+        self.sample_manual(plan, t)?;
+        crate::nonmanual::apply(
+            &plan.nonmanual,
+            t,
+            &self.body,
+            &mut self.local[..n],
+            &mut self.face,
+        );
+        if let Some(clock) = clock {
+            self.life.apply(
+                clock,
+                crate::life::may_blink(plan, t),
+                crate::nonmanual::is_signing(plan, t),
+                &self.body,
+                &mut self.local[..n],
+                &mut self.face,
+            );
+        }
+        for w in &mut self.face {
+            *w = w.clamp(0.0, 1.0);
         }
         self.archive
             .skeleton()
@@ -253,6 +279,77 @@ impl<'a> Player<'a> {
             &mut self.palette[..n],
         );
         Ok(&self.palette[..n])
+    }
+
+    /// The manual motion at `t`: the local pose and the face from the plan's clips.
+    fn sample_manual(&mut self, plan: &Plan, t: f32) -> Result<(), ArchiveError> {
+        let n = self.joints;
+        let found = plan.item_at(t).or_else(|| {
+            // Outside the plan: the end of the last timed item, or the start of the first.
+            let timed = |it: &&crate::plan::PlanItem| it.dur > 0.0;
+            if t <= 0.0 {
+                plan.items.iter().position(|it| timed(&it))
+            } else {
+                plan.items.iter().rposition(|it| timed(&it))
+            }
+        });
+        let rest = |local: &mut [Transform], face: &mut FaceWeights| {
+            local[..n].copy_from_slice(self.archive.skeleton().rest());
+            *face = NEUTRAL_FACE;
+        };
+        match found {
+            None => rest(&mut self.local, &mut self.face),
+            Some(i) => {
+                let it = &plan.items[i];
+                let u = (t - it.start).clamp(0.0, it.dur);
+                match (it.clip, it.kind) {
+                    (None, _) => rest(&mut self.local, &mut self.face),
+                    (Some(c), ItemKind::Transition) => {
+                        let mut a = if it.dur > 0.0 { u / it.dur } else { 1.0 };
+                        if it.eased {
+                            a = a * a * (3.0 - 2.0 * a);
+                        }
+                        let from = self.cache.get(self.archive, c)?;
+                        from.sample(it.clip_from, &mut self.local);
+                        from.sample_face(it.clip_from, &mut self.face);
+                        let (tc, tt) = it.target.unwrap_or((c, it.clip_from));
+                        let to = self.cache.get(self.archive, tc)?;
+                        to.sample(tt, &mut self.target);
+                        to.sample_face(tt, &mut self.target_face);
+                        for (l, g) in self.local[..n].iter_mut().zip(&self.target[..n]) {
+                            l.rotation = slerp_shortest(l.rotation, g.rotation, a);
+                            l.translation = l.translation.lerp(g.translation, a);
+                        }
+                        // Face weights blend linearly (not by SLERP), with the joints' easing.
+                        for (w, g) in self.face.iter_mut().zip(&self.target_face) {
+                            *w += (g - *w) * a;
+                        }
+                    }
+                    (Some(c), _) => {
+                        let ct = if it.play > 0.0 && u < it.play {
+                            it.clip_from + (it.clip_to - it.clip_from) * (u / it.play)
+                        } else {
+                            it.clip_to
+                        };
+                        let clip = self.cache.get(self.archive, c)?;
+                        clip.sample(ct, &mut self.local);
+                        clip.sample_face(ct, &mut self.face);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The face of the last [`Player::pose_at`] or [`Player::pose_live`] ([`crate::face`]
+    /// channel order, each weight 0 … 1).
+    pub fn face(&self) -> &FaceWeights {
+        &self.face
+    }
+
+    /// The trunk, neck and head joints the layers turn.
+    pub fn body_joints(&self) -> &BodyJoints {
+        &self.body
     }
 
     /// The local pose of the last [`Player::pose_at`].

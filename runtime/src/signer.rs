@@ -1,8 +1,13 @@
 //! The archive's motion on its avatar, as every front end (desktop player, phone app, benchmark)
-//! plays it: text → plan through the lexicon, then per frame player (archive rig) → retarget →
-//! the avatar's skinning palette. GL-free; the renderer draws the palette.
+//! plays it: text → plan through the lexicon, then per frame player (archive rig, with the
+//! non-manual and life layers) → retarget → the avatar's skinning palette, and the face's
+//! weights. GL-free; the renderer draws the palette and blends the face.
+//!
+//! The signer keeps a clock of its own ([`Signer::advance_clock`], [`Signer::set_clock`]): the
+//! seconds the avatar has been on screen, which drive blinking and breathing (see
+//! [`crate::life`]) while the plan's time stands still between messages.
 
-use crate::face::{FaceWeights, NEUTRAL_FACE};
+use crate::face::FaceWeights;
 use crate::format::{Archive, ArchiveError};
 use crate::lexicon::Lexicon;
 use crate::plan::{Plan, PlanOptions};
@@ -40,7 +45,7 @@ pub struct Signer<'a> {
     local: [Transform; MAX_JOINTS],
     world: [Transform; MAX_JOINTS],
     palette: [Transform; MAX_JOINTS],
-    face: FaceWeights,
+    clock: f32,
 }
 
 impl<'a> Signer<'a> {
@@ -64,7 +69,7 @@ impl<'a> Signer<'a> {
             local: [Transform::IDENTITY; MAX_JOINTS],
             world: [Transform::IDENTITY; MAX_JOINTS],
             palette: [Transform::IDENTITY; MAX_JOINTS],
-            face: NEUTRAL_FACE,
+            clock: 0.0,
         })
     }
 
@@ -87,12 +92,32 @@ impl<'a> Signer<'a> {
         Ok(p)
     }
 
-    /// Sample the plan on the archive's rig (local pose in the player).
+    /// Sample the plan on the archive's rig (local pose and face in the player), with the
+    /// non-manual layer and the life layer at the signer's clock.
     pub fn sample(&mut self, plan: &Plan, t: f32) -> Result<(), String> {
         self.player
-            .pose_at(plan, t)
+            .pose_live(plan, t, self.clock)
             .map(|_| ())
             .map_err(|e| e.to_string())
+    }
+
+    /// Moves the signer's clock on by `dt` seconds (negative and non-finite values count as 0).
+    pub fn advance_clock(&mut self, dt: f32) {
+        if dt.is_finite() && dt > 0.0 {
+            self.clock += dt;
+        }
+    }
+
+    /// Sets the signer's clock (a clock set back restarts the blink schedule).
+    pub fn set_clock(&mut self, seconds: f32) {
+        if seconds.is_finite() {
+            self.clock = seconds;
+        }
+    }
+
+    /// Seconds on the signer's clock.
+    pub fn clock(&self) -> f32 {
+        self.clock
     }
 
     /// Retarget the last sample onto the avatar and build its skinning palette.
@@ -116,9 +141,9 @@ impl<'a> Signer<'a> {
         Ok(self.skin())
     }
 
-    /// The face's weights at the last sample ([`crate::face`] channel order). Neutral until
-    /// clips and the planner carry face channels.
+    /// The face's weights at the last sample ([`crate::face`] channel order, 0 … 1): the clips'
+    /// face tracks, the plan's non-manual markers and the blinks.
     pub fn face(&self) -> &FaceWeights {
-        &self.face
+        self.player.face()
     }
 }

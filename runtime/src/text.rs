@@ -21,6 +21,10 @@
 //! letters joined by `-` (`张` → `ZH-A-NG`) with [`TextPlan::letters`] naming the letter each item
 //! shows; pauses `,`, `.` or `?`; omitted and skipped items their source text (trimmed; a letter
 //! the dictionary lacks shows the word's spelling); transitions `FROM→TO`.
+//!
+//! # Non-manual markers
+//! The plan's `nonmanual` spans come from the words of the text and the planned times
+//! ([`crate::nonmanual::grammar_spans`]): questions, negation, affirmation.
 
 use std::ops::Range;
 
@@ -194,8 +198,9 @@ pub fn plan_text<S: ClipSource>(
     let mut inputs = Vec::new();
     let mut meta = Vec::new();
     inputs_with_meta(lexicon, archive, text, &mut inputs, &mut meta)?;
-    let plan = plan(source, &inputs, options)?;
-    let (glosses, letters) = glosses(archive, text, &inputs, &meta, &plan);
+    let mut plan = plan(source, &inputs, options)?;
+    let (glosses, letters, item_input) = glosses(archive, text, &inputs, &meta, &plan);
+    plan.nonmanual = crate::nonmanual::grammar_spans(text, &inputs, &plan, &item_input);
     Ok(TextPlan {
         plan,
         glosses,
@@ -214,16 +219,21 @@ fn src_text<'t>(text: &'t str, src: &Range<usize>) -> &'t str {
 
 /// Walks the plan's items alongside the inputs they came from: per input, the planner emits
 /// (transition?, item) for a sign, (transition?, letter)* for a spelled word (one Skip when it
-/// has no letters), one item for the rest; a truncated plan ends in one Skip.
+/// has no letters), one item for the rest; a truncated plan ends in one Skip. Returns per item
+/// its gloss, its letter and the input it came from (`None` for transitions and the truncation
+/// Skip).
+type ItemGlosses = (Vec<String>, Vec<Option<Letter>>, Vec<Option<usize>>);
+
 fn glosses(
     archive: &Archive,
     text: &str,
     inputs: &[PlanInput],
     meta: &[Meta],
     plan: &Plan,
-) -> (Vec<String>, Vec<Option<Letter>>) {
+) -> ItemGlosses {
     let mut glosses = Vec::with_capacity(plan.items.len());
     let mut letters = Vec::with_capacity(plan.items.len());
+    let mut item_input = Vec::with_capacity(plan.items.len());
     let (mut i, mut k) = (0usize, 0usize);
     let last = plan.items.len().wrapping_sub(1);
     for (n, item) in plan.items.iter().enumerate() {
@@ -235,13 +245,16 @@ fn glosses(
                 clip_gloss(archive, to)
             ));
             letters.push(None);
+            item_input.push(None);
             continue;
         }
         if (plan.truncated && n == last) || i >= inputs.len() {
             glosses.push(src_text(text, &item.src).trim().to_string());
             letters.push(None);
+            item_input.push(None);
             continue;
         }
+        item_input.push(Some(i));
         let (gloss, letter) = match (&inputs[i], &meta[i]) {
             (PlanInput::Sign { .. }, _) => (clip_gloss(archive, item.clip).to_string(), None),
             (PlanInput::Spell { letters: ls, .. }, Meta::Spell(names)) => {
@@ -267,7 +280,7 @@ fn glosses(
         i += 1;
         k = 0;
     }
-    (glosses, letters)
+    (glosses, letters, item_input)
 }
 
 #[cfg(all(test, feature = "write"))]

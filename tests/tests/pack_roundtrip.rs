@@ -80,6 +80,7 @@ fn generated(frames: usize) -> (Skeleton, SourceClip) {
         translation_channels: vec![true; n],
         rotations,
         translations,
+        face: None,
     };
     (skeleton, clip)
 }

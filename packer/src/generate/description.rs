@@ -10,6 +10,7 @@
 //! direction = "out"         # a direction: which way the extended fingers point
 //! movement = "straight out small"
 //! duration = 0.8
+//! face = "smile"            # optional face, mouth and head gestures (see `super::nonmanual`)
 //! ```
 
 use std::collections::BTreeMap;
@@ -144,6 +145,8 @@ pub struct SignDescription {
     pub nondominant: Option<HandSpec>,
     /// Seconds of the movement (or of the hold, for a sign without movement).
     pub duration: f64,
+    /// Face, mouth and head gestures the sign carries.
+    pub nonmanual: super::nonmanual::SignNonManual,
 }
 
 #[derive(Debug, Deserialize)]
@@ -166,6 +169,12 @@ struct RawSign {
     nondominant: Option<RawHand>,
     #[serde(default)]
     note: Option<String>,
+    #[serde(default)]
+    face: Option<String>,
+    #[serde(default)]
+    mouth: Option<String>,
+    #[serde(default)]
+    head: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -387,6 +396,12 @@ pub fn parse_signs(
         if !(0.1..=5.0).contains(&duration) {
             return Err(err(format!("duration {duration} s is outside 0.1..5")));
         }
+        let nonmanual = super::nonmanual::parse_nonmanual(
+            raw.face.as_deref(),
+            raw.mouth.as_deref(),
+            raw.head.as_deref(),
+        )
+        .map_err(&err)?;
         out.push((
             name.clone(),
             SignDescription {
@@ -396,6 +411,7 @@ pub fn parse_signs(
                 dominant,
                 nondominant,
                 duration,
+                nonmanual,
             },
         ));
     }

@@ -10,6 +10,7 @@ pub mod handshape;
 pub mod ik;
 pub mod limits;
 pub mod motion;
+pub mod nonmanual;
 
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;

@@ -1165,6 +1165,7 @@ fn generate_planned(
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; joints],
         rotations,
+        face: None,
     };
     Ok((clip, span))
 }

@@ -63,7 +63,9 @@ struct PlanArgs {
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     speed: f32,
     /// One JSON object per message: {"text", "items": [{"kind", "gloss", "src", "start_s",
-    /// "dur_s"}], "duration_s"}; the items' "src" concatenate to "text".
+    /// "dur_s"}], "nonmanual": [{"kind", "start_s", "dur_s"}], "duration_s"}; the items' "src"
+    /// concatenate to "text". Non-manual kinds: brows-up, brows-down, head-forward, head-shake,
+    /// head-nod.
     #[arg(long)]
     json: bool,
 }
@@ -236,6 +238,12 @@ fn table(text: &str, tp: &TextPlan) -> String {
             json_string(src)
         );
     }
+    if !tp.plan.nonmanual.is_empty() {
+        let _ = writeln!(s, "{:>8} {:>7}  non-manual", "start_s", "dur_s");
+        for nm in &tp.plan.nonmanual {
+            let _ = writeln!(s, "{:>8.3} {:>7.3}  {}", nm.start, nm.dur, nm.kind.name());
+        }
+    }
     let _ = writeln!(
         s,
         "duration {:.3} s, {} items{}",
@@ -298,6 +306,18 @@ fn json_line(text: &str, tp: &TextPlan) -> String {
             json_string(text.get(it.src.clone()).unwrap_or("")),
             json_number(it.start),
             json_number(it.dur)
+        );
+    }
+    s += "],\"nonmanual\":[";
+    for (i, nm) in tp.plan.nonmanual.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        s += &format!(
+            "{{\"kind\":\"{}\",\"start_s\":{},\"dur_s\":{}}}",
+            nm.kind.name(),
+            json_number(nm.start),
+            json_number(nm.dur)
         );
     }
     s += &format!("],\"duration_s\":{}", json_number(tp.plan.duration));

@@ -436,12 +436,7 @@ impl EventHandler for Interactive {
             }
             None => {
                 self.line.clear();
-                let empty = Plan {
-                    items: Vec::new(),
-                    duration: 0.0,
-                    speed: 1.0,
-                    truncated: false,
-                };
+                let empty = Plan::empty();
                 self.signer.pose(&empty, 0.0)
             }
         };
