@@ -78,6 +78,11 @@ impl Signer {
         self.inner.pose(plan, t)
     }
 
+    /// Moves the avatar's clock (blinks, breathing) on by `dt` seconds.
+    pub fn advance_clock(&mut self, dt: f32) {
+        self.inner.advance_clock(dt);
+    }
+
     /// Bytes of decoded clips the player holds (bounded by its cache).
     pub fn cached_bytes(&self) -> usize {
         self.inner.player.cached_bytes()
@@ -244,6 +249,7 @@ impl App {
         }
         if !self.background {
             self.kiosk.advance(dt);
+            self.signer.advance_clock(dt);
         }
         let more = self
             .current

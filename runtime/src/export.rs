@@ -6,11 +6,18 @@
 //! angles in degrees: `R = Rz(z) · Rx(x) · Ry(y)`. BVH has no rest rotation, so the angles are of
 //! the full local rotation. A joint without children gets a zero-length `End Site`. Several roots
 //! are written as several `ROOT` blocks.
+//!
+//! BVH has no face, so the face goes to a side file: [`write_face_csv`], one row per BVH frame at
+//! the same times (`time_s` then the 52 channel weights in [`crate::face`] order, each 0 … 1).
+//! [`export_plan`] samples both from the same frames as `signrt play --headless` shows them for
+//! the same text: the clips, the non-manual layer and (unless turned off) the life layer, whose
+//! clock starts at 0 with the message.
 
 use std::fmt::Write;
 
 use glam::{DMat3, DQuat};
 
+use crate::face::{FaceWeights, FACE_CHANNEL_NAMES};
 use crate::format::ArchiveError;
 use crate::plan::Plan;
 use crate::player::Player;
@@ -150,8 +157,42 @@ pub fn plan_frame_count(plan: &Plan, fps: f32) -> usize {
     (plan.duration as f64 * fps as f64 + 1e-6).floor() as usize + 1
 }
 
-/// The whole plan sampled at `fps` as BVH text (`signrt export`).
-pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<String, ArchiveError> {
+/// Face weights per frame as CSV text: a header `time_s,browDownLeft,…,tongueOut`, then one row
+/// per frame at `k / fps` seconds, weights with four decimals.
+pub fn write_face_csv<'a>(frames: impl IntoIterator<Item = &'a FaceWeights>, fps: f32) -> String {
+    let mut out = String::from("time_s");
+    for name in FACE_CHANNEL_NAMES {
+        out.push(',');
+        out.push_str(name);
+    }
+    out.push('\n');
+    for (k, face) in frames.into_iter().enumerate() {
+        let _ = write!(out, "{:.6}", k as f64 / fps.max(1e-3) as f64);
+        for &w in face {
+            let _ = write!(out, ",{:.4}", if w == 0.0 { 0.0 } else { w });
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// A plan exported: BVH text and the face CSV of the same frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportedPlan {
+    pub bvh: String,
+    pub face_csv: String,
+    pub frames: usize,
+}
+
+/// The whole plan sampled at `fps` (frame `k` at `k / fps` s, [`plan_frame_count`] frames) as BVH
+/// and face CSV. With `life`, blinks and breathing are in it as playback shows them (the life
+/// layer restarted, its clock the plan's time); without, the message's motion only.
+pub fn export_plan(
+    player: &mut Player,
+    plan: &Plan,
+    fps: f32,
+    life: bool,
+) -> Result<ExportedPlan, ArchiveError> {
     let fps = if fps.is_finite() && fps > 0.0 {
         fps
     } else {
@@ -159,11 +200,28 @@ pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<Str
     };
     let n = plan_frame_count(plan, fps);
     let mut frames = Vec::with_capacity(n);
+    let mut faces = Vec::with_capacity(n);
+    player.reset_life();
     for f in 0..n {
-        player.pose_at(plan, f as f32 / fps)?;
+        let t = f as f32 / fps;
+        if life {
+            player.pose_live(plan, t, t)?;
+        } else {
+            player.pose_at(plan, t)?;
+        }
         frames.push(player.local().to_vec());
+        faces.push(*player.face());
     }
-    Ok(write_bvh(player.skeleton(), frames, fps))
+    Ok(ExportedPlan {
+        bvh: write_bvh(player.skeleton(), frames, fps),
+        face_csv: write_face_csv(&faces, fps),
+        frames: n,
+    })
+}
+
+/// The whole plan sampled at `fps` as BVH text, life layer included ([`export_plan`]).
+pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<String, ArchiveError> {
+    export_plan(player, plan, fps, true).map(|e| e.bvh)
 }
 
 #[cfg(test)]
@@ -283,7 +341,9 @@ mod archive_tests {
             .collect();
         let pl = plan(&mut player, &input, &PlanOptions::default()).unwrap();
         let fps = 30.0;
-        let text = export_plan_bvh(&mut player, &pl, fps).unwrap();
+        let exported = export_plan(&mut player, &pl, fps, true).unwrap();
+        assert_eq!(exported.bvh, export_plan_bvh(&mut player, &pl, fps).unwrap());
+        let text = exported.bvh;
         let (names, channels, frames, ft, rows) = parse(&text);
         let order = bvh_order(&s);
         assert_eq!(names.len(), s.len());
@@ -295,10 +355,26 @@ mod archive_tests {
         assert_eq!(frames, (pl.duration * fps).floor() as usize + 1);
         assert!((ft - 1.0 / 30.0).abs() < 1e-7);
         assert_eq!(rows.len(), frames);
+        // The face side file: a header naming the channels, one row per BVH frame.
+        let csv: Vec<&str> = exported.face_csv.lines().collect();
+        let header: Vec<&str> = csv[0].split(',').collect();
+        assert_eq!(header[0], "time_s");
+        assert_eq!(&header[1..], &FACE_CHANNEL_NAMES[..]);
+        assert_eq!(csv.len(), frames + 1);
+        // Playback as `signrt play` samples it: the life layer from a fresh start, its clock the
+        // message's time.
+        player.reset_life();
         let mut worst = 0.0f32;
+        let mut blinked = false;
         for (f, row) in rows.iter().enumerate() {
             assert_eq!(row.len(), channels);
-            player.pose_at(&pl, f as f32 / fps).unwrap();
+            player.pose_live(&pl, f as f32 / fps, f as f32 / fps).unwrap();
+            let face: Vec<f64> = csv[f + 1].split(',').map(|v| v.parse().unwrap()).collect();
+            assert!((face[0] - f as f64 / fps as f64).abs() < 1e-6);
+            for (c, w) in player.face().iter().enumerate() {
+                assert!((face[c + 1] - *w as f64).abs() <= 5e-5, "frame {f} channel {c}");
+            }
+            blinked |= face[1 + crate::face::face_channel("eyeBlinkLeft").unwrap()] > 0.5;
             for (k, &j) in order.iter().enumerate() {
                 let c = &row[6 * k..6 * k + 6];
                 let want = player.local()[j];
@@ -309,6 +385,21 @@ mod archive_tests {
             }
         }
         assert!(worst < 1e-4, "rotation error {worst} rad");
+        if pl.duration > crate::life::BLINK_MAX_INTERVAL_S {
+            assert!(blinked, "a blink in {} s", pl.duration);
+        }
+        // Without the life layer: the message's motion as `pose_at` samples it.
+        let still = export_plan(&mut player, &pl, fps, false).unwrap();
+        let (_, _, _, _, rows) = parse(&still.bvh);
+        for (f, row) in rows.iter().enumerate().step_by(7) {
+            player.pose_at(&pl, f as f32 / fps).unwrap();
+            for (k, &j) in order.iter().enumerate() {
+                let c = &row[6 * k..6 * k + 6];
+                let q = zxy_to_quat([c[3].to_radians(), c[4].to_radians(), c[5].to_radians()]);
+                let e = crate::clip::rotation_angle(q.as_quat(), player.local()[j].rotation);
+                assert!(e < 1e-4, "frame {f} joint {j}: {e}");
+            }
+        }
     }
 
     #[test]

@@ -216,3 +216,212 @@ pub fn may_blink(plan: &Plan, t: f32) -> bool {
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Blink starts and lengths (seconds the lids are not open) over `seconds` at `fps`.
+    fn blinks(life: &mut Life, seconds: f32, fps: f32, plan: &Plan) -> Vec<(f32, f32)> {
+        let mut out: Vec<(f32, f32)> = Vec::new();
+        let mut closed_since: Option<f32> = None;
+        for k in 0..(seconds * fps) as usize {
+            let t = k as f32 / fps;
+            let f = life.step(t, may_blink(plan, t), false);
+            match (f.blink > 0.0, closed_since) {
+                (true, None) => closed_since = Some(t),
+                (false, Some(s)) => {
+                    out.push((s, t - s));
+                    closed_since = None;
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn blinks_come_every_2_to_6_seconds_and_last_about_0_15_s() {
+        let fps = 240.0;
+        let mut life = Life::default();
+        let seen = blinks(&mut life, 1800.0, fps, &Plan::empty());
+        // 30 minutes at a mean interval of 4 s.
+        assert!((400..=500).contains(&seen.len()), "{} blinks", seen.len());
+        let intervals: Vec<f32> = seen.windows(2).map(|w| w[1].0 - w[0].0).collect();
+        let (min, max) = intervals
+            .iter()
+            .fold((f32::MAX, 0.0f32), |(a, b), &x| (a.min(x), b.max(x)));
+        let mean = intervals.iter().sum::<f32>() / intervals.len() as f32;
+        eprintln!("{} blinks, interval min {min:.2} s, mean {mean:.2} s, max {max:.2} s", seen.len());
+        assert!(min >= BLINK_MIN_INTERVAL_S - 1e-3 && max <= BLINK_MAX_INTERVAL_S + 1.0 / fps);
+        assert!(min < 2.2 && max > 5.8, "the whole range is used");
+        assert!((mean - 4.0).abs() < 0.25, "mean {mean}");
+        for &(_, len) in &seen {
+            // The lids are off 0 for the blink's whole length, to one frame.
+            assert!((len - BLINK_S).abs() <= 1.5 / fps, "blink of {len} s");
+        }
+        // Fully shut at the middle of a blink.
+        assert!((blink_weight(BLINK_CLOSE_S) - 1.0).abs() < 1e-6);
+        assert_eq!(blink_weight(BLINK_S), 0.0);
+        assert_eq!(blink_weight(-0.01), 0.0);
+    }
+
+    #[test]
+    fn blinks_are_seeded_and_restart_with_the_clock() {
+        let empty = Plan::empty();
+        let a = blinks(&mut Life::new(7), 120.0, 60.0, &empty);
+        let b = blinks(&mut Life::new(7), 120.0, 60.0, &empty);
+        let c = blinks(&mut Life::new(8), 120.0, 60.0, &empty);
+        assert_eq!(a, b, "same seed, same blinks");
+        assert_ne!(a, c, "another seed, other blinks");
+        // A clock set back starts the schedule again, as a new life would.
+        let mut life = Life::new(7);
+        blinks(&mut life, 50.0, 60.0, &empty);
+        assert_eq!(blinks(&mut life, 120.0, 60.0, &empty), a);
+        // NaN clocks count as 0 and do not poison the state.
+        let mut life = Life::new(7);
+        let f = life.step(f32::NAN, true, false);
+        assert!(f.blink.is_finite() && f.breath.is_finite());
+    }
+
+    #[test]
+    fn breathing_moves_more_at_rest_than_while_signing() {
+        let mut rest = Life::default();
+        let mut signing = Life::default();
+        let (mut r, mut s) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
+        for k in 0..(20.0 * 60.0) as usize {
+            let t = k as f32 / 60.0;
+            let a = rest.step(t, true, false).breath;
+            let b = signing.step(t, true, true).breath;
+            r = (r.0.min(a), r.1.max(a));
+            s = (s.0.min(b), s.1.max(b));
+        }
+        assert!((r.1 - r.0 - BREATH_RAD).abs() < 0.02 * BREATH_RAD, "{r:?}");
+        assert!((s.1 - s.0 - SIGNING_SHARE * BREATH_RAD).abs() < 0.02 * BREATH_RAD, "{s:?}");
+        // From signing to rest takes REST_RAMP_S.
+        let mut life = Life::default();
+        for k in 0..60 {
+            life.step(k as f32 / 60.0, true, true);
+        }
+        assert_eq!(life.rest, 0.0);
+        for k in 60..60 + (REST_RAMP_S * 30.0) as usize {
+            life.step(k as f32 / 60.0, true, false);
+        }
+        assert!((life.rest - 0.5).abs() < 0.05, "{}", life.rest);
+    }
+}
+
+#[cfg(all(test, feature = "write"))]
+mod plan_tests {
+    use super::*;
+    use crate::format::Archive;
+    use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
+    use crate::player::Player;
+    use crate::testkit;
+
+    /// A minute of spelled words between signs and pauses.
+    fn spelling_plan(a: &Archive, player: &mut Player) -> Plan {
+        let c = |g: &str| a.find_clip(g).unwrap();
+        let mut input = Vec::new();
+        for k in 0..40 {
+            let letters = match k % 3 {
+                0 => vec![Some(c("A")), Some(c("B")), Some(c("A"))],
+                1 => vec![Some(c("B")), Some(c("A"))],
+                _ => vec![Some(c("A")), Some(c("B")), Some(c("B")), Some(c("A"))],
+            };
+            input.push(PlanInput::Spell {
+                letters,
+                src: 3 * k..3 * k + 1,
+            });
+            input.push(PlanInput::Sign {
+                clip: c(if k % 2 == 0 { "好" } else { "我" }),
+                src: 3 * k + 1..3 * k + 2,
+                kind: SignKind::Sign,
+            });
+            input.push(PlanInput::Pause {
+                long: k % 4 == 0,
+                question: false,
+                src: 3 * k + 2..3 * k + 3,
+            });
+        }
+        plan(player, &input, &PlanOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn no_blink_covers_a_spelled_letter() {
+        let (_, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut player = Player::new(&a, None).unwrap();
+        let p = spelling_plan(&a, &mut player);
+        let letters: Vec<(f32, f32)> = p
+            .items
+            .iter()
+            .filter(|i| i.kind == ItemKind::Spell)
+            .map(|i| (i.start + LETTER_ONSET_S, i.end()))
+            .collect();
+        let spelled: f32 = letters.iter().map(|l| l.1 - l.0).sum();
+        assert!(spelled > 0.25 * p.duration, "a good share spelled: {spelled} of {} s", p.duration);
+        // Through the player, as playback runs it: clock = plan time.
+        let fps = 120.0;
+        let mut blinks = Vec::new();
+        let mut open = true;
+        let lid = crate::face::face_channel("eyeBlinkLeft").unwrap();
+        for k in 0..=(p.duration * fps) as usize {
+            let t = k as f32 / fps;
+            player.pose_live(&p, t, t).unwrap();
+            let closed = player.face()[lid] > 0.0;
+            if closed {
+                for &(s, e) in &letters {
+                    assert!(!(s < t && t < e), "lids moving at {t} s, inside a letter {s}..{e}");
+                }
+            }
+            if closed && open {
+                blinks.push(t);
+            }
+            open = !closed;
+        }
+        let longest_gap = blinks.windows(2).map(|w| w[1] - w[0]).fold(0.0, f32::max);
+        eprintln!(
+            "{} blinks in {:.1} s ({spelled:.1} s of letters), longest gap {longest_gap:.2} s",
+            blinks.len(),
+            p.duration
+        );
+        assert!(blinks.len() as f32 >= p.duration / 8.0, "blinks still happen");
+    }
+
+    #[test]
+    fn the_idle_avatar_breathes_and_blinks() {
+        let (s, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let mut player = Player::new(&a, None).unwrap();
+        let empty = Plan::empty();
+        let head = s.find("Head").unwrap();
+        let hand = s.find("Hand_R").unwrap();
+        let lid = crate::face::face_channel("eyeBlinkRight").unwrap();
+        let (mut lo, mut hi) = (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN));
+        let mut hand_travel = 0.0f32;
+        let mut blinked = false;
+        let mut still = Vec::new();
+        player.pose_at(&empty, 0.0).unwrap();
+        let rest_hand = player.world()[hand].translation;
+        for k in 0..600 {
+            let clock = k as f32 / 30.0;
+            player.pose_live(&empty, 0.0, clock).unwrap();
+            let p = player.world()[head].translation;
+            lo = lo.min(p);
+            hi = hi.max(p);
+            hand_travel = hand_travel.max((player.world()[hand].translation - rest_hand).length());
+            blinked |= player.face()[lid] > 0.9;
+            if k % 100 == 0 {
+                player.pose_at(&empty, 0.0).unwrap();
+                still.push(player.world()[head]);
+            }
+        }
+        let range_mm = (hi - lo).length() * 1000.0;
+        eprintln!("idle 20 s: head moves over {range_mm:.2} mm, hand {:.2} mm", hand_travel * 1000.0);
+        assert!(range_mm > 2.0, "the head moves: {range_mm} mm");
+        assert!(hand_travel < 0.012, "a resting hand stays near its place");
+        assert!(blinked, "a blink in 20 s");
+        assert!(still.windows(2).all(|w| w[0] == w[1]), "without life: the same pose");
+    }
+}

@@ -381,6 +381,10 @@ pub fn apply(
 const QUESTION_PARTICLE: &str = "吗";
 /// Question words (whole words, or the first part of one: 什么时候, 哪里, 怎么样, 几点 …).
 const WH_WORDS: [&str; 8] = ["什么", "谁", "哪", "怎么", "为什么", "几", "多少", "多久"];
+/// 多 before one of these asks "how …" (多高 how tall, 多大 how old, 多远 how far).
+const HOW_ADJECTIVES: [&str; 12] = [
+    "高", "大", "远", "长", "重", "久", "快", "老", "深", "宽", "厚", "早",
+];
 /// Words that begin with a question word but ask nothing.
 const NOT_WH: [&str; 5] = ["几乎", "哪怕", "怎么办法", "什么都", "谁都"];
 /// Negators: head shake over them and the predicate they negate.
@@ -413,13 +417,17 @@ fn is_negator(word: &str) -> bool {
         || (word.chars().count() == 2 && (word.starts_with('不') || word.starts_with('没')))
 }
 
-/// A-not-A across three words (去 不 去, 有 没 有; 喜 不 喜欢): a yes/no question, not a
-/// negation.
+/// A-not-A across words (去 不 去, 喜 不 喜欢; 有 没有, 要 不要 where the lexicon joins the
+/// negator to the repeated word): a yes/no question, not a negation.
 fn is_a_not_a(before: &str, negator: &str, after: &str) -> bool {
-    (negator == "不" || negator == "没")
-        && !before.is_empty()
+    if before.is_empty() {
+        return false;
+    }
+    let joined = ["不", "没"].iter().any(|n| negator.strip_prefix(n) == Some(before));
+    let split = (negator == "不" || negator == "没")
         && !after.is_empty()
-        && (after.starts_with(before) || before.ends_with(after))
+        && (after.starts_with(before) || before.ends_with(after));
+    joined || split
 }
 
 /// A-not-A inside one word (是不是, 好不好).
@@ -457,8 +465,9 @@ struct Pause {
 /// transitions and the truncation item). The rules (README, "Grammar on the face"):
 /// 1. A sentence ending in `？` or in the particle 吗, or holding an A-not-A form (去不去), is a
 ///    question over its last clause (from the clause's first word to the end of the question
-///    mark's pause): a wh-question (brows down) when that clause holds a question word and there
-///    is neither 吗 nor A-not-A, else a yes/no question (brows up and head forward).
+///    mark's pause): a wh-question (brows down) when that clause holds a question word (or 多
+///    before an adjective: 多高) and there is neither 吗 nor A-not-A, else a yes/no question
+///    (brows up and head forward).
 /// 2. A negator (不, 没, 没有, 别, 不要, … and two-character words beginning with 不 or 没 that are
 ///    not lexicalised) shakes the head from its start to the end of the predicate it negates: the
 ///    next signed word of its clause, and the one after when that is a modal or auxiliary. The
@@ -549,9 +558,10 @@ fn sentence_spans(sentence: &[Word], spans: &mut Vec<NonManualSpan>) {
     let mut a_not_a = vec![false; sentence.len()];
     for c in &clauses {
         let idx = content(c);
-        for k in 1..idx.len().saturating_sub(1) {
-            let (b, n, a) = (idx[k - 1], idx[k], idx[k + 1]);
-            if is_a_not_a(sentence[b].text, sentence[n].text, sentence[a].text) {
+        for k in 1..idx.len() {
+            let (b, n) = (idx[k - 1], idx[k]);
+            let a = idx.get(k + 1).map_or("", |&a| sentence[a].text);
+            if is_a_not_a(sentence[b].text, sentence[n].text, a) {
                 a_not_a[n] = true;
             }
         }
@@ -573,7 +583,15 @@ fn sentence_spans(sentence: &[Word], spans: &mut Vec<NonManualSpan>) {
         if let Some(c) = clause {
             let words = &sentence[c.clone()];
             if let Some(time) = extent(words) {
-                let wh = !particle && !has_a_not_a && words.iter().any(|w| is_wh(w.text));
+                let how = |k: usize| {
+                    words[k].text == "多"
+                        && words[k + 1..]
+                            .iter()
+                            .find(|w| w.is_content())
+                            .is_some_and(|w| HOW_ADJECTIVES.iter().any(|a| w.text.starts_with(a)))
+                };
+                let asks = (0..words.len()).any(|k| is_wh(words[k].text) || how(k));
+                let wh = !particle && !has_a_not_a && asks;
                 if wh {
                     push(spans, NonManualKind::BrowsDown, time);
                 } else {
@@ -709,6 +727,8 @@ mod tests {
         assert!(is_a_not_a("有", "没", "有"));
         assert!(is_a_not_a("喜", "不", "喜欢"));
         assert!(!is_a_not_a("我", "不", "去"));
+        assert!(is_a_not_a("有", "没有", "钱") && is_a_not_a("要", "不要", ""));
+        assert!(!is_a_not_a("我", "没有", "钱"));
         assert!(is_a_not_a_word("是不是") && is_a_not_a_word("有没有"));
         assert!(!is_a_not_a_word("不是") && !is_a_not_a_word("是不对"));
     }

@@ -410,6 +410,7 @@ mod tests {
     use super::*;
     use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
     use crate::testkit;
+    use crate::plan::Plan;
 
     fn input(a: &Archive) -> Vec<PlanInput> {
         ["大家", "好", "我", "学习", "好", "大家"]
@@ -531,6 +532,61 @@ mod tests {
             transitions += (x.kind == ItemKind::Transition && x.distance_cm > 1.0) as usize;
         }
         assert!(transitions > 0, "the check saw real transitions");
+    }
+
+    #[test]
+    fn faces_play_from_clips_and_blend_linearly_through_transitions() {
+        use crate::testkit::{ArmFrame, TestClip};
+        let s = testkit::skeleton();
+        let f = |u: f32| ArmFrame {
+            upper_l: u,
+            lower_l: 0.0,
+            upper_r: u,
+            lower_r: 0.0,
+        };
+        let jaw = crate::face::face_channel("jawOpen").unwrap() as u8;
+        let brow = crate::face::face_channel("browInnerUp").unwrap() as u8;
+        let mut open = TestClip::new("open", testkit::ramp(f(0.0), f(0.1), 10));
+        open.face = vec![(jaw, (0..10).map(|k| k as f32 / 9.0).collect())];
+        let mut far = TestClip::new("far", testkit::ramp(f(1.2), f(1.3), 10));
+        far.face = vec![(brow, vec![0.5; 10])];
+        let bytes = testkit::archive(&s, &[open, far]);
+        let a = Archive::open(&bytes).unwrap();
+        let mut p = Player::new(&a, None).unwrap();
+        let input = [
+            PlanInput::Sign {
+                clip: 0,
+                src: 0..1,
+                kind: SignKind::Sign,
+            },
+            PlanInput::Sign {
+                clip: 1,
+                src: 1..2,
+                kind: SignKind::Sign,
+            },
+        ];
+        let pl = plan(&mut p, &input, &PlanOptions::default()).unwrap();
+        let (sign, tr) = (pl.items[0].clone(), pl.items[1].clone());
+        assert_eq!(tr.kind, ItemKind::Transition);
+        assert!(tr.eased && tr.dur > 0.1, "a long transition");
+        // Within the sign, the clip's track: the jaw opens with the clip.
+        p.pose_at(&pl, sign.start + 0.5 * sign.dur).unwrap();
+        assert!((p.face()[jaw as usize] - 0.5).abs() < 0.01);
+        // Through the transition: jaw 1 → 0 and brows 0 → 0.5, linearly in the eased weight.
+        for k in 1..10 {
+            let u = k as f32 / 10.0;
+            p.pose_at(&pl, tr.start + u * tr.dur).unwrap();
+            let a = u * u * (3.0 - 2.0 * u);
+            let (j, b) = (p.face()[jaw as usize], p.face()[brow as usize]);
+            assert!((j - (1.0 - a)).abs() < 2e-3, "jaw {j} at {u}");
+            assert!((b - 0.5 * a).abs() < 2e-3, "brow {b} at {u}");
+            for (c, w) in p.face().iter().enumerate() {
+                assert!(c == jaw as usize || c == brow as usize || *w == 0.0);
+            }
+        }
+        // The rest pose has a neutral face.
+        p.pose_at(&Plan::empty(), 0.0).unwrap();
+        assert_eq!(p.face(), &crate::face::NEUTRAL_FACE);
     }
 
     #[test]

@@ -10,6 +10,8 @@ use crate::skeleton::{Skeleton, Transform};
 
 /// Quantisation step exponent of the test clips: 2^(−56/4) ≈ 6e-5 rad.
 const STEP_EXPONENT: u8 = 56;
+/// Step exponent of test face tracks: 2^-10 of a weight.
+const FACE_STEP_EXPONENT: u8 = 40;
 
 /// Joints a test clip animates, by name.
 pub const ARM_JOINTS: [&str; 4] = ["UpperArm_L", "LowerArm_L", "UpperArm_R", "LowerArm_R"];
@@ -107,6 +109,16 @@ impl ArmFrame {
 /// Encodes a clip whose arm joints follow `frames` (everything else at rest). Also twists
 /// `Index2_L` a little so that a finger track is animated too.
 pub fn encode_arm_clip(skeleton: &Skeleton, frame_time: f32, frames: &[ArmFrame]) -> Vec<u8> {
+    encode_test_clip(skeleton, frame_time, frames, &[])
+}
+
+/// [`encode_arm_clip`] with face tracks: `(channel, one weight per frame)`, channels ascending.
+pub fn encode_test_clip(
+    skeleton: &Skeleton,
+    frame_time: f32,
+    frames: &[ArmFrame],
+    face: &[(u8, Vec<f32>)],
+) -> Vec<u8> {
     let n = skeleton.len();
     let mut rotations = vec![QuantTrack::default(); n];
     let step = crate::codec::step(STEP_EXPONENT);
@@ -146,7 +158,20 @@ pub fn encode_arm_clip(skeleton: &Skeleton, frame_time: f32, frames: &[ArmFrame]
         kept: vec![true; frames.len()],
         rotations,
         translations: vec![QuantTrack::default(); n],
-        face: Vec::new(),
+        face: face
+            .iter()
+            .map(|(channel, weights)| crate::codec::FaceTrack {
+                channel: *channel,
+                step_exponent: FACE_STEP_EXPONENT,
+                values: weights
+                    .iter()
+                    .map(|&w| {
+                        crate::codec::quantize_face(w as f64, crate::codec::step(FACE_STEP_EXPONENT))
+                            .expect("test weights in range")
+                    })
+                    .collect(),
+            })
+            .collect(),
     })
 }
 
@@ -164,6 +189,8 @@ pub struct TestClip {
     pub frames: Vec<ArmFrame>,
     /// Useful span (source frames, inclusive); `None` for the whole clip.
     pub span: Option<(u16, u16)>,
+    /// Face tracks: `(channel, one weight per frame)`, channels ascending.
+    pub face: Vec<(u8, Vec<f32>)>,
 }
 
 impl TestClip {
@@ -173,6 +200,7 @@ impl TestClip {
             frame_time: 1.0 / 30.0,
             frames,
             span: None,
+            face: Vec::new(),
         }
     }
 }
@@ -194,7 +222,7 @@ pub fn archive_writer(skeleton: &Skeleton, clips: &[TestClip]) -> ArchiveWriter 
             part_of_speech: String::new(),
             frame_count: count,
             span: c.span.unwrap_or((0, count - 1)),
-            data: encode_arm_clip(skeleton, c.frame_time, &c.frames),
+            data: encode_test_clip(skeleton, c.frame_time, &c.frames, &c.face),
         });
     }
     w

@@ -1,7 +1,9 @@
 //! The per-frame path allocates nothing: a counting global allocator (per test binary, hence its
-//! own file) sees zero allocations while a prepared plan is sampled at 60 fps.
+//! own file) sees zero allocations while a prepared plan is sampled at 60 fps, with its
+//! non-manual layer, the life layer and the face.
 
 use signrt::format::Archive;
+use signrt::nonmanual::{NonManualKind, NonManualSpan};
 use signrt::plan::{plan, PlanInput, PlanOptions, SignKind};
 use signrt::player::Player;
 
@@ -40,7 +42,17 @@ fn pose_at_allocates_nothing_per_frame() {
         },
     ];
     let mut player = Player::new(&archive, None).unwrap();
-    let p = plan(&mut player, &input, &PlanOptions::default()).unwrap();
+    let mut p = plan(&mut player, &input, &PlanOptions::default()).unwrap();
+    // Every non-manual marker over the sentence, overlapping, so the layer runs each frame.
+    p.nonmanual = NonManualKind::ALL
+        .iter()
+        .enumerate()
+        .map(|(k, &kind)| NonManualSpan {
+            kind,
+            start: 0.2 * k as f32,
+            dur: p.duration - 0.2 * k as f32,
+        })
+        .collect();
     let prepared = player.prepare(&p).unwrap();
     assert!(prepared.all_cached);
     let frames = (p.duration * 60.0).ceil() as usize + 30;
@@ -49,9 +61,14 @@ fn pose_at_allocates_nothing_per_frame() {
     let before = signrt::alloc_stats::allocations();
     let mut checksum = 0.0f32;
     for f in 0..frames {
-        let palette = player.pose_at(&p, f as f32 / 60.0).unwrap();
+        let t = f as f32 / 60.0;
+        let palette = player.pose_at(&p, t).unwrap();
         checksum += palette[10].translation.x;
         checksum += player.world()[12].translation.y;
+        // With the life layer (blinks, breathing) on the player's clock, and the face read out.
+        let palette = player.pose_live(&p, t, t + 100.0).unwrap();
+        checksum += palette[4].rotation.x;
+        checksum += player.face().iter().sum::<f32>();
     }
     let in_loop = signrt::alloc_stats::allocations() - before;
 

@@ -219,6 +219,8 @@ fn timed(
         let s0 = Instant::now();
         signrt::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
         let a = Instant::now();
+        // The avatar's clock runs on across loops of the sentence (blinks and breathing).
+        signer.set_clock(k as f32 / 60.0);
         signer.sample(plan, time)?;
         let b = Instant::now();
         let palette = signer.skin();
@@ -315,8 +317,9 @@ fn measure(
         .collect();
     // Pose time on the archive rig (sample + FK + palette in the player).
     let t0 = Instant::now();
-    for _ in 0..5 {
-        for &t in &ts {
+    for round in 0..5 {
+        for (k, &t) in ts.iter().enumerate() {
+            signer.set_clock((round * steps + k) as f32 / 60.0);
             signer.sample(&plan, t)?;
         }
     }

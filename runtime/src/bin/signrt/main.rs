@@ -2,7 +2,8 @@
 //!
 //! - `signrt plan "TEXT"` prints the timeline (or, with no TEXT, plans each line of stdin);
 //!   `--json` writes one JSON object per message.
-//! - `signrt export "TEXT" -o OUT.bvh` writes the composed sentence as BVH.
+//! - `signrt export "TEXT" -o OUT.bvh` writes the composed sentence as BVH, and its face as
+//!   `OUT.face.csv` beside it.
 //! - `signrt play`, `signrt bench`: see their modules.
 //!
 //! The dictionary is the archive given with `--dict`, else the one built into the binary.
@@ -16,7 +17,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use signrt::export::export_plan_bvh;
+use signrt::export::export_plan;
 use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
 use signrt::plan::{ItemKind, PlanOptions};
@@ -47,7 +48,7 @@ struct Cli {
 enum Command {
     /// Segment and plan text; print the timeline of signs, letters, pauses and transitions.
     Plan(PlanArgs),
-    /// Plan text and write the composed motion as BVH.
+    /// Plan text and write the composed motion as BVH, and the face's weights as CSV beside it.
     Export(ExportArgs),
     /// Play text on the avatar.
     Play(play::PlayArgs),
@@ -74,9 +75,17 @@ struct PlanArgs {
 struct ExportArgs {
     /// The message.
     text: String,
-    /// Output BVH file.
+    /// Output BVH file. The face goes to OUT.face.csv beside it (OUT without `.bvh`): a row per
+    /// BVH frame, `time_s` then the 52 ARKit face channels' weights (0..1).
     #[arg(short, long, value_name = "OUT.bvh")]
     output: PathBuf,
+    /// Face CSV path instead of OUT.face.csv.
+    #[arg(long, value_name = "FACE.csv")]
+    face_csv: Option<PathBuf>,
+    /// Leave out the life layer (blinks, breathing): only the message's signs and non-manual
+    /// markers. By default the files hold what `signrt play` shows for the text.
+    #[arg(long)]
+    no_life: bool,
     /// Frames per second of the BVH motion.
     #[arg(long, default_value_t = 30.0, value_name = "N")]
     fps: f32,
@@ -188,13 +197,40 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
         return Err(format!("--fps {} must be in (0, 1000]", args.fps));
     }
     let opts = options(args.speed)?;
-    let bvh = with_dict(dict, name, |archive, lexicon, player| {
+    let exported = with_dict(dict, name, |archive, lexicon, player| {
         let tp = plan_text(player, lexicon, archive, &args.text, &opts)
             .map_err(|e| format!("planning {:?}: {e}", args.text))?;
-        export_plan_bvh(player, &tp.plan, args.fps).map_err(|e| format!("{name}: {e}"))
+        export_plan(player, &tp.plan, args.fps, !args.no_life).map_err(|e| format!("{name}: {e}"))
     })?;
-    std::fs::write(&args.output, bvh)
-        .map_err(|e| format!("cannot write {}: {e}", args.output.display()))
+    let face_path = args
+        .face_csv
+        .clone()
+        .unwrap_or_else(|| face_csv_beside(&args.output));
+    if face_path == args.output {
+        return Err(format!(
+            "the face CSV would overwrite the BVH file {}",
+            args.output.display()
+        ));
+    }
+    std::fs::write(&args.output, exported.bvh)
+        .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;
+    std::fs::write(&face_path, exported.face_csv)
+        .map_err(|e| format!("cannot write {}: {e}", face_path.display()))
+}
+
+/// `x.bvh` → `x.face.csv`; any other name gets `.face.csv` appended.
+fn face_csv_beside(bvh: &std::path::Path) -> PathBuf {
+    let is_bvh = bvh
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
+    let stem = if is_bvh {
+        bvh.with_extension("")
+    } else {
+        bvh.to_path_buf()
+    };
+    let mut name = stem.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    name.push(".face.csv");
+    stem.with_file_name(name)
 }
 
 fn kind_name(kind: ItemKind) -> &'static str {

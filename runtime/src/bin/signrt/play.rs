@@ -305,6 +305,8 @@ impl Headless {
             return Ok(false);
         }
         let t = self.frame as f32 / self.fps as f32;
+        // The avatar's clock runs through all messages: blinks and breathing go on.
+        self.signer.set_clock(self.total as f32 / self.fps as f32);
         if self.subtitles {
             subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
@@ -400,6 +402,8 @@ impl EventHandler for Interactive {
             }
         }
         self.kiosk.advance(dt);
+        // Life goes on while paused and between messages.
+        self.signer.advance_clock(dt);
         if let Some(req) = self.kiosk.plan_request() {
             match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
