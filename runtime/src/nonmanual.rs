@@ -59,11 +59,13 @@ impl NonManualKind {
         }
     }
 
-    /// The face shape it raises, if any (a [`face_shape`] name).
-    fn face(self) -> Option<&'static str> {
+    /// The face shape it raises, if any.
+    fn face(self) -> Option<&'static [(usize, f32)]> {
         match self {
-            NonManualKind::BrowsUp => Some("brows-up"),
-            NonManualKind::BrowsDown => Some("brows-down"),
+            NonManualKind::BrowsUp => face_shape("brows-up"),
+            NonManualKind::BrowsDown => face_shape("brows-down"),
+            // The eyes stay on the person asked while the head tilts forward.
+            NonManualKind::HeadForward => Some(&GAZE_UP),
             _ => None,
         }
     }
@@ -155,6 +157,9 @@ pub const FACE_EXPRESSIONS: [(&str, &[(usize, f32)]); 6] = [
         ],
     ),
 ];
+
+/// The eyes turned up by about the head's forward tilt, so the gaze stays level.
+const GAZE_UP: [(usize, f32); 2] = [(ch("eyeLookUpLeft"), 0.3), (ch("eyeLookUpRight"), 0.3)];
 
 /// Mouth gestures (`mouth = "…"` in a sign description), as channel weights.
 pub const MOUTH_SHAPES: [(&str, &[(usize, f32)]); 7] = [
@@ -361,7 +366,7 @@ pub fn apply(
         if u >= s.dur {
             continue;
         }
-        if let Some(shape) = s.kind.face().and_then(face_shape) {
+        if let Some(shape) = s.kind.face() {
             raise_face(face, shape, envelope(u, s.dur));
         }
         if let Some(m) = s.kind.head() {

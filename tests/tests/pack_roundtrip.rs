@@ -267,3 +267,67 @@ fn a_failed_build_leaves_no_archive() {
 }
 
 const GOOD: &str = "HIERARCHY\nROOT a\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT b\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 10 0\n    }\n  }\n}\nMOTION\nFrames: 4\nFrame Time: 0.0333333\n0 90 0 0 0 0 10 0 0\n0 90 1 0 5 0 20 0 0\n0 90 2 0 10 0 30 0 0\n0 90 3 0 15 0 40 0 0\n";
+
+/// Face tracks: a blink and a jaw opening on a still body. The face alone keeps the frames it
+/// needs, every decoded weight is within the face tolerance of the source, and a face that never
+/// leaves neutral costs nothing.
+#[test]
+fn face_tracks_round_trip_within_their_tolerance() {
+    use signrt::face::{face_channel, FaceWeights, NEUTRAL_FACE};
+    let frames = 120;
+    let (skeleton, mut clip) = generated(frames);
+    for f in 0..frames {
+        clip.rotations[f] = clip.rotations[0].clone();
+        clip.translations[f] = clip.translations[0].clone();
+    }
+    let still = compress_clip(&skeleton, &clip, &CompressOptions::default()).unwrap();
+    let (blink, jaw) = (
+        face_channel("eyeBlinkLeft").unwrap(),
+        face_channel("jawOpen").unwrap(),
+    );
+    let face: Vec<FaceWeights> = (0..frames)
+        .map(|f| {
+            let t = f as f32 / 30.0;
+            let mut w = NEUTRAL_FACE;
+            w[blink] = (-((t - 2.0) / 0.05).powi(2)).exp();
+            w[jaw] = (t / 4.0).min(1.0) * 0.6;
+            w
+        })
+        .collect();
+    clip.face = Some(face.clone());
+    let options = CompressOptions::default();
+    let out = compress_clip(&skeleton, &clip, &options).unwrap();
+    let decoded = signrt::codec::decode_clip(&out.bytes, &skeleton).unwrap();
+    assert!(decoded.has_face());
+    let mut worst = 0.0f32;
+    let mut got = NEUTRAL_FACE;
+    for (f, want) in face.iter().enumerate() {
+        decoded.sample_face_frame(f as f32, &mut got);
+        for c in 0..want.len() {
+            worst = worst.max((got[c] - want[c]).abs());
+        }
+    }
+    println!(
+        "face: {} of {frames} frames kept, {} B (still body alone: {} B), max error {worst:.5}",
+        out.kept_frames,
+        out.bytes.len(),
+        still.bytes.len()
+    );
+    assert!(worst <= options.face_tolerance, "{worst}");
+    assert!(worst > 0.2 * options.face_tolerance, "the budget is used: {worst}");
+    assert_eq!(out.face_max_error, worst);
+    assert!(out.kept_frames > 4, "the blink needs frames: {}", out.kept_frames);
+    assert!(out.kept_frames < frames / 2, "the ramp does not: {}", out.kept_frames);
+    // A face that stays neutral is the clip without a face, byte for byte.
+    clip.face = Some(vec![NEUTRAL_FACE; frames]);
+    let neutral = compress_clip(&skeleton, &clip, &options).unwrap();
+    assert_eq!(neutral.bytes, still.bytes);
+    // Bad face data is an error naming the frame and channel.
+    let mut bad = face.clone();
+    bad[5][jaw] = f32::NAN;
+    clip.face = Some(bad);
+    let e = compress_clip(&skeleton, &clip, &options).err().unwrap().to_string();
+    assert!(e.contains("frame 5") && e.contains(&jaw.to_string()), "{e}");
+    clip.face = Some(face[..10].to_vec());
+    assert!(compress_clip(&skeleton, &clip, &options).is_err());
+}

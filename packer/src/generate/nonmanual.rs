@@ -120,6 +120,75 @@ pub fn apply_nonmanual(gestures: &SignNonManual, skeleton: &Skeleton, clip: &mut
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::generate::{generate_spanned, parse_signs, HandshapeLibrary, Rig};
+
+    fn avatar() -> Skeleton {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../assets/avatar/mpfb2-body.srav"
+        );
+        signrt::Avatar::decode(&std::fs::read(path).unwrap())
+            .unwrap()
+            .skeleton
+    }
+
+    #[test]
+    fn gestures_become_face_tracks_and_head_turns_only() {
+        let skeleton = avatar();
+        let text = r#"
+[signs.x]
+source = "test"
+handshape = "flat"
+location = "chest near"
+palm = "in"
+direction = "left"
+duration = 0.8
+face = "brows-up"
+mouth = "open"
+head = "nod"
+"#;
+        let sign = &parse_signs(text, "t").unwrap()[0].1;
+        assert_eq!(sign.nonmanual.head, Some(HeadMotion::Nod));
+        let rig = Rig::new(&skeleton).unwrap();
+        let (clip, (a, b)) =
+            generate_spanned(sign, &rig, &HandshapeLibrary::builtin(), 30.0).unwrap();
+        let plain = clip.span(a, b);
+        assert!(plain.face.is_none(), "the generator itself writes no face");
+        let mut with = plain.clone();
+        apply_nonmanual(&sign.nonmanual, &skeleton, &mut with);
+        let face = with.face.as_ref().expect("a face track");
+        let (brow, jaw) = (
+            signrt::face::face_channel("browInnerUp").unwrap(),
+            signrt::face::face_channel("jawOpen").unwrap(),
+        );
+        let mid = face.len() / 2;
+        assert_eq!(face[0][brow], 0.0, "ramps in from neutral");
+        assert_eq!(face[face.len() - 1][jaw], 0.0, "and out");
+        assert!((face[mid][brow] - 0.8).abs() < 1e-6 && (face[mid][jaw] - 0.45).abs() < 1e-6);
+        let body = BodyJoints::resolve(&skeleton);
+        let head_joints: Vec<usize> = [body.neck, body.head]
+            .into_iter()
+            .flatten()
+            .map(|j| j.index)
+            .collect();
+        assert_eq!(head_joints.len(), 2);
+        let mut nod: f64 = 0.0;
+        for f in 0..plain.frame_count() {
+            for j in 0..skeleton.len() {
+                let d = plain.rotations[f][j].angle_between(with.rotations[f][j]);
+                if head_joints.contains(&j) {
+                    nod = nod.max(d);
+                } else {
+                    assert_eq!(plain.rotations[f][j], with.rotations[f][j], "joint {j}");
+                }
+            }
+        }
+        assert!(nod.to_degrees() > 3.0, "the head nods: {}°", nod.to_degrees());
+        // A sign without gestures is left alone.
+        let mut same = plain.clone();
+        apply_nonmanual(&SignNonManual::default(), &skeleton, &mut same);
+        assert!(same.face.is_none() && same.rotations == plain.rotations);
+    }
 
     #[test]
     fn words_are_checked() {
