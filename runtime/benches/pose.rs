@@ -2,7 +2,9 @@
 //! planning time for a 20-item input; then the same sampling on the built-in dictionary's avatar
 //! (53 joints) for a real sentence, in µs and, when valgrind is installed, in instructions per frame
 //! counted by callgrind (the stable figure: the bench runs itself under `valgrind --tool=callgrind`
-//! with collection switched on inside `Player::pose_at` only). Prints figures; asserts nothing about time.
+//! with collection switched on inside `Player::pose_at` only), and the same for `Player::pose_live`
+//! (with the life layer: blinks and breathing, as playback runs). The sentence is a question, so
+//! the non-manual layer is at work too. Prints figures; asserts nothing about time.
 //!
 //! `cargo bench -p signrt --features write --bench pose`
 
@@ -19,8 +21,9 @@ const SENTENCE: &str = "你好，我明天去北京看朋友。我们一起吃�
 const COUNTED_FRAMES: usize = 2000;
 const CHILD_ENV: &str = "SIGNRT_POSE_CALLGRIND_CHILD";
 
-/// The built-in dictionary, a planned sentence, every clip decoded: what the frame loop sees.
-fn sample_default(frames: usize) -> (usize, f32, f64) {
+/// The built-in dictionary, a planned sentence, every clip decoded: what the frame loop sees;
+/// sampled by `pose_live` (life layer on) or `pose_at`.
+fn sample_default(frames: usize, live: bool) -> (usize, f32, f64) {
     let archive = Archive::open(DICT).expect("built-in dictionary");
     let lexicon = signrt::lexicon::Lexicon::parse(archive.lexicon_bytes().expect("lexicon"))
         .expect("lexicon parses");
@@ -37,23 +40,30 @@ fn sample_default(frames: usize) -> (usize, f32, f64) {
     let t0 = Instant::now();
     for f in 0..frames {
         let t = (f % 6000) as f32 / 6000.0 * tp.plan.duration;
-        black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+        if live {
+            let clock = f as f32 / 60.0;
+            black_box(player.pose_live(&tp.plan, black_box(t), clock).expect("pose"));
+        } else {
+            black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+        }
     }
     let us = t0.elapsed().as_secs_f64() * 1e6 / frames as f64;
     (archive.skeleton().len(), tp.plan.duration, us)
 }
 
-/// Instructions per `pose_at` from a callgrind run of this binary, or why there is none.
-fn callgrind_per_frame() -> Result<f64, String> {
+/// Instructions per `pose_at` (or `pose_live`) from a callgrind run of this binary, or why there
+/// is none.
+fn callgrind_per_frame(live: bool) -> Result<f64, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let function = if live { "pose_live" } else { "pose_at" };
     let out = std::process::Command::new("valgrind")
         .args([
             "--tool=callgrind",
             "--callgrind-out-file=/dev/null",
-            "--toggle-collect=*Player*pose_at*",
+            &format!("--toggle-collect=*Player*{function}*"),
         ])
         .arg(&exe)
-        .env(CHILD_ENV, "1")
+        .env(CHILD_ENV, function)
         .output()
         .map_err(|e| format!("valgrind not runnable ({e}); install it for this figure"))?;
     let err = String::from_utf8_lossy(&out.stderr);
@@ -66,8 +76,8 @@ fn callgrind_per_frame() -> Result<f64, String> {
 }
 
 fn main() {
-    if std::env::var_os(CHILD_ENV).is_some() {
-        sample_default(COUNTED_FRAMES);
+    if let Some(function) = std::env::var_os(CHILD_ENV) {
+        sample_default(COUNTED_FRAMES, function == "pose_live");
         return;
     }
     let (skeleton, bytes) = signrt::testkit::demo_archive();
@@ -137,13 +147,22 @@ fn main() {
     println!("pose_at (sample + FK + palette): {per_frame:.3} µs per frame");
     println!("cached clip bytes: {}", player.cached_bytes());
 
-    let (joints, duration, us) = sample_default(200_000);
+    let (joints, duration, us) = sample_default(200_000, false);
+    let (_, _, live_us) = sample_default(200_000, true);
     println!(
-        "built-in dictionary ({joints} joints), {:?} ({duration:.1} s): pose_at {us:.3} µs per frame",
+        "built-in dictionary ({joints} joints), {:?} ({duration:.1} s): pose_at {us:.3} µs, \
+         pose_live {live_us:.3} µs per frame",
         SENTENCE
     );
-    match callgrind_per_frame() {
-        Ok(n) => println!("callgrind: {n:.0} instructions per pose_at (sample + FK + palette), {COUNTED_FRAMES} frames"),
-        Err(e) => println!("callgrind: skipped: {e}"),
+    for live in [false, true] {
+        let what = if live {
+            "pose_live (sample + non-manual + life + FK + palette)"
+        } else {
+            "pose_at (sample + non-manual + FK + palette)"
+        };
+        match callgrind_per_frame(live) {
+            Ok(n) => println!("callgrind: {n:.0} instructions per {what}, {COUNTED_FRAMES} frames"),
+            Err(e) => println!("callgrind: skipped: {e}"),
+        }
     }
 }

@@ -91,7 +91,9 @@ fn plan_json_over_stdin_one_object_per_line() {
     assert_eq!(objects.len(), lines.len(), "{stdout}");
     for (line, obj) in lines.iter().zip(&objects) {
         assert!(obj.starts_with("{\"text\":") && obj.ends_with('}'), "{obj}");
-        let (head, items) = obj.split_once(",\"items\":").unwrap();
+        let (head, rest) = obj.split_once(",\"items\":").unwrap();
+        // The items, then the non-manual spans (issue 13), then the duration.
+        let (items, tail) = rest.split_once(",\"nonmanual\":").unwrap();
         assert_eq!(strings_of(head, "text"), [line.to_string()]);
         let srcs = strings_of(items, "src");
         assert_eq!(srcs.concat(), *line, "{obj}");
@@ -112,7 +114,7 @@ fn plan_json_over_stdin_one_object_per_line() {
                 "{k}"
             );
         }
-        let dur: f64 = strings_of(items, "duration_s")[0].parse().unwrap();
+        let dur: f64 = strings_of(tail, "duration_s")[0].parse().unwrap();
         let ends: Vec<f64> = strings_of(items, "start_s")
             .iter()
             .zip(strings_of(items, "dur_s"))
@@ -206,6 +208,98 @@ fn export_writes_bvh_with_the_plan_frame_count() {
         assert_eq!(rows, frames);
         assert!((ft - 1.0 / fps as f64).abs() < 1e-7);
     }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The `"nonmanual":[…]` array of one JSON line.
+fn nonmanual_of(json: &str) -> &str {
+    let start = json.find("\"nonmanual\":[").expect("a nonmanual field") + 13;
+    let end = start + json[start..].find(']').unwrap();
+    &json[start..end]
+}
+
+#[test]
+fn plan_lists_non_manual_spans_in_json_and_table() {
+    let dir = scratch("nonmanual");
+    let dict = demo_dict(&dir);
+    let run = |args: &[&str]| {
+        let out = Command::new(BIN).args(args).arg("--dict").arg(&dict).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let q = run(&["plan", "--json", "大家好吗？"]);
+    let spans = nonmanual_of(&q);
+    assert_eq!(strings_of(spans, "kind"), ["brows-up", "head-forward"], "{q}");
+    let dur: f64 = strings_of(&q, "duration_s").last().unwrap().parse().unwrap();
+    for (start, len) in strings_of(spans, "start_s").iter().zip(strings_of(spans, "dur_s")) {
+        let (start, len): (f64, f64) = (start.parse().unwrap(), len.parse().unwrap());
+        assert!(start >= 0.0 && len > 0.0 && start + len <= dur + 1e-4);
+    }
+    let statement = run(&["plan", "--json", "大家好。"]);
+    assert!(statement.contains("\"nonmanual\":[]"), "{statement}");
+    let table = run(&["plan", "大家好吗？"]);
+    assert!(table.contains("non-manual") && table.contains("brows-up"), "{table}");
+    assert!(!run(&["plan", "大家好。"]).contains("non-manual"));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn export_writes_the_face_beside_the_bvh() {
+    let dir = scratch("face");
+    let dict = demo_dict(&dir);
+    let text = "大家好吗？我学习。";
+    let export = |extra: &[&str], out: &std::path::Path| {
+        let o = Command::new(BIN)
+            .args(["export", text, "-o"])
+            .arg(out)
+            .args(extra)
+            .arg("--dict")
+            .arg(&dict)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let bvh = dir.join("msg.bvh");
+    export(&[], &bvh);
+    let (frames, _, _) = bvh_frames(&std::fs::read_to_string(&bvh).unwrap());
+    let csv = std::fs::read_to_string(dir.join("msg.face.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), frames + 1, "a row per BVH frame");
+    let header: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(header.len(), 53);
+    assert_eq!(&header[1..], &signrt::face::FACE_CHANNEL_NAMES[..]);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let max = |name: &str, csv: &str| {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(col(name)).unwrap().parse::<f32>().unwrap())
+            .fold(0.0f32, f32::max)
+    };
+    assert!(max("browInnerUp", &csv) > 0.7, "the question raises the brows");
+    for (k, l) in lines[1..].iter().enumerate() {
+        let t: f64 = l.split(',').next().unwrap().parse().unwrap();
+        assert!((t - k as f64 / 30.0).abs() < 1e-6);
+    }
+    // Elsewhere, and without the life layer: no blink, the same brows.
+    let other = dir.join("other.csv");
+    export(&["--face-csv", other.to_str().unwrap(), "--no-life"], &bvh);
+    let still = std::fs::read_to_string(&other).unwrap();
+    assert_eq!(still.lines().count(), lines.len());
+    assert_eq!(max("eyeBlinkLeft", &still), 0.0);
+    assert_eq!(max("browInnerUp", &still), max("browInnerUp", &csv));
+    // A name without .bvh gets the suffix appended; the BVH is never overwritten.
+    export(&[], &dir.join("plain"));
+    assert!(dir.join("plain.face.csv").exists());
+    let o = Command::new(BIN)
+        .args(["export", text, "-o"])
+        .arg(&bvh)
+        .arg("--face-csv")
+        .arg(&bvh)
+        .arg("--dict")
+        .arg(&dict)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
     let _ = std::fs::remove_dir_all(dir);
 }
 
