@@ -9,6 +9,19 @@ use crate::import::bvh::{quat_to_euler, Bvh, BvhJoint, Channel};
 /// Rotation channel order written: the common Z X Y of motion-capture exports.
 const ORDER: [Channel; 3] = [Channel::Zrotation, Channel::Xrotation, Channel::Yrotation];
 
+/// The clip's face weights, one row per source frame (as [`clip_to_bvh`]'s), in the runtime's
+/// face CSV ([`signrt::export::write_face_csv`]).
+pub fn clip_face_csv(clip: &Clip) -> String {
+    let mut face = signrt::face::NEUTRAL_FACE;
+    let frames: Vec<signrt::face::FaceWeights> = (0..clip.frame_count())
+        .map(|f| {
+            clip.sample_face_frame(f as f32, &mut face);
+            face
+        })
+        .collect();
+    signrt::export::write_face_csv(&frames, 1.0 / clip.frame_time().max(1e-6))
+}
+
 /// Every joint gets `Xposition Yposition Zposition Zrotation Xrotation Yrotation`, positions in
 /// centimetres, one row per source frame (dropped frames are rebuilt by SLERP, as at run time).
 pub fn clip_to_bvh(skeleton: &Skeleton, clip: &Clip) -> Bvh {

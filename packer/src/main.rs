@@ -60,7 +60,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Write one word's decoded clip as BVH, with the source's frame count and frame time.
+    /// Write one word's decoded clip as BVH, with the source's frame count and frame time; a clip
+    /// with a face also gets OUT.face.csv beside it (a row per frame, the 52 face weights).
     Export {
         archive: PathBuf,
         word: String,
@@ -150,6 +151,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let clip = a.decode_clip(i)?;
             let bvh = signpack::export::clip_to_bvh(a.skeleton(), &clip);
             signpack::build::write_atomic(&output, bvh.to_text().as_bytes())?;
+            if clip.has_face() {
+                let csv = signpack::export::clip_face_csv(&clip);
+                let path = signrt::export::face_csv_path(&output);
+                signpack::build::write_atomic(&path, csv.as_bytes())?;
+            }
         }
     }
     Ok(())

@@ -42,7 +42,11 @@ fn sample_default(frames: usize, live: bool) -> (usize, f32, f64) {
         let t = (f % 6000) as f32 / 6000.0 * tp.plan.duration;
         if live {
             let clock = f as f32 / 60.0;
-            black_box(player.pose_live(&tp.plan, black_box(t), clock).expect("pose"));
+            black_box(
+                player
+                    .pose_live(&tp.plan, black_box(t), clock)
+                    .expect("pose"),
+            );
         } else {
             black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
         }

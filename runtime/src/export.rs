@@ -176,6 +176,25 @@ pub fn write_face_csv<'a>(frames: impl IntoIterator<Item = &'a FaceWeights>, fps
     out
 }
 
+/// Where the face CSV of a BVH file goes: `x.bvh` → `x.face.csv`; any other name gets
+/// `.face.csv` appended.
+pub fn face_csv_path(bvh: &std::path::Path) -> std::path::PathBuf {
+    let is_bvh = bvh
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
+    let stem = if is_bvh {
+        bvh.with_extension("")
+    } else {
+        bvh.to_path_buf()
+    };
+    let mut name = stem
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(".face.csv");
+    stem.with_file_name(name)
+}
+
 /// A plan exported: BVH text and the face CSV of the same frames.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExportedPlan {
@@ -342,7 +361,10 @@ mod archive_tests {
         let pl = plan(&mut player, &input, &PlanOptions::default()).unwrap();
         let fps = 30.0;
         let exported = export_plan(&mut player, &pl, fps, true).unwrap();
-        assert_eq!(exported.bvh, export_plan_bvh(&mut player, &pl, fps).unwrap());
+        assert_eq!(
+            exported.bvh,
+            export_plan_bvh(&mut player, &pl, fps).unwrap()
+        );
         let text = exported.bvh;
         let (names, channels, frames, ft, rows) = parse(&text);
         let order = bvh_order(&s);
@@ -368,11 +390,16 @@ mod archive_tests {
         let mut blinked = false;
         for (f, row) in rows.iter().enumerate() {
             assert_eq!(row.len(), channels);
-            player.pose_live(&pl, f as f32 / fps, f as f32 / fps).unwrap();
+            player
+                .pose_live(&pl, f as f32 / fps, f as f32 / fps)
+                .unwrap();
             let face: Vec<f64> = csv[f + 1].split(',').map(|v| v.parse().unwrap()).collect();
             assert!((face[0] - f as f64 / fps as f64).abs() < 1e-6);
             for (c, w) in player.face().iter().enumerate() {
-                assert!((face[c + 1] - *w as f64).abs() <= 5e-5, "frame {f} channel {c}");
+                assert!(
+                    (face[c + 1] - *w as f64).abs() <= 5e-5,
+                    "frame {f} channel {c}"
+                );
             }
             blinked |= face[1 + crate::face::face_channel("eyeBlinkLeft").unwrap()] > 0.5;
             for (k, &j) in order.iter().enumerate() {

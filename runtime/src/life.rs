@@ -45,7 +45,7 @@ pub const SIGNING_SHARE: f32 = 0.35;
 /// Time to go from signing to rest and back.
 pub const REST_RAMP_S: f32 = 0.8;
 /// The seed of [`Life::default`].
-pub const DEFAULT_SEED: u64 = 0x5EED_0F_11FE;
+pub const DEFAULT_SEED: u64 = 0x005E_ED0F_11FE;
 
 const EYE_BLINK_LEFT: usize = face_channel_index("eyeBlinkLeft");
 const EYE_BLINK_RIGHT: usize = face_channel_index("eyeBlinkRight");
@@ -187,7 +187,7 @@ impl Life {
 /// Lid closure `u` seconds into a blink: smoothstep shut over [`BLINK_CLOSE_S`], open over the
 /// rest of [`BLINK_S`]; 0 outside.
 pub fn blink_weight(u: f32) -> f32 {
-    if !(u >= 0.0 && u < BLINK_S) {
+    if !(0.0..BLINK_S).contains(&u) {
         return 0.0;
     }
     let x = if u < BLINK_CLOSE_S {
@@ -252,7 +252,10 @@ mod tests {
             .iter()
             .fold((f32::MAX, 0.0f32), |(a, b), &x| (a.min(x), b.max(x)));
         let mean = intervals.iter().sum::<f32>() / intervals.len() as f32;
-        eprintln!("{} blinks, interval min {min:.2} s, mean {mean:.2} s, max {max:.2} s", seen.len());
+        eprintln!(
+            "{} blinks, interval min {min:.2} s, mean {mean:.2} s, max {max:.2} s",
+            seen.len()
+        );
         assert!(min >= BLINK_MIN_INTERVAL_S - 1e-3 && max <= BLINK_MAX_INTERVAL_S + 1.0 / fps);
         assert!(min < 2.2 && max > 5.8, "the whole range is used");
         assert!((mean - 4.0).abs() < 0.25, "mean {mean}");
@@ -297,7 +300,10 @@ mod tests {
             s = (s.0.min(b), s.1.max(b));
         }
         assert!((r.1 - r.0 - BREATH_RAD).abs() < 0.02 * BREATH_RAD, "{r:?}");
-        assert!((s.1 - s.0 - SIGNING_SHARE * BREATH_RAD).abs() < 0.02 * BREATH_RAD, "{s:?}");
+        assert!(
+            (s.1 - s.0 - SIGNING_SHARE * BREATH_RAD).abs() < 0.02 * BREATH_RAD,
+            "{s:?}"
+        );
         // From signing to rest takes REST_RAMP_S.
         let mut life = Life::default();
         for k in 0..60 {
@@ -360,7 +366,11 @@ mod plan_tests {
             .map(|i| (i.start + LETTER_ONSET_S, i.end()))
             .collect();
         let spelled: f32 = letters.iter().map(|l| l.1 - l.0).sum();
-        assert!(spelled > 0.25 * p.duration, "a good share spelled: {spelled} of {} s", p.duration);
+        assert!(
+            spelled > 0.25 * p.duration,
+            "a good share spelled: {spelled} of {} s",
+            p.duration
+        );
         // Through the player, as playback runs it: clock = plan time.
         let fps = 120.0;
         let mut blinks = Vec::new();
@@ -372,7 +382,10 @@ mod plan_tests {
             let closed = player.face()[lid] > 0.0;
             if closed {
                 for &(s, e) in &letters {
-                    assert!(!(s < t && t < e), "lids moving at {t} s, inside a letter {s}..{e}");
+                    assert!(
+                        !(s < t && t < e),
+                        "lids moving at {t} s, inside a letter {s}..{e}"
+                    );
                 }
             }
             if closed && open {
@@ -386,7 +399,10 @@ mod plan_tests {
             blinks.len(),
             p.duration
         );
-        assert!(blinks.len() as f32 >= p.duration / 8.0, "blinks still happen");
+        assert!(
+            blinks.len() as f32 >= p.duration / 8.0,
+            "blinks still happen"
+        );
     }
 
     #[test]
@@ -418,10 +434,16 @@ mod plan_tests {
             }
         }
         let range_mm = (hi - lo).length() * 1000.0;
-        eprintln!("idle 20 s: head moves over {range_mm:.2} mm, hand {:.2} mm", hand_travel * 1000.0);
+        eprintln!(
+            "idle 20 s: head moves over {range_mm:.2} mm, hand {:.2} mm",
+            hand_travel * 1000.0
+        );
         assert!(range_mm > 2.0, "the head moves: {range_mm} mm");
         assert!(hand_travel < 0.012, "a resting hand stays near its place");
         assert!(blinked, "a blink in 20 s");
-        assert!(still.windows(2).all(|w| w[0] == w[1]), "without life: the same pose");
+        assert!(
+            still.windows(2).all(|w| w[0] == w[1]),
+            "without life: the same pose"
+        );
     }
 }

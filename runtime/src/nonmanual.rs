@@ -164,7 +164,10 @@ const GAZE_UP: [(usize, f32); 2] = [(ch("eyeLookUpLeft"), 0.3), (ch("eyeLookUpRi
 /// Mouth gestures (`mouth = "…"` in a sign description), as channel weights.
 pub const MOUTH_SHAPES: [(&str, &[(usize, f32)]); 7] = [
     ("open", &[(ch("jawOpen"), 0.45)]),
-    ("pursed", &[(ch("mouthPucker"), 0.8), (ch("mouthFunnel"), 0.2)]),
+    (
+        "pursed",
+        &[(ch("mouthPucker"), 0.8), (ch("mouthFunnel"), 0.2)],
+    ),
     (
         "closed",
         &[
@@ -213,7 +216,10 @@ impl HeadMotion {
     ];
 
     pub fn from_name(name: &str) -> Option<HeadMotion> {
-        Self::NAMES.iter().find(|(n, _)| *n == name).map(|(_, m)| *m)
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, m)| *m)
     }
 }
 
@@ -394,12 +400,42 @@ const HOW_ADJECTIVES: [&str; 12] = [
 const NOT_WH: [&str; 5] = ["几乎", "哪怕", "怎么办法", "什么都", "谁都"];
 /// Negators: head shake over them and the predicate they negate.
 const NEGATORS: [&str; 13] = [
-    "不", "没", "没有", "别", "不要", "不用", "不是", "不会", "不能", "不想", "不可以", "甭", "未",
+    "不",
+    "没",
+    "没有",
+    "别",
+    "不要",
+    "不用",
+    "不是",
+    "不会",
+    "不能",
+    "不想",
+    "不可以",
+    "甭",
+    "未",
 ];
 /// Words beginning with 不 or 没 that are lexicalised, not a negation of what follows.
 const NOT_NEGATION: [&str; 20] = [
-    "不过", "不错", "不久", "不但", "不仅", "不管", "不论", "不然", "不如", "不少", "不断", "不得不",
-    "不好意思", "不客气", "不同", "没关系", "不一定", "不停", "不必", "没事",
+    "不过",
+    "不错",
+    "不久",
+    "不但",
+    "不仅",
+    "不管",
+    "不论",
+    "不然",
+    "不如",
+    "不少",
+    "不断",
+    "不得不",
+    "不好意思",
+    "不客气",
+    "不同",
+    "没关系",
+    "不一定",
+    "不停",
+    "不必",
+    "没事",
 ];
 /// After a negator, a modal or auxiliary: the predicate is the word after it too.
 const AUXILIARIES: [&str; 12] = [
@@ -407,7 +443,8 @@ const AUXILIARIES: [&str; 12] = [
 ];
 /// Answers that affirm: a nod when one stands alone as its clause.
 const AFFIRMATIONS: [&str; 14] = [
-    "是", "对", "好的", "可以", "是的", "对的", "好", "行", "嗯", "没错", "当然", "对啊", "好啊", "是啊",
+    "是", "对", "好的", "可以", "是的", "对的", "好", "行", "嗯", "没错", "当然", "对啊", "好啊",
+    "是啊",
 ];
 
 fn is_wh(word: &str) -> bool {
@@ -428,7 +465,9 @@ fn is_a_not_a(before: &str, negator: &str, after: &str) -> bool {
     if before.is_empty() {
         return false;
     }
-    let joined = ["不", "没"].iter().any(|n| negator.strip_prefix(n) == Some(before));
+    let joined = ["不", "没"]
+        .iter()
+        .any(|n| negator.strip_prefix(n) == Some(before));
     let split = (negator == "不" || negator == "没")
         && !after.is_empty()
         && (after.starts_with(before) || before.ends_with(after));
@@ -532,9 +571,8 @@ pub fn grammar_spans(
 
 /// Time from the first to the last timed word of `words`.
 fn extent(words: &[Word]) -> Option<(f32, f32)> {
-    let mut it = words.iter().filter_map(|w| w.time);
-    let first = it.next()?;
-    let last = it.last().unwrap_or(first);
+    let first = words.iter().find_map(|w| w.time)?;
+    let last = words.iter().rev().find_map(|w| w.time).unwrap_or(first);
     Some((first.0, last.1))
 }
 
@@ -704,7 +742,10 @@ mod tests {
                 min_yaw = min_yaw.min(shake[1]);
             }
             assert!(max_pitch > 0.5 * NOD_RAD, "{dur}: the head dips");
-            assert!(max_yaw > 0.3 * SHAKE_RAD && min_yaw < -0.3 * SHAKE_RAD, "{dur}: both sides");
+            assert!(
+                max_yaw > 0.3 * SHAKE_RAD && min_yaw < -0.3 * SHAKE_RAD,
+                "{dur}: both sides"
+            );
             for m in [HeadMotion::Nod, HeadMotion::Shake, HeadMotion::Forward] {
                 assert_eq!(head_angles(m, 0.0, dur), [0.0; 3]);
                 assert_eq!(head_angles(m, dur, dur), [0.0; 3]);
@@ -716,7 +757,18 @@ mod tests {
 
     #[test]
     fn word_classes() {
-        for w in ["什么", "什么时候", "谁", "哪里", "哪个", "怎么样", "为什么", "几", "几点", "多少"] {
+        for w in [
+            "什么",
+            "什么时候",
+            "谁",
+            "哪里",
+            "哪个",
+            "怎么样",
+            "为什么",
+            "几",
+            "几点",
+            "多少",
+        ] {
             assert!(is_wh(w), "{w}");
         }
         for w in ["几乎", "哪怕", "他", "吗", "好"] {

@@ -408,9 +408,9 @@ impl ClipSource for Player<'_> {
 #[cfg(all(test, feature = "write"))]
 mod tests {
     use super::*;
+    use crate::plan::Plan;
     use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
     use crate::testkit;
-    use crate::plan::Plan;
 
     fn input(a: &Archive) -> Vec<PlanInput> {
         ["大家", "好", "我", "学习", "好", "大家"]

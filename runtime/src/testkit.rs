@@ -166,8 +166,11 @@ pub fn encode_test_clip(
                 values: weights
                     .iter()
                     .map(|&w| {
-                        crate::codec::quantize_face(w as f64, crate::codec::step(FACE_STEP_EXPONENT))
-                            .expect("test weights in range")
+                        crate::codec::quantize_face(
+                            w as f64,
+                            crate::codec::step(FACE_STEP_EXPONENT),
+                        )
+                        .expect("test weights in range")
                     })
                     .collect(),
             })

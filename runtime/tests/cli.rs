@@ -223,22 +223,45 @@ fn plan_lists_non_manual_spans_in_json_and_table() {
     let dir = scratch("nonmanual");
     let dict = demo_dict(&dir);
     let run = |args: &[&str]| {
-        let out = Command::new(BIN).args(args).arg("--dict").arg(&dict).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = Command::new(BIN)
+            .args(args)
+            .arg("--dict")
+            .arg(&dict)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         String::from_utf8(out.stdout).unwrap()
     };
     let q = run(&["plan", "--json", "大家好吗？"]);
     let spans = nonmanual_of(&q);
-    assert_eq!(strings_of(spans, "kind"), ["brows-up", "head-forward"], "{q}");
-    let dur: f64 = strings_of(&q, "duration_s").last().unwrap().parse().unwrap();
-    for (start, len) in strings_of(spans, "start_s").iter().zip(strings_of(spans, "dur_s")) {
+    assert_eq!(
+        strings_of(spans, "kind"),
+        ["brows-up", "head-forward"],
+        "{q}"
+    );
+    let dur: f64 = strings_of(&q, "duration_s")
+        .last()
+        .unwrap()
+        .parse()
+        .unwrap();
+    for (start, len) in strings_of(spans, "start_s")
+        .iter()
+        .zip(strings_of(spans, "dur_s"))
+    {
         let (start, len): (f64, f64) = (start.parse().unwrap(), len.parse().unwrap());
         assert!(start >= 0.0 && len > 0.0 && start + len <= dur + 1e-4);
     }
     let statement = run(&["plan", "--json", "大家好。"]);
     assert!(statement.contains("\"nonmanual\":[]"), "{statement}");
     let table = run(&["plan", "大家好吗？"]);
-    assert!(table.contains("non-manual") && table.contains("brows-up"), "{table}");
+    assert!(
+        table.contains("non-manual") && table.contains("brows-up"),
+        "{table}"
+    );
     assert!(!run(&["plan", "大家好。"]).contains("non-manual"));
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -275,7 +298,10 @@ fn export_writes_the_face_beside_the_bvh() {
             .map(|l| l.split(',').nth(col(name)).unwrap().parse::<f32>().unwrap())
             .fold(0.0f32, f32::max)
     };
-    assert!(max("browInnerUp", &csv) > 0.7, "the question raises the brows");
+    assert!(
+        max("browInnerUp", &csv) > 0.7,
+        "the question raises the brows"
+    );
     for (k, l) in lines[1..].iter().enumerate() {
         let t: f64 = l.split(',').next().unwrap().parse().unwrap();
         assert!((t - k as f64 / 30.0).abs() < 1e-6);

@@ -51,8 +51,8 @@ fn rules_mark_questions_negation_and_affirmation() {
         ("你去。", &[]),
         ("你去哪里？", &[BrowsDown]),
         ("你叫什么名字？", &[BrowsDown]), // T
-        ("你能跳多高？", &[BrowsDown]),    // T
-        ("这只表多少钱？", &[BrowsDown]),  // T
+        ("你能跳多高？", &[BrowsDown]),   // T
+        ("这只表多少钱？", &[BrowsDown]), // T
         ("你知道他是谁吗？", &[BrowsUp, HeadForward]),
         ("你去不去？", &[BrowsUp, HeadForward]),
         ("他是不是老师？", &[BrowsUp, HeadForward]),
@@ -68,8 +68,8 @@ fn rules_mark_questions_negation_and_affirmation() {
         ("我很不错。", &[]),
         ("是，我去。", &[HeadNod]),
         ("好的。", &[HeadNod]),
-        ("对！", &[HeadNod]),                 // T
-        ("当然，她是正确的。", &[HeadNod]),   // T
+        ("对！", &[HeadNod]),               // T
+        ("当然，她是正确的。", &[HeadNod]), // T
         ("我是老师。", &[]),
         ("你好。", &[]),
         ("好吗？", &[BrowsUp, HeadForward]),
@@ -78,12 +78,20 @@ fn rules_mark_questions_negation_and_affirmation() {
     with_planner(|archive, lexicon, player| {
         for (text, want) in cases {
             let tp = plan(archive, lexicon, player, text);
-            assert_eq!(&kinds(&tp.plan)[..], *want, "{text}: {:?}", tp.plan.nonmanual);
+            assert_eq!(
+                &kinds(&tp.plan)[..],
+                *want,
+                "{text}: {:?}",
+                tp.plan.nonmanual
+            );
             for s in &tp.plan.nonmanual {
                 assert!(s.dur > 0.0 && s.start >= 0.0 && s.end() <= tp.plan.duration + 1e-4);
             }
             assert!(
-                tp.plan.nonmanual.windows(2).all(|w| w[0].start <= w[1].start),
+                tp.plan
+                    .nonmanual
+                    .windows(2)
+                    .all(|w| w[0].start <= w[1].start),
                 "sorted"
             );
         }
@@ -96,9 +104,21 @@ fn spans_cover_what_they_scope() {
         // A question over its clause, through the question mark's pause.
         let text = "我知道，你去吗？";
         let tp = plan(archive, lexicon, player, text);
-        let up = tp.plan.nonmanual.iter().find(|s| s.kind == BrowsUp).unwrap();
-        assert_eq!(up.start, item_time(&tp, text, "你").0, "from the clause's first sign");
-        assert!((up.end() - tp.plan.duration).abs() < 1e-4, "to the end of the ？");
+        let up = tp
+            .plan
+            .nonmanual
+            .iter()
+            .find(|s| s.kind == BrowsUp)
+            .unwrap();
+        assert_eq!(
+            up.start,
+            item_time(&tp, text, "你").0,
+            "from the clause's first sign"
+        );
+        assert!(
+            (up.end() - tp.plan.duration).abs() < 1e-4,
+            "to the end of the ？"
+        );
         // A head shake over the negator and its predicate, not the object after it.
         let text = "我不喜欢吃肉。";
         let tp = plan(archive, lexicon, player, text);
@@ -159,7 +179,11 @@ fn tatoeba_questions_get_a_question_span() {
             }
         }
         let (mut negated, mut shaken) = (0usize, 0usize);
-        for l in lines.iter().filter(|l| l.contains('不') || l.contains('没')).step_by(4) {
+        for l in lines
+            .iter()
+            .filter(|l| l.contains('不') || l.contains('没'))
+            .step_by(4)
+        {
             let tp = plan(archive, lexicon, player, l);
             negated += 1;
             shaken += kinds(&tp.plan).contains(&HeadShake) as usize;
@@ -172,7 +196,10 @@ fn tatoeba_questions_get_a_question_span() {
         );
         assert!(questions > 1000, "the corpus has its questions");
         assert!(share >= 0.95, "{:.3}; missed: {missed:?}", share);
-        assert!(shaken as f64 >= 0.6 * negated as f64, "{shaken} of {negated}");
+        assert!(
+            shaken as f64 >= 0.6 * negated as f64,
+            "{shaken} of {negated}"
+        );
     });
 }
 
@@ -197,7 +224,11 @@ fn arm_joints(s: &signrt::Skeleton) -> Vec<usize> {
 fn frames(
     signer: &mut Signer,
     plan: &Plan,
-) -> Vec<(Vec<signrt::Transform>, signrt::face::FaceWeights, glam::Quat)> {
+) -> Vec<(
+    Vec<signrt::Transform>,
+    signrt::face::FaceWeights,
+    glam::Quat,
+)> {
     let head = signer.avatar.skeleton.find("head").expect("head joint");
     let n = (plan.duration * 30.0).ceil() as usize;
     (0..n)
@@ -221,7 +252,8 @@ fn the_layer_moves_face_and_head_and_leaves_the_arms() {
     let arms = arm_joints(&signer.avatar.skeleton);
     assert!(arms.len() > 30, "both arms and hands: {}", arms.len());
     let brow = face_channel("browInnerUp").unwrap();
-    for text in ["你去吗？", "我不喜欢吃肉。", "是，我去。", "你叫什么名字？"] {
+    for text in ["你去吗？", "我不喜欢吃肉。", "是，我去。", "你叫什么名字？"]
+    {
         let tp = signer.plan_glossed(text, 1.0).unwrap();
         assert!(!tp.plan.nonmanual.is_empty(), "{text}");
         let mut bare = tp.plan.clone();
@@ -281,7 +313,16 @@ fn a_question_differs_from_the_statement_only_in_face_and_head() {
         head += (a.2.angle_between(b.2).to_degrees() > 5.0) as usize;
         assert!(b.1[up] == 0.0, "no brow raise in the statement");
     }
-    println!("{} frames: brows raised in {brows}, head forward > 5° in {head}", fq.len());
-    assert!(brows * 10 >= fq.len() * 7, "brows up over most of the question");
-    assert!(head * 10 >= fq.len() * 7, "head forward over most of the question");
+    println!(
+        "{} frames: brows raised in {brows}, head forward > 5° in {head}",
+        fq.len()
+    );
+    assert!(
+        brows * 10 >= fq.len() * 7,
+        "brows up over most of the question"
+    );
+    assert!(
+        head * 10 >= fq.len() * 7,
+        "head forward over most of the question"
+    );
 }

@@ -314,10 +314,21 @@ fn face_tracks_round_trip_within_their_tolerance() {
         still.bytes.len()
     );
     assert!(worst <= options.face_tolerance, "{worst}");
-    assert!(worst > 0.2 * options.face_tolerance, "the budget is used: {worst}");
+    assert!(
+        worst > 0.2 * options.face_tolerance,
+        "the budget is used: {worst}"
+    );
     assert_eq!(out.face_max_error, worst);
-    assert!(out.kept_frames > 4, "the blink needs frames: {}", out.kept_frames);
-    assert!(out.kept_frames < frames / 2, "the ramp does not: {}", out.kept_frames);
+    assert!(
+        out.kept_frames > 4,
+        "the blink needs frames: {}",
+        out.kept_frames
+    );
+    assert!(
+        out.kept_frames < frames / 2,
+        "the ramp does not: {}",
+        out.kept_frames
+    );
     // A face that stays neutral is the clip without a face, byte for byte.
     clip.face = Some(vec![NEUTRAL_FACE; frames]);
     let neutral = compress_clip(&skeleton, &clip, &options).unwrap();
@@ -326,7 +337,10 @@ fn face_tracks_round_trip_within_their_tolerance() {
     let mut bad = face.clone();
     bad[5][jaw] = f32::NAN;
     clip.face = Some(bad);
-    let e = compress_clip(&skeleton, &clip, &options).err().unwrap().to_string();
+    let e = compress_clip(&skeleton, &clip, &options)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("frame 5") && e.contains(&jaw.to_string()), "{e}");
     clip.face = Some(face[..10].to_vec());
     assert!(compress_clip(&skeleton, &clip, &options).is_err());

@@ -56,14 +56,11 @@ pub fn parse_nonmanual(
         face: face
             .map(|w| find(w, &FACE_EXPRESSIONS, "face"))
             .transpose()?,
-        mouth: mouth
-            .map(|w| find(w, &MOUTH_SHAPES, "mouth"))
-            .transpose()?,
+        mouth: mouth.map(|w| find(w, &MOUTH_SHAPES, "mouth")).transpose()?,
         head: head
             .map(|w| {
-                HeadMotion::from_name(w).ok_or_else(|| {
-                    format!("head {w:?} is not one of nod, shake, forward")
-                })
+                HeadMotion::from_name(w)
+                    .ok_or_else(|| format!("head {w:?} is not one of nod, shake, forward"))
             })
             .transpose()?,
     })
@@ -103,7 +100,11 @@ pub fn apply_nonmanual(gestures: &SignNonManual, skeleton: &Skeleton, clip: &mut
         for f in 0..frames {
             clip.local_pose(f, &mut local);
             body.turn_head(&mut local, head_angles(motion, time(f), dur));
-            for j in [body.neck, body.head].into_iter().flatten().map(|j| j.index) {
+            for j in [body.neck, body.head]
+                .into_iter()
+                .flatten()
+                .map(|j| j.index)
+            {
                 let q = local[j].rotation;
                 let mut d = glam::DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64)
                     .normalize();
@@ -183,7 +184,11 @@ head = "nod"
                 }
             }
         }
-        assert!(nod.to_degrees() > 3.0, "the head nods: {}°", nod.to_degrees());
+        assert!(
+            nod.to_degrees() > 3.0,
+            "the head nods: {}°",
+            nod.to_degrees()
+        );
         // A sign without gestures is left alone.
         let mut same = plain.clone();
         apply_nonmanual(&SignNonManual::default(), &skeleton, &mut same);
@@ -199,7 +204,10 @@ head = "nod"
         assert!(parse_nonmanual(None, None, None).unwrap().is_empty());
         let e = parse_nonmanual(Some("grin"), None, None).unwrap_err();
         assert!(e.contains("grin") && e.contains("smile"), "{e}");
-        assert!(parse_nonmanual(None, Some("smile"), None).is_err(), "smile is a face");
+        assert!(
+            parse_nonmanual(None, Some("smile"), None).is_err(),
+            "smile is a face"
+        );
         assert!(parse_nonmanual(None, None, Some("bow")).is_err());
     }
 }

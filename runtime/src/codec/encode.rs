@@ -1,7 +1,9 @@
 //! The clip stream encoder (feature `write`): the mirror image of [`super::decode_clip`].
 
 use super::binary::{code_int, code_uint, BitIo, Encoder, IntContext};
-use super::{predict, Contexts, FaceContexts, ANIMATED, CONSTANT, MAX_QUANT, MAX_STEP_EXPONENT, REST};
+use super::{
+    predict, Contexts, FaceContexts, ANIMATED, CONSTANT, MAX_QUANT, MAX_STEP_EXPONENT, REST,
+};
 use crate::clip::MAX_CLIP_FRAMES;
 use crate::face::FACE_CHANNELS;
 
@@ -131,11 +133,24 @@ pub fn encode_clip(clip: &QuantizedClip) -> Vec<u8> {
             .all(|v| v.unsigned_abs() <= MAX_QUANT as u32));
     }
     for (i, t) in clip.face.iter().enumerate() {
-        assert!((t.channel as usize) < FACE_CHANNELS, "face channel in range");
-        assert!(i == 0 || clip.face[i - 1].channel < t.channel, "face channels ascending");
-        assert_eq!(t.values.len(), clip.frame_count(), "one face value per frame");
+        assert!(
+            (t.channel as usize) < FACE_CHANNELS,
+            "face channel in range"
+        );
+        assert!(
+            i == 0 || clip.face[i - 1].channel < t.channel,
+            "face channels ascending"
+        );
+        assert_eq!(
+            t.values.len(),
+            clip.frame_count(),
+            "one face value per frame"
+        );
         assert!(t.step_exponent <= MAX_STEP_EXPONENT);
-        assert!(t.values.iter().all(|v| v.unsigned_abs() <= MAX_QUANT as u32));
+        assert!(t
+            .values
+            .iter()
+            .all(|v| v.unsigned_abs() <= MAX_QUANT as u32));
     }
     let mut io = Encoder::new();
     let mut cx = Contexts::default();

@@ -555,17 +555,31 @@ mod tests {
             q.face = face_tracks(60);
             let clip = decode_clip(&encode_clip(&q), &s).unwrap();
             assert!(clip.has_face());
-            assert_eq!(clip.face_constant, vec![(2, dequantize_face(q.face[0].values[0], step(32)))]);
-            assert_eq!(clip.face_channels, vec![8, 24], "the all-zero channel is left out");
+            assert_eq!(
+                clip.face_constant,
+                vec![(2, dequantize_face(q.face[0].values[0], step(32)))]
+            );
+            assert_eq!(
+                clip.face_channels,
+                vec![8, 24],
+                "the all-zero channel is left out"
+            );
             let mut face = crate::face::NEUTRAL_FACE;
             for &f in clip.key_frames() {
                 clip.sample_face_frame(f as f32, &mut face);
                 for t in &q.face {
                     let want = dequantize_face(t.values[f as usize], step(t.step_exponent));
-                    assert_eq!(face[t.channel as usize], want, "channel {} frame {f}", t.channel);
+                    assert_eq!(
+                        face[t.channel as usize], want,
+                        "channel {} frame {f}",
+                        t.channel
+                    );
                 }
                 for (c, w) in face.iter().enumerate() {
-                    assert!([2, 8, 24].contains(&c) || *w == 0.0, "channel {c} frame {f}");
+                    assert!(
+                        [2, 8, 24].contains(&c) || *w == 0.0,
+                        "channel {c} frame {f}"
+                    );
                 }
             }
             // The joints decode as without a face.

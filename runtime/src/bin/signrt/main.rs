@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use signrt::export::export_plan;
+use signrt::export::{export_plan, face_csv_path};
 use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
 use signrt::plan::{ItemKind, PlanOptions};
@@ -205,7 +205,7 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
     let face_path = args
         .face_csv
         .clone()
-        .unwrap_or_else(|| face_csv_beside(&args.output));
+        .unwrap_or_else(|| face_csv_path(&args.output));
     if face_path == args.output {
         return Err(format!(
             "the face CSV would overwrite the BVH file {}",
@@ -216,21 +216,6 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
         .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;
     std::fs::write(&face_path, exported.face_csv)
         .map_err(|e| format!("cannot write {}: {e}", face_path.display()))
-}
-
-/// `x.bvh` → `x.face.csv`; any other name gets `.face.csv` appended.
-fn face_csv_beside(bvh: &std::path::Path) -> PathBuf {
-    let is_bvh = bvh
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
-    let stem = if is_bvh {
-        bvh.with_extension("")
-    } else {
-        bvh.to_path_buf()
-    };
-    let mut name = stem.file_name().map(|n| n.to_os_string()).unwrap_or_default();
-    name.push(".face.csv");
-    stem.with_file_name(name)
 }
 
 fn kind_name(kind: ItemKind) -> &'static str {
