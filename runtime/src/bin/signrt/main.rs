@@ -2,7 +2,8 @@
 //!
 //! - `signrt plan "TEXT"` prints the timeline (or, with no TEXT, plans each line of stdin);
 //!   `--json` writes one JSON object per message.
-//! - `signrt export "TEXT" -o OUT.bvh` writes the composed sentence as BVH.
+//! - `signrt export "TEXT" -o OUT.bvh` writes the composed sentence as BVH, and its face as
+//!   `OUT.face.csv` beside it.
 //! - `signrt play`, `signrt bench`: see their modules.
 //!
 //! The dictionary is the archive given with `--dict`, else the one built into the binary.
@@ -16,7 +17,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use signrt::export::export_plan_bvh;
+use signrt::export::{export_plan, face_csv_path};
 use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
 use signrt::plan::{ItemKind, PlanOptions};
@@ -47,7 +48,7 @@ struct Cli {
 enum Command {
     /// Segment and plan text; print the timeline of signs, letters, pauses and transitions.
     Plan(PlanArgs),
-    /// Plan text and write the composed motion as BVH.
+    /// Plan text and write the composed motion as BVH, and the face's weights as CSV beside it.
     Export(ExportArgs),
     /// Play text on the avatar.
     Play(play::PlayArgs),
@@ -63,7 +64,9 @@ struct PlanArgs {
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     speed: f32,
     /// One JSON object per message: {"text", "items": [{"kind", "gloss", "src", "start_s",
-    /// "dur_s"}], "duration_s"}; the items' "src" concatenate to "text".
+    /// "dur_s"}], "nonmanual": [{"kind", "start_s", "dur_s"}], "duration_s"}; the items' "src"
+    /// concatenate to "text". Non-manual kinds: brows-up, brows-down, head-forward, head-shake,
+    /// head-nod.
     #[arg(long)]
     json: bool,
 }
@@ -72,9 +75,17 @@ struct PlanArgs {
 struct ExportArgs {
     /// The message.
     text: String,
-    /// Output BVH file.
+    /// Output BVH file. The face goes to OUT.face.csv beside it (OUT without `.bvh`): a row per
+    /// BVH frame, `time_s` then the 52 ARKit face channels' weights (0..1).
     #[arg(short, long, value_name = "OUT.bvh")]
     output: PathBuf,
+    /// Face CSV path instead of OUT.face.csv.
+    #[arg(long, value_name = "FACE.csv")]
+    face_csv: Option<PathBuf>,
+    /// Leave out the life layer (blinks, breathing): only the message's signs and non-manual
+    /// markers. By default the files hold what `signrt play` shows for the text.
+    #[arg(long)]
+    no_life: bool,
     /// Frames per second of the BVH motion.
     #[arg(long, default_value_t = 30.0, value_name = "N")]
     fps: f32,
@@ -186,13 +197,25 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
         return Err(format!("--fps {} must be in (0, 1000]", args.fps));
     }
     let opts = options(args.speed)?;
-    let bvh = with_dict(dict, name, |archive, lexicon, player| {
+    let exported = with_dict(dict, name, |archive, lexicon, player| {
         let tp = plan_text(player, lexicon, archive, &args.text, &opts)
             .map_err(|e| format!("planning {:?}: {e}", args.text))?;
-        export_plan_bvh(player, &tp.plan, args.fps).map_err(|e| format!("{name}: {e}"))
+        export_plan(player, &tp.plan, args.fps, !args.no_life).map_err(|e| format!("{name}: {e}"))
     })?;
-    std::fs::write(&args.output, bvh)
-        .map_err(|e| format!("cannot write {}: {e}", args.output.display()))
+    let face_path = args
+        .face_csv
+        .clone()
+        .unwrap_or_else(|| face_csv_path(&args.output));
+    if face_path == args.output {
+        return Err(format!(
+            "the face CSV would overwrite the BVH file {}",
+            args.output.display()
+        ));
+    }
+    std::fs::write(&args.output, exported.bvh)
+        .map_err(|e| format!("cannot write {}: {e}", args.output.display()))?;
+    std::fs::write(&face_path, exported.face_csv)
+        .map_err(|e| format!("cannot write {}: {e}", face_path.display()))
 }
 
 fn kind_name(kind: ItemKind) -> &'static str {
@@ -235,6 +258,12 @@ fn table(text: &str, tp: &TextPlan) -> String {
             pad(&shown_gloss(tp, i), 16),
             json_string(src)
         );
+    }
+    if !tp.plan.nonmanual.is_empty() {
+        let _ = writeln!(s, "{:>8} {:>7}  non-manual", "start_s", "dur_s");
+        for nm in &tp.plan.nonmanual {
+            let _ = writeln!(s, "{:>8.3} {:>7.3}  {}", nm.start, nm.dur, nm.kind.name());
+        }
     }
     let _ = writeln!(
         s,
@@ -298,6 +327,18 @@ fn json_line(text: &str, tp: &TextPlan) -> String {
             json_string(text.get(it.src.clone()).unwrap_or("")),
             json_number(it.start),
             json_number(it.dur)
+        );
+    }
+    s += "],\"nonmanual\":[";
+    for (i, nm) in tp.plan.nonmanual.iter().enumerate() {
+        if i > 0 {
+            s.push(',');
+        }
+        s += &format!(
+            "{{\"kind\":\"{}\",\"start_s\":{},\"dur_s\":{}}}",
+            nm.kind.name(),
+            json_number(nm.start),
+            json_number(nm.dur)
         );
     }
     s += &format!("],\"duration_s\":{}", json_number(tp.plan.duration));
