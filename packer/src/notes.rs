@@ -142,7 +142,8 @@ fn hand_words(h: &HandSpec) -> String {
 }
 
 /// One line saying how a described sign is made: `finger2 at chest near (index tip), palm down,
-/// fingers in, circle up small; 0.7 s`.
+/// fingers in, circle up small; 0.7 s`, then its face, mouth and head gestures if it has any
+/// (`; face smile, head nod`).
 pub fn describe(d: &SignDescription) -> String {
     let body = match (d.hands, &d.nondominant) {
         (Hands::Both, Some(nd)) => format!(
@@ -153,7 +154,22 @@ pub fn describe(d: &SignDescription) -> String {
         (Hands::Symmetric, _) => format!("both hands, mirrored: {}", hand_words(&d.dominant)),
         _ => hand_words(&d.dominant),
     };
-    format!("{body}; {} s", d.duration)
+    let nm = &d.nonmanual;
+    let head = nm.head.and_then(|h| {
+        signrt::nonmanual::HeadMotion::NAMES
+            .iter()
+            .find(|(_, m)| *m == h)
+            .map(|(n, _)| *n)
+    });
+    let gestures: Vec<String> = [("face", nm.face), ("mouth", nm.mouth), ("head", head)]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| format!("{k} {v}")))
+        .collect();
+    if gestures.is_empty() {
+        format!("{body}; {} s", d.duration)
+    } else {
+        format!("{body}; {} s; {}", d.duration, gestures.join(", "))
+    }
 }
 
 fn describe_edit(e: &Edit) -> String {
@@ -206,6 +222,15 @@ mod tests {
             "{summary}"
         );
         assert!(source.starts_with("edited from 天"), "{source}");
+    }
+
+    #[test]
+    fn face_mouth_and_head_gestures_are_named() {
+        let d = default_entry("高兴");
+        let g = d.generated.as_ref().unwrap();
+        assert!(!g.nonmanual.is_empty(), "高兴 carries a face gesture");
+        let (summary, _) = entry_note(&d);
+        assert!(summary.contains("; face smile"), "{summary}");
     }
 
     #[test]

@@ -152,12 +152,7 @@ impl WebPlayer {
             idle_for: 0.0,
             line: String::new(),
             error: None,
-            empty: Plan {
-                items: Vec::new(),
-                duration: 0.0,
-                speed: 1.0,
-                truncated: false,
-            },
+            empty: Plan::empty(),
         })
     }
 
@@ -225,6 +220,9 @@ impl WebPlayer {
     /// Time moves on by `dt` seconds; the message is planned when the kiosk asks for a plan, and
     /// started again when looping and it has ended.
     pub fn advance(&mut self, dt: f32) {
+        // The life layer (blinks, breathing) goes on while paused and between messages, as in
+        // the desktop player.
+        self.signer.advance_clock(dt);
         self.kiosk.advance(dt);
         if let Some(req) = self.kiosk.plan_request() {
             let planned = match self.sign {

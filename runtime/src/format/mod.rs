@@ -28,11 +28,12 @@ use bytes::Reader;
 
 /// The first eight bytes of the `header` entry.
 pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
-/// The newest format version this runtime reads and writes: version 2 with the optional `notes`
+/// The newest format version this runtime reads and writes: version 3 with the optional `notes`
 /// entry (FORMAT.md §11). The writer writes it exactly when the archive has notes.
-pub const VERSION: u16 = 3;
-/// The oldest format version this runtime reads (and writes, for an archive without notes).
-pub const OLDEST_VERSION: u16 = 2;
+pub const VERSION: u16 = 4;
+/// The oldest format version this runtime reads (and writes, for an archive without notes):
+/// version 3, the clip streams with face tracks.
+pub const OLDEST_VERSION: u16 = 3;
 
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
@@ -469,6 +470,7 @@ mod tests {
                     },
                 ],
                 translations: vec![QuantTrack::default(); 2],
+                face: Vec::new(),
             };
             w.clips.push(ClipRecord {
                 gloss: g.into(),
@@ -498,10 +500,10 @@ mod tests {
     }
 
     #[test]
-    fn notes_make_a_version_3_archive_read_on_request() {
+    fn notes_make_a_version_4_archive_read_on_request() {
         let (_, plain) = archive();
         let at = plain.windows(8).position(|w| w == MAGIC).unwrap();
-        assert_eq!(&plain[at + 8..at + 10], &[2, 0], "no notes: version 2");
+        assert_eq!(&plain[at + 8..at + 10], &[3, 0], "no notes: version 3");
         assert!(Archive::open(&plain).unwrap().notes().unwrap().is_none());
 
         let (s, _) = archive();
@@ -530,7 +532,7 @@ mod tests {
         ]));
         let bytes = w.to_bytes().unwrap();
         let at = bytes.windows(8).position(|w| w == MAGIC).unwrap();
-        assert_eq!(&bytes[at + 8..at + 10], &[3, 0], "notes: version 3");
+        assert_eq!(&bytes[at + 8..at + 10], &[4, 0], "notes: version 4");
         let a = Archive::open(&bytes).unwrap();
         let notes = a.notes().unwrap().unwrap();
         assert_eq!(notes.get(1).unwrap().description, "fist at neutral");

@@ -49,7 +49,7 @@ pub struct ArchiveWriter {
     pub lexicon: Option<Vec<u8>>,
     pub avatar: Option<Vec<u8>>,
     /// The `notes` entry ([`super::encode_notes`], one note per clip); with it the archive is
-    /// version 3, without it version 2.
+    /// version 4, without it version 3.
     pub notes: Option<Vec<u8>>,
 }
 

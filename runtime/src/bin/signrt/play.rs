@@ -310,6 +310,8 @@ impl Headless {
             return Ok(false);
         }
         let t = self.frame as f32 / self.fps as f32;
+        // The avatar's clock runs through all messages: blinks and breathing go on.
+        self.signer.set_clock(self.total as f32 / self.fps as f32);
         if self.subtitles {
             subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
@@ -405,6 +407,8 @@ impl EventHandler for Interactive {
             }
         }
         self.kiosk.advance(dt);
+        // Life goes on while paused and between messages.
+        self.signer.advance_clock(dt);
         if let Some(req) = self.kiosk.plan_request() {
             match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
@@ -441,12 +445,7 @@ impl EventHandler for Interactive {
             }
             None => {
                 self.line.clear();
-                let empty = Plan {
-                    items: Vec::new(),
-                    duration: 0.0,
-                    speed: 1.0,
-                    truncated: false,
-                };
+                let empty = Plan::empty();
                 self.signer.pose(&empty, 0.0)
             }
         };
