@@ -67,6 +67,10 @@ pub struct BuildReport {
     pub clips: Vec<ClipReport>,
     pub archive_bytes: usize,
     pub joints: usize,
+    /// Verdicts of the dictionary's review file stored in the lexicon: (right, wrong, unsure).
+    pub reviewed: (usize, usize, usize),
+    /// Glosses the review file judges that the dictionary does not have (their verdicts are not stored).
+    pub unmatched_reviews: Vec<String>,
 }
 
 /// Builds the archive bytes for a dictionary.
@@ -162,11 +166,32 @@ pub fn build_archive(
     writer.clips = records;
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
+    let notes: Vec<(String, String)> = dict.entries.iter().map(crate::notes::entry_note).collect();
+    writer.notes = Some(signrt::format::encode_notes(&notes));
     let bytes = writer.to_bytes()?;
+    let unmatched_reviews: Vec<String> = dict
+        .unmatched_reviews()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let matched = |v| {
+        dict.reviews
+            .reviews
+            .iter()
+            .filter(|(g, x)| x.verdict == v && !unmatched_reviews.contains(g))
+            .count()
+    };
+    let reviewed = (
+        matched(signrt::lexicon::Verdict::Right),
+        matched(signrt::lexicon::Verdict::Wrong),
+        matched(signrt::lexicon::Verdict::Unsure),
+    );
     let report = BuildReport {
         clips: reports,
         archive_bytes: bytes.len(),
         joints,
+        reviewed,
+        unmatched_reviews,
     };
     Ok((bytes, report))
 }

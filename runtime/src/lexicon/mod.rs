@@ -1,5 +1,6 @@
 //! The lexicon: vocabulary (glosses → sign ids), synonyms, omitted function words, the character → pinyin table,
-//! the traditional → simplified table, the manual alphabet's letter signs, and [`Lexicon::segment`].
+//! the traditional → simplified table, the manual alphabet's letter signs, each sign's review verdict (by Deaf
+//! signers), and [`Lexicon::segment`].
 //!
 //! A [`Lexicon`] reads its archive entry in place: [`Lexicon::parse`] checks every offset, index and string once,
 //! then lookups read the bytes directly (no allocation; the only index built at open is a 512-byte filter of the
@@ -9,6 +10,7 @@
 mod fingerspell;
 mod normalize;
 mod segment;
+mod verdict;
 
 #[cfg(feature = "write")]
 mod encode;
@@ -18,16 +20,21 @@ pub use encode::{BuildError, LexiconBuilder};
 pub use fingerspell::{Letter, Letters, LETTER_COUNT, MAX_LETTERS};
 pub use normalize::{class, fold, is_han, Class};
 pub use segment::{Overflow, Report, Segment, SegmentSink, Strength, Unit};
+pub use verdict::Verdict;
 
 use thiserror::Error;
 
 /// The four bytes every lexicon entry starts with.
 pub const MAGIC: [u8; 4] = *b"SLEX";
-/// The layout version this code reads and writes.
-pub const VERSION: u16 = 1;
-/// Number of sections in the section table.
-pub const SECTION_COUNT: usize = 9;
-/// Bytes before the first section: magic, version, count, total, unknown cost, reserved, section table.
+/// The layout version this code writes. It reads this one and every older one (see [`OLDEST_VERSION`]).
+pub const VERSION: u16 = 2;
+/// The oldest layout version this code reads: version 1 is version 2 without the `signs` section.
+pub const OLDEST_VERSION: u16 = 1;
+/// Number of sections in the section table (version 2).
+pub const SECTION_COUNT: usize = 10;
+/// Number of sections in a version 1 lexicon (no `signs`).
+pub const SECTION_COUNT_V1: usize = 9;
+/// Bytes before the first section (version 2): magic, version, count, total, unknown cost, reserved, section table.
 pub const HEADER_LEN: usize = 16 + 8 * SECTION_COUNT;
 /// Longest form, in characters, that the builder accepts and the matcher follows.
 pub const MAX_FORM_CHARS: usize = 32;
@@ -57,6 +64,7 @@ pub(crate) mod sec {
     pub const PINYIN_INDEX: usize = 6;
     pub const T2S: usize = 7;
     pub const LETTERS: usize = 8;
+    pub const SIGNS: usize = 9;
     pub const NAMES: [&str; super::SECTION_COUNT] = [
         "strings",
         "entries",
@@ -67,6 +75,7 @@ pub(crate) mod sec {
         "pinyin index",
         "t2s",
         "letters",
+        "signs",
     ];
 }
 
@@ -77,9 +86,11 @@ pub enum LexiconError {
     Truncated { need: usize, have: usize },
     #[error("lexicon: bad magic {0:?}, expected \"SLEX\"")]
     BadMagic([u8; 4]),
-    #[error("lexicon: version {0} not supported (this reader knows {VERSION})")]
+    #[error(
+        "lexicon: version {0} not supported (this reader knows {OLDEST_VERSION} to {VERSION})"
+    )]
     Version(u16),
-    #[error("lexicon: {0} sections, expected {SECTION_COUNT}")]
+    #[error("lexicon: {0} sections, expected {SECTION_COUNT_V1} (version 1) or {SECTION_COUNT} (version 2)")]
     SectionCount(u16),
     #[error("lexicon: section {name} at {offset}+{len} lies outside the {size}-byte entry")]
     SectionBounds {
@@ -151,6 +162,8 @@ pub struct Lexicon<'a> {
     pinyin: &'a [u8],
     t2s: &'a [u8],
     letters: &'a [u8],
+    /// Review status, one byte per sign id (empty in a version 1 lexicon).
+    signs: &'a [u8],
     n_entries: u32,
     n_nodes: u32,
     total: u32,
@@ -174,6 +187,7 @@ impl core::fmt::Debug for Lexicon<'_> {
             .field("trie_nodes", &self.n_nodes)
             .field("pinyin_chars", &(self.pinyin.len() / 2))
             .field("t2s", &(self.t2s.len() / T2S_LEN))
+            .field("review_statuses", &self.signs.len())
             .field("total", &self.total)
             .finish()
     }
@@ -204,9 +218,11 @@ fn str_at(strings: &[u8], off: u32, len: usize) -> Option<&str> {
 impl<'a> Lexicon<'a> {
     /// Read a lexicon from its entry bytes, checking everything later reads rely on. Never panics.
     pub fn parse(bytes: &'a [u8]) -> Result<Lexicon<'a>, LexiconError> {
-        if bytes.len() < HEADER_LEN {
+        // The shortest header (version 1) first, then the version's own length.
+        let v1_header = 16 + 8 * SECTION_COUNT_V1;
+        if bytes.len() < v1_header {
             return Err(LexiconError::Truncated {
-                need: HEADER_LEN,
+                need: v1_header,
                 have: bytes.len(),
             });
         }
@@ -215,17 +231,29 @@ impl<'a> Lexicon<'a> {
             return Err(LexiconError::BadMagic(magic));
         }
         let version = rd_u16(bytes, 4);
-        if version != VERSION {
+        if !(OLDEST_VERSION..=VERSION).contains(&version) {
             return Err(LexiconError::Version(version));
         }
+        let sections = if version == 1 {
+            SECTION_COUNT_V1
+        } else {
+            SECTION_COUNT
+        };
         let count = rd_u16(bytes, 6);
-        if count as usize != SECTION_COUNT {
+        if count as usize != sections {
             return Err(LexiconError::SectionCount(count));
+        }
+        let header = 16 + 8 * sections;
+        if bytes.len() < header {
+            return Err(LexiconError::Truncated {
+                need: header,
+                have: bytes.len(),
+            });
         }
         let total = rd_u32(bytes, 8);
         let unknown_cost = rd_u16(bytes, 12);
         let mut s: [&[u8]; SECTION_COUNT] = [&[]; SECTION_COUNT];
-        for (i, slot) in s.iter_mut().enumerate() {
+        for (i, slot) in s.iter_mut().enumerate().take(sections) {
             let offset = rd_u32(bytes, 16 + 8 * i);
             let len = rd_u32(bytes, 20 + 8 * i);
             let range = (offset as usize)..(offset as usize).saturating_add(len as usize);
@@ -254,6 +282,7 @@ impl<'a> Lexicon<'a> {
         record(sec::PINYIN_RUNS, RUN_LEN)?;
         record(sec::PINYIN_INDEX, 2)?;
         record(sec::T2S, T2S_LEN)?;
+        record(sec::SIGNS, 1)?;
         if s[sec::LETTERS].len() != 4 * LETTER_COUNT {
             return Err(LexiconError::SectionSize {
                 name: "letters",
@@ -271,6 +300,7 @@ impl<'a> Lexicon<'a> {
             pinyin: s[sec::PINYIN_INDEX],
             t2s: s[sec::T2S],
             letters: s[sec::LETTERS],
+            signs: s[sec::SIGNS],
             n_entries,
             n_nodes,
             total,
@@ -293,6 +323,7 @@ impl<'a> Lexicon<'a> {
         lex.check_entries(n_pos)?;
         lex.check_trie()?;
         lex.check_pinyin(n_syll)?;
+        lex.check_statuses()?;
         let mut lex = lex;
         lex.check_t2s()?;
         lex.index_root();
@@ -430,6 +461,21 @@ impl<'a> Lexicon<'a> {
             }
         }
         Ok(())
+    }
+
+    fn check_statuses(&self) -> Result<(), LexiconError> {
+        match self
+            .signs
+            .iter()
+            .position(|&b| Verdict::from_code(b).is_none())
+        {
+            Some(i) => Err(LexiconError::Table {
+                table: "review status",
+                index: i as u32,
+                what: "unknown review status",
+            }),
+            None => Ok(()),
+        }
     }
 
     fn index_root(&mut self) {
@@ -757,6 +803,17 @@ impl<'a> Lexicon<'a> {
         )
     }
 
+    /// Number of signs with a review status (sign ids `0..n`; zero for a version 1 lexicon).
+    pub fn review_statuses(&self) -> usize {
+        self.signs.len()
+    }
+
+    /// The review verdict on sign `sign` (a clip index), if Deaf signers have judged it.
+    #[inline]
+    pub fn verdict(&self, sign: u32) -> Option<Verdict> {
+        Verdict::from_code(*self.signs.get(sign as usize)?).flatten()
+    }
+
     /// The sign of a manual-alphabet letter or number, if the dictionary has it.
     pub fn letter_sign(&self, l: Letter) -> Option<u32> {
         let v = rd_u32(self.letters, l as usize * 4);
@@ -800,6 +857,71 @@ mod tests {
         assert_eq!(lex.word(id).unwrap().pos, Some("l"));
     }
 
+    /// A version 1 lexicon of the same content: no `signs` section, a 9-entry section table.
+    fn as_version_1(v2: &[u8]) -> Vec<u8> {
+        let mut out = v2[..16].to_vec();
+        out[4..6].copy_from_slice(&1u16.to_le_bytes());
+        out[6..8].copy_from_slice(&(SECTION_COUNT_V1 as u16).to_le_bytes());
+        for i in 0..SECTION_COUNT_V1 {
+            let off = rd_u32(v2, 16 + 8 * i) - 8;
+            out.extend_from_slice(&off.to_le_bytes());
+            out.extend_from_slice(&v2[20 + 8 * i..24 + 8 * i]);
+        }
+        let signs = rd_u32(v2, 16 + 8 * sec::SIGNS) as usize;
+        out.extend_from_slice(&v2[HEADER_LEN..signs]);
+        out
+    }
+
+    #[test]
+    fn review_statuses_round_trip_and_version_1_still_reads() {
+        let mut b = testlex::builder();
+        b.sign_verdict(100, Some(Verdict::Right))
+            .sign_verdict(102, Some(Verdict::Wrong))
+            .sign_verdict(1003, None)
+            .sign_verdict(101, Some(Verdict::Unsure));
+        let bytes = b.build().unwrap();
+        let lex = Lexicon::parse(&bytes).unwrap();
+        assert_eq!(lex.review_statuses(), 1004);
+        assert_eq!(lex.verdict(100), Some(Verdict::Right));
+        assert_eq!(lex.verdict(101), Some(Verdict::Unsure));
+        assert_eq!(lex.verdict(102), Some(Verdict::Wrong));
+        // Signs without a verdict of their own, and past the table, are unreviewed.
+        assert_eq!(lex.verdict(5), None);
+        assert_eq!(lex.verdict(1003), None);
+        assert_eq!(lex.verdict(1004), None);
+        assert_eq!(lex.verdict(u32::MAX), None);
+
+        // Version 1 (no statuses) parses and segments exactly as before.
+        let v1 = as_version_1(&bytes);
+        let old = Lexicon::parse(&v1).unwrap();
+        assert_eq!(old.review_statuses(), 0);
+        assert_eq!(old.verdict(102), None);
+        assert_eq!(old.len(), lex.len());
+        let (mut a, mut c) = (Vec::new(), Vec::new());
+        let text = "研究生命起源。Thank you, 謝謝 张三";
+        lex.segment(text, &mut a).unwrap();
+        old.segment(text, &mut c).unwrap();
+        assert_eq!(a, c);
+        // A version 1 header that claims 10 sections, and an unknown status, are refused.
+        let mut bad = v1.clone();
+        bad[6] = SECTION_COUNT as u8;
+        assert!(matches!(
+            Lexicon::parse(&bad),
+            Err(LexiconError::SectionCount(10))
+        ));
+        let mut bad = bytes.clone();
+        let statuses = rd_u32(&bytes, 16 + 8 * sec::SIGNS) as usize;
+        bad[statuses + 100] = 7;
+        assert!(matches!(
+            Lexicon::parse(&bad),
+            Err(LexiconError::Table {
+                table: "review status",
+                index: 100,
+                ..
+            })
+        ));
+    }
+
     #[test]
     fn deterministic() {
         assert_eq!(testlex::build(), testlex::build());
@@ -818,6 +940,8 @@ mod tests {
         let mut b = bytes.clone();
         b[4] = 9;
         assert!(matches!(Lexicon::parse(&b), Err(LexiconError::Version(9))));
+        b[4] = 0;
+        assert!(matches!(Lexicon::parse(&b), Err(LexiconError::Version(0))));
         let mut b = bytes.clone();
         b[16 + 8 * sec::TRIE + 4] = 0xFF;
         assert!(Lexicon::parse(&b).is_err());
