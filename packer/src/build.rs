@@ -58,6 +58,8 @@ pub struct ClipReport {
     pub seconds: f64,
     pub max_error_m: f32,
     pub p99_error_m: f32,
+    /// Largest face weight error (0 for a clip without a face).
+    pub face_max_error: f32,
 }
 
 #[derive(Clone, Debug)]
@@ -65,6 +67,10 @@ pub struct BuildReport {
     pub clips: Vec<ClipReport>,
     pub archive_bytes: usize,
     pub joints: usize,
+    /// Verdicts of the dictionary's review file stored in the lexicon: (right, wrong, unsure).
+    pub reviewed: (usize, usize, usize),
+    /// Glosses the review file judges that the dictionary does not have (their verdicts are not stored).
+    pub unmatched_reviews: Vec<String>,
 }
 
 /// Builds the archive bytes for a dictionary.
@@ -125,10 +131,16 @@ pub fn build_archive(
             seconds: clip.frame_count() as f64 * clip.frame_time,
             max_error_m: out.errors.max(),
             p99_error_m: out.errors.p99(),
+            face_max_error: out.face_max_error,
         };
         if options.progress {
+            let face = if clip.face.is_some() {
+                format!(", face max {:.4}", report.face_max_error)
+            } else {
+                String::new()
+            };
             eprintln!(
-                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm ({:.1} s)",
+                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm{face} ({:.1} s)",
                 i + 1,
                 report.gloss,
                 report.frames,
@@ -154,11 +166,32 @@ pub fn build_archive(
     writer.clips = records;
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
+    let notes: Vec<(String, String)> = dict.entries.iter().map(crate::notes::entry_note).collect();
+    writer.notes = Some(signrt::format::encode_notes(&notes));
     let bytes = writer.to_bytes()?;
+    let unmatched_reviews: Vec<String> = dict
+        .unmatched_reviews()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let matched = |v| {
+        dict.reviews
+            .reviews
+            .iter()
+            .filter(|(g, x)| x.verdict == v && !unmatched_reviews.contains(g))
+            .count()
+    };
+    let reviewed = (
+        matched(signrt::lexicon::Verdict::Right),
+        matched(signrt::lexicon::Verdict::Wrong),
+        matched(signrt::lexicon::Verdict::Unsure),
+    );
     let report = BuildReport {
         clips: reports,
         archive_bytes: bytes.len(),
         joints,
+        reviewed,
+        unmatched_reviews,
     };
     Ok((bytes, report))
 }
@@ -208,7 +241,9 @@ fn load_base_source(
             let (clip, (first, last)) =
                 crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
                     .map_err(gen_err)?;
-            Ok((skeleton.clone(), clip.span(first, last)))
+            let mut clip = clip.span(first, last);
+            crate::generate::nonmanual::apply_nonmanual(&desc.nonmanual, skeleton, &mut clip);
+            Ok((skeleton.clone(), clip))
         }
     }
 }

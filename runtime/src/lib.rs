@@ -16,12 +16,16 @@ pub mod export;
 pub mod face;
 pub mod format;
 pub mod kiosk;
+pub mod life;
 pub mod mesh;
+pub mod nonmanual;
 pub mod output;
 pub mod plan;
 pub mod player;
 pub mod render;
 pub mod retarget;
+#[cfg(feature = "review")]
+pub mod review;
 pub mod signer;
 pub mod skeleton;
 pub mod subtitle;
