@@ -30,6 +30,10 @@ pub enum BuildError {
     Lexicon(#[from] signrt::lexicon::BuildError),
     #[error("word {word:?}: {what}")]
     Generate { word: String, what: String },
+    #[error(transparent)]
+    Pose(#[from] crate::import::pose::PoseError),
+    #[error(transparent)]
+    Solve(#[from] crate::import::pose_solve::SolveError),
     #[error("{path}: not a usable avatar: {what}")]
     Avatar { path: String, what: String },
     #[error("writing the archive: {0}")]
@@ -92,7 +96,7 @@ pub fn build_archive(
     let mut reports = Vec::new();
     let total = dict.entries.len();
     for (i, entry) in dict.entries.iter().enumerate() {
-        let (s, clip) = load_source(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
+        let (s, clip, note) = load_source_noted(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
         let skel = match &skeleton {
             Some(k) => {
                 check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
@@ -138,6 +142,9 @@ pub fn build_archive(
                 started.elapsed().as_secs_f64(),
                 width = total.to_string().len(),
             );
+            if let Some(note) = note {
+                eprintln!("    {note}");
+            }
         }
         records.push(ClipRecord {
             gloss: entry.gloss.clone(),
@@ -174,7 +181,15 @@ pub fn load_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
 ) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
-    let (skeleton, mut clip) = load_base_source(entry, avatar)?;
+    load_source_noted(entry, avatar).map(|(s, c, _)| (s, c))
+}
+
+/// [`load_source`], with a line on how landmarks were solved (for progress).
+fn load_source_noted(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::source::SourceClip, Option<String>), BuildError> {
+    let (skeleton, mut clip, note) = load_base_source(entry, avatar)?;
     // Edits state the hand's place and palm for the first frame of the useful span.
     let reference = entry.start.unwrap_or(0) as usize;
     for edit in &entry.edits {
@@ -185,15 +200,41 @@ pub fn load_source(
             }
         })?;
     }
-    Ok((skeleton, clip))
+    Ok((skeleton, clip, note))
+}
+
+/// Solves a `.pose` entry's landmarks onto the avatar's rig.
+pub fn solve_pose_entry(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::import::pose_solve::Solved), BuildError> {
+    let skeleton = avatar.ok_or_else(|| BuildError::Generate {
+        word: entry.gloss.clone(),
+        what: "a .pose sign needs an avatar (`avatar = ...` in the dictionary)".into(),
+    })?;
+    let rig = crate::generate::Rig::new(skeleton).map_err(|e| BuildError::Avatar {
+        path: entry.bvh.display().to_string(),
+        what: e.to_string(),
+    })?;
+    let pose = crate::import::pose::PoseFile::read(&entry.bvh)?;
+    let solved = crate::import::pose_solve::solve(&pose, &entry.bvh, &rig)?;
+    Ok((skeleton.clone(), solved))
 }
 
 fn load_base_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
-) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
+) -> Result<(Skeleton, crate::source::SourceClip, Option<String>), BuildError> {
+    if entry.pose {
+        let (skeleton, solved) = solve_pose_entry(entry, avatar)?;
+        let note = solved.summary();
+        return Ok((skeleton, solved.clip, Some(note)));
+    }
     match &entry.generated {
-        None => Ok(read_bvh(&entry.bvh)?),
+        None => {
+            let (s, c) = read_bvh(&entry.bvh)?;
+            Ok((s, c, None))
+        }
         Some(desc) => {
             let skeleton = avatar.ok_or_else(|| BuildError::Generate {
                 word: entry.gloss.clone(),
@@ -208,7 +249,7 @@ fn load_base_source(
             let (clip, (first, last)) =
                 crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
                     .map_err(gen_err)?;
-            Ok((skeleton.clone(), clip.span(first, last)))
+            Ok((skeleton.clone(), clip.span(first, last), None))
         }
     }
 }

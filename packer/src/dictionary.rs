@@ -1,9 +1,10 @@
-//! The dictionary source: a TOML file naming each word's motion, or a folder of `.bvh` files.
+//! The dictionary source: a TOML file naming each word's motion, or a folder of `.bvh` and
+//! `.pose` files (one word per file, named by its stem).
 //!
 //! ```toml
 //! # paths are relative to this file
 //! [words.hello]
-//! bvh = "motions/hello.bvh"
+//! bvh = "motions/hello.bvh"   # or: pose = "recordings/hello.pose" (landmarks, solved onto the avatar)
 //! start = 12          # optional: first frame of the useful span (0-based)
 //! end = 80            # optional: last frame of the useful span, inclusive
 //! pos = "interjection" # optional part of speech
@@ -39,7 +40,9 @@ pub enum DictionaryError {
         word: String,
         what: String,
     },
-    #[error("{path}: no words (expected `[words.NAME]` tables, or .bvh files in a folder)")]
+    #[error(
+        "{path}: no words (expected `[words.NAME]` tables, or .bvh or .pose files in a folder)"
+    )]
     Empty { path: String },
 }
 
@@ -91,6 +94,8 @@ struct RawLexicon {
 #[serde(deny_unknown_fields)]
 struct RawEntry {
     bvh: Option<PathBuf>,
+    /// Landmarks (a `.pose` file) solved onto the avatar instead of captured joint rotations.
+    pose: Option<PathBuf>,
     start: Option<u32>,
     end: Option<u32>,
     pos: Option<String>,
@@ -109,8 +114,12 @@ struct RawEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub gloss: String,
-    /// The captured motion; empty when the sign is generated from `generated`.
+    /// The captured motion (a BVH file, or a `.pose` landmark file when `pose` is set); empty
+    /// when the sign is generated from `generated`.
     pub bvh: PathBuf,
+    /// `bvh` is a `.pose` landmark file, solved onto the avatar's rig
+    /// ([`crate::import::pose_solve`]).
+    pub pose: bool,
     pub generated: Option<crate::generate::SignDescription>,
     /// Edits applied in order to the motion of `bvh` or `generated` (the root of a `base`
     /// chain), the root's first.
@@ -144,14 +153,28 @@ impl Dictionary {
             let mut entries = Vec::new();
             for e in std::fs::read_dir(path).map_err(io)? {
                 let p = e.map_err(io)?.path();
-                if p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bvh")) {
+                let is = |ext: &str| p.extension().is_some_and(|x| x.eq_ignore_ascii_case(ext));
+                let pose = is("pose");
+                if is("bvh") || pose {
                     let gloss = p
                         .file_stem()
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_default();
+                    if let Some(other) = entries.iter().find(|e: &&Entry| e.gloss == gloss) {
+                        return Err(DictionaryError::Entry {
+                            path: path.display().to_string(),
+                            word: gloss,
+                            what: format!(
+                                "two files for one word: {} and {}",
+                                other.bvh.display(),
+                                p.display()
+                            ),
+                        });
+                    }
                     entries.push(Entry {
                         gloss,
                         bvh: p,
+                        pose,
                         generated: None,
                         edits: Vec::new(),
                         start: None,
@@ -162,9 +185,11 @@ impl Dictionary {
                 }
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
+            // Landmarks are solved onto an avatar's rig: the built-in one (a folder names none).
+            let avatar = entries.iter().any(|e| e.pose).then(default_avatar_path);
             Dictionary {
                 entries,
-                avatar: None,
+                avatar,
                 synonyms: Vec::new(),
                 function_words: Vec::new(),
             }
@@ -211,15 +236,25 @@ impl Dictionary {
                 rotate: raw.rotate.as_deref(),
                 location: raw.location.as_deref(),
             };
-            let bvh = match (&raw.base, &raw.bvh) {
-                (Some(_), Some(_)) => return Err(bad("give bvh or base, not both")),
-                (None, None) => return Err(bad("needs bvh (a capture) or base (a word to edit)")),
+            let (captured, pose) = match (&raw.bvh, &raw.pose) {
+                (Some(_), Some(_)) => return Err(bad("give bvh or pose, not both")),
+                (Some(b), None) => (Some(b.clone()), false),
+                (None, Some(p)) => (Some(p.clone()), true),
+                (None, None) => (None, false),
+            };
+            let bvh = match (&raw.base, captured) {
+                (Some(_), Some(_)) => return Err(bad("give bvh (or pose) or base, not both")),
+                (None, None) => {
+                    return Err(bad(
+                        "needs bvh (a capture), pose (landmarks) or base (a word to edit)",
+                    ))
+                }
                 (Some(base), None) => {
                     let edit = crate::edit::Edit::parse(base, &edit_fields).map_err(|e| bad(&e))?;
                     pending.push((gloss.clone(), base.clone(), edit, raw));
                     continue;
                 }
-                (None, Some(bvh)) => bvh.clone(),
+                (None, Some(file)) => file,
             };
             if edit_fields.hand.is_some()
                 || edit_fields.handshape.is_some()
@@ -231,6 +266,7 @@ impl Dictionary {
             }
             entries.push(Entry {
                 bvh: base.join(&bvh),
+                pose,
                 generated: None,
                 edits: Vec::new(),
                 start: raw.start,
@@ -281,6 +317,7 @@ impl Dictionary {
                     entries.push(Entry {
                         gloss,
                         bvh: PathBuf::new(),
+                        pose: false,
                         generated: Some(desc),
                         edits: Vec::new(),
                         start: None,
@@ -300,9 +337,13 @@ impl Dictionary {
             synonyms.extend(x.synonyms);
             function_words.extend(x.function_words);
         }
+        let avatar = match file.avatar {
+            Some(a) => Some(base.join(a)),
+            None => entries.iter().any(|e| e.pose).then(default_avatar_path),
+        };
         Ok(Dictionary {
             entries,
-            avatar: file.avatar.map(|a| base.join(a)),
+            avatar,
             synonyms,
             function_words,
         })
@@ -310,6 +351,12 @@ impl Dictionary {
 }
 
 use crate::edit::RawEdit;
+
+/// The avatar landmark files are solved onto where a dictionary names none: the one this
+/// checkout carries (`assets/avatar/mpfb2-body.srav`, the default dictionary's).
+pub fn default_avatar_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/avatar/mpfb2-body.srav")
+}
 
 /// Each edited word as an entry: the motion of the root of its `base` chain with the chain's edits
 /// in order. Unknown bases and cycles are errors naming the word.
@@ -354,6 +401,7 @@ fn resolve_edits(
         out.push(Entry {
             gloss: gloss.clone(),
             bvh: root.bvh.clone(),
+            pose: root.pose,
             generated: root.generated.clone(),
             edits,
             start: raw.start.or(root.start),

@@ -29,9 +29,10 @@ enum ReductionArg {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build an archive from a dictionary file (TOML) or a folder of .bvh files (one word per file).
+    /// Build an archive from a dictionary file (TOML) or a folder of .bvh / .pose files (one word
+    /// per file; .pose landmarks are solved onto the avatar).
     Build {
-        /// Dictionary TOML file, or a folder of .bvh files named by word.
+        /// Dictionary TOML file, or a folder of .bvh and .pose files named by word.
         source: PathBuf,
         /// Archive to write (replaced atomically).
         #[arg(short, long)]

@@ -243,6 +243,120 @@ impl PoseFile {
     pub fn frame_count(&self) -> usize {
         self.frames.len()
     }
+
+    /// Indices among all points of `names` in component `component`, in the order given; `None`
+    /// when the component or any of the names is absent.
+    pub fn point_indices<const N: usize>(
+        &self,
+        component: &str,
+        names: [&str; N],
+    ) -> Option<[usize; N]> {
+        let c = self.component(component)?;
+        let mut out = [0; N];
+        for (slot, name) in out.iter_mut().zip(names) {
+            *slot = c.first_point + c.points.iter().position(|p| p == name)?;
+        }
+        Some(out)
+    }
+
+    /// Indices of a component's points in its own order, when it has exactly `N` of them (a hand
+    /// of 21 points, whatever its point names).
+    pub fn component_points<const N: usize>(&self, component: &str) -> Option<[usize; N]> {
+        let c = self.component(component)?;
+        (c.points.len() == N).then(|| std::array::from_fn(|k| c.first_point + k))
+    }
+
+    /// Which landmark model wrote the file, by its component names.
+    pub fn layout(&self) -> Option<Layout> {
+        if self.component(mediapipe::BODY).is_some() {
+            Some(Layout::MediaPipe)
+        } else if self.component(openpose::BODY).is_some() {
+            Some(Layout::OpenPose)
+        } else {
+            None
+        }
+    }
+}
+
+/// The landmark models whose files the solver understands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// MediaPipe Holistic (`video_to_pose --format mediapipe`, sign.mt's lexicons): X, Y in
+    /// pixels, Z unscaled (multiply by the width).
+    MediaPipe,
+    /// OpenPose BODY_25 with hands and face, 2-D.
+    OpenPose,
+}
+
+/// MediaPipe Holistic's components and point names as pose-format writes them.
+pub mod mediapipe {
+    pub const BODY: &str = "POSE_LANDMARKS";
+    /// Metres from the hips, except that the writer multiplied X by the width and Y by the height.
+    pub const BODY_WORLD: &str = "POSE_WORLD_LANDMARKS";
+    /// The face mesh: points named by their mesh index (all 468 or 478, or a subset).
+    pub const FACE: &str = "FACE_LANDMARKS";
+    /// The signer's own left hand.
+    pub const LEFT_HAND: &str = "LEFT_HAND_LANDMARKS";
+    pub const RIGHT_HAND: &str = "RIGHT_HAND_LANDMARKS";
+    /// The 21 hand points, in MediaPipe's order (also OpenPose's).
+    pub const HAND_POINTS: [&str; 21] = [
+        "WRIST",
+        "THUMB_CMC",
+        "THUMB_MCP",
+        "THUMB_IP",
+        "THUMB_TIP",
+        "INDEX_FINGER_MCP",
+        "INDEX_FINGER_PIP",
+        "INDEX_FINGER_DIP",
+        "INDEX_FINGER_TIP",
+        "MIDDLE_FINGER_MCP",
+        "MIDDLE_FINGER_PIP",
+        "MIDDLE_FINGER_DIP",
+        "MIDDLE_FINGER_TIP",
+        "RING_FINGER_MCP",
+        "RING_FINGER_PIP",
+        "RING_FINGER_DIP",
+        "RING_FINGER_TIP",
+        "PINKY_MCP",
+        "PINKY_PIP",
+        "PINKY_DIP",
+        "PINKY_TIP",
+    ];
+    /// Shoulders, elbows and wrists, left then right.
+    pub const ARM_POINTS: [&str; 6] = [
+        "LEFT_SHOULDER",
+        "RIGHT_SHOULDER",
+        "LEFT_ELBOW",
+        "RIGHT_ELBOW",
+        "LEFT_WRIST",
+        "RIGHT_WRIST",
+    ];
+    /// Head points of the full 33-point body: nose, eyes (outer corners), ears.
+    pub const HEAD_POINTS: [&str; 5] = [
+        "NOSE",
+        "LEFT_EYE_OUTER",
+        "RIGHT_EYE_OUTER",
+        "LEFT_EAR",
+        "RIGHT_EAR",
+    ];
+}
+
+/// OpenPose's components and point names as pose-format writes them.
+pub mod openpose {
+    pub const BODY: &str = "pose_keypoints_2d";
+    pub const LEFT_HAND: &str = "hand_left_keypoints_2d";
+    pub const RIGHT_HAND: &str = "hand_right_keypoints_2d";
+    /// Shoulders, elbows and wrists, left then right (as [`super::mediapipe::ARM_POINTS`]).
+    pub const ARM_POINTS: [&str; 6] = [
+        "LShoulder",
+        "RShoulder",
+        "LElbow",
+        "RElbow",
+        "LWrist",
+        "RWrist",
+    ];
+    /// Nose, eyes, ears (as [`super::mediapipe::HEAD_POINTS`]).
+    pub const HEAD_POINTS: [&str; 5] = ["Nose", "LEye", "REye", "LEar", "REar"];
 }
 
 struct Reader<'a> {

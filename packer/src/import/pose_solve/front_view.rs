@@ -1,0 +1,106 @@
+//! The solve measured against its source, both in the front view: origin the shoulders'
+//! midpoint, X from the right shoulder to the left, Y up, the unit the shoulder width (the
+//! source's as [`super::normalise`] defines it; the avatar's where a landmark model sees its
+//! shoulders, [`super::avatar`]).
+//! Frame i of the clip against frame i of the source, on the source as read (no depth, no
+//! smoothing): wrists and elbows by distance, each finger by the angle of its knuckle → end
+//! joint direction (MediaPipe 5 → 7 against `index_01` → `index_03`, the thumb's 1 → 3 against
+//! `thumb_01` → `thumb_03`) on frames the source has the hand.
+
+use glam::DVec2;
+
+use super::avatar::AvatarBody;
+use super::hands::FINGER_BASE;
+use super::normalise::{elbow, median, wrist, Signer};
+use crate::generate::{Rig, Side};
+use crate::source::SourceClip;
+
+/// Errors of one clip against its source, every measured frame.
+#[derive(Clone, Debug, Default)]
+pub struct FrontViewErrors {
+    /// Shoulder widths, both wrists of every frame.
+    pub wrist: Vec<f64>,
+    pub elbow: Vec<f64>,
+    /// Degrees, every finger of every hand on frames the source has it.
+    pub finger_deg: Vec<f64>,
+    /// The least elbow error any avatar elbow could have, per elbow error above: how much
+    /// farther the signer's elbow is from the avatar's shoulder joint than the avatar's upper
+    /// arm is long (the avatar's proportions' share of the error).
+    pub elbow_floor: Vec<f64>,
+}
+
+impl FrontViewErrors {
+    pub fn extend(&mut self, other: &FrontViewErrors) {
+        self.wrist.extend(&other.wrist);
+        self.elbow.extend(&other.elbow);
+        self.finger_deg.extend(&other.finger_deg);
+        self.elbow_floor.extend(&other.elbow_floor);
+    }
+
+    pub fn medians(&self) -> (f64, f64, f64) {
+        (
+            median(&mut self.wrist.clone()),
+            median(&mut self.elbow.clone()),
+            median(&mut self.finger_deg.clone()),
+        )
+    }
+}
+
+/// Measures `clip` (solved on `rig`) against `source`.
+pub fn measure(source: &Signer, rig: &Rig, clip: &SourceClip) -> FrontViewErrors {
+    let avatar = AvatarBody::new(rig);
+    let sides = [Side::Left, Side::Right];
+    // Each upper arm's length and its shoulder joint, in the avatar's front view.
+    let upper: Vec<(f64, glam::DVec2)> = sides
+        .iter()
+        .map(|&s| {
+            let a = rig.arm(s);
+            let joint = avatar.world_rest[a.upperarm].1;
+            (
+                joint.distance(avatar.world_rest[a.lowerarm].1) / avatar.unit,
+                avatar.front(joint).truncate(),
+            )
+        })
+        .collect();
+    let mut out = FrontViewErrors::default();
+    for (f, rotations) in clip.rotations.iter().enumerate().take(source.frames) {
+        let world = rig.fk(rotations);
+        let front = |j: usize| avatar.front(world[j].1).truncate();
+        if source.arms.present[f] {
+            let pts = &source.arms.points[f];
+            for (s, &side) in sides.iter().enumerate() {
+                let arm = rig.arm(side);
+                out.wrist
+                    .push(front(arm.hand).distance(pts[wrist(s)].truncate()));
+                let e = front(arm.lowerarm).distance(pts[elbow(s)].truncate());
+                out.elbow.push(e);
+                let (length, joint) = upper[s];
+                let reach = pts[elbow(s)].truncate().distance(joint);
+                out.elbow_floor.push((reach - length).max(0.0));
+            }
+        }
+        for (s, &side) in sides.iter().enumerate() {
+            let Some(hand) = &source.hands[s] else {
+                continue;
+            };
+            if !hand.present[f] {
+                continue;
+            }
+            let arm = rig.arm(side);
+            for (k, &base) in FINGER_BASE.iter().enumerate() {
+                let theirs = (hand.points[f][base + 2] - hand.points[f][base]).truncate();
+                let ours = front(arm.fingers[k][2]) - front(arm.fingers[k][0]);
+                out.finger_deg.push(angle_deg(theirs, ours));
+            }
+        }
+    }
+    out
+}
+
+/// The angle between two picture directions, degrees (0 where either is a point).
+pub fn angle_deg(a: DVec2, b: DVec2) -> f64 {
+    if a.length_squared() < 1e-18 || b.length_squared() < 1e-18 {
+        return 0.0;
+    }
+    a.angle_to(b).abs().to_degrees()
+}
