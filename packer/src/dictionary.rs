@@ -447,6 +447,43 @@ mod tests {
         assert!(matches!(e, DictionaryError::Toml { .. }));
     }
 
+    #[test]
+    fn pose_entries_name_landmark_files_and_get_the_default_avatar() {
+        let d = Dictionary::parse(
+            "[words.essen]\npose = \"rec/essen.pose\"\nstart = 2\n",
+            Path::new("/d/dict.toml"),
+        )
+        .unwrap();
+        let e = &d.entries[0];
+        assert!(e.pose);
+        assert_eq!(e.bvh, PathBuf::from("/d/rec/essen.pose"));
+        assert_eq!((e.start, e.end), (Some(2), None));
+        assert_eq!(d.avatar, Some(default_avatar_path()));
+        assert!(default_avatar_path().exists());
+        let named = Dictionary::parse(
+            "avatar = \"a.srav\"\n[words.essen]\npose = \"essen.pose\"\n",
+            Path::new("/d/dict.toml"),
+        )
+        .unwrap();
+        assert_eq!(named.avatar, Some(PathBuf::from("/d/a.srav")));
+        let bvh_only = Dictionary::parse("[words.a]\nbvh = \"a.bvh\"\n", Path::new("d.toml"));
+        assert_eq!(bvh_only.unwrap().avatar, None);
+        for (text, what) in [
+            (
+                "[words.a]\nbvh = \"a.bvh\"\npose = \"a.pose\"\n",
+                "give bvh or pose, not both",
+            ),
+            (
+                "[words.a]\nbase = \"b\"\npose = \"a.pose\"\nhandshape = \"fist\"\n",
+                "or base, not both",
+            ),
+            ("[words.a]\npos = \"noun\"\n", "pose (landmarks)"),
+        ] {
+            let e = Dictionary::parse(text, Path::new("d.toml")).unwrap_err();
+            assert!(e.to_string().contains(what), "{e}");
+        }
+    }
+
     /// A fresh folder under the system's temporary folder, for tests that need files.
     fn temp_dir(name: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("signpack-{name}-{}", std::process::id()));

@@ -728,6 +728,71 @@ mod tests {
     }
 
     #[test]
+    fn points_are_found_by_component_and_name() {
+        let pose = PoseFile::parse(&tiny_v02(2), Path::new("tiny.pose")).unwrap();
+        assert_eq!(pose.point_indices("BODY", ["B", "A"]), Some([1, 0]));
+        assert_eq!(pose.point_indices("FLAT", ["C"]), Some([2]));
+        assert_eq!(pose.point_indices("BODY", ["A", "C"]), None, "C is FLAT's");
+        assert_eq!(pose.point_indices("NONE", ["A"]), None);
+        assert_eq!(pose.component_points::<2>("BODY"), Some([0, 1]));
+        assert_eq!(pose.component_points::<3>("BODY"), None);
+        assert_eq!(
+            pose.layout(),
+            None,
+            "neither MediaPipe's nor OpenPose's names"
+        );
+    }
+
+    /// Every byte of a small file set to each of a few values, and every truncation: the reader
+    /// answers with a file or an error naming the file, and never panics.
+    #[test]
+    fn corrupted_bytes_never_panic() {
+        let good = tiny_v02(3);
+        for at in 0..good.len() {
+            for v in [0u8, 1, 0x7f, 0x80, 0xff] {
+                let mut b = good.clone();
+                b[at] = v;
+                if let Err(e) = PoseFile::parse(&b, Path::new("c.pose")) {
+                    assert!(e.to_string().starts_with("c.pose: byte "), "{e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_shared_samples_have_the_solvers_components() {
+        let Some(dir) = shared("") else { return };
+        let mediapipe = PoseFile::read(&dir.join("pose-format/mediapipe.pose")).unwrap();
+        assert_eq!(mediapipe.layout(), Some(Layout::MediaPipe));
+        assert!(mediapipe
+            .point_indices(mediapipe::BODY, mediapipe::ARM_POINTS)
+            .is_some());
+        assert!(mediapipe
+            .point_indices(mediapipe::RIGHT_HAND, mediapipe::HAND_POINTS)
+            .is_some());
+        // v0.1 reduced holistic: no world landmarks, no head points in the body.
+        assert!(mediapipe.component(mediapipe::BODY_WORLD).is_none());
+        assert!(mediapipe
+            .point_indices(mediapipe::BODY, mediapipe::HEAD_POINTS)
+            .is_none());
+        let full = PoseFile::read(&dir.join("pose-format/viewer-example.pose")).unwrap();
+        assert!(full
+            .point_indices(mediapipe::BODY_WORLD, mediapipe::ARM_POINTS)
+            .is_some());
+        assert!(full
+            .point_indices(mediapipe::BODY, mediapipe::HEAD_POINTS)
+            .is_some());
+        let openpose = PoseFile::read(&dir.join("pose-format/openpose.pose")).unwrap();
+        assert_eq!(openpose.layout(), Some(Layout::OpenPose));
+        assert!(openpose
+            .point_indices(openpose::BODY, openpose::ARM_POINTS)
+            .is_some());
+        assert!(openpose
+            .component_points::<21>(openpose::LEFT_HAND)
+            .is_some());
+    }
+
+    #[test]
     fn v01_frame_count_comes_from_the_bytes() {
         let Some(path) = shared("pose-format/mediapipe_long.pose") else {
             return;

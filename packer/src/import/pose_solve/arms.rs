@@ -190,7 +190,7 @@ impl ArmSolver {
                 .body
                 .outside_torso(e, ELBOW_TORSO_RADIUS_M)
                 .distance(e);
-            (seen + 0.3 * depth + 0.5 * steady + 20.0 * inside * inside) / unit2
+            (seen + 0.1 * depth + 0.5 * steady + 20.0 * inside * inside) / unit2
         };
         let step = 4f64.to_radians();
         let mut best = (f64::MAX, 0.0);

@@ -104,3 +104,32 @@ pub fn angle_deg(a: DVec2, b: DVec2) -> f64 {
     }
     a.angle_to(b).abs().to_degrees()
 }
+
+/// Every limited joint (elbow, wrist, fingers: [`crate::generate::limits`]) on every frame of
+/// `clip` past its limits by more than `tolerance_deg`, and every non-finite rotation, as
+/// `frame, joint: what` lines.
+pub fn limit_violations(rig: &Rig, clip: &SourceClip, tolerance_deg: f64) -> Vec<String> {
+    use crate::generate::limits::{limited_joints, Range};
+    let joints: Vec<_> = [Side::Left, Side::Right]
+        .iter()
+        .flat_map(|&s| limited_joints(rig, s).into_iter().map(move |j| (s, j)))
+        .collect();
+    let mut out = Vec::new();
+    for (f, frame) in clip.rotations.iter().enumerate() {
+        if let Some(j) = frame.iter().position(|q| !q.is_finite()) {
+            out.push(format!("frame {f}, joint {j}: not finite"));
+        }
+        for (side, j) in &joints {
+            let m = j.measure(rig, frame[j.joint]);
+            let past = |v: f64, r: Range| (r.lo - v).max(v - r.hi);
+            let l = &j.limits;
+            let over = past(m.flexion, l.flexion)
+                .max(past(m.deviation, l.deviation))
+                .max(past(m.twist, l.twist));
+            if over > tolerance_deg || !over.is_finite() {
+                out.push(format!("frame {f}, {side:?} {}: {m:.1?}", l.name));
+            }
+        }
+    }
+    out
+}

@@ -152,3 +152,202 @@ pub fn solve_signer(signer: &Signer, rig: &Rig, path: &Path) -> Result<SourceCli
         rotations,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::test_rig::rig;
+    use crate::generate::{HandshapeLibrary, FINGERS};
+    use crate::import::pose::{mediapipe, Component, Landmark, PointFormat};
+    use glam::DVec3;
+
+    /// What a landmark model would write for `clip` on the avatar, seen from the front by an
+    /// orthographic camera 1000 px per metre: shoulders where [`avatar`] says MediaPipe sees
+    /// them, elbows, wrists and hand points at the joints (the fingertips past the end joints).
+    /// `depth`: Z as MediaPipe writes it (hands relative to the wrist, and world landmarks), or
+    /// none at all (flattened, as in preprocessed lexicons).
+    pub(crate) fn landmarks_of(rig: &Rig, clip: &SourceClip, depth: bool) -> PoseFile {
+        let avatar = AvatarBody::new(rig);
+        let width = 1000.0;
+        let component = |name: &str, points: &[&str], first: usize| Component {
+            name: name.into(),
+            format: PointFormat::Xyzc,
+            points: points.iter().map(|p| p.to_string()).collect(),
+            limbs: Vec::new(),
+            colors: Vec::new(),
+            first_point: first,
+        };
+        let mut components = vec![
+            component(mediapipe::BODY, &mediapipe::ARM_POINTS, 0),
+            component(mediapipe::LEFT_HAND, &mediapipe::HAND_POINTS, 6),
+            component(mediapipe::RIGHT_HAND, &mediapipe::HAND_POINTS, 27),
+        ];
+        if depth {
+            components.push(component(mediapipe::BODY_WORLD, &mediapipe::ARM_POINTS, 48));
+        }
+        let px = |p: DVec3, z0: f64| Landmark {
+            x: (500.0 + p.x * width) as f32,
+            y: (500.0 - p.y * width) as f32,
+            z: if depth { (-(p.z - z0)) as f32 } else { 0.0 },
+            confidence: 1.0,
+        };
+        let frames = clip
+            .rotations
+            .iter()
+            .map(|rot| {
+                let w = rig.fk(rot);
+                let arm = |s: Side| rig.arm(s);
+                let landmark_shoulder = |s: Side| {
+                    let j = w[arm(s).upperarm].1;
+                    avatar.mid + (j - avatar.mid) * avatar::SHOULDER_LANDMARK_SHARE
+                };
+                let body = [
+                    landmark_shoulder(Side::Left),
+                    landmark_shoulder(Side::Right),
+                    w[arm(Side::Left).lowerarm].1,
+                    w[arm(Side::Right).lowerarm].1,
+                    w[arm(Side::Left).hand].1,
+                    w[arm(Side::Right).hand].1,
+                ];
+                let mut row: Vec<Landmark> = body.iter().map(|&p| px(p, 0.0)).collect();
+                for side in [Side::Left, Side::Right] {
+                    let a = arm(side);
+                    let wrist = w[a.hand].1;
+                    row.push(px(wrist, wrist.z));
+                    for f in 0..FINGERS.len() {
+                        for k in 0..3 {
+                            row.push(px(w[a.fingers[f][k]].1, wrist.z));
+                        }
+                        row.push(px(rig.tip_in(&w, side, f), wrist.z));
+                    }
+                }
+                if depth {
+                    // Metres from the hips, X and Y multiplied by the picture's size as the
+                    // pose-format writer does.
+                    row.extend(body.iter().map(|p| Landmark {
+                        x: (p.x * width) as f32,
+                        y: (-p.y * width) as f32,
+                        z: -p.z as f32,
+                        confidence: 1.0,
+                    }));
+                }
+                row
+            })
+            .collect();
+        PoseFile {
+            version: 0.2,
+            width: width as u16,
+            height: width as u16,
+            depth: 0,
+            components,
+            fps: (1.0 / clip.frame_time) as f32,
+            people: 1,
+            frames,
+        }
+    }
+
+    /// A few default-dictionary signs (one- and two-handed, at the face and in front of the
+    /// body, with different handshapes) on the avatar: their own landmarks solve back to them.
+    fn generated_signs(rig: &Rig) -> Vec<(String, SourceClip)> {
+        let dict = crate::dictionary::Dictionary::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/default.toml"),
+        )
+        .unwrap();
+        let lib = HandshapeLibrary::builtin();
+        ["你好", "谢谢", "吃", "朋友", "学习", "A", "5"]
+            .iter()
+            .map(|&g| {
+                let e = dict.entries.iter().find(|e| e.gloss == g).unwrap();
+                let (clip, _) = crate::generate::generate_spanned(
+                    e.generated.as_ref().unwrap(),
+                    rig,
+                    &lib,
+                    25.0,
+                )
+                .unwrap();
+                (g.to_string(), clip)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn generated_signs_come_back_from_their_own_landmarks() {
+        let rig = rig();
+        for depth in [true, false] {
+            let mut all = front_view::FrontViewErrors::default();
+            for (gloss, clip) in generated_signs(&rig) {
+                let pose = landmarks_of(&rig, &clip, depth);
+                let solved = solve(&pose, Path::new(&gloss), &rig).unwrap();
+                assert_eq!(solved.clip.frame_count(), clip.frame_count());
+                let (w, e, f) = solved.errors.medians();
+                println!("{gloss} (Z {depth}): wrist {w:.4}, elbow {e:.4}, fingers {f:.2}°");
+                all.extend(&solved.errors);
+            }
+            let (w, e, f) = all.medians();
+            println!("all (Z {depth}): wrist {w:.4}, elbow {e:.4}, fingers {f:.2}°");
+            // Measured: with Z wrist 0.001, elbow 0.003, fingers 1.8°; flattened 0.001, 0.020,
+            // 1.9° (the elbow's depth then comes from bone lengths).
+            let elbow_bound = if depth { 0.01 } else { 0.04 };
+            assert!(
+                w <= 0.005 && e <= elbow_bound && f <= 4.0,
+                "Z {depth}: {w} {e} {f}"
+            );
+        }
+    }
+
+    /// Whatever the landmarks, the solve stays within the generator's joint limits and finite:
+    /// the avatar's signs, and the same landmarks with every hand shuffled into nonsense (each
+    /// point swapped with another of its hand, frame by frame).
+    #[test]
+    fn any_landmarks_solve_within_the_joint_limits() {
+        let rig = rig();
+        for (gloss, clip) in generated_signs(&rig).into_iter().take(3) {
+            let mut pose = landmarks_of(&rig, &clip, false);
+            for (f, row) in pose.frames.iter_mut().enumerate() {
+                for hand in [6usize, 27] {
+                    for k in 1..21 {
+                        let other = 1 + (k * 7 + f * 3) % 20;
+                        row.swap(hand + k, hand + other);
+                    }
+                }
+            }
+            let solved = solve(&pose, Path::new(&gloss), &rig).unwrap();
+            let bad = front_view::limit_violations(&rig, &solved.clip, 1e-6);
+            assert!(bad.is_empty(), "{gloss}: {}", bad.join("\n"));
+        }
+    }
+
+    /// Hands missing on some frames (the detector lost them) and a frame with no person at all
+    /// are filled: one clip frame per source frame, each finite, the hands' gaps counted.
+    #[test]
+    fn missing_hands_and_frames_are_filled() {
+        let rig = rig();
+        let (_, clip) = generated_signs(&rig).remove(0);
+        let mut pose = landmarks_of(&rig, &clip, true);
+        let n = pose.frames.len();
+        for (f, row) in pose.frames.iter_mut().enumerate() {
+            let gone = |l: &mut Landmark| l.confidence = 0.0;
+            if f % 3 == 0 {
+                row[27..48].iter_mut().for_each(gone);
+            }
+            if f < n / 2 {
+                row[6..27].iter_mut().for_each(gone);
+            }
+            if f == n / 3 {
+                row.iter_mut().for_each(gone);
+            }
+        }
+        let solved = solve(&pose, Path::new("gaps"), &rig).unwrap();
+        assert_eq!(solved.clip.frame_count(), n);
+        assert!(front_view::limit_violations(&rig, &solved.clip, 1e-6).is_empty());
+        let filled = solved.filled_hand_frames;
+        assert_eq!(
+            filled[1],
+            (0..n).filter(|f| f % 3 == 0 || *f == n / 3).count()
+        );
+        assert_eq!(filled[0], n / 2 + usize::from(n / 3 >= n / 2));
+        // The right hand, filled on every third frame, stays near the avatar's own motion.
+        let (w, _, f) = solved.errors.medians();
+        assert!(w < 0.01 && f < 6.0, "{w} {f}");
+    }
+}
