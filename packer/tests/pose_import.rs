@@ -70,13 +70,34 @@ fn solved_samples_match_their_source_in_the_front_view() {
         let e = &solved.errors;
         let (w, el, f) = e.medians();
         let floor = median(&mut e.elbow_floor.clone());
+        let (ws, es) = e.seen_medians();
         lines.push(format!(
-            "{:<55} {:>4} frames  wrist {w:.3}  elbow {el:.3} (proportions alone {floor:.3})  \
-             fingers {f:5.1}° ({} finger-frames)",
+            "{:<55} {:>4} frames  wrist {w:.3} (seen {ws:.3})  elbow {el:.3} (seen {es:.3}, \
+             proportions alone {floor:.3})  fingers {f:5.1}° ({} finger-frames)",
             path.file_name().unwrap().to_string_lossy(),
             pose.frame_count(),
             e.finger_deg.len(),
         ));
+        // The face, where the file has a mesh: finite weights in 0 … 1; how often each moves.
+        if let Some(faces) = &solved.faces {
+            assert_eq!(faces.len(), pose.frame_count());
+            assert!(faces
+                .iter()
+                .flatten()
+                .all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
+            let moved = |name: &str| {
+                let c = signrt::face::face_channel(name).unwrap();
+                faces.iter().filter(|w| w[c] > 0.5).count()
+            };
+            lines.push(format!(
+                "    face, frames over 0.5: blink {}/{}, brows up {}, brows down {}, jaw {}",
+                moved("eyeBlinkLeft"),
+                moved("eyeBlinkRight"),
+                moved("browInnerUp"),
+                moved("browDownLeft").max(moved("browDownRight")),
+                moved("jawOpen"),
+            ));
+        }
         // Each clip's wrists within the issue's bound on their own.
         assert!(w <= 0.12, "{}: wrist median {w:.3}", path.display());
         all.extend(e);
@@ -90,11 +111,15 @@ fn solved_samples_match_their_source_in_the_front_view() {
         .map(|(e, fl)| e - fl)
         .collect();
     let excess = median(&mut excess.clone());
+    let (ws, es) = all.seen_medians();
     println!(
-        "{}\nall {} files: wrist {w:.3}, elbow {el:.3} (proportions alone {floor:.3}, the solve's \
-         excess over them {excess:.3}), fingers {f:.1}° (medians)",
+        "{}\nall {} files: wrist {w:.3} (seen {ws:.3}), elbow {el:.3} (seen {es:.3}; proportions \
+         alone {floor:.3}, the solve's excess over them {excess:.3}), fingers {f:.1}° (medians; \
+         {} wrist, {} finger measurements)",
         lines.join("\n"),
-        files.len()
+        files.len(),
+        all.wrist.len(),
+        all.finger_deg.len(),
     );
     assert_eq!(files.len(), 13, "the shared samples");
     // Issue #12's bounds: wrist ≤ 0.12, fingers ≤ 25°.

@@ -2,8 +2,8 @@
 //! face on the rendered avatar, so the signer's landmarks map onto the same places.
 //!
 //! MediaPipe's shoulder points are not the rig's shoulder joints: on the rendered avatar (front
-//! view, arms hanging and in the rig's A-pose) it puts them at 91 % of the joints' distance from
-//! the midline, at their height. Measured with the joints, the avatar's shoulders would be 10 %
+//! view) it puts them at 89.9 % of the joints' distance from the midline with the arms hanging,
+//! 92 % in the rig's A-pose (91 %, their mean, is used), at the joints' height. Measured with the joints, the avatar's shoulders would be 10 %
 //! wider than a signer's measured with landmarks, and every hand would land 10 % too far out.
 //! Its face points, relative to the head joint, are below. Measured on
 //! `assets/avatar/mpfb2-body.srav` (the shoulder joints 0.3354 m apart, the head joint 0.173 m

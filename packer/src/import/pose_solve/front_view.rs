@@ -23,6 +23,10 @@ pub struct FrontViewErrors {
     pub elbow: Vec<f64>,
     /// Degrees, every finger of every hand on frames the source has it.
     pub finger_deg: Vec<f64>,
+    /// The wrist and elbow errors of the points the source saw ([`Signer::arms_seen`]: in the
+    /// picture, confidence at least [`super::normalise::SEEN`]), not guessed.
+    pub wrist_seen: Vec<f64>,
+    pub elbow_seen: Vec<f64>,
     /// The least elbow error any avatar elbow could have, per elbow error above: how much
     /// farther the signer's elbow is from the avatar's shoulder joint than the avatar's upper
     /// arm is long (the avatar's proportions' share of the error).
@@ -35,6 +39,21 @@ impl FrontViewErrors {
         self.elbow.extend(&other.elbow);
         self.finger_deg.extend(&other.finger_deg);
         self.elbow_floor.extend(&other.elbow_floor);
+        self.wrist_seen.extend(&other.wrist_seen);
+        self.elbow_seen.extend(&other.elbow_seen);
+    }
+
+    /// Medians of the wrist and elbow errors where the source saw the points (NaN where it saw
+    /// none).
+    pub fn seen_medians(&self) -> (f64, f64) {
+        let m = |v: &[f64]| {
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                median(&mut v.to_vec())
+            }
+        };
+        (m(&self.wrist_seen), m(&self.elbow_seen))
     }
 
     pub fn medians(&self) -> (f64, f64, f64) {
@@ -70,10 +89,16 @@ pub fn measure(source: &Signer, rig: &Rig, clip: &SourceClip) -> FrontViewErrors
             let pts = &source.arms.points[f];
             for (s, &side) in sides.iter().enumerate() {
                 let arm = rig.arm(side);
-                out.wrist
-                    .push(front(arm.hand).distance(pts[wrist(s)].truncate()));
+                let w = front(arm.hand).distance(pts[wrist(s)].truncate());
                 let e = front(arm.lowerarm).distance(pts[elbow(s)].truncate());
+                out.wrist.push(w);
                 out.elbow.push(e);
+                if source.arms_seen[f][wrist(s)] {
+                    out.wrist_seen.push(w);
+                }
+                if source.arms_seen[f][elbow(s)] {
+                    out.elbow_seen.push(e);
+                }
                 let (length, joint) = upper[s];
                 let reach = pts[elbow(s)].truncate().distance(joint);
                 out.elbow_floor.push((reach - length).max(0.0));

@@ -6,11 +6,13 @@
 //! without lag) → the solve proper on the generator's [`Rig`], within its joint limits:
 //! [`head`] (the head's turn), [`arms`] (wrists placed relative to the body, or to the face near
 //! it; elbows turned to the signer's), [`hands`] (the wrist's orientation from the palm, the 15
-//! finger joints). [`front_view`] measures the result against the source.
+//! finger joints). [`face`] reads brows, blinks and the jaw as face-channel weights.
+//! [`front_view`] measures the result against the source.
 
 pub mod arms;
 pub mod avatar;
 pub mod depth;
+pub mod face;
 pub mod front_view;
 pub mod hands;
 pub mod head;
@@ -50,6 +52,9 @@ pub struct Solved {
     pub filled_hand_frames: [usize; 2],
     /// The clip against the source in the front view.
     pub errors: front_view::FrontViewErrors,
+    /// The face's channel weights on every frame ([`face`]), where the file has a face mesh.
+    /// Clips do not carry faces yet: this is what their face track will hold.
+    pub faces: Option<Vec<signrt::face::FaceWeights>>,
 }
 
 impl Solved {
@@ -91,6 +96,10 @@ pub fn solve(pose: &PoseFile, path: &Path, rig: &Rig) -> Result<Solved, SolveErr
     smooth::fill_and_smooth(&mut signer);
     let clip = solve_signer(&signer, rig, path)?;
     let errors = front_view::measure(&source, rig, &clip);
+    let faces = source
+        .face
+        .as_ref()
+        .map(|f| face::face_weights(f, source.fps));
     let filled_hand_frames = std::array::from_fn(|s| {
         signer.hands[s]
             .as_ref()
@@ -102,6 +111,7 @@ pub fn solve(pose: &PoseFile, path: &Path, rig: &Rig) -> Result<Solved, SolveErr
         depth,
         filled_hand_frames,
         errors,
+        faces,
     })
 }
 

@@ -65,6 +65,9 @@ pub fn face_point(name: &str) -> usize {
         .expect("a face point the solver lists")
 }
 
+/// The confidence from which a point counts as seen rather than guessed.
+pub const SEEN: f32 = 0.5;
+
 /// One part's points over the clip.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Track {
@@ -100,6 +103,10 @@ pub struct Signer {
     /// Shoulders, elbows, wrists ([`shoulder`], [`elbow`], [`wrist`]); Z relative to the
     /// shoulders' midpoint.
     pub arms: Track,
+    /// `[frame][point]` of [`Signer::arms`]: the point is in the picture and the model saw it
+    /// (confidence, MediaPipe's visibility, at least [`SEEN`]); elsewhere it is the model's
+    /// guess (a hand below the picture, say).
+    pub arms_seen: Vec<[bool; 6]>,
     /// The body model's Z of the arms from MediaPipe's world landmarks (metres, rescaled to the
     /// front view's unit), where the file has usable ones.
     pub arms_world_z: Option<Vec<[f64; 6]>>,
@@ -240,6 +247,9 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
     let z_px = |l: &Landmark| ix.z_scale.map_or(0.0, |s| l.z as f64 * s);
     let has_z = ix.z_scale.is_some();
     let mut arms = Track::new(frames, 6, has_z);
+    let mut arms_seen = vec![[false; 6]; frames];
+    let (w, h) = (pose.width as f32, pose.height as f32);
+    let in_picture = |l: &Landmark| (0.0..=w).contains(&l.x) && (0.0..=h).contains(&l.y);
     let mut hands = ix.hands.map(|h| h.map(|_| Track::new(frames, 21, has_z)));
     let mut face = ix
         .face
@@ -254,6 +264,7 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         let map = |l: &Landmark, z0: f64| view.map(l.x as f64, l.y as f64, z_px(l) - z0);
         let shoulder_z = 0.5 * (z_px(&row[ix.arms[0]]) + z_px(&row[ix.arms[1]]));
         let arm = ix.arms.map(|i| row[i]);
+        arms_seen[f] = arm.map(|l| l.present() && l.confidence >= SEEN && in_picture(&l));
         if arm.iter().all(Landmark::present) {
             arms.points[f] = arm.iter().map(|l| map(l, shoulder_z)).collect();
             arms.present[f] = true;
@@ -302,6 +313,7 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         fps: pose.fps as f64,
         frames,
         arms,
+        arms_seen,
         arms_world_z: world_z,
         hands: [keep(left), keep(right)],
         face: keep(face),
