@@ -90,10 +90,15 @@ fn a_recorded_video_becomes_a_sign_in_an_archive() {
     let solved = signpack::import::pose_solve::solve(&landmarks, &pose, &rig).unwrap();
     let (w, e, f) = solved.errors.medians();
     let (ws, es) = solved.errors.seen_medians();
+    let wh = signpack::import::pose_solve::normalise::median(&mut solved.errors.hand_wrist.clone());
     println!(
-        "{} frames: wrist {w:.3} (seen {ws:.3}), elbow {e:.3} (seen {es:.3}), fingers {f:.1}°",
+        "{} frames: wrist {w:.3} (seen {ws:.3}, hand model's {wh:.3}), elbow {e:.3} (seen \
+         {es:.3}), fingers {f:.1}°",
         landmarks.frame_count()
     );
-    assert!(ws <= 0.12 && f <= 25.0, "wrist {ws:.3}, fingers {f:.1}°");
+    assert!(
+        ws <= 0.12 && wh <= 0.12 && f <= 25.0,
+        "wrist {ws:.3} / {wh:.3}, fingers {f:.1}°"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -58,7 +58,7 @@ pub fn face_contact_shift(
     let Some(face) = &signer.face else {
         return DVec3::ZERO;
     };
-    let arm_wrist = signer.arms.points[f][wrist(side)];
+    let arm_wrist = signer.arms.points[f][wrist(side)] + signer.hand_wrist_offset[side][f];
     // The hand's points (wrist-relative after smoothing) where the hand is known, else the wrist.
     let hand: Vec<DVec3> = match &signer.hands[side] {
         Some(h) => h.points[f].iter().map(|p| arm_wrist + *p).collect(),
@@ -226,8 +226,8 @@ impl ArmSolver {
     }
 }
 
-/// The signer's wrist and elbow of `side` on frame `f`, on the avatar (world, metres), the
-/// wrist shifted by `shift` (contact with the face).
+/// The signer's wrist (the hand model's where it has the hand) and elbow of `side` on frame
+/// `f`, on the avatar (world, metres), the wrist shifted by `shift` (contact with the face).
 pub fn arm_targets(
     signer: &Signer,
     f: usize,
@@ -236,7 +236,10 @@ pub fn arm_targets(
     shift: DVec3,
 ) -> (DVec3, DVec3) {
     let p = &signer.arms.points[f];
-    let (mut w, mut e) = (p[wrist(side)], p[elbow(side)]);
+    let (mut w, mut e) = (
+        p[wrist(side)] + signer.hand_wrist_offset[side][f],
+        p[elbow(side)],
+    );
     // Hands stay in front of the shoulders and elbows not far behind them (an estimated depth
     // that says otherwise put resting hands inside the hips).
     w.z = w.z.max(MIN_WRIST_FORWARD);

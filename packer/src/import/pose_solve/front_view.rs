@@ -21,6 +21,9 @@ pub struct FrontViewErrors {
     /// Shoulder widths, both wrists of every frame.
     pub wrist: Vec<f64>,
     pub elbow: Vec<f64>,
+    /// Shoulder widths: the wrist against the hand model's wrist (MediaPipe's hand point 0), on
+    /// frames the source has the hand.
+    pub hand_wrist: Vec<f64>,
     /// Degrees, every finger of every hand on frames the source has it.
     pub finger_deg: Vec<f64>,
     /// The wrist and elbow errors of the points the source saw ([`Signer::arms_seen`]: in the
@@ -38,6 +41,7 @@ impl FrontViewErrors {
         self.wrist.extend(&other.wrist);
         self.elbow.extend(&other.elbow);
         self.finger_deg.extend(&other.finger_deg);
+        self.hand_wrist.extend(&other.hand_wrist);
         self.elbow_floor.extend(&other.elbow_floor);
         self.wrist_seen.extend(&other.wrist_seen);
         self.elbow_seen.extend(&other.elbow_seen);
@@ -112,6 +116,8 @@ pub fn measure(source: &Signer, rig: &Rig, clip: &SourceClip) -> FrontViewErrors
                 continue;
             }
             let arm = rig.arm(side);
+            out.hand_wrist
+                .push(front(arm.hand).distance(hand.points[f][0].truncate()));
             for (k, &base) in FINGER_BASE.iter().enumerate() {
                 let theirs = (hand.points[f][base + 2] - hand.points[f][base]).truncate();
                 let ours = front(arm.fingers[k][2]) - front(arm.fingers[k][0]);

@@ -110,8 +110,13 @@ pub struct Signer {
     /// The body model's Z of the arms from MediaPipe's world landmarks (metres, rescaled to the
     /// front view's unit), where the file has usable ones.
     pub arms_world_z: Option<Vec<[f64; 6]>>,
-    /// `[left, right]`: 21 points in MediaPipe's order, Z relative to the hand's wrist.
+    /// `[left, right]`: 21 points in MediaPipe's order, Z relative to the hand's wrist
+    /// (after [`super::smooth`], every point relative to the hand's wrist).
     pub hands: [Option<Track>; 2],
+    /// `[left, right]`, per frame: the hand model's wrist less the body model's, in the picture
+    /// (filled and faded in and out by [`super::smooth`]; zero before it runs). The hand model's
+    /// wrist is the precise one, and the fingers hang from it.
+    pub hand_wrist_offset: [Vec<DVec3>; 2],
     /// [`FACE_POINTS`] (MediaPipe files with a face mesh).
     pub face: Option<Track>,
     /// Nose, eyes, ears from the body model (the head where no face mesh is given).
@@ -316,6 +321,7 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         arms_seen,
         arms_world_z: world_z,
         hands: [keep(left), keep(right)],
+        hand_wrist_offset: [vec![DVec3::ZERO; frames], vec![DVec3::ZERO; frames]],
         face: keep(face),
         head: keep(head),
         unit_px,

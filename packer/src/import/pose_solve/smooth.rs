@@ -113,11 +113,70 @@ pub fn smooth_track(track: &mut Track, filter: &OneEuro, dt: f64) {
     }
 }
 
+/// Frames over which the hand model's wrist offset fades in before a hand appears and out after
+/// it is lost (a quarter of a second at 24 fps).
+const OFFSET_FADE_FRAMES: usize = 6;
+
+/// The hand model's wrist less the body model's on the frames with the hand, interpolated
+/// between them and faded to zero over [`OFFSET_FADE_FRAMES`] outside them.
+fn wrist_offsets(arm_wrists: &[DVec3], hand: &Track) -> Vec<DVec3> {
+    let frames = arm_wrists.len();
+    let mut t = Track {
+        points: (0..frames)
+            .map(|f| {
+                let mut d = hand.points[f][0] - arm_wrists[f];
+                d.z = 0.0;
+                vec![d]
+            })
+            .collect(),
+        present: hand.present.clone(),
+        has_z: false,
+    };
+    fill(&mut t);
+    let known: Vec<usize> = (0..frames).filter(|&f| hand.present[f]).collect();
+    let (Some(&first), Some(&last)) = (known.first(), known.last()) else {
+        return vec![DVec3::ZERO; frames];
+    };
+    let fade = |d: usize| (1.0 - d as f64 / OFFSET_FADE_FRAMES as f64).max(0.0);
+    (0..frames)
+        .map(|f| {
+            let w = if f < first {
+                fade(first - f)
+            } else if f > last {
+                fade(f - last)
+            } else {
+                1.0
+            };
+            t.points[f][0] * w
+        })
+        .collect()
+}
+
 /// Fills and smooths every part of `signer`. Hands are smoothed in their wrist-relative shape.
 pub fn fill_and_smooth(signer: &mut Signer) {
     let dt = 1.0 / signer.fps.max(1.0);
     fill(&mut signer.arms);
+    for side in 0..2 {
+        if let Some(hand) = &signer.hands[side] {
+            let arm_wrists: Vec<DVec3> = signer
+                .arms
+                .points
+                .iter()
+                .map(|p| p[super::normalise::wrist(side)])
+                .collect();
+            signer.hand_wrist_offset[side] = wrist_offsets(&arm_wrists, hand);
+        }
+    }
     smooth_track(&mut signer.arms, &OneEuro::ARMS, dt);
+    for offsets in signer.hand_wrist_offset.iter_mut() {
+        let mut t = Track {
+            points: offsets.iter().map(|&d| vec![d]).collect(),
+            present: vec![true; offsets.len()],
+            has_z: false,
+        };
+        smooth_track(&mut t, &OneEuro::ARMS, dt);
+        *offsets = t.points.into_iter().map(|p| p[0]).collect();
+    }
     for hand in signer.hands.iter_mut().flatten() {
         fill(hand);
         let wrists: Vec<DVec3> = hand.points.iter().map(|p| p[0]).collect();
