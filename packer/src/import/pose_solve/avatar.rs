@@ -14,7 +14,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::generate::motion::Body;
+use crate::generate::motion::{Body, Volume};
 use crate::generate::{Rig, Side, World};
 
 /// MediaPipe's shoulder points on the avatar: this share of the shoulder joints' distance from
@@ -29,6 +29,12 @@ pub const FACE_LANDMARKS: [(&[&str], DVec3); 4] = [
     (&["33", "133", "263", "362"], DVec3::new(0.0, 0.0297, 0.10)),
     (&["10"], DVec3::new(0.0, 0.0831, 0.10)),
 ];
+
+/// The hips, which the generator's body volumes leave out (its hands never go that low; a
+/// signer's resting hands do): a capsule across the hip joints, from `spine_01` by these offsets
+/// (metres, either side mirrored), with this radius, measured on the avatar's rest pose (hip
+/// joints 0.22 m apart, 7 cm below `spine_01`; the front of the pelvis 11 cm before them).
+pub const HIPS: (DVec3, f64) = (DVec3::new(0.11, -0.07, 0.02), 0.11);
 
 /// What the calibration was measured on: the shoulder joints' distance and the head joint's
 /// height above their midpoint, metres.
@@ -71,6 +77,28 @@ impl AvatarBody {
     /// A world point in the avatar's front view (shoulder widths from the shoulders' midpoint).
     pub fn front(&self, p: DVec3) -> DVec3 {
         (p - self.mid) / self.unit
+    }
+
+    /// The body the hands keep out of: the generator's volumes (torso, neck, head) and the hips.
+    pub fn volumes(&self) -> Vec<Volume> {
+        let mut v = self.body.volumes().to_vec();
+        let base = self.body.belly;
+        let (offset, radius) = HIPS;
+        v.push(Volume {
+            a: base + DVec3::new(-offset.x, offset.y, offset.z),
+            b: base + offset,
+            radius,
+        });
+        v
+    }
+
+    /// How deep `p` is in the deepest of [`AvatarBody::volumes`] (negative: outside) and the way
+    /// out of it there.
+    pub fn deepest(&self, p: DVec3) -> (f64, DVec3) {
+        self.volumes()
+            .iter()
+            .map(|v| (v.depth(p), v.outward(p)))
+            .fold((f64::MIN, DVec3::Z), |a, b| if b.0 > a.0 { b } else { a })
     }
 
     /// Face landmark `k` of [`FACE_LANDMARKS`] in the world, the head turned by `turn`.

@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DQuat;
 
+use crate::generate::motion::CONTACT_ALLOWANCE_M;
 use crate::generate::{Rig, Side};
 use crate::import::pose::PoseFile;
 use crate::source::SourceClip;
@@ -38,6 +39,32 @@ pub enum SolveError {
     Layout { path: PathBuf, what: String },
     #[error("{path}: frame {frame}: the solve gave a non-finite rotation")]
     NotFinite { path: PathBuf, frame: usize },
+}
+
+/// Rounds of moving a hand out of the body before the solve settles for what it has.
+const BODY_ROUNDS: usize = 4;
+
+/// The deepest of the hand's points (finger joints, fingertips, palm centre) in the avatar's
+/// body, and the way out there.
+fn deepest_hand_point(
+    rig: &Rig,
+    avatar: &AvatarBody,
+    side: Side,
+    local: &[DQuat],
+) -> (f64, glam::DVec3) {
+    let world = rig.fk(local);
+    let arm = rig.arm(side);
+    arm.fingers
+        .iter()
+        .flatten()
+        .map(|&j| world[j].1)
+        .chain((0..5).map(|f| rig.tip_in(&world, side, f)))
+        .chain(std::iter::once(rig.palm_centre(&world, side)))
+        .map(|p| avatar.deepest(p))
+        .fold(
+            (f64::MIN, glam::DVec3::Z),
+            |a, b| if b.0 > a.0 { b } else { a },
+        )
 }
 
 /// A solved clip, with what is needed to judge it.
@@ -128,15 +155,25 @@ pub fn solve_signer(signer: &Signer, rig: &Rig, path: &Path) -> Result<SourceCli
         head::pose_head(rig, *turn, &mut local);
         for s in 0..2 {
             let shift = face_contact_shift(signer, f, s, &avatar, *turn);
-            let (wrist, elbow) = arm_targets(signer, f, s, &avatar, shift);
-            arm_solvers[s].solve(rig, &avatar, wrist, elbow, &mut local);
+            let (mut wrist, elbow) = arm_targets(signer, f, s, &avatar, shift);
             let hand = signer.hands[s].as_ref().map(|h| h.points[f].as_slice());
-            hand_solvers[s].solve_wrist(rig, hand, &mut local);
-            match hand {
-                Some(points) => hand_solvers[s].solve_fingers(rig, points, &mut local),
-                None => hand_solvers[s].rest_fingers(rig, &mut local),
+            // The arm and hand, then, while a finger or the palm is in the body, again with the
+            // wrist moved out of it (the deepest point's way out), as the generator does.
+            for round in 0..=BODY_ROUNDS {
+                arm_solvers[s].solve(rig, &avatar, wrist, elbow, &mut local);
+                hand_solvers[s].solve_wrist(rig, hand, &mut local);
+                match hand {
+                    Some(points) => hand_solvers[s].solve_fingers(rig, points, &mut local),
+                    None => hand_solvers[s].rest_fingers(rig, &mut local),
+                }
+                crate::generate::limits::clamp_arm(rig, &hand_solvers[s].joints, &mut local);
+                let (depth, out) = deepest_hand_point(rig, &avatar, sides[s], &local);
+                let over = depth - CONTACT_ALLOWANCE_M;
+                if over <= 0.0 || round == BODY_ROUNDS {
+                    break;
+                }
+                wrist += out * (over + 2e-3);
             }
-            crate::generate::limits::clamp_arm(rig, &hand_solvers[s].joints, &mut local);
         }
         if let Some(prev) = rotations.last() {
             for (q, p) in local.iter_mut().zip(prev) {
