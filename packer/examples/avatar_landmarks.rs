@@ -40,6 +40,7 @@ fn write(out: &str) {
         translations: vec![rig.rest_translation.clone(); n],
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; rig.parents.len()],
+        face: None,
     };
     let coded = signpack::compress::compress_clip(&skeleton, &clip, &Default::default())
         .expect("a still clip codes");

@@ -80,7 +80,7 @@ fn solved_samples_match_their_source_in_the_front_view() {
             e.finger_deg.len(),
         ));
         // The face, where the file has a mesh: finite weights in 0 … 1; how often each moves.
-        if let Some(faces) = &solved.faces {
+        if let Some(faces) = &solved.clip.face {
             assert_eq!(faces.len(), pose.frame_count());
             assert!(faces
                 .iter()
@@ -242,6 +242,22 @@ fn a_dictionary_names_pose_files_with_optional_spans() {
     let pizza = &a.clips()[a.find_clip("pizza").unwrap()];
     assert_eq!((essen.frame_count, essen.span), (73, (0, 72)));
     assert_eq!((pizza.frame_count, pizza.span), (53, (10, 40)));
+    // The face track went in with the motion: essen is mouthed, its jaw opens and closes.
+    let clip = a.decode_clip(a.find_clip("essen").unwrap()).unwrap();
+    assert!(clip.has_face());
+    let jaw = signrt::face::face_channel("jawOpen").unwrap();
+    let mut face = signrt::face::NEUTRAL_FACE;
+    let opening: Vec<f32> = (0..73)
+        .map(|f| {
+            clip.sample_face_frame(f as f32, &mut face);
+            face[jaw]
+        })
+        .collect();
+    let most = opening.iter().cloned().fold(0.0, f32::max);
+    assert!(
+        most > 0.5 && opening[0] < 0.1 && opening[72] < 0.1,
+        "{opening:?}"
+    );
     // The player signs the words by their glosses, pizza for its span only.
     let mut signer = signrt::signer::Signer::new(&a).unwrap();
     let tp = signer.plan_glossed("essen pizza", 1.0).unwrap();

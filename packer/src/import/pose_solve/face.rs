@@ -1,5 +1,6 @@
 //! The face: brows, blinks and the jaw from the face mesh, as weights of the ARKit channels the
-//! avatar's face shapes use ([`signrt::face`]).
+//! avatar's face shapes use ([`signrt::face`]): the clip's face track
+//! ([`crate::source::SourceClip::face`]).
 //!
 //! Each is a ratio of distances within the face, so it does not depend on the face's size or
 //! place, measured against the signer's own neutral face in the clip (brows: their median
@@ -70,8 +71,8 @@ fn measure(p: &[glam::DVec3]) -> Measures {
     }
 }
 
-/// The face's channel weights on every frame of `face` (the face mesh as read), or `None`
-/// where the file has no face mesh. Frames without the face are neutral.
+/// The face's channel weights on every frame of `face` (the face mesh as read). Frames without
+/// the face are neutral.
 pub fn face_weights(face: &Track, fps: f64) -> Vec<FaceWeights> {
     let frames = face.points.len();
     let m: Vec<Option<Measures>> = (0..frames)

@@ -6,7 +6,7 @@
 //! without lag) → the solve proper on the generator's [`Rig`], within its joint limits:
 //! [`head`] (the head's turn), [`arms`] (wrists placed relative to the body, or to the face near
 //! it; elbows turned to the signer's), [`hands`] (the wrist's orientation from the palm, the 15
-//! finger joints). [`face`] reads brows, blinks and the jaw as face-channel weights.
+//! finger joints). [`face`] reads brows, blinks and the jaw as the clip's face track.
 //! [`front_view`] measures the result against the source.
 
 pub mod arms;
@@ -79,9 +79,6 @@ pub struct Solved {
     pub filled_hand_frames: [usize; 2],
     /// The clip against the source in the front view.
     pub errors: front_view::FrontViewErrors,
-    /// The face's channel weights on every frame ([`face`]), where the file has a face mesh.
-    /// Clips do not carry faces yet: this is what their face track will hold.
-    pub faces: Option<Vec<signrt::face::FaceWeights>>,
 }
 
 impl Solved {
@@ -121,9 +118,11 @@ pub fn solve(pose: &PoseFile, path: &Path, rig: &Rig) -> Result<Solved, SolveErr
     let mut signer = source.clone();
     let depth = depth::recover_depth(&mut signer);
     smooth::fill_and_smooth(&mut signer);
-    let clip = solve_signer(&signer, rig, path)?;
+    let mut clip = solve_signer(&signer, rig, path)?;
     let errors = front_view::measure(&source, rig, &clip);
-    let faces = source
+    // The face from the mesh as read (a blink is three or four frames: the smoothing the hands
+    // get would flatten it; [`face`] smooths its weights itself).
+    clip.face = source
         .face
         .as_ref()
         .map(|f| face::face_weights(f, source.fps));
@@ -138,7 +137,6 @@ pub fn solve(pose: &PoseFile, path: &Path, rig: &Rig) -> Result<Solved, SolveErr
         depth,
         filled_hand_frames,
         errors,
-        faces,
     })
 }
 
@@ -197,6 +195,7 @@ pub fn solve_signer(signer: &Signer, rig: &Rig, path: &Path) -> Result<SourceCli
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; rig.parents.len()],
         rotations,
+        face: None,
     })
 }
 
