@@ -363,6 +363,18 @@ mod tests {
         }
     }
 
+    /// A clip of one frame (a photograph) solves: one frame out, within the limits.
+    #[test]
+    fn a_single_frame_solves() {
+        let rig = rig();
+        let (_, clip) = generated_signs(&rig).remove(0);
+        let mut pose = landmarks_of(&rig, &clip, false);
+        pose.frames.truncate(1);
+        let solved = solve(&pose, Path::new("one"), &rig).unwrap();
+        assert_eq!(solved.clip.frame_count(), 1);
+        assert!(front_view::limit_violations(&rig, &solved.clip, 1e-6).is_empty());
+    }
+
     /// Hands missing on some frames (the detector lost them) and a frame with no person at all
     /// are filled: one clip frame per source frame, each finite, the hands' gaps counted.
     #[test]
