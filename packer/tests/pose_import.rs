@@ -131,7 +131,7 @@ fn solved_samples_match_their_source_in_the_front_view() {
     assert!(f <= 25.0, "finger direction median {f:.1}°");
     // The elbow bound (≤ 0.15) is not reachable on this avatar: its upper arm is 0.745
     // of its shoulder width where the signers' are 0.85–1.0, which alone leaves 0.112 (median).
-    // What the solve adds to that is held here (measured 0.040).
+    // What the solve adds to that is held here (measured 0.036).
     assert!(
         excess <= 0.06,
         "elbow error beyond what the proportions force: {excess:.3}"

@@ -9,9 +9,10 @@
 //! sign; the upper arm: see [`ARM_LENGTH_PERCENTILE`]), or the median of its 3-D length where Z
 //! is trusted.
 //!
-//! What is trusted, per part (measured on the shared samples, `depth_report` prints it):
-//! MediaPipe's body Z is exaggerated (3-D upper arms 1.1–4.7 shoulder widths against 0.8–1.0
-//! seen) and never trusted; its world landmarks are (metres, rescaled); hand Z is trusted when
+//! What is trusted, per part (measured on the shared samples; [`DepthReport`] says, and
+//! `signpack build` prints it): MediaPipe's body Z is exaggerated (3-D upper arms 1.1–4.7
+//! shoulder widths against 0.8–1.0 seen) and never trusted; its world landmarks are (metres,
+//! rescaled), each bone's depth within what its length allows; hand Z is trusted when
 //! it makes the hand's bone lengths steadier than the picture alone does (coefficient of
 //! variation at most 0.8 of the 2-D one), used for its sign when it is merely noisy, and ignored
 //! when flat (sign.mt's preprocessed files) or absent (OpenPose).
@@ -25,7 +26,7 @@ use super::normalise::{elbow, median, shoulder, wrist, Signer, Track};
 pub enum DepthMethod {
     /// The file's Z as it is.
     Measured,
-    /// MediaPipe's world landmarks (the arms).
+    /// MediaPipe's world landmarks (the arms), each bone's depth bounded by its length.
     World,
     /// Bone lengths, the sign from the file's Z where it is clear.
     BoneLengthsSignedByZ,
@@ -157,16 +158,24 @@ fn arm_depth(signer: &mut Signer) -> (DepthMethod, [[f64; 2]; 2]) {
             l[k] = percentile(l2, ARM_LENGTH_PERCENTILE[k]);
         }
     }
-    if let Some(world) = &signer.arms_world_z {
+    if let (Some(world), Some(world_lengths)) = (&signer.arms_world_z, signer.arms_world_lengths) {
+        lengths = world_lengths;
+        // The world landmarks' depth, bounded by their own bone lengths: their Z is another
+        // estimate than the picture's X and Y, and taken as it is it made forearms longer than
+        // the world landmarks have them (a raised hand 0.5 shoulder widths too far forward).
         for (f, pts) in track.points.iter_mut().enumerate() {
-            for (p, z) in pts.iter_mut().zip(world[f]) {
-                p.z = z;
-            }
-        }
-        for (side, l) in lengths.iter_mut().enumerate() {
-            let bones = [(shoulder(side), elbow(side)), (elbow(side), wrist(side))];
-            for (k, (_, l3)) in bone_lengths(track, &bones).into_iter().enumerate() {
-                l[k] = median(&mut l3.clone());
+            for side in 0..2 {
+                let chain = [shoulder(side), elbow(side), wrist(side)];
+                let mut z = 0.0;
+                for k in 0..2 {
+                    let (a, b) = (chain[k], chain[k + 1]);
+                    let given = world[f][b] - world[f][a];
+                    let seen = pts[b].truncate().distance(pts[a].truncate());
+                    let bound = depth_of(lengths[side][k], seen);
+                    z += given.clamp(-bound, bound);
+                    pts[b].z = z;
+                }
+                pts[shoulder(side)].z = 0.0;
             }
         }
         return (DepthMethod::World, lengths);

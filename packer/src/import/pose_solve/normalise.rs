@@ -110,6 +110,9 @@ pub struct Signer {
     /// The body model's Z of the arms from MediaPipe's world landmarks (metres, rescaled to the
     /// front view's unit), where the file has usable ones.
     pub arms_world_z: Option<Vec<[f64; 6]>>,
+    /// With the world landmarks: the median 3-D length of each bone in them, `[left, right]` ×
+    /// `[upper arm, forearm]`, in the front view's unit.
+    pub arms_world_lengths: Option<[[f64; 2]; 2]>,
     /// `[left, right]`: 21 points in MediaPipe's order, Z relative to the hand's wrist
     /// (after [`super::smooth`], every point relative to the hand's wrist).
     pub hands: [Option<Track>; 2],
@@ -262,6 +265,7 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
     let mut head = ix.head.map(|_| Track::new(frames, 5, has_z));
     let world_scale = ix.world.and_then(|w| world_scale(pose, &ix.arms, &w));
     let mut world_z = world_scale.map(|_| vec![[0.0; 6]; frames]);
+    let mut world_lengths: [[Vec<f64>; 2]; 2] = Default::default();
     for f in 0..frames {
         let Some((l, r)) = shoulders(f) else { continue };
         let view = FrontView::new(l, r, unit_px).expect("distinct shoulders");
@@ -279,6 +283,20 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
             let mid = 0.5 * (z[0] + z[1]);
             // Metres → the front view's unit; MediaPipe's Z grows away from the camera.
             out[f] = z.map(|z| -(z - mid) * scale / unit_px);
+            let (pw, ph) = (pose.width as f64, pose.height as f64);
+            let metres = |i: usize| {
+                let l = row[w[i]];
+                DVec3::new(l.x as f64 / pw, l.y as f64 / ph, l.z as f64)
+            };
+            if w.iter().all(|&i| row[i].present()) {
+                for (side, lengths) in world_lengths.iter_mut().enumerate() {
+                    let chain = [shoulder(side), elbow(side), wrist(side)];
+                    for k in 0..2 {
+                        let d = metres(chain[k]).distance(metres(chain[k + 1]));
+                        lengths[k].push(d * scale / unit_px);
+                    }
+                }
+            }
         }
         for (side, track) in hands.iter_mut().enumerate() {
             let (Some(track), Some(h)) = (track.as_mut(), ix.hands[side]) else {
@@ -319,6 +337,9 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         frames,
         arms,
         arms_seen,
+        arms_world_lengths: world_z
+            .as_ref()
+            .map(|_| world_lengths.map(|side| side.map(|mut l| median(&mut l)))),
         arms_world_z: world_z,
         hands: [keep(left), keep(right)],
         hand_wrist_offset: [vec![DVec3::ZERO; frames], vec![DVec3::ZERO; frames]],
