@@ -67,6 +67,8 @@ fn write(out: &str) {
         avatar: None,
         synonyms: Vec::new(),
         function_words: Vec::new(),
+        review_path: None,
+        reviews: Default::default(),
     };
     writer.lexicon = Some(signpack::lexicon_build::build_lexicon(&dict).expect("lexicon"));
     writer.avatar = Some(bytes);

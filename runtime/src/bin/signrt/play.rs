@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
-use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
+use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk};
 use signrt::output::{self, FrameWriter};
 use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
@@ -59,6 +59,9 @@ pub struct PlayArgs {
     /// No subtitle strip.
     #[arg(long)]
     pub no_subtitle: bool,
+    /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
+    #[arg(long)]
+    pub spell_rejected: bool,
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -174,6 +177,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             },
             move |mut ctx| {
                 let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+                signer.text_options.spell_rejected = args.spell_rejected;
                 let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
@@ -228,7 +232,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         ..window_conf("signrt", w as i32, h as i32)
     };
     run_miniquad(conf, move |mut ctx| {
-        let signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        signer.text_options.spell_rejected = args.spell_rejected;
         let renderer =
             Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
         let mut kiosk = Kiosk::new();
@@ -472,25 +477,7 @@ impl EventHandler for Interactive {
     }
 
     fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
-        let key = match key {
-            KeyCode::Space => Key::Space,
-            KeyCode::Left => Key::Left,
-            KeyCode::Right => Key::Right,
-            KeyCode::Up => Key::Up,
-            KeyCode::Down => Key::Down,
-            KeyCode::Escape => Key::Escape,
-            KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
-            KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
-            KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
-            KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
-            KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
-            KeyCode::R => Key::Char('r'),
-            KeyCode::M => Key::Char('m'),
-            KeyCode::F => Key::Char('f'),
-            KeyCode::Q => Key::Char('q'),
-            _ => return,
-        };
-        if let Some(action) = action_for_key(key) {
+        if let Some(action) = key_of(key).and_then(action_for_key) {
             self.act(action);
         }
     }
