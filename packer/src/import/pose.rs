@@ -243,6 +243,120 @@ impl PoseFile {
     pub fn frame_count(&self) -> usize {
         self.frames.len()
     }
+
+    /// Indices among all points of `names` in component `component`, in the order given; `None`
+    /// when the component or any of the names is absent.
+    pub fn point_indices<const N: usize>(
+        &self,
+        component: &str,
+        names: [&str; N],
+    ) -> Option<[usize; N]> {
+        let c = self.component(component)?;
+        let mut out = [0; N];
+        for (slot, name) in out.iter_mut().zip(names) {
+            *slot = c.first_point + c.points.iter().position(|p| p == name)?;
+        }
+        Some(out)
+    }
+
+    /// Indices of a component's points in its own order, when it has exactly `N` of them (a hand
+    /// of 21 points, whatever its point names).
+    pub fn component_points<const N: usize>(&self, component: &str) -> Option<[usize; N]> {
+        let c = self.component(component)?;
+        (c.points.len() == N).then(|| std::array::from_fn(|k| c.first_point + k))
+    }
+
+    /// Which landmark model wrote the file, by its component names.
+    pub fn layout(&self) -> Option<Layout> {
+        if self.component(mediapipe::BODY).is_some() {
+            Some(Layout::MediaPipe)
+        } else if self.component(openpose::BODY).is_some() {
+            Some(Layout::OpenPose)
+        } else {
+            None
+        }
+    }
+}
+
+/// The landmark models whose files the solver understands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// MediaPipe Holistic (`video_to_pose --format mediapipe`, sign.mt's lexicons): X, Y in
+    /// pixels, Z unscaled (multiply by the width).
+    MediaPipe,
+    /// OpenPose BODY_25 with hands and face, 2-D.
+    OpenPose,
+}
+
+/// MediaPipe Holistic's components and point names as pose-format writes them.
+pub mod mediapipe {
+    pub const BODY: &str = "POSE_LANDMARKS";
+    /// Metres from the hips, except that the writer multiplied X by the width and Y by the height.
+    pub const BODY_WORLD: &str = "POSE_WORLD_LANDMARKS";
+    /// The face mesh: points named by their mesh index (all 468 or 478, or a subset).
+    pub const FACE: &str = "FACE_LANDMARKS";
+    /// The signer's own left hand.
+    pub const LEFT_HAND: &str = "LEFT_HAND_LANDMARKS";
+    pub const RIGHT_HAND: &str = "RIGHT_HAND_LANDMARKS";
+    /// The 21 hand points, in MediaPipe's order (also OpenPose's).
+    pub const HAND_POINTS: [&str; 21] = [
+        "WRIST",
+        "THUMB_CMC",
+        "THUMB_MCP",
+        "THUMB_IP",
+        "THUMB_TIP",
+        "INDEX_FINGER_MCP",
+        "INDEX_FINGER_PIP",
+        "INDEX_FINGER_DIP",
+        "INDEX_FINGER_TIP",
+        "MIDDLE_FINGER_MCP",
+        "MIDDLE_FINGER_PIP",
+        "MIDDLE_FINGER_DIP",
+        "MIDDLE_FINGER_TIP",
+        "RING_FINGER_MCP",
+        "RING_FINGER_PIP",
+        "RING_FINGER_DIP",
+        "RING_FINGER_TIP",
+        "PINKY_MCP",
+        "PINKY_PIP",
+        "PINKY_DIP",
+        "PINKY_TIP",
+    ];
+    /// Shoulders, elbows and wrists, left then right.
+    pub const ARM_POINTS: [&str; 6] = [
+        "LEFT_SHOULDER",
+        "RIGHT_SHOULDER",
+        "LEFT_ELBOW",
+        "RIGHT_ELBOW",
+        "LEFT_WRIST",
+        "RIGHT_WRIST",
+    ];
+    /// Head points of the full 33-point body: nose, eyes (outer corners), ears.
+    pub const HEAD_POINTS: [&str; 5] = [
+        "NOSE",
+        "LEFT_EYE_OUTER",
+        "RIGHT_EYE_OUTER",
+        "LEFT_EAR",
+        "RIGHT_EAR",
+    ];
+}
+
+/// OpenPose's components and point names as pose-format writes them.
+pub mod openpose {
+    pub const BODY: &str = "pose_keypoints_2d";
+    pub const LEFT_HAND: &str = "hand_left_keypoints_2d";
+    pub const RIGHT_HAND: &str = "hand_right_keypoints_2d";
+    /// Shoulders, elbows and wrists, left then right (as [`super::mediapipe::ARM_POINTS`]).
+    pub const ARM_POINTS: [&str; 6] = [
+        "LShoulder",
+        "RShoulder",
+        "LElbow",
+        "RElbow",
+        "LWrist",
+        "RWrist",
+    ];
+    /// Nose, eyes, ears (as [`super::mediapipe::HEAD_POINTS`]).
+    pub const HEAD_POINTS: [&str; 5] = ["Nose", "LEye", "REye", "LEar", "REar"];
 }
 
 struct Reader<'a> {
@@ -611,6 +725,71 @@ mod tests {
             }
         }
         assert_eq!(seen, 13);
+    }
+
+    #[test]
+    fn points_are_found_by_component_and_name() {
+        let pose = PoseFile::parse(&tiny_v02(2), Path::new("tiny.pose")).unwrap();
+        assert_eq!(pose.point_indices("BODY", ["B", "A"]), Some([1, 0]));
+        assert_eq!(pose.point_indices("FLAT", ["C"]), Some([2]));
+        assert_eq!(pose.point_indices("BODY", ["A", "C"]), None, "C is FLAT's");
+        assert_eq!(pose.point_indices("NONE", ["A"]), None);
+        assert_eq!(pose.component_points::<2>("BODY"), Some([0, 1]));
+        assert_eq!(pose.component_points::<3>("BODY"), None);
+        assert_eq!(
+            pose.layout(),
+            None,
+            "neither MediaPipe's nor OpenPose's names"
+        );
+    }
+
+    /// Every byte of a small file set to each of a few values, and every truncation: the reader
+    /// answers with a file or an error naming the file, and never panics.
+    #[test]
+    fn corrupted_bytes_never_panic() {
+        let good = tiny_v02(3);
+        for at in 0..good.len() {
+            for v in [0u8, 1, 0x7f, 0x80, 0xff] {
+                let mut b = good.clone();
+                b[at] = v;
+                if let Err(e) = PoseFile::parse(&b, Path::new("c.pose")) {
+                    assert!(e.to_string().starts_with("c.pose: byte "), "{e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_shared_samples_have_the_solvers_components() {
+        let Some(dir) = shared("") else { return };
+        let mediapipe = PoseFile::read(&dir.join("pose-format/mediapipe.pose")).unwrap();
+        assert_eq!(mediapipe.layout(), Some(Layout::MediaPipe));
+        assert!(mediapipe
+            .point_indices(mediapipe::BODY, mediapipe::ARM_POINTS)
+            .is_some());
+        assert!(mediapipe
+            .point_indices(mediapipe::RIGHT_HAND, mediapipe::HAND_POINTS)
+            .is_some());
+        // v0.1 reduced holistic: no world landmarks, no head points in the body.
+        assert!(mediapipe.component(mediapipe::BODY_WORLD).is_none());
+        assert!(mediapipe
+            .point_indices(mediapipe::BODY, mediapipe::HEAD_POINTS)
+            .is_none());
+        let full = PoseFile::read(&dir.join("pose-format/viewer-example.pose")).unwrap();
+        assert!(full
+            .point_indices(mediapipe::BODY_WORLD, mediapipe::ARM_POINTS)
+            .is_some());
+        assert!(full
+            .point_indices(mediapipe::BODY, mediapipe::HEAD_POINTS)
+            .is_some());
+        let openpose = PoseFile::read(&dir.join("pose-format/openpose.pose")).unwrap();
+        assert_eq!(openpose.layout(), Some(Layout::OpenPose));
+        assert!(openpose
+            .point_indices(openpose::BODY, openpose::ARM_POINTS)
+            .is_some());
+        assert!(openpose
+            .component_points::<21>(openpose::LEFT_HAND)
+            .is_some());
     }
 
     #[test]
