@@ -1,58 +1,46 @@
-//! `signrt bench`: archive size per word and per second of motion, clip decode and pose times,
-//! CPU time per frame, headless frames per second at 480×800, peak heap and resident memory.
+//! The benchmark behind `signrt bench` and the phone app's bench mode: archive size per word and
+//! per second of motion, clip decode and pose times, CPU time per frame, headless frames per
+//! second at 480×800 (and at any other size a [`Profile`] names), peak heap and resident memory,
+//! and what it ran on ([`Device`], GL strings). One [`Figures`], printed by [`report`] as a table
+//! or as JSON with the same fields on every device.
+//!
+//! A front end makes a [`Bench`] inside its GL context and calls [`Bench::step`] once per frame
+//! it is given (each step is one timed loop, so a phone can show progress between loops), then
+//! [`Bench::finish`]; [`measure`] does all of it at once.
 
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
+use crate::render::{Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use miniquad::RenderingBackend;
-use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 
-use crate::play::run_miniquad;
-use signrt::signer::Signer;
+use crate::format::Archive;
+use crate::signer::Signer;
+use crate::text::TextPlan;
 
-#[global_allocator]
-static ALLOCATOR: signrt::alloc_stats::Counting = signrt::alloc_stats::Counting;
+pub mod device;
+mod error;
+mod example;
+mod figures;
+mod json;
+pub mod profile;
+mod stepper;
+mod summary;
+#[cfg(test)]
+mod tests;
 
-/// Measure the runtime on a dictionary (the one given with --dict, else the demo).
-#[derive(clap::Args, Debug)]
-pub struct BenchArgs {
-    /// Print one JSON object instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Frames rendered in each timed loop (render and export, with and without MSAA, and two
-    /// profiling loops).
-    #[arg(long, default_value_t = 300)]
-    pub frames: usize,
-}
-
-fn vm_hwm_kib() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    line.split_whitespace().nth(1)?.parse().ok()
-}
-
-/// CPUs this process may run on (1 under `taskset -c 0`).
-fn allowed_cpus() -> Option<usize> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let list = s
-        .lines()
-        .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?
-        .trim();
-    let mut n = 0;
-    for part in list.split(',') {
-        match part.split_once('-') {
-            Some((a, b)) => n += b.parse::<usize>().ok()? + 1 - a.parse::<usize>().ok()?,
-            None => n += 1,
-        }
-    }
-    Some(n)
-}
+pub use device::Device;
+pub use error::BenchError;
+pub use figures::SizeFigures;
+pub use profile::{Pacer, Pacing, Profile, ProfileName, REFERENCE_SIZE};
+pub use stepper::Bench;
+pub use summary::{summary_lines, SUMMARY_LINE_CHARS};
 
 /// Words in the benchmark sentence.
 pub const SENTENCE_WORDS: usize = 20;
 
 /// The benchmark sentence: the first [`SENTENCE_WORDS`] signed words of the dictionary that are
 /// not letters or numbers (so each is one sign, not a spelling), separated by spaces.
-pub fn sentence(archive: &signrt::format::Archive) -> (String, usize) {
+pub fn sentence(archive: &crate::format::Archive) -> (String, usize) {
     let words: Vec<&str> = archive
         .clips()
         .iter()
@@ -83,7 +71,9 @@ enum Scene {
     VertexOnly,
 }
 
-struct Run {
+/// One kind of timed loop; `key` names it in the JSON's `runs`.
+#[derive(Debug, PartialEq)]
+pub struct Run {
     label: &'static str,
     key: &'static str,
     samples: i32,
@@ -137,7 +127,8 @@ const RUNS: [Run; 6] = [
 ];
 
 /// One timed loop's result.
-struct Timed {
+#[derive(Clone, Debug)]
+pub struct Timed {
     samples: i32,
     fps: f64,
     /// Per frame, µs: sampling, palette (retarget + FK), uniform and subtitle preparation (ours,
@@ -147,6 +138,11 @@ struct Timed {
     prepare_us: f64,
     submit_us: f64,
     finish_us: f64,
+    run: &'static Run,
+    /// Each frame's work, ms: from its preparation to its finish (no pacing sleep).
+    frame_ms: Vec<f32>,
+    /// Vsync ticks that passed with no new frame (paced loops; 0 unpaced).
+    missed: u64,
 }
 
 impl Timed {
@@ -163,11 +159,16 @@ impl Timed {
             prepare_us: mean(self.prepare_us, o.prepare_us),
             submit_us: mean(self.submit_us, o.submit_us),
             finish_us: mean(self.finish_us, o.finish_us),
+            run: self.run,
+            frame_ms: [&self.frame_ms[..], &o.frame_ms[..]].concat(),
+            missed: self.missed + o.missed,
         }
     }
 }
 
-struct Figures {
+/// Everything a bench measured (read with the accessors in `bench/figures.rs`).
+#[derive(Clone, Debug)]
+pub struct Figures {
     archive_bytes: usize,
     clip_bytes: usize,
     words: usize,
@@ -176,18 +177,44 @@ struct Figures {
     pose_us: f64,
     sentence_words: usize,
     sentence_s: f32,
-    runs: Vec<Timed>,
+    /// One per size of the profile, in its order (the first is [`REFERENCE_SIZE`]).
+    sizes: Vec<SizeFigures>,
     frames: usize,
-    size: (u32, u32),
     vertices: usize,
     triangles: usize,
+    /// `GL_VERSION`.
     renderer: String,
+    /// CPUs this process may run on.
     cpus: Option<usize>,
     lp_num_threads: Option<String>,
-    peak_heap: usize,
+    /// `None` when the binary does not install [`crate::alloc_stats::Counting`].
+    peak_heap: Option<usize>,
     vm_hwm_kib: Option<u64>,
     joints_matched: usize,
     avatar_joints: usize,
+    profile: Profile,
+    /// `GL_RENDERER` and `GL_VENDOR`: the GPU and its driver.
+    gl_renderer: Option<String>,
+    gl_vendor: Option<String>,
+    device: Device,
+    /// The core the front end pinned the process to (low-end profile), if it did.
+    pinned_cpu: Option<usize>,
+}
+
+fn vm_hwm_kib() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// CPUs this process may run on (1 under `taskset -c 0`).
+fn allowed_cpus() -> Option<usize> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let list = s
+        .lines()
+        .find_map(|l| l.strip_prefix("Cpus_allowed_list:"))?
+        .trim();
+    device::cpu_list_len(list)
 }
 
 const CLEAR: [f32; 4] = [0.86, 0.88, 0.9, 1.0];
@@ -197,11 +224,12 @@ fn timed(
     ctx: &mut dyn RenderingBackend,
     signer: &mut Signer,
     renderer: &mut Renderer,
-    tp: &signrt::text::TextPlan,
+    tp: &crate::text::TextPlan,
     text: &str,
-    run: &Run,
+    run: &'static Run,
     size: (u32, u32),
     frames: usize,
+    pacing: Pacing,
 ) -> Result<Timed, String> {
     let plan = &tp.plan;
     let mut off = Offscreen::new(ctx, size.0, size.1, run.samples);
@@ -212,12 +240,13 @@ fn timed(
         _ => off.viewport(),
     };
     let mut line = String::with_capacity(256);
-    let mut frame = |k: usize, t: &mut [f64; 5]| -> Result<(), String> {
+    // Returns the frame's work, seconds.
+    let mut frame = |k: usize, t: &mut [f64; 5]| -> Result<f64, String> {
         // 60 frames per second of the sentence, looping.
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
         let s0 = Instant::now();
-        signrt::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
+        crate::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
         let a = Instant::now();
         // The avatar's clock runs on across loops of the sentence (blinks and breathing).
         signer.set_clock(k as f32 / 60.0);
@@ -252,7 +281,7 @@ fn timed(
         }
         // The subtitle line is part of the preparation.
         t[2] += (a - s0).as_secs_f64();
-        Ok(())
+        Ok((f - s0).as_secs_f64())
     };
     // Warm up: shader variants compiled, buffers resident.
     let mut t = [0.0; 5];
@@ -260,9 +289,16 @@ fn timed(
         frame(k, &mut t)?;
     }
     let mut t = [0.0; 5];
+    let mut frame_ms = Vec::with_capacity(frames);
     let start = Instant::now();
+    let mut pacer = pacing.hz().map(|hz| Pacer::new(hz, 0.0));
     for k in 0..frames {
-        frame(k, &mut t)?;
+        let work = frame(k, &mut t)?;
+        frame_ms.push((work * 1e3) as f32);
+        if let Some(p) = pacer.as_mut() {
+            let wait = p.after_frame(start.elapsed().as_secs_f64());
+            std::thread::sleep(Duration::from_secs_f64(wait));
+        }
     }
     let elapsed = start.elapsed().as_secs_f64();
     let us = |x: f64| x * 1e6 / frames.max(1) as f64;
@@ -276,41 +312,55 @@ fn timed(
         prepare_us: us(t[2]),
         submit_us: us(t[3]),
         finish_us: us(t[4]),
+        run,
+        frame_ms,
+        missed: pacer.map_or(0, |p| p.missed()),
     })
 }
 
-fn measure(
-    ctx: &mut dyn RenderingBackend,
-    dict: &'static signrt::format::Archive<'static>,
-    frames: usize,
-) -> Result<Figures, String> {
-    let archive = dict;
+/// The loops take turns in ROUNDS rounds at each size, so a change in the machine's load (other
+/// jobs on a shared machine, a phone warming up) spreads over all of them instead of falling
+/// on one.
+const ROUNDS: usize = 3;
+
+/// Figures that need no GL: the archive's sizes, clip decode and pose times.
+struct Motion {
+    clip_bytes: usize,
+    motion_s: f64,
+    decode_us: f64,
+    pose_us: f64,
+}
+
+fn measure_motion(
+    archive: &Archive,
+    signer: &mut Signer,
+    tp: &TextPlan,
+) -> Result<Motion, BenchError> {
     let n = archive.clips().len();
     if n == 0 {
-        return Err("the dictionary has no clips".into());
+        return Err(BenchError::NoClips);
     }
+    let decode = |index: usize| {
+        archive
+            .decode_clip(index)
+            .map_err(|source| BenchError::Decode { index, source })
+    };
     let clip_bytes: usize = (0..n).map(|i| archive.clip_bytes(i).len()).sum();
     // Decode time: every clip, repeated.
     let mut motion_s = 0.0;
     for i in 0..n {
-        motion_s += archive
-            .decode_clip(i)
-            .map_err(|e| e.to_string())?
-            .duration() as f64;
+        motion_s += decode(i)?.duration() as f64;
     }
     let reps = (2000 / n).max(3);
     let t0 = Instant::now();
     for _ in 0..reps {
         for i in 0..n {
-            std::hint::black_box(archive.decode_clip(i).map_err(|e| e.to_string())?);
+            std::hint::black_box(decode(i)?);
         }
     }
     let decode_us = t0.elapsed().as_secs_f64() * 1e6 / (reps * n) as f64;
 
-    let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
-    let (text, sentence_words) = sentence(archive);
-    let tp = signer.plan_glossed(&text, 1.0)?;
-    let plan = tp.plan.clone();
+    let plan = &tp.plan;
     let steps = ((plan.duration * 60.0) as usize).max(60);
     let ts: Vec<f32> = (0..steps)
         .map(|k| plan.duration * k as f32 / steps as f32)
@@ -320,156 +370,46 @@ fn measure(
     for round in 0..5 {
         for (k, &t) in ts.iter().enumerate() {
             signer.set_clock((round * steps + k) as f32 / 60.0);
-            signer.sample(&plan, t)?;
+            signer.sample(plan, t)?;
         }
     }
     let pose_us = t0.elapsed().as_secs_f64() * 1e6 / (5 * steps) as f64;
-
-    let mut renderer =
-        Renderer::new(ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
-    let size = (480u32, 800u32);
-    // The loops take turns in ROUNDS rounds, so a change in the machine's load (other jobs on a
-    // shared machine) spreads over all of them instead of falling on one.
-    const ROUNDS: usize = 3;
-    let per_round = frames.div_ceil(ROUNDS).max(1);
-    let mut sums: Vec<Option<Timed>> = RUNS.iter().map(|_| None).collect();
-    for round in 0..ROUNDS {
-        for (run, sum) in RUNS.iter().zip(&mut sums) {
-            let t = timed(
-                ctx,
-                &mut signer,
-                &mut renderer,
-                &tp,
-                &text,
-                run,
-                size,
-                per_round,
-            )?;
-            *sum = Some(match sum.take() {
-                None => t,
-                Some(s) => s.merge(round, &t),
-            });
-        }
-    }
-    let runs: Vec<Timed> = sums.into_iter().flatten().collect();
-    let frames = per_round * ROUNDS;
-    renderer.delete(ctx);
-    Ok(Figures {
-        archive_bytes: archive.byte_len(),
+    Ok(Motion {
         clip_bytes,
-        words: n,
         motion_s,
         decode_us,
         pose_us,
-        sentence_words,
-        sentence_s: plan.duration,
-        runs,
-        frames,
-        size,
-        vertices: signer.avatar.mesh.vertex_count(),
-        triangles: signer.avatar.mesh.triangle_count(),
-        renderer: ctx.info().gl_version_string.clone(),
-        cpus: allowed_cpus(),
-        lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
-        peak_heap: signrt::alloc_stats::peak(),
-        vm_hwm_kib: vm_hwm_kib(),
-        joints_matched: signer.retarget.matched(),
-        avatar_joints: signer.avatar.skeleton.len(),
     })
 }
 
-fn json_str(s: &str) -> String {
-    let mut o = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
-            c => o.push(c),
-        }
+/// Every loop of `profile` at once (what a front end that need not show progress calls).
+pub fn measure(
+    ctx: &mut dyn RenderingBackend,
+    dict: &'static Archive<'static>,
+    profile: Profile,
+) -> Result<Figures, BenchError> {
+    let mut bench = Bench::new(ctx, dict, profile)?;
+    while !bench.is_done() {
+        bench.step(ctx)?;
     }
-    o.push('"');
-    o
+    bench.finish(ctx)
 }
 
-fn report(f: &Figures, json: bool) -> String {
+/// The figures as text (a table) or as one JSON object (`json`; the fields are listed in
+/// `bench/json.rs` and are an interface: add, don't rename).
+pub fn report(f: &Figures, json: bool) -> String {
+    if json {
+        return json::to_json(f);
+    }
     let per_word = f.clip_bytes as f64 / f.words as f64;
     let per_second = f.clip_bytes as f64 / f.motion_s.max(1e-9);
-    // The headline run: render-only, no MSAA.
-    let r = &f.runs[0];
-    let cpu = r.sample_us + r.palette_us + r.prepare_us;
+    // The headline run: render-only, no MSAA, at the reference size.
+    let r = &f.reference().runs[0];
+    let cpu = r.cpu_us();
     let hwm = f.vm_hwm_kib.map(|k| k.to_string());
     let lp = f.lp_num_threads.as_deref().unwrap_or("unset");
-    if json {
-        let mut s = format!(
-            concat!(
-                "{{\"archive_bytes\":{},\"clip_bytes\":{},\"words\":{},\"motion_seconds\":{:.3},",
-                "\"bytes_per_word\":{:.1},\"bytes_per_second_of_motion\":{:.1},",
-                "\"clip_decode_us\":{:.2},\"pose_us\":{:.2},",
-                "\"sentence_words\":{},\"sentence_seconds\":{:.3},",
-                "\"frame_cpu_us\":{{\"sampling\":{:.2},\"palette\":{:.2},\"prepare\":{:.2},\"total\":{:.2},",
-                "\"draw_submission\":{:.2}}},",
-                "\"headless_fps\":{:.1},\"fps_frames\":{},\"width\":{},\"height\":{},",
-                "\"vertices\":{},\"triangles\":{},\"gl\":{},\"cpus\":{},\"lp_num_threads\":{},"
-            ),
-            f.archive_bytes,
-            f.clip_bytes,
-            f.words,
-            f.motion_s,
-            per_word,
-            per_second,
-            f.decode_us,
-            f.pose_us,
-            f.sentence_words,
-            f.sentence_s,
-            r.sample_us,
-            r.palette_us,
-            r.prepare_us,
-            cpu,
-            r.submit_us,
-            r.fps,
-            f.frames,
-            f.size.0,
-            f.size.1,
-            f.vertices,
-            f.triangles,
-            json_str(&f.renderer),
-            f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("null"),
-            f.lp_num_threads
-                .as_deref()
-                .map(json_str)
-                .as_deref()
-                .unwrap_or("null"),
-        );
-        s.push_str("\"runs\":{");
-        for (i, (run, t)) in RUNS.iter().zip(&f.runs).enumerate() {
-            if i > 0 {
-                s.push(',');
-            }
-            s.push_str(&format!(
-                concat!(
-                    "{}:{{\"fps\":{:.1},\"msaa_samples\":{},\"read_back\":{},\"ms_per_frame\":{:.3},",
-                    "\"cpu_us\":{:.2},\"gl_calls_us\":{:.2},\"finish_us\":{:.2}}}"
-                ),
-                json_str(run.key),
-                t.fps,
-                t.samples,
-                run.finish == Finish::ReadBack,
-                1e3 / t.fps.max(1e-9),
-                t.sample_us + t.palette_us + t.prepare_us,
-                t.submit_us,
-                t.finish_us,
-            ));
-        }
-        s.push_str(&format!(
-            "}},\"peak_heap_bytes\":{},\"vm_hwm_kib\":{},\"avatar_joints\":{},\"joints_retargeted\":{}}}",
-            f.peak_heap,
-            hwm.as_deref().unwrap_or("null"),
-            f.avatar_joints,
-            f.joints_matched,
-        ));
-        s
-    } else {
+    let or_q = |s: &Option<String>| s.clone().unwrap_or_else(|| "?".into());
+    {
         let mut s = format!(
             "archive            {} bytes ({} in {} clips, {:.2} s of motion)\n\
              per word           {:.1} bytes\n\
@@ -479,8 +419,10 @@ fn report(f: &Figures, json: bool) -> String {
              sentence           {} words, {:.2} s; avatar {} vertices, {} triangles\n\
              frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (uniforms, subtitle)\n\
              GL calls           {:.2} us (draw submission; llvmpipe shades vertices here)\n\
-             GL                 {}; {} CPU(s) allowed, LP_NUM_THREADS {}\n\
-             {}x{}, {} frames each    fps   ms/frame  GL calls us  finish us\n",
+             GL                 {}; {} ({})\n\
+             device             {} {}, {}; CPU {}\n\
+             CPUs               {} online, {} allowed{}, LP_NUM_THREADS {}\n\
+             profile            {}: {}, {}\n",
             f.archive_bytes,
             f.clip_bytes,
             f.words,
@@ -499,75 +441,67 @@ fn report(f: &Figures, json: bool) -> String {
             r.prepare_us,
             r.submit_us,
             f.renderer,
+            or_q(&f.gl_renderer),
+            or_q(&f.gl_vendor),
+            f.device.os,
+            f.device.arch,
+            or_q(&f.device.model),
+            or_q(&f.device.cpu_model),
+            f.device.cpus_online.map(|c| c.to_string()).as_deref().unwrap_or("?"),
             f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("?"),
+            f.pinned_cpu.map(|c| format!(" (pinned to CPU {c})")).unwrap_or_default(),
             lp,
-            f.size.0,
-            f.size.1,
-            f.frames,
+            f.profile.name.as_str(),
+            match f.profile.pacing.hz() {
+                Some(hz) => format!("frames paced at {hz} Hz"),
+                None => "unpaced".to_string(),
+            },
+            if f.profile.msaa { "with the MSAA loops" } else { "no MSAA" },
         );
-        for (run, t) in RUNS.iter().zip(&f.runs) {
-            let label = if run.samples > 1 && t.samples != run.samples {
-                format!("{} (fell back to {})", run.label, t.samples)
-            } else {
-                run.label.to_string()
-            };
+        let paced = f.profile.pacing.hz().is_some();
+        for size in &f.sizes {
             s.push_str(&format!(
-                "  {:<26} {:>6.1} {:>9.2} {:>12.0} {:>10.0}\n",
-                label,
-                t.fps,
-                1e3 / t.fps.max(1e-9),
-                t.submit_us,
-                t.finish_us
+                "{}x{}, {} frames each    fps   ms/frame  GL calls us  finish us  work ms  p95 ms{}\n",
+                size.width,
+                size.height,
+                f.frames,
+                if paced { "  missed" } else { "" },
             ));
+            for t in &size.runs {
+                let run = t.run;
+                let label = if run.samples > 1 && t.samples != run.samples {
+                    format!("{} (fell back to {})", run.label, t.samples)
+                } else {
+                    run.label.to_string()
+                };
+                s.push_str(&format!(
+                    "  {:<26} {:>6.1} {:>9.2} {:>12.0} {:>10.0} {:>8.2} {:>7.2}",
+                    label,
+                    t.fps,
+                    t.ms_per_frame(),
+                    t.submit_us,
+                    t.finish_us,
+                    t.frame_ms_mean(),
+                    t.frame_ms_quantile(0.95),
+                ));
+                if paced {
+                    s.push_str(&format!(" {:>7}", t.missed));
+                }
+                s.push('\n');
+            }
         }
         s.push_str(&format!(
             "peak heap          {} bytes\n\
              resident (VmHWM)   {} KiB\n\
              retargeted         {} of {} avatar joints",
-            f.peak_heap,
+            f.peak_heap
+                .map(|b| b.to_string())
+                .as_deref()
+                .unwrap_or("? (no counting allocator)"),
             hwm.as_deref().unwrap_or("?"),
             f.joints_matched,
             f.avatar_joints,
         ));
         s
     }
-}
-
-struct Bench {
-    ctx: Box<dyn RenderingBackend>,
-    dict: &'static signrt::format::Archive<'static>,
-    args: BenchArgs,
-    done: bool,
-}
-
-impl miniquad::EventHandler for Bench {
-    fn update(&mut self) {}
-
-    fn draw(&mut self) {
-        if self.done {
-            return;
-        }
-        self.done = true;
-        match measure(&mut *self.ctx, self.dict, self.args.frames) {
-            Ok(f) => println!("{}", report(&f, self.args.json)),
-            Err(e) => crate::play::fail_now(e),
-        }
-        miniquad::window::order_quit();
-    }
-}
-
-pub fn run(args: BenchArgs, dict: &[u8]) -> Result<(), String> {
-    let archive = crate::play::leak_archive(dict)?;
-    let conf = miniquad::conf::Conf {
-        sample_count: 1,
-        ..window_conf("signrt bench", 64, 64)
-    };
-    run_miniquad(conf, move |ctx| {
-        Ok(Box::new(Bench {
-            ctx,
-            dict: archive,
-            args,
-            done: false,
-        }))
-    })
 }
