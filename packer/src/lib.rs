@@ -15,5 +15,6 @@ pub mod lexicon_source;
 pub mod metric;
 pub mod quantize;
 pub mod reduce;
+pub mod skin_quality;
 pub mod source;
 pub mod stats;

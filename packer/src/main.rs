@@ -60,6 +60,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Skinning quality over every frame of every clip: the skinned triangles' edge stretch
+    /// against rest (p99, max) and the count of inverted triangles (see `skin_quality.rs`).
+    Skinning {
+        archive: PathBuf,
+        /// Measure this avatar (`.srav`) instead of the archive's own.
+        #[arg(long)]
+        avatar: Option<PathBuf>,
+        /// One JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Write one word's decoded clip as BVH, with the source's frame count and frame time.
     Export {
         archive: PathBuf,
@@ -134,6 +145,27 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 println!("{}", report.to_json());
             } else {
                 print!("{}", report.to_table());
+            }
+        }
+        Command::Skinning {
+            archive,
+            avatar,
+            json,
+        } => {
+            let bytes =
+                std::fs::read(&archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+            let avatar = match &avatar {
+                Some(p) => {
+                    let b = std::fs::read(p).map_err(|e| format!("{}: {e}", p.display()))?;
+                    Some(signrt::Avatar::decode(&b).map_err(|e| format!("{}: {e}", p.display()))?)
+                }
+                None => None,
+            };
+            let q = signpack::skin_quality::measure(&bytes, avatar.as_ref())?;
+            if json {
+                println!("{}", q.to_json());
+            } else {
+                print!("{}", q.to_table());
             }
         }
         Command::Export {

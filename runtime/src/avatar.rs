@@ -5,13 +5,18 @@
 
 use glam::{Quat, Vec3};
 
+use crate::face_shapes::{FaceShape, FaceShapes};
 use crate::mesh::{SkinnedMesh, MAX_INFLUENCES};
 use crate::skeleton::{Skeleton, SkeletonError, Transform, MAX_JOINTS};
 
 /// First bytes of an encoded avatar.
 pub const MAGIC: [u8; 4] = *b"SRAV";
-/// The encoding's version; a decoder refuses any other.
-pub const VERSION: u16 = 1;
+/// The encoding's version: 2 adds the face shapes after the indices. The decoder reads 1 (no
+/// face shapes) and 2 and refuses any other.
+pub const VERSION: u16 = 2;
+/// Face shape offsets are stored as `i8 × step` per axis, `step = max |offset| / 127` per
+/// shape: each decoded offset is within half a step of the encoded one (see `face_step`).
+pub const FACE_OFFSET_LEVELS: f32 = 127.0;
 /// Most vertices a mesh may have: indices are u16.
 pub const MAX_VERTICES: usize = u16::MAX as usize;
 /// Unit normals come back within this angle (radians) of the encoded ones (octahedral, 2 × i8;
@@ -45,6 +50,8 @@ pub enum AvatarError {
     BadMesh(&'static str),
     #[error("avatar vertex {vertex}: {what}")]
     BadVertex { vertex: usize, what: &'static str },
+    #[error("avatar face shape {shape}: {what}")]
+    BadFaceShape { shape: usize, what: &'static str },
     #[error("avatar index {index} is {value}, but there are {vertices} vertices")]
     IndexOutOfRange {
         index: usize,
@@ -224,8 +231,38 @@ impl Avatar {
             w.0.extend(m.weights.iter().map(|v| v[c]));
         }
         w.delta_u16(m.indices.iter().copied());
+        m.face.validate(nv).expect("valid face shapes");
+        assert!(m.face.len() <= u8::MAX as usize, "too many face shapes");
+        w.u8(m.face.len() as u8);
+        for s in &m.face.shapes {
+            assert!(
+                s.vertices.len() <= u16::MAX as usize,
+                "face shape too large"
+            );
+            w.u8(s.channel);
+            w.u16(s.vertices.len() as u16);
+            let step = face_step(&s.offsets);
+            w.f32(step);
+            w.delta_u16(s.vertices.iter().copied());
+            for axis in 0..3 {
+                w.0.extend(s.offsets.iter().map(|o| {
+                    let q = if step > 0.0 {
+                        (o[axis] / step).round()
+                    } else {
+                        0.0
+                    };
+                    q.clamp(-FACE_OFFSET_LEVELS, FACE_OFFSET_LEVELS) as i8 as u8
+                }));
+            }
+        }
         w.0
     }
+}
+
+/// The quantisation step of a face shape's offsets: its largest |component| / 127 (0 for a
+/// shape that moves nothing).
+pub fn face_step(offsets: &[[f32; 3]]) -> f32 {
+    offsets.iter().flatten().fold(0.0f32, |m, v| m.max(v.abs())) / FACE_OFFSET_LEVELS
 }
 
 /// Axis-aligned bounds of the positions; both zero for an empty mesh.
@@ -310,6 +347,46 @@ impl<'a> Reader<'a> {
     }
 }
 
+fn read_face_shapes(r: &mut Reader<'_>, nv: usize) -> Result<FaceShapes, AvatarError> {
+    let count = r.u8("face shape count")? as usize;
+    let mut shapes = Vec::with_capacity(count);
+    for shape in 0..count {
+        let channel = r.u8("face shape channel")?;
+        let k = r.u16("face shape vertex count")? as usize;
+        let step = r.f32("face shape step")?;
+        if !(step.is_finite() && step >= 0.0) {
+            return Err(AvatarError::BadFaceShape {
+                shape,
+                what: "step is not finite and ≥ 0",
+            });
+        }
+        if r.bytes.len() - r.at < k * 5 {
+            return Err(AvatarError::Truncated {
+                at: r.bytes.len(),
+                what: "face shape data",
+            });
+        }
+        let vertices = r.delta_u16(k, "face shape vertices")?;
+        let planes = [
+            r.take(k, "face shape offsets")?,
+            r.take(k, "face shape offsets")?,
+            r.take(k, "face shape offsets")?,
+        ];
+        let offsets = (0..k)
+            .map(|i| planes.map(|p| p[i] as i8 as f32 * step))
+            .collect();
+        shapes.push(FaceShape {
+            channel,
+            vertices,
+            offsets,
+        });
+    }
+    let face = FaceShapes { shapes };
+    face.validate(nv)
+        .map_err(|what| AvatarError::BadFaceShape { shape: 0, what })?;
+    Ok(face)
+}
+
 fn transform_ok(t: &Transform) -> bool {
     t.translation.is_finite() && t.rotation.is_finite() && (t.rotation.length() - 1.0).abs() < 1e-3
 }
@@ -322,7 +399,7 @@ impl Avatar {
             return Err(AvatarError::BadMagic);
         }
         let version = r.u16("version")?;
-        if version != VERSION {
+        if version != VERSION && version != 1 {
             return Err(AvatarError::UnsupportedVersion(version));
         }
         let nj = r.u8("joint count")? as usize;
@@ -438,6 +515,11 @@ impl Avatar {
                 vertices: nv,
             });
         }
+        let face = if version >= 2 {
+            read_face_shapes(&mut r, nv)?
+        } else {
+            FaceShapes::default()
+        };
         if r.at != bytes.len() {
             return Err(AvatarError::TrailingBytes(bytes.len() - r.at));
         }
@@ -451,6 +533,7 @@ impl Avatar {
                 joints,
                 weights,
                 indices,
+                face,
             },
         })
     }
@@ -631,8 +714,8 @@ mod tests {
         assert_eq!(Avatar::decode(&extra), Err(AvatarError::TrailingBytes(1)));
         assert_eq!(Avatar::decode(b"SRAW\x01\x00"), Err(AvatarError::BadMagic));
         assert_eq!(
-            Avatar::decode(b"SRAV\x02\x00"),
-            Err(AvatarError::UnsupportedVersion(2))
+            Avatar::decode(b"SRAV\x03\x00"),
+            Err(AvatarError::UnsupportedVersion(3))
         );
     }
 

@@ -12,6 +12,7 @@ pub mod clip;
 pub mod codec;
 pub mod export;
 pub mod face;
+pub mod face_shapes;
 pub mod format;
 pub mod kiosk;
 pub mod mesh;

@@ -1,5 +1,7 @@
 //! The avatar's skinned mesh as the renderer consumes it (decoded from the archive's mesh entry).
 
+use crate::face_shapes::FaceShapes;
+
 /// Most influences per vertex: GLES 2 attributes carry them as 4 × u8.
 pub const MAX_INFLUENCES: usize = 4;
 
@@ -17,6 +19,8 @@ pub struct SkinnedMesh {
     pub weights: Vec<[u8; MAX_INFLUENCES]>,
     /// Triangle list.
     pub indices: Vec<u16>,
+    /// Face blend shapes over these vertices (empty for meshes without a face).
+    pub face: FaceShapes,
 }
 
 impl SkinnedMesh {

@@ -116,6 +116,14 @@ impl<'a> Signer<'a> {
         Ok(self.skin())
     }
 
+    /// The palette and the face at `t` seconds into `plan`: what a renderer draws each frame
+    /// (`Renderer::set_face` takes the face, `Renderer::draw` the palette).
+    pub fn frame(&mut self, plan: &Plan, t: f32) -> Result<(&[Transform], &FaceWeights), String> {
+        self.sample(plan, t)?;
+        let n = self.skin().len();
+        Ok((&self.palette[..n], &self.face))
+    }
+
     /// The face's weights at the last sample ([`crate::face`] channel order). Neutral until
     /// clips and the planner carry face channels.
     pub fn face(&self) -> &FaceWeights {

@@ -49,6 +49,8 @@ use std::path::{Path, PathBuf};
 use glam::{Quat, Vec3};
 use meshopt::{SimplifyOptions, SimplifyVertex};
 use serde::Deserialize;
+use signrt::face::FACE_CHANNELS;
+use signrt::face_shapes::{FaceShape, FaceShapes};
 use signrt::mesh::{SkinnedMesh, MAX_INFLUENCES};
 use signrt::skeleton::SkeletonError;
 use signrt::{Avatar, Skeleton, Transform};
@@ -56,24 +58,28 @@ use signrt::{Avatar, Skeleton, Transform};
 /// Share of the non-hand, non-face triangles kept by the first decimation pass.
 pub const BODY_SHARE: f32 = 0.22;
 
-/// Options for [`convert`]: the triangle budget and the colour scheme.
+/// Options for [`convert`]: the triangle budget, the colour scheme and where the face units are.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AvatarOptions {
     /// Most triangles in the output mesh.
     pub max_triangles: usize,
     /// Hands, face, neck (sRGB, alpha 255).
     pub skin: [u8; 4],
-    /// Torso and arms: a plain long-sleeved top.
-    pub top: [u8; 4],
-    /// Pelvis and legs.
-    pub trousers: [u8; 4],
-    /// Feet.
-    pub shoes: [u8; 4],
+    /// The suit: torso, arms, legs and feet, one dark plain colour (the convention for signers on
+    /// screen: the hands stand out against it).
+    pub suit: [u8; 4],
     /// Scalp (head vertices above a sloping hairline).
     pub hair: [u8; 4],
+    /// Lips and brows, painted over the skin by masks from the face units.
+    pub lips: [u8; 4],
+    pub brows: [u8; 4],
     /// Front of the eyeballs, and the rest of them.
     pub iris: [u8; 4],
     pub eye_white: [u8; 4],
+    pub tongue: [u8; 4],
+    /// The Face Units folder (`*.target` per ARKit channel); default: `faceunits01` beside the
+    /// MPFB2 folder.
+    pub face_units: Option<PathBuf>,
 }
 
 impl Default for AvatarOptions {
@@ -81,12 +87,14 @@ impl Default for AvatarOptions {
         AvatarOptions {
             max_triangles: 12_000,
             skin: [224, 172, 140, 255],
-            top: [40, 44, 52, 255],
-            trousers: [34, 40, 66, 255],
-            shoes: [22, 22, 24, 255],
+            suit: [36, 38, 44, 255],
             hair: [58, 40, 30, 255],
+            lips: [178, 96, 92, 255],
+            brows: [70, 50, 38, 255],
             iris: [50, 36, 28, 255],
             eye_white: [230, 228, 220, 255],
+            tongue: [168, 82, 82, 255],
+            face_units: None,
         }
     }
 }
@@ -136,6 +144,10 @@ pub struct ConvertReport {
     pub truncated_influences: usize,
     /// meshopt's relative error of the final pass.
     pub simplify_error: f32,
+    /// Face shapes stored (channels with at least one kept vertex moved), and their vertex
+    /// offsets in all.
+    pub face_shapes: usize,
+    pub face_offsets: usize,
 }
 
 #[derive(Deserialize)]
@@ -175,8 +187,10 @@ fn read_json<T: for<'de> Deserialize<'de>>(path: &Path) -> Result<T, AvatarError
     })
 }
 
-/// The OBJ groups kept: the body and the two eyeballs (without them the eye sockets are holes).
-const KEPT_GROUPS: [&str; 3] = ["body", "helper-l-eye", "helper-r-eye"];
+/// The OBJ groups kept: the body, the two eyeballs (without them the eye sockets are holes), and
+/// the tongue (an open mouth shows it, not the head's inside; `jawOpen` moves it). The teeth
+/// helpers are left out: they show between closed lips and through the chin of an open jaw.
+const KEPT_GROUPS: [&str; 4] = ["body", "helper-l-eye", "helper-r-eye", "helper-tongue"];
 
 /// The OBJ's vertices (all groups) and the kept groups' faces (quads and triangles, 0-based
 /// position indices; UVs are dropped), each with the index of its group in [`KEPT_GROUPS`].
@@ -260,13 +274,13 @@ fn blender_to_runtime() -> Quat {
 enum Part {
     Hand,
     Face,
-    Scalp,
     Neck,
     Torso,
     Legs,
     Feet,
-    Iris,
+    /// Eyeballs (iris or white by direction).
     EyeWhite,
+    Tongue,
 }
 
 fn bone_part(name: &str) -> Part {
@@ -431,59 +445,55 @@ pub fn convert_with_report(
     skeleton.rest_world(&mut fk);
     let inverse_bind: Vec<Transform> = fk.iter().map(Transform::inverse).collect();
 
-    // --- Body vertices, compacted in OBJ order; triangles (quads split a-b-c, a-c-d).
+    // --- Vertices of the kept groups, compacted in OBJ order; triangles (quads split a-b-c,
+    // a-c-d). Each vertex remembers the OBJ vertices it stands for (one, or two after a cut).
     let mut remap = vec![u32::MAX; obj.vertices.len()];
-    let mut positions: Vec<[f32; 3]> = Vec::new();
-    let mut is_eye: Vec<bool> = Vec::new();
+    let mut w = Work::default();
     for (i, v) in obj.vertices.iter().enumerate() {
         if let Some(g) = used[i] {
-            remap[i] = positions.len() as u32;
-            positions.push(to_metres(*v).into());
-            is_eye.push(g != 0);
+            remap[i] = w.positions.len() as u32;
+            w.positions.push(to_metres(*v));
+            w.group.push(g);
+            w.source.push(vec![(i as u32, 1.0)]);
         }
     }
-    let mut indices: Vec<u32> = Vec::new();
     for (_, f) in &obj.faces {
         for k in 1..f.len() - 1 {
-            indices.extend([f[0], f[k], f[k + 1]].map(|i| remap[i as usize]));
+            w.indices
+                .extend([f[0], f[k], f[k + 1]].map(|i| remap[i as usize]));
         }
     }
-    let nv = positions.len();
-    report.source_vertices = nv;
-    report.source_triangles = indices.len() / 3;
+    let nv0 = w.positions.len();
+    report.source_vertices = nv0;
+    report.source_triangles = w.indices.len() / 3;
 
     // --- Smooth normals on the full-resolution mesh (area weighted, seams ignored).
-    let mut normals = vec![Vec3::ZERO; nv];
-    for t in indices.chunks_exact(3) {
-        let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from(positions[i as usize]));
+    let mut normals = vec![Vec3::ZERO; nv0];
+    for t in w.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| w.positions[i as usize]);
         let n = (b - a).cross(c - a);
         for &i in t {
             normals[i as usize] += n;
         }
     }
-    let normals: Vec<[f32; 3]> = normals
-        .iter()
-        .map(|n| n.normalize_or(Vec3::Y).into())
-        .collect();
+    w.normals = normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect();
 
-    // --- Skin weights: ≤ 4 largest, renormalised, u8 summing to 255.
-    let mut influences: Vec<Vec<(usize, f32)>> = vec![Vec::new(); nv];
+    // --- Skin weights (all influences, as floats, until quantisation).
+    w.influences = vec![Vec::new(); nv0];
     for (bone, list) in &weights.weights {
         let j = *index_of
             .get(bone.as_str())
             .ok_or_else(|| AvatarError::Weights(format!("bone {bone:?} is not in the rig")))?;
-        for &(vi, w) in list {
-            if vi < remap.len() && remap[vi] != u32::MAX && w > 0.0 && w.is_finite() {
-                influences[remap[vi] as usize].push((j, w));
+        for &(vi, wt) in list {
+            if vi < remap.len() && remap[vi] != u32::MAX && wt > 0.0 && wt.is_finite() {
+                w.influences[remap[vi] as usize].push((j, wt));
             }
         }
     }
-    let mut joints = Vec::with_capacity(nv);
-    let mut skin_weights = Vec::with_capacity(nv);
-    for (v, inf) in influences.iter_mut().enumerate() {
+    for (v, inf) in w.influences.iter_mut().enumerate() {
         if inf.is_empty() {
             report.unweighted_vertices += 1;
-            let p = Vec3::from(positions[v]);
+            let p = w.positions[v];
             let nearest = (0..heads.len())
                 .min_by(|&a, &b| {
                     p.distance_squared(heads[a])
@@ -492,23 +502,59 @@ pub fn convert_with_report(
                 .unwrap_or(0);
             inf.push((nearest, 1.0));
         }
-        inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        if inf.len() > MAX_INFLUENCES {
-            report.truncated_influences += 1;
-            inf.truncate(MAX_INFLUENCES);
+        let sum: f32 = inf.iter().map(|x| x.1).sum();
+        for x in inf.iter_mut() {
+            x.1 /= sum;
         }
-        let (j, w) = quantize_weights(inf);
-        joints.push(j);
-        skin_weights.push(w);
     }
-
-    // --- Body parts and colours.
-    let mut part: Vec<Part> = joints
+    // Shoulders and elbows: the painted weights change from one bone to the next within a few
+    // millimetres at the armpit and the elbow crease, so a raised arm stretched those edges up
+    // to 6× (see `skin_quality.rs`). Smoothing the weights there spreads the change out.
+    let joint_name = |j: usize| skeleton.name(j);
+    let smooth_joint = |j: usize| {
+        let n = joint_name(j);
+        [
+            "clavicle_",
+            "upperarm_",
+            "lowerarm_",
+            "spine_02",
+            "spine_03",
+        ]
         .iter()
-        .map(|j| bone_part(skeleton.name(j[0] as usize)))
+        .any(|p| n.starts_with(p))
+    };
+    let smoothed: Vec<bool> = w
+        .influences
+        .iter()
+        .map(|inf| {
+            inf.iter().any(|&(j, _)| smooth_joint(j))
+                && inf
+                    .iter()
+                    .all(|&(j, _)| bone_part(joint_name(j)) != Part::Hand)
+        })
         .collect();
-    // Eyes: the helper spheres, dark iris and pupil at the front. Hairline: a plane through the
-    // eyes' centre line, HAIRLINE_FRONT above it at the eyes and sloping down towards the back.
+    smooth_weights(
+        &mut w.influences,
+        &w.indices,
+        &smoothed,
+        skeleton.len(),
+        WEIGHT_SMOOTHING_PASSES,
+    );
+
+    // --- Body parts by dominant bone; the three named regions' planes.
+    let dominant = |inf: &[(usize, f32)]| {
+        inf.iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .map_or(0, |x| x.0)
+    };
+    w.part = (0..nv0)
+        .map(|v| match KEPT_GROUPS[w.group[v]] {
+            "body" => bone_part(joint_name(dominant(&w.influences[v]))),
+            "helper-tongue" => Part::Tongue,
+            _ => Part::EyeWhite,
+        })
+        .collect();
+    w.sides = vec![[None; CUTS]; nv0];
     let eye_centres: Vec<Vec3> = ["helper-l-eye", "helper-r-eye"]
         .iter()
         .filter_map(|g| groups.get(*g))
@@ -521,51 +567,165 @@ pub fn convert_with_report(
                 / ix.len().max(1) as f32
         })
         .collect();
-    let eye_mid = eye_centres.iter().sum::<Vec3>() / eye_centres.len().max(1) as f32;
-    for (v, p) in part.iter_mut().enumerate() {
-        let pos = Vec3::from(positions[v]);
-        if is_eye[v] {
-            let c = eye_centres
-                .iter()
-                .min_by(|a, b| a.distance_squared(pos).total_cmp(&b.distance_squared(pos)))
-                .copied()
-                .unwrap_or(pos);
-            let front = (pos - c).normalize_or_zero().z;
-            *p = if front > IRIS_COS {
-                Part::Iris
-            } else {
-                Part::EyeWhite
-            };
-            continue;
-        }
-        if !matches!(*p, Part::Face | Part::Neck) || eye_centres.is_empty() {
-            continue;
-        }
-        let hairline = eye_mid.y + HAIRLINE_FRONT + HAIRLINE_SLOPE * (pos.z - eye_mid.z);
-        if pos.y > hairline {
-            *p = Part::Scalp;
-        } else if *p == Part::Face && pos.z < eye_mid.z - FACE_DEPTH {
-            // Behind the face (ears, back of the head) is decimated like the body.
-            *p = Part::Neck;
-        }
+    if eye_centres.len() != 2 {
+        return Err(AvatarError::Mesh("eye helper groups missing".into()));
     }
-    let colors: Vec<[u8; 4]> = part
-        .iter()
-        .map(|p| match p {
-            Part::Hand | Part::Face | Part::Neck => options.skin,
-            Part::Scalp => options.hair,
-            Part::Torso => options.top,
-            Part::Legs => options.trousers,
-            Part::Feet => options.shoes,
-            Part::Iris => options.iris,
-            Part::EyeWhite => options.eye_white,
+    let eye_mid = (eye_centres[0] + eye_centres[1]) * 0.5;
+    let joint = |n: &str| {
+        index_of.get(n).copied().ok_or_else(|| AvatarError::Rig {
+            bone: n.into(),
+            what: "missing".into(),
+        })
+    };
+    let in_body = |w: &Work, v: usize| w.group[v] == 0;
+    let dominant_in =
+        |w: &Work, v: usize, bones: &[usize]| bones.contains(&dominant(&w.influences[v]));
+    // Neckline: a plane just above the neck's base joint, lower in front (a crew neck).
+    let neck = heads[joint("neck_01")?];
+    let neck_bones = [
+        "head",
+        "neck_01",
+        "spine_03",
+        "spine_02",
+        "clavicle_l",
+        "clavicle_r",
+    ]
+    .map(|n| joint(n))
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
+    w.cut(
+        CUT_NECK,
+        |w, v| in_body(w, v) && dominant_in(w, v, &neck_bones),
+        Vec3::new(0.0, 1.0, NECKLINE_TILT).normalize(),
+        neck + Vec3::new(0.0, NECKLINE_ABOVE_NECK, 0.0),
+    );
+    // Cuffs: planes across each forearm, CUFF_ABOVE_WRIST up from the wrist joint.
+    for side in ["l", "r"] {
+        let (lower, hand) = (
+            joint(&format!("lowerarm_{side}"))?,
+            joint(&format!("hand_{side}"))?,
+        );
+        let dir = (heads[hand] - heads[lower]).normalize();
+        let bones = [lower, hand];
+        w.cut(
+            CUT_CUFF,
+            |w, v| in_body(w, v) && dominant_in(w, v, &bones),
+            dir,
+            heads[hand] - dir * CUFF_ABOVE_WRIST,
+        );
+    }
+    // Hairline: through the eyes' centre line, HAIRLINE_FRONT above it at the eyes and sloping
+    // down towards the back (MakeHuman's hair helper is a long-hair shell, no use for a scalp).
+    let head_bones = [joint("head")?, joint("neck_01")?];
+    w.cut(
+        CUT_HAIR,
+        |w, v| in_body(w, v) && dominant_in(w, v, &head_bones),
+        Vec3::new(0.0, 1.0, -HAIRLINE_SLOPE).normalize(),
+        eye_mid + Vec3::new(0.0, HAIRLINE_FRONT, 0.0),
+    );
+    let nv = w.positions.len();
+
+    // --- Face units: per channel, each vertex's offset at weight 1 (metres).
+    let units = read_face_units(&face_units_dir(dir, options))?;
+    let offset_of = |channel: usize, v: usize| -> Vec3 {
+        w.source[v]
+            .iter()
+            .filter_map(|&(o, t)| units[channel].get(&o).map(|d| *d * t))
+            .sum()
+    };
+    let channel = |n: &str| signrt::face::face_channel(n).expect("a face channel name");
+    let magnitude = |names: &[&str], v: usize| -> f32 {
+        names
+            .iter()
+            .map(|n| offset_of(channel(n), v).length())
+            .fold(0.0, f32::max)
+    };
+    let region = |names: &[&str]| -> Vec<f32> {
+        let m: Vec<f32> = (0..nv).map(|v| magnitude(names, v)).collect();
+        let max = m.iter().copied().fold(1e-9, f32::max);
+        m.iter().map(|x| x / max).collect()
+    };
+    let lips = region(&["mouthRollUpper", "mouthRollLower"]);
+    let brows = region(&["browDownLeft", "browDownRight"]);
+
+    // --- Colours.
+    let skin = |v: usize| match w.part[v] {
+        Part::Hand | Part::Face | Part::Neck => true,
+        Part::Torso | Part::Legs | Part::Feet => false,
+        _ => false,
+    };
+    let mut is_face_detail = vec![false; nv];
+    let colors: Vec<[u8; 4]> = (0..nv)
+        .map(|v| {
+            let pos = w.positions[v];
+            match w.part[v] {
+                Part::Tongue => return options.tongue,
+                Part::EyeWhite => {
+                    let c = if pos.distance_squared(eye_centres[0])
+                        < pos.distance_squared(eye_centres[1])
+                    {
+                        eye_centres[0]
+                    } else {
+                        eye_centres[1]
+                    };
+                    return if (pos - c).normalize_or_zero().z > IRIS_COS {
+                        options.iris
+                    } else {
+                        options.eye_white
+                    };
+                }
+                _ => {}
+            }
+            let [neck_side, cuff_side, hair_side] = w.sides[v];
+            let mut is_skin = skin(v);
+            if let Some(above) = neck_side {
+                is_skin = above;
+            }
+            if let Some(hand_side) = cuff_side {
+                is_skin = hand_side;
+            }
+            if !is_skin {
+                return options.suit;
+            }
+            if hair_side == Some(true) {
+                return options.hair;
+            }
+            if w.part[v] == Part::Face && pos.z > eye_mid.z - FACE_DEPTH {
+                is_face_detail[v] = true;
+            }
+            let lip = smoothstep(LIP_MASK.0, LIP_MASK.1, lips[v]);
+            let brow =
+                smoothstep(BROW_MASK.0, BROW_MASK.1, brows[v]) * (pos.y > eye_mid.y) as u8 as f32;
+            let mix = |a: [u8; 4], b: [u8; 4], t: f32| {
+                [0, 1, 2, 3].map(|k| (a[k] as f32 + (b[k] as f32 - a[k] as f32) * t).round() as u8)
+            };
+            mix(mix(options.skin, options.lips, lip), options.brows, brow)
         })
         .collect();
 
+    // --- Skin weights: ≤ 4 largest, renormalised, u8 summing to 255.
+    let mut joints = Vec::with_capacity(nv);
+    let mut skin_weights = Vec::with_capacity(nv);
+    for inf in w.influences.iter_mut() {
+        inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        inf.retain(|x| x.1 > 1e-4);
+        if inf.len() > MAX_INFLUENCES {
+            report.truncated_influences += 1;
+            inf.truncate(MAX_INFLUENCES);
+        }
+        let (j, q) = quantize_weights(inf);
+        joints.push(j);
+        skin_weights.push(q);
+    }
+    let positions: Vec<[f32; 3]> = w.positions.iter().map(|p| p.to_array()).collect();
+    let normals: Vec<[f32; 3]> = w.normals.iter().map(|n| n.to_array()).collect();
+    let indices = w.indices.clone();
+
     // --- Decimation (see the module docs).
-    let detail: Vec<bool> = part
-        .iter()
-        .map(|p| matches!(p, Part::Hand | Part::Face | Part::Iris | Part::EyeWhite))
+    let detail: Vec<bool> = (0..nv)
+        .map(|v| {
+            is_face_detail[v] || matches!(w.part[v], Part::Hand | Part::EyeWhite | Part::Tongue)
+        })
         .collect();
     let count_detail = |ix: &[u32]| {
         ix.chunks_exact(3)
@@ -666,6 +826,29 @@ pub fn convert_with_report(
         }
     }
     let pick = |v: &[[u8; 4]]| slot.iter().map(|&o| v[o]).collect::<Vec<_>>();
+    // Face shapes over the kept vertices, each vertex's offset from the OBJ vertices it stands
+    // for; offsets under FACE_MIN_OFFSET are dropped (invisible, and they cost bytes).
+    let face = FaceShapes {
+        shapes: (0..FACE_CHANNELS)
+            .filter_map(|c| {
+                let (mut vertices, mut offsets) = (Vec::new(), Vec::new());
+                for (new, &old) in slot.iter().enumerate() {
+                    let d = offset_of(c, old);
+                    if d.length() >= FACE_MIN_OFFSET {
+                        vertices.push(new as u16);
+                        offsets.push(d.to_array());
+                    }
+                }
+                (!vertices.is_empty()).then_some(FaceShape {
+                    channel: c as u8,
+                    vertices,
+                    offsets,
+                })
+            })
+            .collect(),
+    };
+    report.face_shapes = face.len();
+    report.face_offsets = face.shapes.iter().map(|s| s.vertices.len()).sum();
     let mesh = SkinnedMesh {
         positions: slot.iter().map(|&o| positions[o]).collect(),
         normals: slot.iter().map(|&o| normals[o]).collect(),
@@ -673,6 +856,7 @@ pub fn convert_with_report(
         joints: pick(&joints),
         weights: pick(&skin_weights),
         indices: indices.iter().map(|&i| order[i as usize] as u16).collect(),
+        face,
     };
     report.vertices = mesh.vertex_count();
     report.triangles = mesh.triangle_count();
@@ -685,6 +869,258 @@ pub fn convert_with_report(
         report,
     ))
 }
+
+/// The working mesh of the conversion, before decimation: full resolution, one entry per vertex
+/// in every vector.
+#[derive(Default)]
+struct Work {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    /// Influences (joint, weight), summing to 1.
+    influences: Vec<Vec<(usize, f32)>>,
+    /// OBJ vertices this vertex stands for, with weights (two for a vertex made by a cut).
+    source: Vec<Vec<(u32, f32)>>,
+    /// Index into KEPT_GROUPS.
+    group: Vec<usize>,
+    part: Vec<Part>,
+    /// Per cut ([`CUT_NECK`], [`CUT_CUFF`], [`CUT_HAIR`]): the vertex's side, for vertices of
+    /// the cut's region.
+    sides: Vec<[Option<bool>; CUTS]>,
+    indices: Vec<u32>,
+}
+
+const CUTS: usize = 3;
+const CUT_NECK: usize = 0;
+const CUT_CUFF: usize = 1;
+const CUT_HAIR: usize = 2;
+
+impl Work {
+    /// A new vertex at `t` from `a` to `b` (attributes interpolated, influences and sources
+    /// merged), on `side` of cut `k`.
+    fn push_between(&mut self, a: usize, b: usize, t: f32, k: usize, side: bool) -> u32 {
+        let lerp = |x: Vec3, y: Vec3| x + (y - x) * t;
+        self.positions
+            .push(lerp(self.positions[a], self.positions[b]));
+        self.normals
+            .push(lerp(self.normals[a], self.normals[b]).normalize_or(self.normals[a]));
+        let mut inf: Vec<(usize, f32)> = Vec::new();
+        for (list, f) in [(&self.influences[a], 1.0 - t), (&self.influences[b], t)] {
+            for &(j, w) in list {
+                match inf.iter_mut().find(|x| x.0 == j) {
+                    Some(x) => x.1 += w * f,
+                    None => inf.push((j, w * f)),
+                }
+            }
+        }
+        self.influences.push(inf);
+        let mut src: Vec<(u32, f32)> = Vec::new();
+        for (list, f) in [(&self.source[a], 1.0 - t), (&self.source[b], t)] {
+            src.extend(list.iter().map(|&(o, w)| (o, w * f)));
+        }
+        self.source.push(src);
+        // The other attributes follow the endpoint on the same side.
+        let near = if self.sides[a][k] == Some(side) { a } else { b };
+        self.group.push(self.group[near]);
+        self.part.push(self.part[near]);
+        let mut sides = self.sides[near];
+        sides[k] = Some(side);
+        self.sides.push(sides);
+        (self.positions.len() - 1) as u32
+    }
+
+    /// Cut every triangle of the region (all three vertices in it) that the plane through
+    /// `point` with normal `normal` crosses, along the plane: the new vertices on the crossed
+    /// edges come in pairs, one for each side, so the two sides meet in a seam that follows the
+    /// plane exactly (and that the simplifier keeps as a seam). Region vertices get their side
+    /// in `sides[k]` (true: the side `normal` points to).
+    fn cut(&mut self, k: usize, region: impl Fn(&Work, usize) -> bool, normal: Vec3, point: Vec3) {
+        let n0 = self.positions.len();
+        let inside: Vec<bool> = (0..n0).map(|v| region(self, v)).collect();
+        let dist: Vec<f32> = (0..n0)
+            .map(|v| {
+                let d = normal.dot(self.positions[v] - point);
+                // Nothing exactly on the plane: no zero-area pieces.
+                if d.abs() < 1e-6 {
+                    1e-6
+                } else {
+                    d
+                }
+            })
+            .collect();
+        for v in 0..n0 {
+            if inside[v] {
+                self.sides[v][k] = Some(dist[v] > 0.0);
+            }
+        }
+        let mut at_edge: BTreeMap<(u32, u32), (u32, u32)> = BTreeMap::new();
+        let old = std::mem::take(&mut self.indices);
+        let mut out = Vec::with_capacity(old.len() + 64);
+        for t in old.chunks_exact(3) {
+            let tri = [t[0], t[1], t[2]];
+            let pos = tri.map(|v| dist[v as usize] > 0.0);
+            if !tri.iter().all(|&v| inside[v as usize]) || pos[0] == pos[1] && pos[1] == pos[2] {
+                out.extend(tri);
+                continue;
+            }
+            // Rotate so that the lone vertex (on its own side) comes first.
+            let lone = (0..3)
+                .find(|&i| pos[i] != pos[(i + 1) % 3] && pos[i] != pos[(i + 2) % 3])
+                .unwrap_or(0);
+            let [l, m, n] = [tri[lone], tri[(lone + 1) % 3], tri[(lone + 2) % 3]];
+            let mut split = |a: u32, b: u32, w: &mut Work| -> (u32, u32) {
+                let key = (a.min(b), a.max(b));
+                if let Some(&(p, q)) = at_edge.get(&key) {
+                    return (p, q);
+                }
+                let (da, db) = (dist[a as usize], dist[b as usize]);
+                let t = da / (da - db);
+                let (a, b) = (a as usize, b as usize);
+                let plus = w.push_between(a, b, t, k, true);
+                let minus = w.push_between(a, b, t, k, false);
+                at_edge.insert(key, (plus, minus));
+                (plus, minus)
+            };
+            let lone_side = dist[l as usize] > 0.0;
+            let pick = |pm: (u32, u32), side: bool| if side { pm.0 } else { pm.1 };
+            let lm = split(l, m, self);
+            let nl = split(n, l, self);
+            out.extend([l, pick(lm, lone_side), pick(nl, lone_side)]);
+            out.extend([pick(lm, !lone_side), m, n]);
+            out.extend([pick(lm, !lone_side), n, pick(nl, !lone_side)]);
+        }
+        self.indices = out;
+    }
+}
+
+/// Laplacian smoothing of the skin weights of the `selected` vertices over the mesh's edges:
+/// each pass replaces a vertex's weights by the mean of its own and its neighbours' (neighbours
+/// outside the selection are read, never changed). Weights stay normalised.
+fn smooth_weights(
+    influences: &mut [Vec<(usize, f32)>],
+    indices: &[u32],
+    selected: &[bool],
+    joints: usize,
+    passes: usize,
+) {
+    let nv = influences.len();
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); nv];
+    for t in indices.chunks_exact(3) {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            neighbours[a as usize].push(b);
+            neighbours[b as usize].push(a);
+        }
+    }
+    for n in &mut neighbours {
+        n.sort_unstable();
+        n.dedup();
+    }
+    let mut dense: Vec<Vec<f32>> = influences
+        .iter()
+        .map(|inf| {
+            let mut d = vec![0.0; joints];
+            for &(j, w) in inf {
+                d[j] += w;
+            }
+            d
+        })
+        .collect();
+    for _ in 0..passes {
+        let next: Vec<Option<Vec<f32>>> = (0..nv)
+            .map(|v| {
+                if !selected[v] || neighbours[v].is_empty() {
+                    return None;
+                }
+                let mut acc = dense[v].clone();
+                let k = neighbours[v].len() as f32;
+                for &u in &neighbours[v] {
+                    for (a, b) in acc.iter_mut().zip(&dense[u as usize]) {
+                        *a += b / k;
+                    }
+                }
+                let sum: f32 = acc.iter().sum();
+                Some(acc.iter().map(|x| x / sum).collect())
+            })
+            .collect();
+        for (v, n) in next.into_iter().enumerate() {
+            if let Some(n) = n {
+                dense[v] = n;
+            }
+        }
+    }
+    for (v, inf) in influences.iter_mut().enumerate() {
+        if selected[v] {
+            *inf = dense[v]
+                .iter()
+                .enumerate()
+                .filter(|(_, &w)| w > 0.0)
+                .map(|(j, &w)| (j, w))
+                .collect();
+        }
+    }
+}
+
+fn face_units_dir(dir: &Path, options: &AvatarOptions) -> PathBuf {
+    options
+        .face_units
+        .clone()
+        .unwrap_or_else(|| dir.join("..").join("faceunits01"))
+}
+
+/// The Face Units targets, one map per channel (in `signrt::face` order): OBJ vertex → offset
+/// at weight 1, metres (the files are in OBJ decimetres).
+fn read_face_units(dir: &Path) -> Result<Vec<BTreeMap<u32, Vec3>>, AvatarError> {
+    signrt::face::FACE_CHANNEL_NAMES
+        .iter()
+        .map(|name| {
+            let path = dir.join(format!("{name}.target"));
+            let text = read(&path)?;
+            let mut map = BTreeMap::new();
+            for (ln, line) in text.lines().enumerate() {
+                let line = line.trim();
+                if line.is_empty() || line.starts_with('#') {
+                    continue;
+                }
+                let bad = || AvatarError::Obj {
+                    path: path.clone(),
+                    line: ln + 1,
+                    what: "expected VERTEX DX DY DZ".into(),
+                };
+                let mut it = line.split_ascii_whitespace();
+                let v: u32 = it.next().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
+                let mut d = [0f32; 3];
+                for c in &mut d {
+                    *c = it
+                        .next()
+                        .and_then(|s| s.parse().ok())
+                        .filter(|x: &f32| x.is_finite())
+                        .ok_or_else(bad)?;
+                }
+                map.insert(v, Vec3::from(d) * 0.1);
+            }
+            Ok(map)
+        })
+        .collect()
+}
+
+fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
+    let t = ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Weight smoothing passes at the shoulders and elbows.
+pub const WEIGHT_SMOOTHING_PASSES: usize = 12;
+/// The neckline: this far above the neck's base joint at the side, lower in front by this slope
+/// (metres of height per metre forward).
+pub const NECKLINE_ABOVE_NECK: f32 = 0.005;
+pub const NECKLINE_TILT: f32 = 0.45;
+/// The sleeves end this far up the forearm from the wrist joint.
+pub const CUFF_ABOVE_WRIST: f32 = 0.035;
+/// Offsets of a face shape smaller than this (metres) are not stored.
+pub const FACE_MIN_OFFSET: f32 = 0.0003;
+/// Lip and brow masks: a face unit's offset, relative to its largest, from which the paint
+/// starts and where it is full.
+const LIP_MASK: (f32, f32) = (0.45, 0.7);
+const BROW_MASK: (f32, f32) = (0.72, 0.9);
 
 /// Weight of the colour attributes against meshopt's (relative) position error.
 const COLOR_WEIGHT: f32 = 0.5;
@@ -882,8 +1318,8 @@ mod tests {
                 assert_eq!(m.colors[v], o.skin, "vertex {v} on {}", s.name(j));
                 hands += 1;
             }
-            if ["spine_02", "spine_03", "upperarm_l"].contains(&s.name(j)) {
-                assert_eq!(m.colors[v], o.top, "vertex {v} on {}", s.name(j));
+            if ["spine_02", "upperarm_l", "thigh_r"].contains(&s.name(j)) {
+                assert_eq!(m.colors[v], o.suit, "vertex {v} on {}", s.name(j));
                 torso += 1;
             }
         }
@@ -894,6 +1330,94 @@ mod tests {
             "{r:?}"
         );
         assert!(r.detail_triangles_after * 100 > r.triangles * 70, "{r:?}");
+    }
+
+    /// Where materials meet (neckline, cuffs, hairline) the mesh is cut along a plane, so no
+    /// triangle blends the suit into the skin: every triangle with a suit-coloured corner has
+    /// only suit corners.
+    #[test]
+    fn no_triangle_blends_suit_and_skin() {
+        let Some((a, _)) = converted() else { return };
+        let o = AvatarOptions::default();
+        let m = &a.mesh;
+        let mut mixed = 0;
+        let mut suit_tris = 0;
+        for t in m.indices.chunks_exact(3) {
+            let suit = t
+                .iter()
+                .filter(|&&v| m.colors[v as usize] == o.suit)
+                .count();
+            if suit > 0 {
+                suit_tris += 1;
+            }
+            if suit > 0 && suit < 3 {
+                mixed += 1;
+            }
+        }
+        assert!(suit_tris > 1000, "{suit_tris}");
+        assert_eq!(
+            mixed, 0,
+            "{mixed} triangles mix the suit with another colour"
+        );
+    }
+
+    /// All 52 face units map onto the avatar, each moving the part of the face it names, and
+    /// the stored offsets match the source's within the quantisation step.
+    #[test]
+    fn face_units_map_onto_the_face() {
+        let Some((a, r)) = converted() else { return };
+        let m = &a.mesh;
+        assert_eq!(r.face_shapes, signrt::face::FACE_CHANNELS);
+        assert_eq!(m.face.len(), signrt::face::FACE_CHANNELS);
+        m.face.validate(m.vertex_count()).unwrap();
+        let head = a.skeleton.find("head").unwrap();
+        let neck = a.skeleton.find("neck_01").unwrap();
+        let centroid = |name: &str| {
+            let s = m
+                .face
+                .shape(signrt::face::face_channel(name).unwrap())
+                .unwrap();
+            let mut c = Vec3::ZERO;
+            for &v in &s.vertices {
+                let w = m.weights[v as usize];
+                assert!(
+                    (0..4).any(
+                        |k| [head, neck].contains(&(m.joints[v as usize][k] as usize))
+                            && w[k] > 100
+                    ),
+                    "{name} moves vertex {v}, which is not on the head or neck"
+                );
+                c += Vec3::from(m.positions[v as usize]);
+            }
+            c / s.vertices.len() as f32
+        };
+        // The avatar's left is +X: a left blink moves the left eye's lid, the jaw is below both.
+        let (bl, br, jaw, brow) = (
+            centroid("eyeBlinkLeft"),
+            centroid("eyeBlinkRight"),
+            centroid("jawOpen"),
+            centroid("browInnerUp"),
+        );
+        assert!(bl.x > 0.01 && br.x < -0.01, "{bl} {br}");
+        assert!(jaw.y < bl.y - 0.04 && brow.y > bl.y, "{jaw} {brow} {bl}");
+        // jawOpen moves the chin down by centimetres.
+        let s = m
+            .face
+            .shape(signrt::face::face_channel("jawOpen").unwrap())
+            .unwrap();
+        let down = s.offsets.iter().map(|o| -o[1]).fold(0.0, f32::max);
+        assert!((0.01..0.06).contains(&down), "jaw opens {down} m");
+        let back = Avatar::decode(&a.encode()).unwrap();
+        for (x, y) in m.face.shapes.iter().zip(&back.mesh.face.shapes) {
+            assert_eq!(x.channel, y.channel);
+            assert_eq!(x.vertices, y.vertices);
+            let step = signrt::avatar::face_step(&x.offsets);
+            for (p, q) in x.offsets.iter().zip(&y.offsets) {
+                for k in 0..3 {
+                    assert!((p[k] - q[k]).abs() <= step * 0.5 + 1e-7, "{p:?} {q:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! joint indices remapped to the batch's local palette) and the map from local to skeleton joint.
 
 use super::layout::MAX_GPU_JOINTS;
+use crate::face_shapes::{FaceShape, FaceShapes};
 use crate::mesh::SkinnedMesh;
 
 /// One draw's worth of a mesh.
@@ -151,6 +152,64 @@ pub fn split(mesh: &SkinnedMesh, limit: usize) -> Result<Vec<Batch>, BatchError>
     Ok(out)
 }
 
+/// Reorder `batch` so the vertices that `face` (over the source mesh) moves come first, and put
+/// the shapes, remapped to the batch's vertices, into `batch.mesh.face`. Returns how many
+/// vertices lead (the prefix the renderer re-uploads when the face moves).
+pub fn face_first(batch: &mut Batch, face: &FaceShapes) -> usize {
+    let moved = face.moved_vertices();
+    let is_moved = |src: u16| moved.binary_search(&src).is_ok();
+    let n = batch.source_vertex.len();
+    // New order: moved vertices first, each group in its old order.
+    let mut order: Vec<usize> = (0..n)
+        .filter(|&l| is_moved(batch.source_vertex[l]))
+        .collect();
+    let count = order.len();
+    order.extend((0..n).filter(|&l| !is_moved(batch.source_vertex[l])));
+    let mut new_of_old = vec![0u16; n];
+    for (new, &old) in order.iter().enumerate() {
+        new_of_old[old] = new as u16;
+    }
+    let m = &mut batch.mesh;
+    let permute = |v: &mut Vec<[f32; 3]>| *v = order.iter().map(|&o| v[o]).collect();
+    permute(&mut m.positions);
+    permute(&mut m.normals);
+    let permute4 = |v: &mut Vec<[u8; 4]>| *v = order.iter().map(|&o| v[o]).collect();
+    permute4(&mut m.colors);
+    permute4(&mut m.joints);
+    permute4(&mut m.weights);
+    batch.source_vertex = order.iter().map(|&o| batch.source_vertex[o]).collect();
+    for i in &mut m.indices {
+        *i = new_of_old[*i as usize];
+    }
+    // Source vertex → batch vertex, for the shapes.
+    let mut local_of_source = std::collections::BTreeMap::new();
+    for (l, &s) in batch.source_vertex.iter().enumerate().take(count) {
+        local_of_source.insert(s, l as u16);
+    }
+    m.face = FaceShapes {
+        shapes: face
+            .shapes
+            .iter()
+            .map(|s| {
+                let mut pairs: Vec<(u16, [f32; 3])> = s
+                    .vertices
+                    .iter()
+                    .zip(&s.offsets)
+                    .filter_map(|(v, o)| local_of_source.get(v).map(|&l| (l, *o)))
+                    .collect();
+                pairs.sort_by_key(|p| p.0);
+                FaceShape {
+                    channel: s.channel,
+                    vertices: pairs.iter().map(|p| p.0).collect(),
+                    offsets: pairs.iter().map(|p| p.1).collect(),
+                }
+            })
+            .filter(|s| !s.vertices.is_empty())
+            .collect(),
+    };
+    count
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,5 +264,55 @@ mod tests {
             split(&mesh, MAX_GPU_JOINTS),
             Err(BatchError::AttributeLength("normals", ..))
         ));
+    }
+
+    #[test]
+    fn face_first_puts_moved_vertices_first_and_keeps_the_triangles() {
+        let (_, mut mesh) = synth::joint_chain(3, 4);
+        let moved: Vec<u16> = vec![2, (mesh.vertex_count() - 1) as u16];
+        mesh.face = FaceShapes {
+            shapes: vec![FaceShape {
+                channel: 24,
+                vertices: moved.clone(),
+                offsets: vec![[0.0, 0.1, 0.0], [0.0, 0.2, 0.0]],
+            }],
+        };
+        let mut b = split(&mesh, MAX_GPU_JOINTS).unwrap().remove(0);
+        let before: Vec<[[f32; 3]; 3]> = b
+            .mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                t.iter()
+                    .map(|&i| b.mesh.positions[i as usize])
+                    .collect::<Vec<_>>()
+                    .try_into()
+                    .unwrap()
+            })
+            .collect();
+        let k = face_first(&mut b, &mesh.face);
+        assert_eq!(k, 2);
+        let mut lead: Vec<u16> = b.source_vertex[..2].to_vec();
+        lead.sort();
+        assert_eq!(lead, moved);
+        let after: Vec<[[f32; 3]; 3]> = b
+            .mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                t.iter()
+                    .map(|&i| b.mesh.positions[i as usize])
+                    .collect::<Vec<_>>()
+                    .try_into()
+                    .unwrap()
+            })
+            .collect();
+        assert_eq!(before, after, "same triangles after the reorder");
+        let s = &b.mesh.face.shapes[0];
+        for (&l, o) in s.vertices.iter().zip(&s.offsets) {
+            let src = b.source_vertex[l as usize];
+            let k = moved.iter().position(|&m| m == src).unwrap();
+            assert_eq!(*o, mesh.face.shapes[0].offsets[k]);
+        }
     }
 }

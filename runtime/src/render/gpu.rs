@@ -7,12 +7,14 @@
 
 use super::batch::{self, BatchError};
 use super::camera::Camera;
+use super::face_blend::FaceBlend;
 use super::font;
 use super::layout::{
     fill_palette, identity_palette, CaptureUniforms, Lighting, SkinUniforms, SubtitleUniforms,
     MAX_GPU_JOINTS,
 };
 use super::shader;
+use crate::face::FaceWeights;
 use crate::mesh::SkinnedMesh;
 use crate::skeleton::Transform;
 use miniquad::{
@@ -103,6 +105,10 @@ struct GpuBatch {
     vertex_count: usize,
     joint_map: Vec<u8>,
     source_vertex: Vec<u16>,
+    /// The face shapes over this batch's leading vertices (positions and normals buffers are
+    /// dynamic then), and whether the blended prefix awaits upload.
+    face: Option<FaceBlend>,
+    face_dirty: bool,
     /// Capture: per-vertex source index as float, and a 0..n point index buffer.
     capture: Option<(BufferId, BufferId)>,
 }
@@ -223,7 +229,14 @@ impl Renderer {
         ctx: &mut dyn RenderingBackend,
         mesh: &SkinnedMesh,
     ) -> Result<Renderer, RenderError> {
-        let batches = batch::split(mesh, MAX_GPU_JOINTS)?;
+        let mut batches = batch::split(mesh, MAX_GPU_JOINTS)?;
+        let faces: Vec<Option<FaceBlend>> = batches
+            .iter_mut()
+            .map(|b| {
+                let count = batch::face_first(b, &mesh.face);
+                FaceBlend::new(&b.mesh, count)
+            })
+            .collect();
         let shader = new_program(
             ctx,
             "avatar",
@@ -267,11 +280,26 @@ impl Renderer {
         ];
         let batches: Vec<GpuBatch> = batches
             .into_iter()
-            .map(|b| {
+            .zip(faces)
+            .map(|(b, face)| {
                 let m = &b.mesh;
+                // The face's vertices are re-uploaded when it moves: glBufferSubData of a prefix.
+                let usage = if face.is_some() {
+                    BufferUsage::Dynamic
+                } else {
+                    BufferUsage::Immutable
+                };
                 let buffers = [
-                    vbuf(ctx, &m.positions),
-                    vbuf(ctx, &m.normals),
+                    ctx.new_buffer(
+                        BufferType::VertexBuffer,
+                        usage,
+                        BufferSource::slice(&m.positions),
+                    ),
+                    ctx.new_buffer(
+                        BufferType::VertexBuffer,
+                        usage,
+                        BufferSource::slice(&m.normals),
+                    ),
                     vbuf(ctx, &m.colors),
                     vbuf(ctx, &m.joints),
                     vbuf(ctx, &m.weights),
@@ -294,6 +322,8 @@ impl Renderer {
                     vertex_count: m.positions.len(),
                     joint_map: b.joint_map,
                     source_vertex: b.source_vertex,
+                    face,
+                    face_dirty: false,
                     capture: None,
                 }
             })
@@ -314,6 +344,37 @@ impl Renderer {
             lighting: Lighting::default(),
             cull: true,
         })
+    }
+
+    /// The face for the next frames, a weight per channel of [`crate::face`] (what
+    /// `Signer::face()` gives): the face shapes are blended on the CPU now, over the vertices
+    /// they move only, and uploaded by the next [`Renderer::submit`]. Neutral until called; a
+    /// repeated face costs a comparison. Allocates nothing.
+    pub fn set_face(&mut self, weights: &FaceWeights) {
+        for b in &mut self.batches {
+            if let Some(f) = &mut b.face {
+                b.face_dirty |= f.update(weights);
+            }
+        }
+    }
+
+    /// Vertices the face shapes move (0 for a mesh without face shapes).
+    pub fn face_vertices(&self) -> usize {
+        self.batches
+            .iter()
+            .filter_map(|b| b.face.as_ref())
+            .map(FaceBlend::count)
+            .sum()
+    }
+
+    fn upload_face(&mut self, ctx: &mut dyn RenderingBackend) {
+        for b in &mut self.batches {
+            if let (true, Some(f)) = (b.face_dirty, &b.face) {
+                ctx.buffer_update(b.buffers[0], BufferSource::slice(&f.positions));
+                ctx.buffer_update(b.buffers[1], BufferSource::slice(&f.normals));
+                b.face_dirty = false;
+            }
+        }
     }
 
     /// How many draws one frame of this mesh takes (1 unless it uses > [`MAX_GPU_JOINTS`] joints).
@@ -363,6 +424,7 @@ impl Renderer {
         let Some((p, viewport)) = self.prepared else {
             return;
         };
+        self.upload_face(ctx);
         ctx.apply_viewport(viewport.x, viewport.y, viewport.width, viewport.height);
         ctx.apply_pipeline(&self.pipelines[p]);
         for (b, u) in self.batches.iter().zip(&self.uniforms) {
@@ -419,6 +481,7 @@ impl Renderer {
         if self.capture.is_none() {
             self.capture = Some(Capture::new(ctx, n)?);
         }
+        self.upload_face(ctx);
         let cap = self.capture.as_mut().expect("created above");
         for b in &mut self.batches {
             if b.capture.is_none() {

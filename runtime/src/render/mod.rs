@@ -17,6 +17,7 @@
 
 pub mod batch;
 pub mod camera;
+pub mod face_blend;
 pub mod font;
 pub mod layout;
 pub mod reference;

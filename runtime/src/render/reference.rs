@@ -222,6 +222,7 @@ mod tests {
             joints: vec![[0, 0, 0, 0], [1, 0, 0, 0]],
             weights: vec![[255, 0, 0, 0], [255, 0, 0, 0]],
             indices: vec![],
+            ..Default::default()
         };
         let pal = [
             tr(Vec3::Y, 0.0, Vec3::new(0.0, 1.0, 0.0)),

@@ -7,6 +7,7 @@ use std::sync::mpsc::{self, Receiver};
 use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
+use signrt::face::FaceWeights;
 use signrt::format::Archive;
 use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
 use signrt::output::{self, FrameWriter};
@@ -59,6 +60,43 @@ pub struct PlayArgs {
     /// No subtitle strip.
     #[arg(long)]
     pub no_subtitle: bool,
+    /// Hold face channels at fixed weights over the motion's, e.g. `jawOpen=1,eyeBlinkLeft=0.5`
+    /// (ARKit names, see `runtime/src/face.rs`): to look at the avatar's face shapes.
+    #[arg(long, value_parser = parse_face, default_value = "")]
+    pub face: FaceOverride,
+}
+
+/// Channels held at fixed weights (`--face`).
+pub type FaceOverride = Vec<(usize, f32)>;
+
+pub fn parse_face(s: &str) -> Result<FaceOverride, String> {
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let (name, w) = p
+                .split_once('=')
+                .ok_or_else(|| format!("face {p:?}: expected CHANNEL=WEIGHT"))?;
+            let c = signrt::face::face_channel(name.trim()).ok_or_else(|| {
+                format!("face channel {name:?}: not an ARKit name (e.g. jawOpen)")
+            })?;
+            let w: f32 = w
+                .trim()
+                .parse()
+                .ok()
+                .filter(|w: &f32| (0.0..=1.0).contains(w))
+                .ok_or_else(|| format!("face weight {w:?}: expected 0 to 1"))?;
+            Ok((c, w))
+        })
+        .collect()
+}
+
+/// The motion's face with the `--face` channels replaced.
+fn with_face_override(face: &FaceWeights, over: &FaceOverride) -> FaceWeights {
+    let mut f = *face;
+    for &(c, w) in over {
+        f[c] = w;
+    }
+    f
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -202,6 +240,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     subtitles: !args.no_subtitle,
                     line: String::new(),
                     out,
+                    face_override: args.face.clone(),
                 }))
             },
         );
@@ -258,6 +297,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             exit_when_done: args.exit_when_done,
             stdin_open: args.text.is_none(),
             line: String::new(),
+            face_override: args.face.clone(),
         }))
     })
 }
@@ -278,6 +318,7 @@ struct Headless {
     subtitles: bool,
     line: String,
     out: PathBuf,
+    face_override: FaceOverride,
 }
 
 /// Frames rendered for a plan: ceil(duration × fps), at least one.
@@ -308,7 +349,9 @@ impl Headless {
         if self.subtitles {
             subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
-        let palette = self.signer.pose(plan, t)?;
+        let (palette, face) = self.signer.frame(plan, t)?;
+        self.renderer
+            .set_face(&with_face_override(face, &self.face_override));
         let style = SubtitleStyle::default();
         let sub = (self.subtitles && !self.line.is_empty()).then_some((self.line.as_str(), &style));
         let rgba = self.offscreen.render(
@@ -366,6 +409,7 @@ struct Interactive {
     exit_when_done: bool,
     stdin_open: bool,
     line: String,
+    face_override: FaceOverride,
 }
 
 impl Interactive {
@@ -421,7 +465,7 @@ impl EventHandler for Interactive {
         self.ctx
             .begin_default_pass(PassAction::clear_color(r, g, b, a));
         let t = self.kiosk.time();
-        let palette = match &self.plan {
+        let frame = match &self.plan {
             Some(p) => {
                 if self.subtitles {
                     subtitle_line(
@@ -432,7 +476,7 @@ impl EventHandler for Interactive {
                         t,
                     );
                 }
-                self.signer.pose(&p.plan, t)
+                self.signer.frame(&p.plan, t)
             }
             None => {
                 self.line.clear();
@@ -442,13 +486,16 @@ impl EventHandler for Interactive {
                     speed: 1.0,
                     truncated: false,
                 };
-                self.signer.pose(&empty, 0.0)
+                self.signer.frame(&empty, 0.0)
             }
         };
-        match palette {
-            Ok(palette) => self
-                .renderer
-                .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp),
+        match frame {
+            Ok((palette, face)) => {
+                self.renderer
+                    .set_face(&with_face_override(face, &self.face_override));
+                self.renderer
+                    .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp)
+            }
             Err(e) => fail(e),
         }
         if self.subtitles {
