@@ -78,6 +78,15 @@ impl Signer {
         self.inner.pose(plan, t)
     }
 
+    /// Palette and face weights at `t` seconds into `plan` (what the stage draws).
+    pub fn frame(
+        &mut self,
+        plan: &Plan,
+        t: f32,
+    ) -> Result<(&[Transform], &signrt::face::FaceWeights), String> {
+        self.inner.frame(plan, t)
+    }
+
     /// Bytes of decoded clips the player holds (bounded by its cache).
     pub fn cached_bytes(&self) -> usize {
         self.inner.player.cached_bytes()
@@ -308,6 +317,16 @@ impl App {
         match &self.plan {
             Some(p) => self.signer.pose(&p.plan, t),
             None => self.signer.pose(&self.empty, 0.0),
+        }
+    }
+
+    /// Avatar palette and face for this frame (rest pose, neutral face before the first
+    /// message).
+    pub fn frame(&mut self) -> Result<(&[Transform], &signrt::face::FaceWeights), String> {
+        let t = self.kiosk.time();
+        match &self.plan {
+            Some(p) => self.signer.frame(&p.plan, t),
+            None => self.signer.frame(&self.empty, 0.0),
         }
     }
 

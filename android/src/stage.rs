@@ -100,8 +100,9 @@ impl EventHandler for Stage {
         let (subtitle, status) = (&mut self.subtitle, &mut self.status);
         let drawn = with_app(self.dictionary, |app| {
             let camera = Camera::preset(app.kiosk.view).with_mirror(app.kiosk.mirror);
-            let result = match app.pose() {
-                Ok(palette) => {
+            let result = match app.frame() {
+                Ok((palette, face)) => {
+                    renderer.set_face(face);
                     renderer.draw(ctx, palette, &camera, Viewport::full(wi, hi));
                     Ok(())
                 }

@@ -46,6 +46,11 @@ pub struct Totals {
     pub ratio: f64,
     pub max_error_mm: Option<f32>,
     pub p99_error_mm: Option<f32>,
+    /// The avatar entry (decoded length; 0 without an avatar), its face shapes and their stored
+    /// vertex offsets in all.
+    pub avatar_bytes: usize,
+    pub face_shapes: usize,
+    pub face_offsets: usize,
 }
 
 #[derive(Serialize, Clone, Debug)]
@@ -126,7 +131,24 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
         ratio: frames as f64 * skeleton.len() as f64 * 40.0 / bytes.len() as f64,
         max_error_mm: measured.then(|| all.max() * 1000.0),
         p99_error_mm: measured.then(|| all.p99() * 1000.0),
+        avatar_bytes: 0,
+        face_shapes: 0,
+        face_offsets: 0,
     };
+    let mut total = total;
+    if let Some(a) = archive.avatar_bytes()? {
+        total.avatar_bytes = a.len();
+        if let Ok(avatar) = signrt::Avatar::decode(&a) {
+            total.face_shapes = avatar.mesh.face.len();
+            total.face_offsets = avatar
+                .mesh
+                .face
+                .shapes
+                .iter()
+                .map(|s| s.vertices.len())
+                .sum();
+        }
+    }
     Ok(Stats { clips, total })
 }
 

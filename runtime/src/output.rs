@@ -300,18 +300,56 @@ impl FrameWriter for PngSequence {
     }
 }
 
-/// Animated GIF, looping forever. Each frame gets its own 256-colour palette (exact when the
-/// frame has ≤ 256 colours, else NeuQuant via gif's `color_quant`); alpha 0 becomes the
-/// transparent index, other alpha opaque. GIF delays are in 1/100 s, so frame rates that do not
-/// divide 100 are rounded per frame while keeping the running total exact.
+/// Animated GIF, looping forever, made small for sharing:
+///
+/// - **one shared palette** (the global colour table), 255 colours chosen by NeuQuant (gif's
+///   `color_quant`) from the first frame, plus one transparent index; every frame is mapped to
+///   it without dithering, so a pixel that did not change keeps its index;
+/// - **frame differencing**: each later frame stores only the rectangle of pixels whose index
+///   changed, with the unchanged ones inside it transparent (disposal "keep"), which LZW codes
+///   in a few bits per run.
+///
+/// A first frame with transparent pixels (`--background transparent`) switches both off: every
+/// frame then gets its own palette with alpha 0 as the transparent index, as before. GIF delays
+/// are in 1/100 s, so frame rates that do not divide 100 are rounded per frame while keeping the
+/// running total exact.
 #[cfg(feature = "export")]
 pub struct GifWriter<W: Write> {
-    enc: gif::Encoder<W>,
+    enc: Option<gif::Encoder<W>>,
+    out: Option<W>,
     width: u32,
     height: u32,
     fps: (u32, u32),
     frames: usize,
     scratch: Vec<u8>,
+    palette: Option<GifPalette>,
+    /// Palette index of every pixel of the last frame written.
+    previous: Vec<u8>,
+    indices: Vec<u8>,
+    transparent_mode: bool,
+}
+
+/// The shared palette and an exact cache of the colours already mapped.
+#[cfg(feature = "export")]
+struct GifPalette {
+    quant: color_quant::NeuQuant,
+    cache: std::collections::HashMap<u32, u8>,
+}
+
+/// The palette index left for "unchanged" pixels.
+#[cfg(feature = "export")]
+const GIF_TRANSPARENT: u8 = 255;
+
+#[cfg(feature = "export")]
+impl GifPalette {
+    fn index(&mut self, px: &[u8]) -> u8 {
+        let key = u32::from_le_bytes([px[0], px[1], px[2], 0]);
+        let quant = &self.quant;
+        *self
+            .cache
+            .entry(key)
+            .or_insert_with(|| quant.index_of(&[px[0], px[1], px[2], 255]) as u8)
+    }
 }
 
 #[cfg(feature = "export")]
@@ -325,15 +363,18 @@ impl<W: Write> GifWriter<W> {
                 max: u16::MAX as u32,
             });
         }
-        let mut enc = gif::Encoder::new(out, width as u16, height as u16, &[])?;
-        enc.set_repeat(gif::Repeat::Infinite)?;
         Ok(GifWriter {
-            enc,
+            enc: None,
+            out: Some(out),
             width,
             height,
             fps: (fps.0.max(1), fps.1.max(1)),
             frames: 0,
             scratch: Vec::new(),
+            palette: None,
+            previous: Vec::new(),
+            indices: Vec::new(),
+            transparent_mode: false,
         })
     }
 
@@ -342,26 +383,110 @@ impl<W: Write> GifWriter<W> {
         (i as u64 * 100 * self.fps.1 as u64 + self.fps.0 as u64 / 2) / self.fps.0 as u64
     }
 
+    fn encoder(&mut self, global: &[u8]) -> Result<&mut gif::Encoder<W>, OutputError> {
+        if self.enc.is_none() {
+            let out = self.out.take().expect("the output before the first frame");
+            let mut enc = gif::Encoder::new(out, self.width as u16, self.height as u16, global)?;
+            enc.set_repeat(gif::Repeat::Infinite)?;
+            self.enc = Some(enc);
+        }
+        Ok(self.enc.as_mut().expect("made above"))
+    }
+
     pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
         check_frame(rgba, self.width, self.height)?;
+        let delay = (self.start_cs(self.frames + 1) - self.start_cs(self.frames))
+            .clamp(1, u16::MAX as u64) as u16;
+        let (w, h) = (self.width as usize, self.height as usize);
+        if self.frames == 0 {
+            self.transparent_mode = rgba.chunks_exact(4).any(|p| p[3] < 255);
+        }
+        if self.transparent_mode {
+            self.scratch.clear();
+            self.scratch.extend_from_slice(rgba);
+            let mut frame = gif::Frame::from_rgba_speed(w as u16, h as u16, &mut self.scratch, 10);
+            frame.delay = delay;
+            frame.dispose = gif::DisposalMethod::Background;
+            self.encoder(&[])?.write_frame(&frame)?;
+            self.frames += 1;
+            return Ok(());
+        }
+        if self.palette.is_none() {
+            let quant = color_quant::NeuQuant::new(10, 255, rgba);
+            let mut map = quant.color_map_rgb();
+            map.extend_from_slice(&[0, 0, 0]);
+            self.encoder(&map)?;
+            self.palette = Some(GifPalette {
+                quant,
+                cache: std::collections::HashMap::new(),
+            });
+        }
+        let pal = self.palette.as_mut().expect("made above");
+        self.indices.clear();
+        self.indices
+            .extend(rgba.chunks_exact(4).map(|px| pal.index(px)));
+        // The rectangle of changed pixels (the whole frame the first time).
+        let (mut x0, mut y0, mut x1, mut y1) = (0, 0, w, h);
+        if self.frames > 0 {
+            (x0, y0, x1, y1) = (w, h, 0, 0);
+            for y in 0..h {
+                let row = y * w;
+                for x in 0..w {
+                    if self.indices[row + x] != self.previous[row + x] {
+                        x0 = x0.min(x);
+                        x1 = x1.max(x + 1);
+                        y0 = y0.min(y);
+                        y1 = y1.max(y + 1);
+                    }
+                }
+            }
+            if x1 <= x0 {
+                // Nothing changed: one transparent pixel carries the delay.
+                (x0, y0, x1, y1) = (0, 0, 1, 1);
+            }
+        }
         self.scratch.clear();
-        self.scratch.extend_from_slice(rgba);
-        let mut frame = gif::Frame::from_rgba_speed(
-            self.width as u16,
-            self.height as u16,
-            &mut self.scratch,
-            10,
-        );
-        let delay = self.start_cs(self.frames + 1) - self.start_cs(self.frames);
-        frame.delay = delay.clamp(1, u16::MAX as u64) as u16;
-        frame.dispose = gif::DisposalMethod::Background;
-        self.enc.write_frame(&frame)?;
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let i = y * w + x;
+                let keep = self.frames > 0 && self.indices[i] == self.previous[i];
+                self.scratch.push(if keep {
+                    GIF_TRANSPARENT
+                } else {
+                    self.indices[i]
+                });
+            }
+        }
+        let frame = gif::Frame {
+            delay,
+            dispose: gif::DisposalMethod::Keep,
+            transparent: (self.frames > 0).then_some(GIF_TRANSPARENT),
+            left: x0 as u16,
+            top: y0 as u16,
+            width: (x1 - x0) as u16,
+            height: (y1 - y0) as u16,
+            buffer: std::borrow::Cow::Borrowed(&self.scratch),
+            ..gif::Frame::default()
+        };
+        self.enc
+            .as_mut()
+            .expect("made with the palette")
+            .write_frame(&frame)?;
+        std::mem::swap(&mut self.previous, &mut self.indices);
         self.frames += 1;
         Ok(())
     }
 
     pub fn into_inner(self) -> Result<W, OutputError> {
-        Ok(self.enc.into_inner()?)
+        match (self.enc, self.out) {
+            (Some(enc), _) => Ok(enc.into_inner()?),
+            (None, Some(out)) => {
+                // No frame: a valid empty GIF.
+                let enc = gif::Encoder::new(out, self.width as u16, self.height as u16, &[])?;
+                Ok(enc.into_inner()?)
+            }
+            (None, None) => unreachable!("the output is either taken by the encoder or here"),
+        }
     }
 }
 

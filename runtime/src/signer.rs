@@ -116,6 +116,11 @@ impl<'a> Signer<'a> {
         Ok(self.skin())
     }
 
+    /// The palette [`Signer::skin`] built last.
+    pub fn palette(&self) -> &[Transform] {
+        &self.palette[..self.avatar.skeleton.len()]
+    }
+
     /// The palette and the face at `t` seconds into `plan`: what a renderer draws each frame
     /// (`Renderer::set_face` takes the face, `Renderer::draw` the palette).
     pub fn frame(&mut self, plan: &Plan, t: f32) -> Result<(&[Transform], &FaceWeights), String> {

@@ -3,11 +3,14 @@
 //! so the renderer uploads one prefix of its dynamic vertex buffers. GL-free; allocates nothing
 //! per frame.
 //!
-//! Normals follow the shapes by the change of the face normals around each vertex:
-//! `n = normalize(n_rest + N(p) − N(p_rest))`, where `N` is the normalised area-weighted sum of
-//! the normals of the batch's triangles at the vertex. At weight 0 that is exactly the stored
-//! normal, so the neutral face looks as before, and a closed eyelid or an open jaw is lit like
-//! the surface it has become.
+//! Normals follow the shapes linearly: `n = normalize(n_rest + Σ w · Δn_shape)`, where a
+//! shape's `Δn` at a vertex is the change of the face normals around it at full weight
+//! (`N(p_rest + offset) − N(p_rest)`, `N` the normalised area-weighted sum of the normals of the
+//! batch's triangles at the vertex), computed once when the renderer is built. At weight 0 that
+//! is exactly the stored normal, so the neutral face looks as before, and a closed eyelid or an
+//! open jaw is lit like the surface it has become. Per frame the cost is one multiply-add of
+//! position and normal per vertex of each active shape, and one normalisation per moved vertex
+//! (measured by `signrt bench`: "face blend").
 
 use glam::Vec3;
 
@@ -24,12 +27,9 @@ pub struct FaceBlend {
     local: Vec<u16>,
     rest_positions: Vec<[f32; 3]>,
     rest_normals: Vec<[f32; 3]>,
-    /// Positions of every batch vertex the triangles below use beyond `count` (static).
-    static_positions: Vec<[f32; 3]>,
-    /// Triangles with a moved vertex (batch-local indices).
-    triangles: Vec<[u16; 3]>,
-    rest_face_normals: Vec<Vec3>,
-    face_normals: Vec<Vec3>,
+    /// Per shape (as in `shapes`), the normal change at each of its vertices at weight 1.
+    normal_deltas: Vec<Vec<[f32; 3]>>,
+    normal_sums: Vec<Vec3>,
     /// The blended prefix, what the renderer uploads.
     pub positions: Vec<[f32; 3]>,
     pub normals: Vec<[f32; 3]>,
@@ -49,22 +49,38 @@ impl FaceBlend {
             .filter(|t| t.iter().any(|&v| (v as usize) < count))
             .map(|t| [t[0], t[1], t[2]])
             .collect();
-        let mut f = FaceBlend {
+        let mut moved = mesh.positions.clone();
+        let rest = face_normals(&triangles, &moved, count);
+        let normal_deltas = mesh
+            .face
+            .shapes
+            .iter()
+            .map(|s| {
+                for (&v, o) in s.vertices.iter().zip(&s.offsets) {
+                    let p = &mut moved[v as usize];
+                    *p = (Vec3::from(*p) + Vec3::from(*o)).to_array();
+                }
+                let shaped = face_normals(&triangles, &moved, count);
+                for &v in &s.vertices {
+                    moved[v as usize] = mesh.positions[v as usize];
+                }
+                s.vertices
+                    .iter()
+                    .map(|&v| (shaped[v as usize] - rest[v as usize]).to_array())
+                    .collect()
+            })
+            .collect();
+        Some(FaceBlend {
             shapes: mesh.face.clone(),
             local: (0..count as u16).collect(),
             rest_positions: mesh.positions[..count].to_vec(),
             rest_normals: mesh.normals[..count].to_vec(),
-            static_positions: mesh.positions.clone(),
-            triangles,
-            rest_face_normals: vec![Vec3::ZERO; count],
-            face_normals: vec![Vec3::ZERO; count],
+            normal_deltas,
+            normal_sums: vec![Vec3::ZERO; count],
             positions: mesh.positions[..count].to_vec(),
             normals: mesh.normals[..count].to_vec(),
             applied: NEUTRAL_FACE,
-        };
-        f.sum_face_normals();
-        f.rest_face_normals.clone_from(&f.face_normals);
-        Some(f)
+        })
     }
 
     /// Moved vertices (the length of the uploaded prefix).
@@ -84,39 +100,43 @@ impl FaceBlend {
             return true;
         }
         blend_into(&self.shapes, weights, &self.local, &mut self.positions);
-        self.sum_face_normals();
-        for (i, n) in self.normals.iter_mut().enumerate() {
-            let d = self.face_normals[i] - self.rest_face_normals[i];
-            *n = (Vec3::from(self.rest_normals[i]) + d)
-                .normalize_or(Vec3::from(self.rest_normals[i]))
-                .to_array();
+        for (n, r) in self.normal_sums.iter_mut().zip(&self.rest_normals) {
+            *n = Vec3::from(*r);
+        }
+        for (s, deltas) in self.shapes.shapes.iter().zip(&self.normal_deltas) {
+            let w = weights[s.channel as usize];
+            if w.abs() <= crate::face_shapes::MIN_WEIGHT || !w.is_finite() {
+                continue;
+            }
+            for (&v, d) in s.vertices.iter().zip(deltas) {
+                self.normal_sums[v as usize] += w * Vec3::from(*d);
+            }
+        }
+        for ((n, sum), r) in self
+            .normals
+            .iter_mut()
+            .zip(&self.normal_sums)
+            .zip(&self.rest_normals)
+        {
+            *n = sum.normalize_or(Vec3::from(*r)).to_array();
         }
         true
     }
+}
 
-    fn sum_face_normals(&mut self) {
-        let count = self.positions.len();
-        self.face_normals.fill(Vec3::ZERO);
-        for t in &self.triangles {
-            let p = t.map(|v| {
-                let v = v as usize;
-                Vec3::from(if v < count {
-                    self.positions[v]
-                } else {
-                    self.static_positions[v]
-                })
-            });
-            let n = (p[1] - p[0]).cross(p[2] - p[0]);
-            for &v in t {
-                if let Some(acc) = self.face_normals.get_mut(v as usize) {
-                    *acc += n;
-                }
+/// `N` of the module docs for the first `count` vertices (all of them are in `positions`).
+fn face_normals(triangles: &[[u16; 3]], positions: &[[f32; 3]], count: usize) -> Vec<Vec3> {
+    let mut acc = vec![Vec3::ZERO; count];
+    for t in triangles {
+        let p = t.map(|v| Vec3::from(positions[v as usize]));
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        for &v in t {
+            if let Some(a) = acc.get_mut(v as usize) {
+                *a += n;
             }
         }
-        for n in &mut self.face_normals {
-            *n = n.normalize_or_zero();
-        }
     }
+    acc.iter().map(|n| n.normalize_or_zero()).collect()
 }
 
 #[cfg(test)]

@@ -136,6 +136,24 @@ const RUNS: [Run; 6] = [
     },
 ];
 
+/// The face drawn in the benchmark: the motion's where it moves, else a test face that keeps
+/// moving (jaw, smile, brows; a blink every 3 s), so the face blend runs every frame.
+fn bench_face(motion: &signrt::face::FaceWeights, t: f32, out: &mut signrt::face::FaceWeights) {
+    *out = *motion;
+    if signrt::face_shapes::is_active(motion) {
+        return;
+    }
+    let ch = |n: &str| signrt::face::face_channel(n).expect("channel name");
+    let s = (t * 3.0).sin() * 0.5 + 0.5;
+    out[ch("jawOpen")] = 0.4 * s;
+    out[ch("mouthSmileLeft")] = 0.3 * (1.0 - s);
+    out[ch("mouthSmileRight")] = 0.3 * (1.0 - s);
+    out[ch("browInnerUp")] = 0.5 * s;
+    let blink = if t % 3.0 < 0.15 { 1.0 } else { 0.0 };
+    out[ch("eyeBlinkLeft")] = blink;
+    out[ch("eyeBlinkRight")] = blink;
+}
+
 /// One timed loop's result.
 struct Timed {
     samples: i32,
@@ -144,6 +162,8 @@ struct Timed {
     /// no GL), GL calls (driver; llvmpipe shades vertices here), finish (glFinish or read-back).
     sample_us: f64,
     palette_us: f64,
+    /// Face blend (CPU, the vertices the shapes move) inside `prepare_us`.
+    face_us: f64,
     prepare_us: f64,
     submit_us: f64,
     finish_us: f64,
@@ -160,6 +180,7 @@ impl Timed {
             fps: m / (n / self.fps.max(1e-9) + 1.0 / o.fps.max(1e-9)),
             sample_us: mean(self.sample_us, o.sample_us),
             palette_us: mean(self.palette_us, o.palette_us),
+            face_us: mean(self.face_us, o.face_us),
             prepare_us: mean(self.prepare_us, o.prepare_us),
             submit_us: mean(self.submit_us, o.submit_us),
             finish_us: mean(self.finish_us, o.finish_us),
@@ -181,6 +202,8 @@ struct Figures {
     size: (u32, u32),
     vertices: usize,
     triangles: usize,
+    face_shapes: usize,
+    face_vertices: usize,
     renderer: String,
     cpus: Option<usize>,
     lp_num_threads: Option<String>,
@@ -212,7 +235,8 @@ fn timed(
         _ => off.viewport(),
     };
     let mut line = String::with_capacity(256);
-    let mut frame = |k: usize, t: &mut [f64; 5]| -> Result<(), String> {
+    let mut face = signrt::face::NEUTRAL_FACE;
+    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<(), String> {
         // 60 frames per second of the sentence, looping.
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
@@ -221,9 +245,16 @@ fn timed(
         let a = Instant::now();
         signer.sample(plan, time)?;
         let b = Instant::now();
-        let palette = signer.skin();
+        signer.skin();
         let c = Instant::now();
         if run.scene != Scene::ClearOnly {
+            // The face always moves here (the motion's face, or else a test face), so its blend
+            // is part of every frame's cost.
+            bench_face(signer.face(), time, &mut face);
+            let f0 = Instant::now();
+            renderer.set_face(&face);
+            t[5] += f0.elapsed().as_secs_f64();
+            let palette = signer.palette();
             renderer.prepare(palette, &camera, vp);
             renderer.prepare_subtitle(&line, vp, &style);
         }
@@ -253,11 +284,11 @@ fn timed(
         Ok(())
     };
     // Warm up: shader variants compiled, buffers resident.
-    let mut t = [0.0; 5];
+    let mut t = [0.0; 6];
     for k in 0..10 {
         frame(k, &mut t)?;
     }
-    let mut t = [0.0; 5];
+    let mut t = [0.0; 6];
     let start = Instant::now();
     for k in 0..frames {
         frame(k, &mut t)?;
@@ -271,6 +302,7 @@ fn timed(
         fps: frames as f64 / elapsed.max(1e-9),
         sample_us: us(t[0]),
         palette_us: us(t[1]),
+        face_us: us(t[5]),
         prepare_us: us(t[2]),
         submit_us: us(t[3]),
         finish_us: us(t[4]),
@@ -350,6 +382,7 @@ fn measure(
     }
     let runs: Vec<Timed> = sums.into_iter().flatten().collect();
     let frames = per_round * ROUNDS;
+    let face_vertices = renderer.face_vertices();
     renderer.delete(ctx);
     Ok(Figures {
         archive_bytes: archive.byte_len(),
@@ -365,6 +398,8 @@ fn measure(
         size,
         vertices: signer.avatar.mesh.vertex_count(),
         triangles: signer.avatar.mesh.triangle_count(),
+        face_shapes: signer.avatar.mesh.face.len(),
+        face_vertices,
         renderer: ctx.info().gl_version_string.clone(),
         cpus: allowed_cpus(),
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
@@ -404,10 +439,10 @@ fn report(f: &Figures, json: bool) -> String {
                 "\"bytes_per_word\":{:.1},\"bytes_per_second_of_motion\":{:.1},",
                 "\"clip_decode_us\":{:.2},\"pose_us\":{:.2},",
                 "\"sentence_words\":{},\"sentence_seconds\":{:.3},",
-                "\"frame_cpu_us\":{{\"sampling\":{:.2},\"palette\":{:.2},\"prepare\":{:.2},\"total\":{:.2},",
+                "\"frame_cpu_us\":{{\"sampling\":{:.2},\"palette\":{:.2},\"prepare\":{:.2},\"face_blend\":{:.2},\"total\":{:.2},",
                 "\"draw_submission\":{:.2}}},",
                 "\"headless_fps\":{:.1},\"fps_frames\":{},\"width\":{},\"height\":{},",
-                "\"vertices\":{},\"triangles\":{},\"gl\":{},\"cpus\":{},\"lp_num_threads\":{},"
+                "\"vertices\":{},\"triangles\":{},\"face_shapes\":{},\"face_vertices\":{},\"gl\":{},\"cpus\":{},\"lp_num_threads\":{},"
             ),
             f.archive_bytes,
             f.clip_bytes,
@@ -422,6 +457,7 @@ fn report(f: &Figures, json: bool) -> String {
             r.sample_us,
             r.palette_us,
             r.prepare_us,
+            r.face_us,
             cpu,
             r.submit_us,
             r.fps,
@@ -430,6 +466,8 @@ fn report(f: &Figures, json: bool) -> String {
             f.size.1,
             f.vertices,
             f.triangles,
+            f.face_shapes,
+            f.face_vertices,
             json_str(&f.renderer),
             f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("null"),
             f.lp_num_threads
@@ -474,7 +512,7 @@ fn report(f: &Figures, json: bool) -> String {
              clip decode        {:.2} us\n\
              pose               {:.2} us (sample + FK + palette, archive rig)\n\
              sentence           {} words, {:.2} s; avatar {} vertices, {} triangles\n\
-             frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (uniforms, subtitle)\n\
+             frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (face blend {:.2} over {} vertices, uniforms, subtitle)\n\
              GL calls           {:.2} us (draw submission; llvmpipe shades vertices here)\n\
              GL                 {}; {} CPU(s) allowed, LP_NUM_THREADS {}\n\
              {}x{}, {} frames each    fps   ms/frame  GL calls us  finish us\n",
@@ -494,6 +532,8 @@ fn report(f: &Figures, json: bool) -> String {
             r.sample_us,
             r.palette_us,
             r.prepare_us,
+            r.face_us,
+            f.face_vertices,
             r.submit_us,
             f.renderer,
             f.cpus.map(|c| c.to_string()).as_deref().unwrap_or("?"),
