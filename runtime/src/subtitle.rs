@@ -43,11 +43,22 @@ fn push_readable(out: &mut String, s: &str, lexicon: &Lexicon) {
 
 /// The subtitle of `tp` (planned from `text`) at `t` seconds into `out` (cleared first).
 pub fn subtitle_line(out: &mut String, text: &str, tp: &TextPlan, lexicon: &Lexicon, t: f32) {
+    subtitle_line_marked(out, text, tp, lexicon, t);
+}
+
+/// [`subtitle_line`], also giving the byte range in `out` of the letter on the hands while a
+/// word is fingerspelled (`ZH-A-NG` during the second letter: the range of `A`), for the strip
+/// to highlight; `None` otherwise.
+pub fn subtitle_line_marked(
+    out: &mut String,
+    text: &str,
+    tp: &TextPlan,
+    lexicon: &Lexicon,
+    t: f32,
+) -> Option<std::ops::Range<usize>> {
     out.clear();
     let plan = &tp.plan;
-    let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
-        return;
-    };
+    let mut i = plan.item_at(t.min(plan.duration - 1e-4))?;
     // During a transition show the word coming next.
     while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
         i += 1;
@@ -90,11 +101,28 @@ pub fn subtitle_line(out: &mut String, text: &str, tp: &TextPlan, lexicon: &Lexi
                 out.push(' ');
             }
             let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
+            let at = out.len();
             push_readable(out, gloss, lexicon);
+            // The letter on the hands: the k-th of the word's spelled letters.
+            let k = plan.items[first..i]
+                .iter()
+                .filter(|it| it.kind == ItemKind::Spell)
+                .count();
+            let mut mark = None;
+            let mut start = at;
+            for (n, part) in out[at..].split('-').enumerate() {
+                if n == k {
+                    mark = Some(start..start + part.len());
+                    break;
+                }
+                start += part.len() + 1;
+            }
             let _ = write!(out, "  (SPELLED)");
+            return mark.filter(|m| !m.is_empty());
         }
         _ => {}
     }
+    None
 }
 
 #[cfg(test)]
@@ -102,7 +130,7 @@ mod tests {
     use super::*;
     use crate::format::Archive;
     use crate::player::Player;
-    use crate::render::font::{glyph, Glyph};
+    use crate::render::font::has_glyph;
 
     static DEFAULT: &[u8] = include_bytes!(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -141,7 +169,7 @@ mod tests {
         assert!(!all.contains('?'), "{all}");
         for l in &got {
             for c in l.chars() {
-                assert!(glyph(c).is_some(), "{c:?} in {l:?} has no glyph");
+                assert!(has_glyph(c), "{c:?} in {l:?} has no glyph");
             }
         }
         for want in [
@@ -155,8 +183,50 @@ mod tests {
         // 北京 is spelled: the pinyin letters, during every letter of the word.
         assert!(got.iter().any(|l| l == "B-E-I  (SPELLED)"), "{got:?}");
         assert!(got.iter().any(|l| l == "J-I-NG  (SPELLED)"), "{got:?}");
-        // Signed words are drawn with the CJK glyphs, not the 5×7 font.
-        assert!(matches!(glyph('明'), Some(Glyph::Cjk(_))));
+        assert!(has_glyph('明'));
+    }
+
+    /// While 张 is spelled ZH-A-NG, the mark moves over the letters in order, one per letter.
+    #[test]
+    fn the_spelled_letter_on_the_hands_is_marked() {
+        let text = "我叫张。";
+        let archive = Archive::open(DEFAULT).expect("archive");
+        let lexicon = Lexicon::parse(archive.lexicon_bytes().expect("lexicon")).expect("parse");
+        let mut player = Player::new(&archive, None).expect("player");
+        let tp = crate::text::plan_text(
+            &mut player,
+            &lexicon,
+            &archive,
+            text,
+            &crate::plan::PlanOptions::default(),
+        )
+        .expect("plan");
+        let mut marked: Vec<String> = Vec::new();
+        let mut line = String::new();
+        let mut t = 0.0;
+        while t < tp.plan.duration {
+            if let Some(m) = subtitle_line_marked(&mut line, text, &tp, &lexicon, t) {
+                let shown = format!(
+                    "{}[{}]{}",
+                    &line[..m.start],
+                    &line[m.clone()],
+                    &line[m.end..]
+                );
+                if marked.last() != Some(&shown) {
+                    marked.push(shown);
+                }
+            }
+            t += 1.0 / 60.0;
+        }
+        assert_eq!(
+            marked,
+            [
+                "[ZH]-A-NG  (SPELLED)",
+                "ZH-[A]-NG  (SPELLED)",
+                "ZH-A-[NG]  (SPELLED)"
+            ],
+            "{marked:?}"
+        );
     }
 
     #[test]

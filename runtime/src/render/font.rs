@@ -1,185 +1,151 @@
-//! Bitmap fonts for the subtitle strip, in one atlas texture:
+//! The subtitle strip's fonts: two subsets embedded in the binary, made by
+//! `fonts/subset_fonts.py` from free fonts, and (with the `render` feature) their glyphs
+//! rasterised anti-aliased by `fontdue` into one alpha atlas when the renderer is built:
 //!
-//! - a 5×7 font for ASCII (lower case is drawn as upper case), drawn for this project: 16 × 6
-//!   cells of 6 × 8 pixels for codes 32..=127 at the top left; code 127 is a solid block the
-//!   strip background samples;
-//! - 16×16 glyphs of every Han character of the default dictionary ([`CJK_GLYPHS`], generated
-//!   offline from Droid Sans Fallback, Apache-2.0, by `cjk_glyphs.py`), in 17 × 17 cells below.
+//! - `fonts/subtitle-latin.ttf`: DejaVu Sans Bold, printable ASCII (18.6 KB);
+//! - `fonts/subtitle-cjk.ttf`: Droid Sans Fallback (Apache-2.0), the Han characters of the
+//!   default dictionary (99.6 KB).
 //!
 //! Characters with neither are not drawn as such: the subtitle code shows their pinyin or the
 //! gloss instead (see [`has_glyph`]).
 
-#[path = "cjk_glyphs.rs"]
-mod cjk_glyphs;
-pub use cjk_glyphs::CJK_GLYPHS;
+#[path = "fonts/subtitle_chars.rs"]
+mod subtitle_chars;
+pub use subtitle_chars::CJK_CHARS;
 
-/// Glyph cell size in the atlas (5×7 glyph plus one pixel of spacing right and below).
-pub const CELL_W: usize = 6;
-pub const CELL_H: usize = 8;
-pub const ATLAS_COLS: usize = 16;
-pub const ATLAS_ROWS: usize = 6;
-/// Size of a CJK glyph and of its cell in the atlas (one pixel of spacing).
-pub const CJK_SIZE: usize = 16;
-pub const CJK_PITCH: usize = CJK_SIZE + 1;
-pub const ATLAS_W: usize = 256;
-const ASCII_H: usize = CELL_H * ATLAS_ROWS;
-pub const CJK_COLS: usize = ATLAS_W / CJK_PITCH;
-pub const ATLAS_H: usize = ASCII_H + CJK_GLYPHS.len().div_ceil(CJK_COLS) * CJK_PITCH;
-const _: () = assert!(CELL_W * ATLAS_COLS <= ATLAS_W);
-// The table is sorted for binary search (checked in a test) and small.
-const _: () = assert!(CJK_GLYPHS.len() <= 1024);
+/// The embedded font files.
+pub static LATIN_TTF: &[u8] = include_bytes!("fonts/subtitle-latin.ttf");
+pub static CJK_TTF: &[u8] = include_bytes!("fonts/subtitle-cjk.ttf");
 
-/// What draws a character.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Glyph {
-    /// A 5×7 cell (its code).
-    Ascii(u8),
-    /// A 16×16 CJK glyph (its index in [`CJK_GLYPHS`]).
-    Cjk(usize),
-}
-
-/// The glyph for `c`, if the atlas has one (ASCII letters in either case).
-pub fn glyph(c: char) -> Option<Glyph> {
-    if c.is_ascii() {
-        let u = c.to_ascii_uppercase();
-        return GLYPHS
-            .iter()
-            .any(|(g, _)| *g == u)
-            .then_some(Glyph::Ascii(u as u8));
-    }
-    CJK_GLYPHS
-        .binary_search_by_key(&c, |(g, _)| *g)
-        .ok()
-        .map(Glyph::Cjk)
-}
-
-/// Whether the strip can draw `c`.
+/// Whether the strip can draw `c`: printable ASCII, or a Han character of the CJK subset.
 pub fn has_glyph(c: char) -> bool {
-    glyph(c).is_some()
+    (' '..='~').contains(&c) || CJK_CHARS.binary_search(&c).is_ok()
 }
 
-/// Top-left pixel of CJK glyph `i` in the atlas.
-pub fn cjk_origin(i: usize) -> (usize, usize) {
-    (
-        (i % CJK_COLS) * CJK_PITCH,
-        ASCII_H + (i / CJK_COLS) * CJK_PITCH,
-    )
+/// Every character the atlas holds, ASCII first.
+pub fn all_chars() -> impl Iterator<Item = char> {
+    (' '..='~').chain(CJK_CHARS.iter().copied())
 }
-/// The solid cell.
-pub const SOLID: u8 = 127;
 
-#[rustfmt::skip]
-const GLYPHS: &[(char, [&str; 7])] = &[
-    (' ', [".....", ".....", ".....", ".....", ".....", ".....", "....."]),
-    ('!', ["..#..", "..#..", "..#..", "..#..", "..#..", ".....", "..#.."]),
-    ('"', [".#.#.", ".#.#.", ".....", ".....", ".....", ".....", "....."]),
-    ('#', [".#.#.", "#####", ".#.#.", ".#.#.", ".#.#.", "#####", ".#.#."]),
-    ('\'', ["..#..", "..#..", ".....", ".....", ".....", ".....", "....."]),
-    ('(', ["...#.", "..#..", ".#...", ".#...", ".#...", "..#..", "...#."]),
-    (')', [".#...", "..#..", "...#.", "...#.", "...#.", "..#..", ".#..."]),
-    ('*', [".....", "#.#.#", ".###.", "#####", ".###.", "#.#.#", "....."]),
-    ('+', [".....", "..#..", "..#..", "#####", "..#..", "..#..", "....."]),
-    (',', [".....", ".....", ".....", ".....", "..##.", "...#.", "..#.."]),
-    ('-', [".....", ".....", ".....", "#####", ".....", ".....", "....."]),
-    ('.', [".....", ".....", ".....", ".....", ".....", ".##..", ".##.."]),
-    ('/', ["....#", "....#", "...#.", "..#..", ".#...", "#....", "#...."]),
-    ('0', [".###.", "#...#", "#..##", "#.#.#", "##..#", "#...#", ".###."]),
-    ('1', ["..#..", ".##..", "..#..", "..#..", "..#..", "..#..", ".###."]),
-    ('2', [".###.", "#...#", "....#", "...#.", "..#..", ".#...", "#####"]),
-    ('3', ["####.", "....#", "....#", ".###.", "....#", "....#", "####."]),
-    ('4', ["...#.", "..##.", ".#.#.", "#..#.", "#####", "...#.", "...#."]),
-    ('5', ["#####", "#....", "####.", "....#", "....#", "#...#", ".###."]),
-    ('6', [".###.", "#....", "#....", "####.", "#...#", "#...#", ".###."]),
-    ('7', ["#####", "....#", "...#.", "..#..", ".#...", ".#...", ".#..."]),
-    ('8', [".###.", "#...#", "#...#", ".###.", "#...#", "#...#", ".###."]),
-    ('9', [".###.", "#...#", "#...#", ".####", "....#", "....#", ".###."]),
-    (':', [".....", ".##..", ".##..", ".....", ".##..", ".##..", "....."]),
-    (';', [".....", ".##..", ".##..", ".....", ".##..", "..#..", ".#..."]),
-    ('<', ["...#.", "..#..", ".#...", "#....", ".#...", "..#..", "...#."]),
-    ('=', [".....", ".....", "#####", ".....", "#####", ".....", "....."]),
-    ('>', [".#...", "..#..", "...#.", "....#", "...#.", "..#..", ".#..."]),
-    ('?', [".###.", "#...#", "....#", "...#.", "..#..", ".....", "..#.."]),
-    ('A', [".###.", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"]),
-    ('B', ["####.", "#...#", "#...#", "####.", "#...#", "#...#", "####."]),
-    ('C', [".###.", "#...#", "#....", "#....", "#....", "#...#", ".###."]),
-    ('D', ["####.", "#...#", "#...#", "#...#", "#...#", "#...#", "####."]),
-    ('E', ["#####", "#....", "#....", "####.", "#....", "#....", "#####"]),
-    ('F', ["#####", "#....", "#....", "####.", "#....", "#....", "#...."]),
-    ('G', [".###.", "#...#", "#....", "#.###", "#...#", "#...#", ".####"]),
-    ('H', ["#...#", "#...#", "#...#", "#####", "#...#", "#...#", "#...#"]),
-    ('I', [".###.", "..#..", "..#..", "..#..", "..#..", "..#..", ".###."]),
-    ('J', ["..###", "...#.", "...#.", "...#.", "...#.", "#..#.", ".##.."]),
-    ('K', ["#...#", "#..#.", "#.#..", "##...", "#.#..", "#..#.", "#...#"]),
-    ('L', ["#....", "#....", "#....", "#....", "#....", "#....", "#####"]),
-    ('M', ["#...#", "##.##", "#.#.#", "#.#.#", "#...#", "#...#", "#...#"]),
-    ('N', ["#...#", "#...#", "##..#", "#.#.#", "#..##", "#...#", "#...#"]),
-    ('O', [".###.", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."]),
-    ('P', ["####.", "#...#", "#...#", "####.", "#....", "#....", "#...."]),
-    ('Q', [".###.", "#...#", "#...#", "#...#", "#.#.#", "#..#.", ".##.#"]),
-    ('R', ["####.", "#...#", "#...#", "####.", "#.#..", "#..#.", "#...#"]),
-    ('S', [".####", "#....", "#....", ".###.", "....#", "....#", "####."]),
-    ('T', ["#####", "..#..", "..#..", "..#..", "..#..", "..#..", "..#.."]),
-    ('U', ["#...#", "#...#", "#...#", "#...#", "#...#", "#...#", ".###."]),
-    ('V', ["#...#", "#...#", "#...#", "#...#", "#...#", ".#.#.", "..#.."]),
-    ('W', ["#...#", "#...#", "#...#", "#.#.#", "#.#.#", "#.#.#", ".#.#."]),
-    ('X', ["#...#", "#...#", ".#.#.", "..#..", ".#.#.", "#...#", "#...#"]),
-    ('Y', ["#...#", "#...#", ".#.#.", "..#..", "..#..", "..#..", "..#.."]),
-    ('Z', ["#####", "....#", "...#.", "..#..", ".#...", "#....", "#####"]),
-    ('[', [".###.", ".#...", ".#...", ".#...", ".#...", ".#...", ".###."]),
-    ('\\', ["#....", "#....", ".#...", "..#..", "...#.", "....#", "....#"]),
-    (']', [".###.", "...#.", "...#.", "...#.", "...#.", "...#.", ".###."]),
-    ('_', [".....", ".....", ".....", ".....", ".....", ".....", "#####"]),
-    ('~', [".....", ".....", ".#...", "#.#.#", "...#.", ".....", "....."]),
-];
+#[cfg(feature = "render")]
+pub use atlas::{Atlas, GlyphBox, ATLAS_PX};
 
-/// The ASCII atlas cell used for `c` ('?' for a character without a 5×7 glyph).
-pub fn cell_of(c: char) -> u8 {
-    match glyph(c) {
-        Some(Glyph::Ascii(code)) => code,
-        _ => b'?',
+#[cfg(feature = "render")]
+mod atlas {
+    use super::*;
+
+    /// The em size (pixels) glyphs are rasterised at; the strip scales them with linear
+    /// filtering (40 px is the size at a 800 px high picture).
+    pub const ATLAS_PX: f32 = 40.0;
+    const ATLAS_W: usize = 1024;
+
+    /// Where a glyph is in the atlas and how it sits on the baseline (pixels at [`ATLAS_PX`]).
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct GlyphBox {
+        pub x: u16,
+        pub y: u16,
+        pub w: u16,
+        pub h: u16,
+        /// Left edge from the pen position, bottom edge above the baseline.
+        pub xmin: f32,
+        pub ymin: f32,
+        pub advance: f32,
     }
-}
 
-/// Top-left pixel of a code's cell in the atlas.
-pub fn cell_origin(code: u8) -> (usize, usize) {
-    let i = (code.clamp(32, 127) - 32) as usize;
-    ((i % ATLAS_COLS) * CELL_W, (i / ATLAS_COLS) * CELL_H)
-}
+    /// The glyphs of [`all_chars`] in one alpha texture; a solid 4×4 block at (0, 0) for the
+    /// strip's background.
+    pub struct Atlas {
+        pub width: usize,
+        pub height: usize,
+        pub alpha: Vec<u8>,
+        /// Height of capitals above the baseline.
+        pub cap_height: f32,
+        glyphs: Vec<(char, GlyphBox)>,
+    }
 
-/// The atlas as RGBA8 (white, alpha = coverage), rows top to bottom.
-pub fn atlas_rgba() -> Vec<u8> {
-    let mut px = vec![0u8; ATLAS_W * ATLAS_H * 4];
-    let mut set = |x: usize, y: usize| {
-        let o = (y * ATLAS_W + x) * 4;
-        px[o..o + 4].copy_from_slice(&[255, 255, 255, 255]);
-    };
-    for (c, rows) in GLYPHS {
-        let (ox, oy) = cell_origin(*c as u8);
-        for (y, row) in rows.iter().enumerate() {
-            for (x, b) in row.bytes().enumerate() {
-                if b == b'#' {
-                    set(ox + x, oy + y);
+    impl Atlas {
+        /// Rasterise every glyph (about 700; a few milliseconds) and pack them in shelves.
+        pub fn build() -> Atlas {
+            let settings = fontdue::FontSettings {
+                scale: ATLAS_PX,
+                ..fontdue::FontSettings::default()
+            };
+            let latin = fontdue::Font::from_bytes(LATIN_TTF, settings)
+                .expect("the embedded Latin font parses");
+            let cjk =
+                fontdue::Font::from_bytes(CJK_TTF, settings).expect("the embedded CJK font parses");
+            let mut rasters = Vec::new();
+            for c in all_chars() {
+                let font = if c.is_ascii() { &latin } else { &cjk };
+                let (m, bitmap) = font.rasterize(c, ATLAS_PX);
+                rasters.push((c, m, bitmap));
+            }
+            // Shelf packing, one pixel of padding around each glyph.
+            let (mut x, mut y, mut shelf) = (6usize, 0usize, 6usize);
+            let mut glyphs = Vec::with_capacity(rasters.len());
+            for (c, m, _) in &rasters {
+                let (w, h) = (m.width + 2, m.height + 2);
+                if x + w > ATLAS_W {
+                    x = 0;
+                    y += shelf;
+                    shelf = 0;
+                }
+                glyphs.push((
+                    *c,
+                    GlyphBox {
+                        x: (x + 1) as u16,
+                        y: (y + 1) as u16,
+                        w: m.width as u16,
+                        h: m.height as u16,
+                        xmin: m.xmin as f32,
+                        ymin: m.ymin as f32,
+                        advance: m.advance_width,
+                    },
+                ));
+                x += w;
+                shelf = shelf.max(h);
+            }
+            let height = (y + shelf).next_multiple_of(4);
+            let mut alpha = vec![0u8; ATLAS_W * height];
+            for row in alpha.chunks_exact_mut(ATLAS_W).take(4) {
+                row[..4].fill(255);
+            }
+            for ((_, g), (_, m, bitmap)) in glyphs.iter().zip(&rasters) {
+                for r in 0..m.height {
+                    let at = (g.y as usize + r) * ATLAS_W + g.x as usize;
+                    alpha[at..at + m.width]
+                        .copy_from_slice(&bitmap[r * m.width..(r + 1) * m.width]);
                 }
             }
-        }
-    }
-    for (i, (_, rows)) in CJK_GLYPHS.iter().enumerate() {
-        let (ox, oy) = cjk_origin(i);
-        for (y, row) in rows.iter().enumerate() {
-            for x in 0..CJK_SIZE {
-                if row & (0x8000 >> x) != 0 {
-                    set(ox + x, oy + y);
-                }
+            let cap_height = glyphs
+                .iter()
+                .find(|(c, _)| *c == 'H')
+                .map_or(ATLAS_PX * 0.7, |(_, g)| g.ymin + g.h as f32);
+            glyphs.sort_by_key(|g| g.0);
+            Atlas {
+                width: ATLAS_W,
+                height,
+                alpha,
+                cap_height,
+                glyphs,
             }
         }
-    }
-    let (ox, oy) = cell_origin(SOLID);
-    for y in 0..CELL_H {
-        for x in 0..CELL_W {
-            set(ox + x, oy + y);
+
+        /// The glyph of `c`, if the atlas has it.
+        pub fn glyph(&self, c: char) -> Option<&GlyphBox> {
+            self.glyphs
+                .binary_search_by_key(&c, |g| g.0)
+                .ok()
+                .map(|i| &self.glyphs[i].1)
+        }
+
+        /// Advance of `c` at [`ATLAS_PX`] (a missing character advances like a space).
+        pub fn advance(&self, c: char) -> f32 {
+            self.glyph(c)
+                .or_else(|| self.glyph(' '))
+                .map_or(ATLAS_PX * 0.3, |g| g.advance)
         }
     }
-    px
 }
 
 #[cfg(test)]
@@ -187,42 +153,47 @@ mod tests {
     use super::*;
 
     #[test]
-    fn glyphs_are_5x7_and_unique() {
-        for (i, (c, rows)) in GLYPHS.iter().enumerate() {
-            assert!(rows.iter().all(|r| r.len() == 5), "{c:?}");
-            assert!(!GLYPHS[..i].iter().any(|(d, _)| d == c), "{c:?} twice");
-        }
-        assert_eq!(cell_of('a'), b'A');
-        assert_eq!(cell_of('中'), b'?');
-        let a = atlas_rgba();
-        assert_eq!(a.len(), ATLAS_W * ATLAS_H * 4);
-        // 'A' top row is .###.
-        let (ox, oy) = cell_origin(b'A');
-        let alpha = |x: usize, y: usize| a[((oy + y) * ATLAS_W + ox + x) * 4 + 3];
-        assert_eq!([alpha(0, 0), alpha(1, 0), alpha(4, 0)], [0, 255, 0]);
+    fn character_list_is_sorted_han() {
+        assert!(CJK_CHARS.windows(2).all(|w| w[0] < w[1]));
+        assert!(CJK_CHARS.iter().all(|c| !c.is_ascii()));
+        assert!(has_glyph('你') && has_glyph('a') && has_glyph('Z'));
+        assert!(!has_glyph('é'));
+        // 北 is not a dictionary word (it is spelled B-E-I).
+        assert!(!has_glyph('北'));
     }
 
+    /// Every character rasterises with ink (a space without), anti-aliased (partial coverage
+    /// at the edges), into its own place in the atlas.
+    #[cfg(feature = "render")]
     #[test]
-    fn cjk_table_is_sorted_and_every_glyph_has_ink() {
-        assert!(CJK_GLYPHS.windows(2).all(|w| w[0].0 < w[1].0));
-        let a = atlas_rgba();
-        for (i, (c, rows)) in CJK_GLYPHS.iter().enumerate() {
-            let set: u32 = rows.iter().map(|r| r.count_ones()).sum();
-            assert!(set >= 6, "{c:?} has {set} pixels");
-            assert_eq!(glyph(*c), Some(Glyph::Cjk(i)));
-            // The atlas holds exactly these pixels.
-            let (ox, oy) = cjk_origin(i);
-            let inked = (0..CJK_SIZE * CJK_SIZE)
-                .filter(|k| a[((oy + k / CJK_SIZE) * ATLAS_W + ox + k % CJK_SIZE) * 4 + 3] == 255)
-                .count();
-            assert_eq!(inked as u32, set, "{c:?}");
+    fn atlas_holds_every_glyph_anti_aliased() {
+        let a = Atlas::build();
+        assert_eq!(a.alpha.len(), a.width * a.height);
+        let mut partial = 0usize;
+        for c in all_chars() {
+            let g = a.glyph(c).unwrap_or_else(|| panic!("{c:?} missing"));
+            let ink: Vec<u8> = (0..g.h as usize)
+                .flat_map(|r| {
+                    let at = (g.y as usize + r) * a.width + g.x as usize;
+                    a.alpha[at..at + g.w as usize].to_vec()
+                })
+                .collect();
+            if c == ' ' {
+                assert!(ink.iter().all(|&v| v == 0));
+                continue;
+            }
+            assert!(
+                ink.iter().filter(|&&v| v > 128).count() >= 4,
+                "{c:?} has no ink"
+            );
+            partial += ink.iter().filter(|&&v| v > 0 && v < 255).count();
+            assert!(g.advance > 0.0, "{c:?}");
         }
-        assert!(cjk_origin(CJK_GLYPHS.len() - 1).1 + CJK_SIZE <= ATLAS_H);
-        assert_eq!(glyph('你').map(|g| matches!(g, Glyph::Cjk(_))), Some(true));
-        assert_eq!(glyph('a'), Some(Glyph::Ascii(b'A')));
-        assert_eq!(glyph('é'), None);
-        // 北 is not a dictionary word (it is spelled B-E-I).
-        assert_eq!(glyph('北'), None);
+        assert!(
+            partial > 10_000,
+            "edges are not anti-aliased ({partial} partial pixels)"
+        );
+        assert!(a.cap_height > ATLAS_PX * 0.5 && a.cap_height < ATLAS_PX);
     }
 
     /// Every Han character of every entry of the embedded default dictionary's lexicon (words,
@@ -253,7 +224,7 @@ mod tests {
         );
         assert!(
             missing.is_empty(),
-            "no glyph for {missing:?}: run runtime/src/render/cjk_glyphs.py"
+            "no glyph for {missing:?}: run runtime/src/render/fonts/subset_fonts.py"
         );
     }
 }

@@ -73,9 +73,12 @@ pub fn window_conf(title: &str, width: i32, height: i32) -> miniquad::conf::Conf
 /// Subtitle strip appearance.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SubtitleStyle {
-    /// Pixel scale of the 5×7 font; 0 picks one from the viewport height.
+    /// Text size as a pixel scale (the text is 8 × scale pixels high); 0 picks one from the
+    /// viewport height (40 px at 800 px).
     pub scale: u32,
     pub text: [u8; 4],
+    /// The marked part of the line (the letter on the hands while a word is spelled).
+    pub highlight: [u8; 4],
     pub background: [u8; 4],
 }
 
@@ -84,6 +87,7 @@ impl Default for SubtitleStyle {
         SubtitleStyle {
             scale: 0,
             text: [255, 255, 255, 255],
+            highlight: [255, 204, 0, 255],
             background: [0, 0, 0, 170],
         }
     }
@@ -121,44 +125,37 @@ struct SubVertex {
     color: [u8; 4],
 }
 
-/// CJK glyphs are 16 px at about half the ASCII pixel scale (48 px at 800 px height, against
-/// 35 px ASCII capitals): Han characters need the extra detail.
-fn cjk_scale(s: u32) -> f32 {
-    s.div_ceil(2).max(1) as f32
-}
-
-/// Horizontal advance of a glyph at pixel scale `s`.
-fn glyph_advance(g: Option<font::Glyph>, s: u32) -> f32 {
-    match g {
-        Some(font::Glyph::Cjk(_)) => font::CJK_PITCH as f32 * cjk_scale(s),
-        _ => (font::CELL_W as u32 * s) as f32,
+/// The subtitle's text size in pixels: the style's, or else the viewport height's (1/20),
+/// shrunk until the whole line fits the width (a long spelled word and its tag shrink rather
+/// than lose their end), never below 8 px.
+pub(crate) fn subtitle_px(
+    text: &str,
+    vp: Viewport,
+    style: &SubtitleStyle,
+    atlas: &font::Atlas,
+) -> f32 {
+    let want = if style.scale > 0 {
+        8.0 * style.scale as f32
+    } else {
+        (vp.height.max(1) as f32 / 20.0).clamp(8.0, 96.0)
+    };
+    let em: f32 = text
+        .chars()
+        .take(MAX_SUBTITLE_CHARS)
+        .map(|c| atlas.advance(c))
+        .sum::<f32>()
+        / font::ATLAS_PX;
+    let room = vp.width.max(1) as f32 * 0.96;
+    if em * want <= room {
+        want
+    } else {
+        (room / em.max(1e-3)).floor().max(8.0)
     }
-}
-
-/// The subtitle's pixel scale: the style's, or else the largest up to the viewport height's
-/// that fits the whole line (a long spelled word and its tag shrink rather than lose their end).
-pub(crate) fn subtitle_scale(text: &str, vp: Viewport, style: &SubtitleStyle) -> u32 {
-    if style.scale > 0 {
-        return style.scale;
-    }
-    let w = vp.width.max(1) as f32;
-    let mut s = (vp.height.max(1) as u32 / 160).max(1);
-    while s > 1 {
-        let need: f32 = text
-            .chars()
-            .take(MAX_SUBTITLE_CHARS)
-            .map(|c| glyph_advance(font::glyph(c), s))
-            .sum();
-        if need <= w - 4.0 * s as f32 {
-            break;
-        }
-        s -= 1;
-    }
-    s
 }
 
 struct Subtitle {
     pipeline: Pipeline,
+    atlas: font::Atlas,
     font: TextureId,
     vbuf: BufferId,
     ibuf: BufferId,
@@ -437,8 +434,9 @@ impl Renderer {
         }
     }
 
-    /// Draw a one-line subtitle strip across the bottom of `viewport` (5×7 bitmap font, ASCII;
-    /// show Chinese as pinyin or gloss). Call after [`Renderer::draw`], in the same pass.
+    /// Draw a one-line subtitle strip across the bottom of `viewport`, anti-aliased glyphs of
+    /// the embedded fonts (ASCII and the dictionary's Han characters, see `font.rs`; show other
+    /// characters as pinyin or gloss). Call after [`Renderer::draw`], in the same pass.
     pub fn draw_subtitle(
         &mut self,
         ctx: &mut dyn RenderingBackend,
@@ -446,13 +444,38 @@ impl Renderer {
         viewport: Viewport,
         style: &SubtitleStyle,
     ) {
-        self.subtitle.layout(text, viewport, style);
+        self.subtitle.layout(text, 0..0, viewport, style);
+        self.subtitle.submit(ctx);
+    }
+
+    /// [`Renderer::draw_subtitle`] with the characters of `mark` (a byte range of `text`, what
+    /// `subtitle::subtitle_line_marked` gives) in the style's highlight colour.
+    pub fn draw_subtitle_marked(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        text: &str,
+        mark: std::ops::Range<usize>,
+        viewport: Viewport,
+        style: &SubtitleStyle,
+    ) {
+        self.subtitle.layout(text, mark, viewport, style);
         self.subtitle.submit(ctx);
     }
 
     /// The CPU half of [`Renderer::draw_subtitle`] (glyph layout, no GL call).
     pub fn prepare_subtitle(&mut self, text: &str, viewport: Viewport, style: &SubtitleStyle) {
-        self.subtitle.layout(text, viewport, style);
+        self.subtitle.layout(text, 0..0, viewport, style);
+    }
+
+    /// The CPU half of [`Renderer::draw_subtitle_marked`].
+    pub fn prepare_subtitle_marked(
+        &mut self,
+        text: &str,
+        mark: std::ops::Range<usize>,
+        viewport: Viewport,
+        style: &SubtitleStyle,
+    ) {
+        self.subtitle.layout(text, mark, viewport, style);
     }
 
     /// The GL half of [`Renderer::draw_subtitle`]: upload and draw the last layout.
@@ -671,12 +694,18 @@ impl Subtitle {
                 ..Default::default()
             },
         );
-        let font = ctx.new_texture_from_rgba8(
-            font::ATLAS_W as u16,
-            font::ATLAS_H as u16,
-            &font::atlas_rgba(),
+        let atlas = font::Atlas::build();
+        let font = ctx.new_texture_from_data_and_format(
+            &atlas.alpha,
+            TextureParams {
+                width: atlas.width as u32,
+                height: atlas.height as u32,
+                format: TextureFormat::Alpha,
+                min_filter: FilterMode::Linear,
+                mag_filter: FilterMode::Linear,
+                ..Default::default()
+            },
         );
-        ctx.texture_set_filter(font, FilterMode::Nearest, miniquad::MipmapFilterMode::None);
         let quads = MAX_SUBTITLE_CHARS + 1;
         let vbuf = ctx.new_buffer(
             BufferType::VertexBuffer,
@@ -693,6 +722,7 @@ impl Subtitle {
         );
         Ok(Subtitle {
             pipeline,
+            atlas,
             font,
             vbuf,
             ibuf,
@@ -713,69 +743,58 @@ impl Subtitle {
         }
     }
 
-    fn layout(&mut self, text: &str, vp: Viewport, style: &SubtitleStyle) {
+    /// One quad for the strip, one per glyph that fits, centred; the characters of `mark`
+    /// (a byte range of `text`) in the highlight colour.
+    fn layout(
+        &mut self,
+        text: &str,
+        mark: std::ops::Range<usize>,
+        vp: Viewport,
+        style: &SubtitleStyle,
+    ) {
         let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
-        let s = subtitle_scale(text, vp, style);
-        let cs = cjk_scale(s);
-        let (aw, ah) = (font::ATLAS_W as f32, font::ATLAS_H as f32);
-        let advance = |g: Option<font::Glyph>| glyph_advance(g, s);
-        let s = s as f32;
-        // Characters that fit (the strip keeps 2 px-scale margins), and their width.
-        let (mut count, mut width, mut cjk) = (0usize, 0.0f32, false);
+        let px = subtitle_px(text, vp, style, &self.atlas);
+        let k = px / font::ATLAS_PX;
+        let (aw, ah) = (self.atlas.width as f32, self.atlas.height as f32);
+        let (mut count, mut width) = (0usize, 0.0f32);
         for c in text.chars().take(MAX_SUBTITLE_CHARS) {
-            let g = font::glyph(c);
-            if width + advance(g) > w - 4.0 * s {
+            let adv = self.atlas.advance(c) * k;
+            if width + adv > w * 0.98 {
                 break;
             }
-            width += advance(g);
-            cjk |= matches!(g, Some(font::Glyph::Cjk(_)));
+            width += adv;
             count += 1;
         }
-        let strip_h = if cjk {
-            (13.0 * s).max(font::CJK_SIZE as f32 * cs + 2.0 * s)
-        } else {
-            13.0 * s
-        };
+        let strip_h = (px * 1.5).round();
         self.verts.clear();
-        let (sx, sy) = font::cell_origin(font::SOLID);
-        let solid = [
-            (sx as f32 + 2.5) / aw,
-            (sy as f32 + 2.5) / ah,
-            (sx as f32 + 2.5) / aw,
-            (sy as f32 + 2.5) / ah,
-        ];
+        let solid = [1.5 / aw, 1.5 / ah, 2.5 / aw, 2.5 / ah];
         self.quad(0.0, h - strip_h, w, h, solid, style.background);
-        let top = h - strip_h;
-        let mut x = ((w - width + s) * 0.5).floor();
-        for c in text.chars().take(count) {
-            let g = font::glyph(c);
-            let step = advance(g);
-            if c != ' ' {
-                let (ox, oy, gw, gh, scale) = match g {
-                    Some(font::Glyph::Cjk(i)) => {
-                        let (ox, oy) = font::cjk_origin(i);
-                        (ox, oy, font::CJK_SIZE, font::CJK_SIZE, cs)
-                    }
-                    Some(font::Glyph::Ascii(code)) => {
-                        let (ox, oy) = font::cell_origin(code);
-                        (ox, oy, 5, 7, s)
-                    }
-                    None => {
-                        let (ox, oy) = font::cell_origin(b'?');
-                        (ox, oy, 5, 7, s)
-                    }
-                };
+        // Capitals and Han characters centred vertically in the strip.
+        let baseline = (h - strip_h * 0.5 + self.atlas.cap_height * k * 0.5).round();
+        let mut x = ((w - width) * 0.5).floor();
+        for (at, c) in text.char_indices().take(count) {
+            let Some(g) = self.atlas.glyph(c).copied() else {
+                x += self.atlas.advance(c) * k;
+                continue;
+            };
+            if g.w > 0 && g.h > 0 {
                 let uv = [
-                    ox as f32 / aw,
-                    oy as f32 / ah,
-                    (ox + gw) as f32 / aw,
-                    (oy + gh) as f32 / ah,
+                    g.x as f32 / aw,
+                    g.y as f32 / ah,
+                    (g.x + g.w) as f32 / aw,
+                    (g.y + g.h) as f32 / ah,
                 ];
-                let (qw, qh) = (gw as f32 * scale, gh as f32 * scale);
-                let y0 = (top + (strip_h - qh) * 0.5).floor();
-                self.quad(x, y0, x + qw, y0 + qh, uv, style.text);
+                let x0 = x + g.xmin * k;
+                let y1 = baseline - g.ymin * k;
+                let y0 = y1 - g.h as f32 * k;
+                let color = if mark.contains(&at) {
+                    style.highlight
+                } else {
+                    style.text
+                };
+                self.quad(x0, y0, x0 + g.w as f32 * k, y1, uv, color);
             }
-            x += step;
+            x += g.advance * k;
         }
         self.viewport = vp;
     }
@@ -930,27 +949,23 @@ pub fn render_offscreen(
 mod subtitle_tests {
     use super::*;
 
-    fn fits(text: &str, width: i32, height: i32) -> (u32, bool) {
-        let vp = Viewport {
-            x: 0,
-            y: 0,
-            width,
-            height,
-        };
-        let s = subtitle_scale(text, vp, &SubtitleStyle::default());
-        let need: f32 = text.chars().map(|c| glyph_advance(font::glyph(c), s)).sum();
-        (s, need <= width as f32 - 4.0 * s as f32)
-    }
-
     #[test]
-    fn long_lines_shrink_to_fit_and_short_ones_keep_the_height_scale() {
-        let (s_short, ok) = fits("你好  (SIGNED)", 480, 800);
-        assert!(ok);
-        assert_eq!(s_short, 5, "800 px height picks scale 5");
-        let (s_long, ok) = fits("ZH-A-NG  (SPELLED)", 480, 800);
-        assert!(ok, "the whole spelled line fits 480 px");
-        assert!(s_long < s_short);
-        // Nothing fits a 10 px strip: the floor is scale 1, never 0.
-        assert_eq!(fits("ZH-A-NG  (SPELLED)", 10, 800).0, 1);
+    fn long_lines_shrink_to_fit_and_short_ones_keep_the_height_size() {
+        let atlas = font::Atlas::build();
+        let vp = Viewport::full(480, 800);
+        let style = SubtitleStyle::default();
+        let width = |text: &str, px: f32| -> f32 {
+            text.chars().map(|c| atlas.advance(c)).sum::<f32>() * px / font::ATLAS_PX
+        };
+        let short = subtitle_px("你好  (SIGNED)", vp, &style, &atlas);
+        assert_eq!(short, 40.0, "800 px height picks 40 px text");
+        let long = "ZH-A-NG  (SPELLED) ZH-A-NG  (SPELLED)";
+        let px = subtitle_px(long, vp, &style, &atlas);
+        assert!(px < short && width(long, px) <= 480.0, "{px}");
+        // Nothing fits a 10 px strip: the floor is 8 px.
+        assert_eq!(
+            subtitle_px(long, Viewport::full(10, 800), &style, &atlas),
+            8.0
+        );
     }
 }

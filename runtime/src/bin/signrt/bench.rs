@@ -241,7 +241,9 @@ fn timed(
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
         let s0 = Instant::now();
-        signrt::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
+        let mark =
+            signrt::subtitle::subtitle_line_marked(&mut line, text, tp, &signer.lexicon, time)
+                .unwrap_or(0..0);
         let a = Instant::now();
         signer.sample(plan, time)?;
         let b = Instant::now();
@@ -256,7 +258,7 @@ fn timed(
             t[5] += f0.elapsed().as_secs_f64();
             let palette = signer.palette();
             renderer.prepare(palette, &camera, vp);
-            renderer.prepare_subtitle(&line, vp, &style);
+            renderer.prepare_subtitle_marked(&line, mark, vp, &style);
         }
         let d = Instant::now();
         off.begin(ctx, CLEAR);

@@ -14,7 +14,7 @@ use signrt::output::{self, FrameWriter};
 use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::signer::Signer;
-use signrt::subtitle::subtitle_line;
+use signrt::subtitle::subtitle_line_marked;
 use signrt::text::TextPlan;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
@@ -346,22 +346,24 @@ impl Headless {
             return Ok(false);
         }
         let t = self.frame as f32 / self.fps as f32;
+        let mut mark = 0..0;
         if self.subtitles {
-            subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
+            mark = subtitle_line_marked(&mut self.line, text, tp, &self.signer.lexicon, t)
+                .unwrap_or(0..0);
         }
         let (palette, face) = self.signer.frame(plan, t)?;
         self.renderer
             .set_face(&with_face_override(face, &self.face_override));
         let style = SubtitleStyle::default();
-        let sub = (self.subtitles && !self.line.is_empty()).then_some((self.line.as_str(), &style));
-        let rgba = self.offscreen.render(
-            &mut *self.ctx,
-            &mut self.renderer,
-            palette,
-            &self.camera,
-            self.clear,
-            sub,
-        );
+        let ctx = &mut *self.ctx;
+        self.offscreen.begin(ctx, self.clear);
+        let vp = self.offscreen.viewport();
+        self.renderer.draw(ctx, palette, &self.camera, vp);
+        if self.subtitles && !self.line.is_empty() {
+            self.renderer
+                .draw_subtitle_marked(ctx, &self.line, mark, vp, &style);
+        }
+        let rgba = self.offscreen.finish(ctx);
         if let Some(w) = self.writer.as_mut() {
             w.write_frame(rgba).map_err(|e| e.to_string())?;
         }
@@ -465,16 +467,18 @@ impl EventHandler for Interactive {
         self.ctx
             .begin_default_pass(PassAction::clear_color(r, g, b, a));
         let t = self.kiosk.time();
+        let mut mark = 0..0;
         let frame = match &self.plan {
             Some(p) => {
                 if self.subtitles {
-                    subtitle_line(
+                    mark = subtitle_line_marked(
                         &mut self.line,
                         self.kiosk.current().unwrap_or(""),
                         p,
                         &self.signer.lexicon,
                         t,
-                    );
+                    )
+                    .unwrap_or(0..0);
                 }
                 self.signer.frame(&p.plan, t)
             }
@@ -507,9 +511,10 @@ impl EventHandler for Interactive {
                 let _ = write!(self.line, "  x{}", self.kiosk.speed());
             }
             if !self.line.is_empty() {
-                self.renderer.draw_subtitle(
+                self.renderer.draw_subtitle_marked(
                     &mut *self.ctx,
                     &self.line,
+                    mark,
                     vp,
                     &SubtitleStyle::default(),
                 );
