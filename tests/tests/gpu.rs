@@ -295,6 +295,14 @@ impl Tests {
         });
         self.case("offscreen MSAA when offered", || msaa(ctx, gles2));
         self.case("per-frame draw allocates nothing", || allocation_free(ctx));
+        self.case(
+            "face shapes: jawOpen and eyeBlink move mouth and lids, weights 0 give the neutral picture",
+            || face_pictures(ctx),
+        );
+        self.case(
+            "face shapes blended then GPU-skinned = CPU blend + dual quaternions",
+            || face_skinning(ctx),
+        );
         if let Some(dir) = std::env::var_os("SIGNRT_GPU_PREVIEW") {
             // Not a test: larger pictures to look at.
             for (name, cam) in [
@@ -420,6 +428,152 @@ fn box_man_frame(
 
 const BG: [f32; 4] = [0.86, 0.88, 0.90, 1.0];
 
+/// The default archive's avatar (with its 52 face shapes).
+fn default_avatar() -> Result<signrt::Avatar, String> {
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
+    let avatar = archive
+        .avatar_bytes()
+        .map_err(|e| e.to_string())?
+        .ok_or("the default archive has no avatar")?;
+    signrt::Avatar::decode(&avatar).map_err(|e| e.to_string())
+}
+
+fn face_weights(pairs: &[(&str, f32)]) -> signrt::face::FaceWeights {
+    let mut w = signrt::face::NEUTRAL_FACE;
+    for (n, v) in pairs {
+        w[signrt::face::face_channel(n).expect("channel")] = *v;
+    }
+    w
+}
+
+/// A close-up of the real avatar's face at rest: neutral, then jaw open and eyes shut, then
+/// neutral again. The second picture differs around the mouth and around each eye (where the
+/// shapes' vertices project), the third is the first, pixel for pixel.
+fn face_pictures(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: u32 = 192;
+    let avatar = default_avatar()?;
+    let mut r = Renderer::new(ctx, &avatar.mesh).map_err(|e| e.to_string())?;
+    let head = avatar.skeleton.find("head").ok_or("no head joint")?;
+    let mut world = vec![Transform::IDENTITY; avatar.skeleton.len()];
+    avatar.skeleton.rest_world(&mut world);
+    let cam = Camera::preset(View::Front).framing(
+        world[head].translation + glam::Vec3::new(0.0, 0.08, 0.0),
+        0.13,
+    );
+    let pal = avatar.rest_palette();
+    let mut target = Offscreen::new(ctx, SIZE, SIZE, 1);
+    let neutral = target.render(ctx, &mut r, &pal, &cam, BG, None).to_vec();
+    r.set_face(&face_weights(&[
+        ("jawOpen", 1.0),
+        ("eyeBlinkLeft", 1.0),
+        ("eyeBlinkRight", 1.0),
+    ]));
+    let moved = target.render(ctx, &mut r, &pal, &cam, BG, None).to_vec();
+    r.set_face(&signrt::face::NEUTRAL_FACE);
+    let back = target.render(ctx, &mut r, &pal, &cam, BG, None).to_vec();
+    let face_vertices = r.face_vertices();
+    target.delete(ctx);
+    r.delete(ctx);
+    // Pixels changed within 14 px of where a shape's vertices project, and anywhere.
+    let vp = cam.view_proj(1.0);
+    let project = |name: &str| -> (f32, f32) {
+        let shape = avatar
+            .mesh
+            .face
+            .shape(signrt::face::face_channel(name).expect("channel"))
+            .expect("shape");
+        let c = shape
+            .vertices
+            .iter()
+            .map(|&v| glam::Vec3::from(avatar.mesh.positions[v as usize]))
+            .sum::<glam::Vec3>()
+            / shape.vertices.len() as f32;
+        let p = vp * c.extend(1.0);
+        let (x, y) = (p.x / p.w, p.y / p.w);
+        ((x * 0.5 + 0.5) * SIZE as f32, (0.5 - y * 0.5) * SIZE as f32)
+    };
+    let changed_near = |(cx, cy): (f32, f32)| {
+        (0..(SIZE * SIZE) as usize)
+            .filter(|&i| {
+                let (x, y) = ((i % SIZE as usize) as f32, (i / SIZE as usize) as f32);
+                (x - cx).hypot(y - cy) < 14.0
+                    && neutral[i * 4..i * 4 + 3] != moved[i * 4..i * 4 + 3]
+            })
+            .count()
+    };
+    let (mouth, left, right) = (
+        changed_near(project("jawOpen")),
+        changed_near(project("eyeBlinkLeft")),
+        changed_near(project("eyeBlinkRight")),
+    );
+    let (all, _) = diff(&neutral, &moved);
+    let detail = format!(
+        "{face_vertices} face vertices; changed px: {all} in all, {mouth} at the mouth, {left} and {right} at the eyes"
+    );
+    if back != neutral {
+        return Err(format!(
+            "weights 0 after a face do not give the neutral picture: {detail}"
+        ));
+    }
+    if mouth < 60 || left < 20 || right < 20 {
+        return Err(detail);
+    }
+    Ok(detail)
+}
+
+/// GPU-skinned positions of the blended face = CPU blend then CPU dual-quaternion skinning,
+/// with the head turned (the face moves with it).
+fn face_skinning(ctx: &mut Ctx) -> CaseResult {
+    let avatar = default_avatar()?;
+    let s = &avatar.skeleton;
+    let mut local = s.rest().to_vec();
+    let head = s.find("head").ok_or("no head joint")?;
+    local[head].rotation *= glam::Quat::from_rotation_y(0.5) * glam::Quat::from_rotation_x(0.2);
+    let mut world = vec![Transform::IDENTITY; s.len()];
+    s.local_to_world(&local, &mut world);
+    let mut pal = vec![Transform::IDENTITY; s.len()];
+    signrt::skeleton::skinning_palette(&world, &avatar.inverse_bind, &mut pal);
+    let w = face_weights(&[
+        ("jawOpen", 0.7),
+        ("mouthSmileLeft", 1.0),
+        ("eyeBlinkRight", 0.5),
+    ]);
+    let mut r = Renderer::new(ctx, &avatar.mesh).map_err(|e| e.to_string())?;
+    r.set_face(&w);
+    let n = avatar.mesh.vertex_count();
+    let (mut gp, mut gn) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+    r.capture_skinned(ctx, &pal, &mut gp, &mut gn)
+        .map_err(|e| e.to_string())?;
+    r.delete(ctx);
+    let mut blended = avatar.mesh.clone();
+    let all: Vec<u16> = (0..n as u16).collect();
+    signrt::face_shapes::blend_into(&avatar.mesh.face, &w, &all, &mut blended.positions);
+    let (mut cp, mut cn) = (vec![[0.0; 3]; n], vec![[0.0; 3]; n]);
+    skin_cpu_dq(&blended, &pal, &mut Vec::new(), &mut cp, &mut cn);
+    let (mut max, mut moved) = (0.0f32, 0.0f32);
+    for i in 0..n {
+        let g = glam::Vec3::from(gp[i]);
+        max = max.max(g.distance(glam::Vec3::from(cp[i])));
+        moved = moved.max(
+            glam::Vec3::from(blended.positions[i])
+                .distance(glam::Vec3::from(avatar.mesh.positions[i])),
+        );
+    }
+    let detail = format!(
+        "{n} vertices; shapes move up to {:.1} mm; GPU vs CPU max {:.4} mm",
+        moved * 1000.0,
+        max * 1000.0
+    );
+    if moved < 0.005 {
+        return Err(format!("the face hardly moved: {detail}"));
+    }
+    if max > POS_TOL_M {
+        return Err(detail);
+    }
+    Ok(detail)
+}
+
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
 }
@@ -533,7 +687,8 @@ fn mirror(ctx: &mut Ctx) -> CaseResult {
 }
 
 fn cjk_subtitle(ctx: &mut Ctx) -> CaseResult {
-    const SIZE: u32 = 128;
+    // 256 px high: 12.8 px text in a 19 px strip.
+    const SIZE: u32 = 256;
     let cam = Camera::front();
     let blank = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("    "))?;
     let han = box_man_frame(ctx, SIZE, &cam, 0.0, BG, Some("你好"))?;

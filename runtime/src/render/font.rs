@@ -1,6 +1,6 @@
 //! The subtitle strip's fonts: two subsets embedded in the binary, made by
 //! `fonts/subset_fonts.py` from free fonts, and (with the `render` feature) their glyphs
-//! rasterised anti-aliased by `fontdue` into one alpha atlas when the renderer is built:
+//! rasterised anti-aliased by `fontdue` into one atlas when the renderer is built:
 //!
 //! - `fonts/subtitle-latin.ttf`: DejaVu Sans Bold, printable ASCII (18.6 KB);
 //! - `fonts/subtitle-cjk.ttf`: Droid Sans Fallback (Apache-2.0), the Han characters of the
@@ -35,8 +35,9 @@ mod atlas {
     use super::*;
 
     /// The em size (pixels) glyphs are rasterised at; the strip scales them with linear
-    /// filtering (40 px is the size at a 800 px high picture).
-    pub const ATLAS_PX: f32 = 40.0;
+    /// filtering (the text is 40 px high in a 800 px high picture). 32 px keeps the RGBA atlas
+    /// at 1024 × 684 (2.8 MB of texture).
+    pub const ATLAS_PX: f32 = 32.0;
     const ATLAS_W: usize = 1024;
 
     /// Where a glyph is in the atlas and how it sits on the baseline (pixels at [`ATLAS_PX`]).
@@ -169,6 +170,8 @@ mod tests {
     fn atlas_holds_every_glyph_anti_aliased() {
         let a = Atlas::build();
         assert_eq!(a.alpha.len(), a.width * a.height);
+        println!("atlas {} x {}", a.width, a.height);
+        assert!(a.height <= 1024, "{}", a.height);
         let mut partial = 0usize;
         for c in all_chars() {
             let g = a.glyph(c).unwrap_or_else(|| panic!("{c:?} missing"));

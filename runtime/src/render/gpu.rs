@@ -694,18 +694,27 @@ impl Subtitle {
                 ..Default::default()
             },
         );
-        let atlas = font::Atlas::build();
+        let mut atlas = font::Atlas::build();
+        // RGBA8 (white, coverage in alpha): miniquad's one-channel format is GL_R8 plus a
+        // swizzle on native GL, which a GLES 2.0 device does not have.
+        let rgba: Vec<u8> = atlas
+            .alpha
+            .iter()
+            .flat_map(|&a| [255, 255, 255, a])
+            .collect();
         let font = ctx.new_texture_from_data_and_format(
-            &atlas.alpha,
+            &rgba,
             TextureParams {
                 width: atlas.width as u32,
                 height: atlas.height as u32,
-                format: TextureFormat::Alpha,
+                format: TextureFormat::RGBA8,
                 min_filter: FilterMode::Linear,
                 mag_filter: FilterMode::Linear,
                 ..Default::default()
             },
         );
+        // The glyph table stays; the pixels live on the GPU now.
+        atlas.alpha = Vec::new();
         let quads = MAX_SUBTITLE_CHARS + 1;
         let vbuf = ctx.new_buffer(
             BufferType::VertexBuffer,
