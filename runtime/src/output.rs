@@ -45,7 +45,19 @@ pub enum OutputError {
     #[cfg(feature = "export")]
     #[error("gif: {0}")]
     Gif(#[from] gif::EncodingError),
-    #[error("unknown output format for {0:?}: use .y4m, .gif or a directory for PNG frames")]
+    #[cfg(feature = "video")]
+    #[error("h264: {0}")]
+    H264(#[from] openh264::Error),
+    #[cfg(feature = "video")]
+    #[error("mp4: {0}")]
+    Mp4(#[from] mp4::Error),
+    #[error("{width}×{height}: {format} needs even sides")]
+    OddSize {
+        format: &'static str,
+        width: u32,
+        height: u32,
+    },
+    #[error("unknown output format for {0:?}: use .mp4, .y4m, .gif or a directory for PNG frames")]
     UnknownFormat(String),
 }
 
@@ -329,10 +341,12 @@ pub struct GifWriter<W: Write> {
     transparent_mode: bool,
 }
 
-/// The shared palette and an exact cache of the colours already mapped.
+/// The shared palette and an exact cache of the colours already mapped. A first frame of at
+/// most 255 colours is its own palette (exact); otherwise NeuQuant picks 255.
 #[cfg(feature = "export")]
 struct GifPalette {
-    quant: color_quant::NeuQuant,
+    quant: Option<color_quant::NeuQuant>,
+    colors: Vec<[u8; 3]>,
     cache: std::collections::HashMap<u32, u8>,
 }
 
@@ -342,13 +356,61 @@ const GIF_TRANSPARENT: u8 = 255;
 
 #[cfg(feature = "export")]
 impl GifPalette {
+    fn new(first: &[u8]) -> GifPalette {
+        let mut exact: Vec<[u8; 3]> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for px in first.chunks_exact(4) {
+            if seen.insert([px[0], px[1], px[2]]) {
+                exact.push([px[0], px[1], px[2]]);
+                if exact.len() > 255 {
+                    break;
+                }
+            }
+        }
+        if exact.len() <= 255 {
+            return GifPalette {
+                quant: None,
+                colors: exact,
+                cache: std::collections::HashMap::new(),
+            };
+        }
+        let quant = color_quant::NeuQuant::new(10, 255, first);
+        let colors = quant
+            .color_map_rgb()
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect();
+        GifPalette {
+            quant: Some(quant),
+            colors,
+            cache: std::collections::HashMap::new(),
+        }
+    }
+
+    /// The global colour table: the colours, padded to 256 entries (the last is the
+    /// transparent one).
+    fn table(&self) -> Vec<u8> {
+        let mut t: Vec<u8> = self.colors.iter().flatten().copied().collect();
+        t.resize(256 * 3, 0);
+        t
+    }
+
     fn index(&mut self, px: &[u8]) -> u8 {
         let key = u32::from_le_bytes([px[0], px[1], px[2], 0]);
-        let quant = &self.quant;
-        *self
-            .cache
-            .entry(key)
-            .or_insert_with(|| quant.index_of(&[px[0], px[1], px[2], 255]) as u8)
+        let (quant, colors) = (&self.quant, &self.colors);
+        *self.cache.entry(key).or_insert_with(|| match quant {
+            Some(q) => q.index_of(&[px[0], px[1], px[2], 255]) as u8,
+            None => {
+                let d = |c: &[u8; 3]| {
+                    (0..3)
+                        .map(|k| (c[k] as i32 - px[k] as i32).pow(2))
+                        .sum::<i32>()
+                };
+                (0..colors.len())
+                    .min_by_key(|&i| d(&colors[i]))
+                    .unwrap_or(0) as u8
+            }
+        })
     }
 }
 
@@ -412,14 +474,9 @@ impl<W: Write> GifWriter<W> {
             return Ok(());
         }
         if self.palette.is_none() {
-            let quant = color_quant::NeuQuant::new(10, 255, rgba);
-            let mut map = quant.color_map_rgb();
-            map.extend_from_slice(&[0, 0, 0]);
-            self.encoder(&map)?;
-            self.palette = Some(GifPalette {
-                quant,
-                cache: std::collections::HashMap::new(),
-            });
+            let palette = GifPalette::new(rgba);
+            self.encoder(&palette.table())?;
+            self.palette = Some(palette);
         }
         let pal = self.palette.as_mut().expect("made above");
         self.indices.clear();
@@ -503,7 +560,237 @@ impl<W: Write> FrameWriter for GifWriter<W> {
     }
 }
 
-/// Pick a writer by the path: `*.y4m` (4:2:0), `*.gif`, anything else a directory of PNGs.
+/// H.264 video in an MP4 file (`.mp4`), what phones, browsers and TVs play: Cisco's openh264
+/// encoder (built from source by the `openh264` crate; Constrained Baseline profile, one
+/// thread) fed BT.601 limited-range 4:2:0 frames (the same conversion as the y4m writer, and
+/// the VUI says so), muxed by the `mp4` crate: one `avc1` track, SPS and PPS from the first
+/// frame in its `avcC`, a key frame every [`MP4_KEY_INTERVAL_S`] seconds. Sides must be even.
+#[cfg(feature = "video")]
+pub struct Mp4Writer<W: Write + io::Seek> {
+    encoder: openh264::encoder::Encoder,
+    /// Until the first frame gives SPS and PPS (the track needs them), the file itself.
+    out: Option<W>,
+    mp4: Option<mp4::Mp4Writer<W>>,
+    width: u32,
+    height: u32,
+    fps: (u32, u32),
+    frames: usize,
+    planes: Vec<u8>,
+    sample: Vec<u8>,
+}
+
+/// Seconds between key frames of the MP4 writer (seeking in a shared clip).
+#[cfg(feature = "video")]
+pub const MP4_KEY_INTERVAL_S: u32 = 2;
+/// Bits per second per pixel of the MP4 writer: 480×800 at 30 fps is 1.15 Mbit/s.
+#[cfg(feature = "video")]
+pub const MP4_BITS_PER_PIXEL_SECOND: f32 = 3.0;
+
+#[cfg(feature = "video")]
+impl<W: Write + io::Seek> Mp4Writer<W> {
+    pub fn new(out: W, width: u32, height: u32, fps: (u32, u32)) -> Result<Self, OutputError> {
+        use openh264::encoder::{
+            BitRate, EncoderConfig, FrameRate, IntraFramePeriod, Profile, RateControlMode,
+            UsageType, VuiConfig,
+        };
+        if width % 2 == 1 || height % 2 == 1 {
+            return Err(OutputError::OddSize {
+                format: "mp4",
+                width,
+                height,
+            });
+        }
+        if width > 4096 || height > 4096 {
+            return Err(OutputError::TooLarge {
+                format: "mp4",
+                width,
+                height,
+                max: 4096,
+            });
+        }
+        let fps = (fps.0.max(1), fps.1.max(1));
+        let rate = fps.0 as f32 / fps.1 as f32;
+        let bps =
+            (width * height) as f32 * MP4_BITS_PER_PIXEL_SECOND * rate.min(30.0) / 30.0 * 30.0;
+        let config = EncoderConfig::new()
+            .usage_type(UsageType::CameraVideoRealTime)
+            .profile(Profile::Baseline)
+            .rate_control_mode(RateControlMode::Quality)
+            .bitrate(BitRate::from_bps(bps as u32))
+            .max_frame_rate(FrameRate::from_hz(rate))
+            .intra_frame_period(IntraFramePeriod::from_num_frames(
+                (rate * MP4_KEY_INTERVAL_S as f32).round().max(1.0) as u32,
+            ))
+            .skip_frames(false)
+            .num_threads(1)
+            .vui(VuiConfig::bt601());
+        let encoder = openh264::encoder::Encoder::with_api_config(
+            openh264::OpenH264API::from_source(),
+            config,
+        )?;
+        Ok(Mp4Writer {
+            encoder,
+            out: Some(out),
+            mp4: None,
+            width,
+            height,
+            fps,
+            frames: 0,
+            planes: Vec::new(),
+            sample: Vec::new(),
+        })
+    }
+
+    pub fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        check_frame(rgba, self.width, self.height)?;
+        let (w, h) = (self.width as usize, self.height as usize);
+        rgba_to_i420(rgba, w, h, &mut self.planes);
+        let (y, uv) = self.planes.split_at(w * h);
+        let (u, v) = uv.split_at(w * h / 4);
+        let yuv = openh264::formats::YUVSlices::new((y, u, v), (w, h), (w, w / 2, w / 2));
+        let bits = self.encoder.encode(&yuv)?;
+        // Annex B NAL units → the sample's length-prefixed ones; SPS (7) and PPS (8) go to the
+        // track's avcC instead.
+        let (mut sps, mut pps) = (None, None);
+        let mut key = false;
+        self.sample.clear();
+        for l in 0..bits.num_layers() {
+            let Some(layer) = bits.layer(l) else { continue };
+            for n in 0..layer.nal_count() {
+                let Some(nal) = layer.nal_unit(n) else {
+                    continue;
+                };
+                let body = strip_start_code(nal);
+                let Some(&head) = body.first() else { continue };
+                match head & 0x1f {
+                    7 => sps = Some(body.to_vec()),
+                    8 => pps = Some(body.to_vec()),
+                    t => {
+                        key |= t == 5;
+                        self.sample
+                            .extend_from_slice(&(body.len() as u32).to_be_bytes());
+                        self.sample.extend_from_slice(body);
+                    }
+                }
+            }
+        }
+        if self.mp4.is_none() {
+            let (Some(sps), Some(pps)) = (sps, pps) else {
+                return Err(OutputError::H264(openh264::Error::msg(
+                    "the first frame came without SPS and PPS",
+                )));
+            };
+            let out = self.out.take().expect("the file before the first frame");
+            let config = mp4::Mp4Config {
+                major_brand: "isom".parse().expect("four letters"),
+                minor_version: 512,
+                compatible_brands: ["isom", "iso2", "avc1", "mp41"]
+                    .iter()
+                    .map(|b| b.parse().expect("four letters"))
+                    .collect(),
+                timescale: 1000,
+            };
+            let mut mp4 = mp4::Mp4Writer::write_start(out, &config)?;
+            mp4.add_track(&mp4::TrackConfig {
+                track_type: mp4::TrackType::Video,
+                timescale: self.fps.0,
+                language: "und".into(),
+                media_conf: mp4::MediaConfig::AvcConfig(mp4::AvcConfig {
+                    width: w as u16,
+                    height: h as u16,
+                    seq_param_set: sps,
+                    pic_param_set: pps,
+                }),
+            })?;
+            self.mp4 = Some(mp4);
+        }
+        if !self.sample.is_empty() {
+            let mp4 = self.mp4.as_mut().expect("made above");
+            mp4.write_sample(
+                1,
+                &mp4::Mp4Sample {
+                    start_time: self.frames as u64 * self.fps.1 as u64,
+                    duration: self.fps.1,
+                    rendering_offset: 0,
+                    is_sync: key,
+                    bytes: bytes::Bytes::copy_from_slice(&self.sample),
+                },
+            )?;
+        }
+        self.frames += 1;
+        Ok(())
+    }
+
+    pub fn into_inner(self) -> Result<W, OutputError> {
+        match (self.mp4, self.out) {
+            (Some(mut mp4), _) => {
+                mp4.write_end()?;
+                Ok(mp4.into_writer())
+            }
+            (None, Some(out)) => Ok(out),
+            (None, None) => unreachable!("the file is either in the muxer or here"),
+        }
+    }
+}
+
+#[cfg(feature = "video")]
+impl<W: Write + io::Seek> FrameWriter for Mp4Writer<W> {
+    fn write_frame(&mut self, rgba: &[u8]) -> Result<(), OutputError> {
+        Mp4Writer::write_frame(self, rgba)
+    }
+    fn finish(self: Box<Self>) -> Result<usize, OutputError> {
+        let n = self.frames;
+        let mut w = self.into_inner()?;
+        w.flush()?;
+        Ok(n)
+    }
+}
+
+#[cfg(feature = "video")]
+fn strip_start_code(nal: &[u8]) -> &[u8] {
+    if nal.starts_with(&[0, 0, 0, 1]) {
+        &nal[4..]
+    } else if nal.starts_with(&[0, 0, 1]) {
+        &nal[3..]
+    } else {
+        nal
+    }
+}
+
+/// RGBA8 (even sides) → I420 planes (Y, then U and V at half size), BT.601 limited range,
+/// chroma averaged over each 2×2 block, as the y4m writer's `C420jpeg`.
+pub fn rgba_to_i420(rgba: &[u8], w: usize, h: usize, out: &mut Vec<u8>) {
+    let (cw, ch) = (w / 2, h / 2);
+    out.resize(w * h + 2 * cw * ch, 0);
+    let (yp, rest) = out.split_at_mut(w * h);
+    let (up, vp) = rest.split_at_mut(cw * ch);
+    let px = |x: usize, y: usize| {
+        let o = (y * w + x) * 4;
+        (rgba[o] as f32, rgba[o + 1] as f32, rgba[o + 2] as f32)
+    };
+    for y in 0..h {
+        for x in 0..w {
+            let (r, g, b) = px(x, y);
+            yp[y * w + x] = to_u8(yuv(r, g, b).0);
+        }
+    }
+    for cy in 0..ch {
+        for cx in 0..cw {
+            let (mut u, mut v) = (0.0, 0.0);
+            for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let (r, g, b) = px(cx * 2 + x, cy * 2 + y);
+                let (_, cb, cr) = yuv(r, g, b);
+                u += cb;
+                v += cr;
+            }
+            up[cy * cw + cx] = to_u8(u / 4.0);
+            vp[cy * cw + cx] = to_u8(v / 4.0);
+        }
+    }
+}
+
+/// Pick a writer by the path: `*.mp4` (H.264), `*.y4m` (4:2:0), `*.gif`, anything else a
+/// directory of PNGs.
 pub fn open(
     path: &std::path::Path,
     width: u32,
@@ -527,6 +814,8 @@ pub fn open(
         )?)),
         #[cfg(feature = "export")]
         Some("gif") => Ok(Box::new(GifWriter::new(file()?, width, height, fps)?)),
+        #[cfg(feature = "video")]
+        Some("mp4") => Ok(Box::new(Mp4Writer::new(file()?, width, height, fps)?)),
         #[cfg(feature = "export")]
         None => Ok(Box::new(PngSequence::new(path, "frame", width, height)?)),
         _ => Err(OutputError::UnknownFormat(path.display().to_string())),
@@ -574,6 +863,68 @@ pub fn y4m_frames(bytes: &[u8]) -> Option<(String, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Frames of a moving square (few colours, so the shared palette is exact), written with
+    /// frame differencing and decoded by compositing each frame over the last: every frame
+    /// comes back pixel for pixel, and the later frames store only the changed rectangle.
+    #[cfg(feature = "export")]
+    #[test]
+    fn gif_frame_differencing_round_trips() {
+        let (w, h) = (40u32, 30u32);
+        let frame = |k: u32| -> Vec<u8> {
+            (0..w * h)
+                .flat_map(|i| {
+                    let (x, y) = (i % w, i / w);
+                    if (k..k + 8).contains(&x) && (10..18).contains(&y) {
+                        [200, 60, 40, 255]
+                    } else if y >= 26 {
+                        [0, 0, 0, 255]
+                    } else {
+                        [220, 224, 230, 255]
+                    }
+                })
+                .collect()
+        };
+        let mut g = GifWriter::new(Vec::new(), w, h, (10, 1)).unwrap();
+        for k in 0..6 {
+            g.write_frame(&frame(k * 3)).unwrap();
+        }
+        let bytes = g.into_inner().unwrap();
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut dec = opts.read_info(std::io::Cursor::new(&bytes)).unwrap();
+        let mut canvas = vec![0u8; (w * h * 4) as usize];
+        let mut k = 0;
+        while let Some(f) = dec.read_next_frame().unwrap() {
+            if k > 0 {
+                assert!(
+                    f.width < w as u16 && f.height <= 11,
+                    "frame {k}: {}×{}",
+                    f.width,
+                    f.height
+                );
+            }
+            for y in 0..f.height as usize {
+                for x in 0..f.width as usize {
+                    let s = (y * f.width as usize + x) * 4;
+                    if f.buffer[s + 3] == 0 {
+                        continue;
+                    }
+                    let d = ((f.top as usize + y) * w as usize + f.left as usize + x) * 4;
+                    canvas[d..d + 4].copy_from_slice(&f.buffer[s..s + 4]);
+                }
+            }
+            let want = frame(k * 3);
+            let off = canvas
+                .chunks_exact(4)
+                .zip(want.chunks_exact(4))
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(off, 0, "frame {k}: {off} pixels differ");
+            k += 1;
+        }
+        assert_eq!(k, 6);
+    }
 
     fn frame(w: u32, h: u32, k: u8) -> Vec<u8> {
         (0..w * h)
@@ -636,7 +987,11 @@ mod tests {
         let mut n = 0;
         let mut delays = 0u32;
         while let Some(f) = dec.read_next_frame().unwrap() {
-            assert_eq!((f.width, f.height), (16, 8));
+            // The first frame whole, the others only where they changed.
+            assert!(f.left + f.width <= 16 && f.top + f.height <= 8);
+            if n == 0 {
+                assert_eq!((f.width, f.height), (16, 8));
+            }
             delays += f.delay as u32;
             n += 1;
         }

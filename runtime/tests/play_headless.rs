@@ -62,3 +62,152 @@ fn headless_y4m_has_one_frame_per_tick_of_the_plan() {
     assert_eq!(frames, want, "ceil({duration} s × {fps} fps)");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The message the GIF and MP4 budgets are stated for (6.3 s: a greeting, a signed word and a
+/// spelled name, ZH-A-NG).
+const SIX_SECOND_MESSAGE: &str = "你好，我叫张。";
+/// A GIF of that message at the default size (480×800) and rate (30 fps) stays under this.
+const GIF_BUDGET_BYTES: u64 = 1_500_000;
+
+fn plan_duration(stderr: &str) -> f32 {
+    stderr
+        .lines()
+        .find_map(|l| l.strip_prefix("plan duration: "))
+        .and_then(|d| d.trim_end_matches(" s").parse().ok())
+        .unwrap_or_else(|| panic!("no plan duration in: {stderr}"))
+}
+
+/// The shared palette and frame differencing keep a default-size GIF of a 6 s message under
+/// 1.5 MB (13.4 MB with a palette per frame), and every frame is there.
+#[test]
+fn gif_of_a_six_second_message_at_the_default_size_fits_the_budget() {
+    let dir = std::env::temp_dir().join(format!("signrt-gif-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("msg.gif");
+    let Some(o) = signrt(&[
+        "play",
+        "--headless",
+        "--out",
+        out.to_str().unwrap(),
+        SIX_SECOND_MESSAGE,
+    ]) else {
+        return;
+    };
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "signrt failed: {stderr}");
+    let duration = plan_duration(&stderr);
+    assert!((5.5..7.5).contains(&duration), "{duration} s");
+    let size = std::fs::metadata(&out).unwrap().len();
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts
+        .read_info(std::io::BufReader::new(std::fs::File::open(&out).unwrap()))
+        .unwrap();
+    assert_eq!((dec.width(), dec.height()), (480, 800));
+    let mut frames = 0;
+    while dec.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(
+        frames,
+        ((duration as f64 * 30.0 - 1e-6).ceil() as usize).max(1)
+    );
+    println!("{SIX_SECOND_MESSAGE}: {duration} s, {frames} frames, {size} bytes");
+    assert!(size <= GIF_BUDGET_BYTES, "{size} bytes");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `--out x.mp4`: H.264 (Constrained Baseline, yuv420p) that ffprobe reads with the plan's
+/// frame count and ffmpeg decodes without an error.
+#[test]
+fn mp4_plays_in_ffmpeg() {
+    if !have("ffprobe") || !have("ffmpeg") {
+        println!("skipped: ffprobe/ffmpeg not installed");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("signrt-mp4-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("msg.mp4");
+    let Some(o) = signrt(&[
+        "play",
+        "--headless",
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "240x400",
+        "--fps",
+        "25",
+        "大家 好",
+    ]) else {
+        return;
+    };
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "signrt failed: {stderr}");
+    let duration = plan_duration(&stderr);
+    let probe = Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-count_frames",
+            "-show_entries",
+            "stream=codec_name,profile,width,height,pix_fmt,nb_read_frames,r_frame_rate",
+            "-of",
+            "default=nw=1",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let info = String::from_utf8_lossy(&probe.stdout);
+    assert!(
+        probe.status.success(),
+        "{}",
+        String::from_utf8_lossy(&probe.stderr)
+    );
+    let want = ((duration as f64 * 25.0 - 1e-6).ceil() as usize).max(1);
+    for field in [
+        "codec_name=h264".to_string(),
+        "profile=Constrained Baseline".into(),
+        "width=240".into(),
+        "height=400".into(),
+        "pix_fmt=yuv420p".into(),
+        "r_frame_rate=25/1".into(),
+        format!("nb_read_frames={want}"),
+    ] {
+        assert!(info.lines().any(|l| l == field), "{field} not in:\n{info}");
+    }
+    let decode = Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(&out)
+        .args(["-f", "null", "-"])
+        .output()
+        .unwrap();
+    assert!(
+        decode.status.success() && decode.stderr.is_empty(),
+        "ffmpeg: {}",
+        String::from_utf8_lossy(&decode.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An odd size is refused with a message, not a broken file.
+#[test]
+fn mp4_refuses_odd_sizes() {
+    let dir = std::env::temp_dir().join(format!("signrt-mp4odd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("odd.mp4");
+    let Some(o) = signrt(&[
+        "play",
+        "--headless",
+        "--out",
+        out.to_str().unwrap(),
+        "--size",
+        "121x200",
+        "好",
+    ]) else {
+        return;
+    };
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(stderr.contains("even"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,5 +1,6 @@
 //! `signrt play`: a window that signs text (or each line of stdin in turn), or, with
-//! `--headless --out PATH`, the same frames rendered offscreen into a PNG sequence, GIF or y4m.
+//! `--headless --out PATH`, the same frames rendered offscreen into a PNG sequence, MP4, GIF or
+//! y4m.
 
 use std::io::BufRead;
 use std::path::PathBuf;
@@ -29,7 +30,9 @@ pub struct PlayArgs {
     /// Render offscreen to --out and exit instead of opening an interactive window.
     #[arg(long, requires = "out")]
     pub headless: bool,
-    /// Headless output: a path ending in `/` (numbered PNG sequence), `.gif` or `.y4m`.
+    /// Headless output: a path ending in `/` (numbered PNG sequence), `.mp4` (H.264, to share:
+    /// phones, browsers, TVs), `.gif` (one shared palette, only changed pixels per frame) or
+    /// `.y4m` (raw YUV for other encoders).
     /// Frames = sum over messages of ceil(plan duration × fps), at t = k / fps.
     #[arg(long)]
     pub out: Option<PathBuf>,
