@@ -540,6 +540,27 @@ pub fn convert_with_report(
         skeleton.len(),
         WEIGHT_SMOOTHING_PASSES,
     );
+    // The thumb's web: the change from the palm to the thumb's first two bones.
+    let thumb_web: Vec<bool> = w
+        .influences
+        .iter()
+        .map(|inf| {
+            let n = |j: usize| joint_name(j);
+            inf.iter().any(|&(j, _)| n(j).starts_with("thumb_0"))
+                && inf.iter().all(|&(j, _)| {
+                    n(j).starts_with("hand_")
+                        || n(j).starts_with("thumb_01")
+                        || n(j).starts_with("thumb_02")
+                })
+        })
+        .collect();
+    smooth_weights(
+        &mut w.influences,
+        &w.indices,
+        &thumb_web,
+        skeleton.len(),
+        THUMB_SMOOTHING_PASSES,
+    );
 
     // --- Body parts by dominant bone; the three named regions' planes.
     let dominant = |inf: &[(usize, f32)]| {
@@ -1107,8 +1128,9 @@ fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
     t * t * (3.0 - 2.0 * t)
 }
 
-/// Weight smoothing passes at the shoulders and elbows.
-pub const WEIGHT_SMOOTHING_PASSES: usize = 12;
+/// Weight smoothing passes at the shoulders and elbows, and at the thumb's web.
+pub const WEIGHT_SMOOTHING_PASSES: usize = 24;
+pub const THUMB_SMOOTHING_PASSES: usize = 4;
 /// The neckline: this far above the neck's base joint at the side, lower in front by this slope
 /// (metres of height per metre forward).
 pub const NECKLINE_ABOVE_NECK: f32 = 0.005;
