@@ -19,12 +19,12 @@
 //! # Mesh
 //! The OBJ group `body` plus the two eyeball helpers (`helper-l-eye`, `helper-r-eye`, weighted to
 //! `head` in the weights file): without them the eye sockets are see-through holes, and the face
-//! carries meaning in signing. All other `helper-*` and `joint-*` groups are dropped. Quads are
+//! carries meaning in signing; and the tongue, which fills an open mouth. All other `helper-*` and `joint-*` groups are dropped. Quads are
 //! split into triangles; vertices are welded by position (UVs are dropped) and get smooth,
 //! area-weighted normals computed on the full-resolution mesh.
 //!
 //! # Decimation
-//! The kept groups have 27,036 triangles (the body 13,378 quads); the phone budget is
+//! The kept groups have 27,484 triangles after the cuts (the body 13,378 quads); the phone budget is
 //! [`AvatarOptions::max_triangles`] (12,000). Hands and face carry the meaning of a sign, so
 //! the decimation runs in two passes of meshoptimizer's quadric simplifier:
 //! 1. hands (dominant bone on the hand or a finger), eyes and the face (head vertices less than
@@ -34,14 +34,30 @@
 //!    penalty for moving them), and the whole mesh is simplified to the budget.
 //!
 //! Both passes carry the vertex colours as attributes so the part boundaries (cuffs, hairline,
-//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,006 vertices, of
-//! which 9,296 triangles touch a hand or face vertex (14,334 before).
+//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,070 vertices, of
+//! which 9,439 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 21,753
+//! vertex offsets in all.
 //!
-//! # Colours
-//! By the dominant bone: skin for hands, head and neck; a dark top for the torso and arms; dark
-//! trousers for pelvis and legs; shoes for feet; hair for head vertices above a hairline plane
-//! (MakeHuman's hair helper is a long-hair shell, no use for a scalp); iris and white on the
-//! eyeballs.
+//! # Colours and seams
+//! By the dominant bone: skin for hands, head and neck; one dark plain suit for torso, arms,
+//! legs and feet (the convention for signers on screen: the hands stand out); hair for head
+//! vertices above a hairline plane (MakeHuman's hair helper is a long-hair shell, no use for a
+//! scalp); iris and white on the eyeballs; the tongue. Where skin meets suit or hair the
+//! boundary is not the painted weights' jagged one: the full-resolution mesh is **cut** along a
+//! plane (the neckline, a cuff across each forearm, the hairline), every crossed triangle split
+//! and the new vertices doubled, one per side, so each triangle has one colour and the boundary
+//! is a straight seam the simplifier keeps. Lips and brows are painted over the skin from masks
+//! made of the face units' offsets (`mouthRollUpper/Lower`, `browDownLeft/Right`).
+//!
+//! # Face shapes
+//! The 52 Face Units (`../faceunits01`, ARKit names) are offsets of OBJ vertices; every working
+//! vertex remembers the OBJ vertices it stands for (two, weighted, for a vertex made by a cut),
+//! so each kept vertex gets its offset per channel. Offsets under [`FACE_MIN_OFFSET`] are dropped.
+//!
+//! # Skin weights
+//! The painted weights change from one bone to the next within millimetres at the armpit, the
+//! elbow and the thumb's web; Laplacian smoothing there ([`WEIGHT_SMOOTHING_PASSES`],
+//! [`THUMB_SMOOTHING_PASSES`]) spreads the change (measured by `signpack skinning`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
