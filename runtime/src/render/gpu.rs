@@ -696,14 +696,11 @@ impl Subtitle {
         );
         let mut atlas = font::Atlas::build();
         // RGBA8 (white, coverage in alpha): miniquad's one-channel format is GL_R8 plus a
-        // swizzle on native GL, which a GLES 2.0 device does not have.
-        let rgba: Vec<u8> = atlas
-            .alpha
-            .iter()
-            .flat_map(|&a| [255, 255, 255, a])
-            .collect();
-        let font = ctx.new_texture_from_data_and_format(
-            &rgba,
+        // swizzle on native GL, which a GLES 2.0 device does not have. Uploaded in bands of
+        // rows, so the RGBA copy never exists whole in memory.
+        let font = ctx.new_texture(
+            miniquad::TextureAccess::Static,
+            miniquad::TextureSource::Empty,
             TextureParams {
                 width: atlas.width as u32,
                 height: atlas.height as u32,
@@ -713,6 +710,21 @@ impl Subtitle {
                 ..Default::default()
             },
         );
+        const BAND: usize = 32;
+        let mut band = Vec::with_capacity(atlas.width * BAND * 4);
+        for (i, rows) in atlas.alpha.chunks(atlas.width * BAND).enumerate() {
+            band.clear();
+            band.extend(rows.iter().flat_map(|&a| [255, 255, 255, a]));
+            let h = rows.len() / atlas.width;
+            ctx.texture_update_part(
+                font,
+                0,
+                (i * BAND) as i32,
+                atlas.width as i32,
+                h as i32,
+                &band,
+            );
+        }
         // The glyph table stays; the pixels live on the GPU now.
         atlas.alpha = Vec::new();
         let quads = MAX_SUBTITLE_CHARS + 1;
