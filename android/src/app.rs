@@ -331,32 +331,30 @@ impl App {
     }
 
     /// The subtitle: the gloss of the sign playing and whether it is signed or spelt.
-    pub fn subtitle(&self, out: &mut String) {
+    /// Returns the byte range of the letter on the hands while a word is spelled (to highlight).
+    pub fn subtitle(&self, out: &mut String) -> Option<std::ops::Range<usize>> {
         out.clear();
         if let Some(e) = &self.error {
             out.push_str("CANNOT SIGN: ");
             out.push_str(e);
-            return;
+            return None;
         }
-        let Some(tp) = &self.plan else {
-            return;
-        };
+        let tp = self.plan.as_ref()?;
         let plan = &tp.plan;
         let t = self.kiosk.time();
-        let Some(mut i) = plan.item_at(t.min(plan.duration - 1e-4)) else {
-            return;
-        };
+        let mut i = plan.item_at(t.min(plan.duration - 1e-4))?;
         while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
             i += 1;
         }
         let how = match plan.items[i].kind {
             ItemKind::Sign | ItemKind::Synonym => "SIGNED",
             ItemKind::Spell => "SPELLED",
-            _ => return,
+            _ => return None,
         };
         use std::fmt::Write;
         let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
         let _ = write!(out, "{}  ({how})", gloss.to_uppercase());
+        signrt::subtitle::spelled_mark(plan, i, out, 0)
     }
 
     /// The status strip: sender, part, waiting messages, speed, pause, mirror, overflow.
@@ -600,8 +598,13 @@ pub(crate) mod tests {
         app.status(&inbox, &mut s);
         assert_eq!(s, "FROM +1  x0.75  MIRROR");
         app.update(0.5, &mut inbox);
-        app.subtitle(&mut s);
+        let mark = app.subtitle(&mut s);
         assert!(s.ends_with("(SIGNED)") || s.ends_with("(SPELLED)"), "{s:?}");
+        if let Some(m) = mark {
+            assert!(s.ends_with("(SPELLED)") && !s[m].contains('-'), "{s:?}");
+        }
         assert!(app.pose().is_ok());
+        let (palette, face) = app.frame().unwrap();
+        assert!(!palette.is_empty() && face.iter().all(|w| w.is_finite()));
     }
 }

@@ -108,9 +108,9 @@ impl EventHandler for Stage {
                 }
                 Err(e) => Err(e),
             };
-            app.subtitle(subtitle);
+            let mark = app.subtitle(subtitle).unwrap_or(0..0);
             with_inbox(|inbox| app.status(inbox, status));
-            (result, app.kiosk.paused)
+            (result, app.kiosk.paused, mark)
         });
         let s = controls::scale(w, h);
         let bar = controls::bar_height(w, h) as i32;
@@ -118,15 +118,15 @@ impl EventHandler for Stage {
             scale: s,
             ..SubtitleStyle::default()
         };
-        let paused = match drawn {
-            Ok((Ok(()), paused)) => paused,
-            Ok((Err(e), paused)) => {
+        let (paused, mark) = match drawn {
+            Ok((Ok(()), paused, mark)) => (paused, mark),
+            Ok((Err(e), paused, mark)) => {
                 self.report(e);
-                paused
+                (paused, mark)
             }
             Err(e) => {
                 self.report(e);
-                false
+                (false, 0..0)
             }
         };
         // Status along the top, the sign's gloss just above the control bar.
@@ -148,9 +148,10 @@ impl EventHandler for Stage {
                 width: wi,
                 height: hi - bar,
             };
-            self.renderer.draw_subtitle(
+            self.renderer.draw_subtitle_marked(
                 &mut *self.ctx,
                 &self.subtitle,
+                mark,
                 above_bar,
                 &SubtitleStyle::default(),
             );

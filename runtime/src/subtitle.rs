@@ -103,24 +103,49 @@ pub fn subtitle_line_marked(
             let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
             let at = out.len();
             push_readable(out, gloss, lexicon);
-            // The letter on the hands: the k-th of the word's spelled letters.
-            let k = plan.items[first..i]
-                .iter()
-                .filter(|it| it.kind == ItemKind::Spell)
-                .count();
-            let mut mark = None;
-            let mut start = at;
-            for (n, part) in out[at..].split('-').enumerate() {
-                if n == k {
-                    mark = Some(start..start + part.len());
-                    break;
-                }
-                start += part.len() + 1;
-            }
+            let mark = spelled_mark(plan, i, out, at);
             let _ = write!(out, "  (SPELLED)");
-            return mark.filter(|m| !m.is_empty());
+            return mark;
         }
         _ => {}
+    }
+    None
+}
+
+/// While item `item` of `plan` is a fingerspelled letter: the byte range, in `line`, of that
+/// letter among the word's letters written from byte `at` on, joined by `-` (`ZH-A-NG`): the
+/// part to highlight. `None` for other items.
+pub fn spelled_mark(
+    plan: &crate::plan::Plan,
+    item: usize,
+    line: &str,
+    at: usize,
+) -> Option<std::ops::Range<usize>> {
+    if plan.items.get(item)?.kind != ItemKind::Spell {
+        return None;
+    }
+    // The word's letters run back to the item whose source is the word.
+    let mut first = item;
+    while first > 0
+        && plan.items[first].src.is_empty()
+        && matches!(
+            plan.items[first - 1].kind,
+            ItemKind::Spell | ItemKind::Transition
+        )
+    {
+        first -= 1;
+    }
+    let k = plan.items[first..item]
+        .iter()
+        .filter(|it| it.kind == ItemKind::Spell)
+        .count();
+    let mut start = at;
+    for (n, part) in line.get(at..)?.split('-').enumerate() {
+        let part = part.split(' ').next().unwrap_or("");
+        if n == k {
+            return (!part.is_empty()).then(|| start..start + part.len());
+        }
+        start += part.len() + 1;
     }
     None
 }
