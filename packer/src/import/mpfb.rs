@@ -35,7 +35,7 @@
 //!
 //! Both passes carry the vertex colours as attributes so the part boundaries (cuffs, hairline,
 //! neckline) stay where they were. The committed asset has 12,000 triangles and 6,070 vertices, of
-//! which 9,439 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 21,753
+//! which 9,439 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 18,217
 //! vertex offsets in all.
 //!
 //! # Colours and seams
@@ -1154,7 +1154,7 @@ pub const NECKLINE_TILT: f32 = 0.45;
 /// The sleeves end this far up the forearm from the wrist joint.
 pub const CUFF_ABOVE_WRIST: f32 = 0.035;
 /// Offsets of a face shape smaller than this (metres) are not stored.
-pub const FACE_MIN_OFFSET: f32 = 0.0003;
+pub const FACE_MIN_OFFSET: f32 = 0.0005;
 /// Lip and brow masks: a face unit's offset, relative to its largest, from which the paint
 /// starts and where it is full.
 const LIP_MASK: (f32, f32) = (0.45, 0.7);

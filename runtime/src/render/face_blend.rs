@@ -3,19 +3,20 @@
 //! so the renderer uploads one prefix of its dynamic vertex buffers. GL-free; allocates nothing
 //! per frame.
 //!
-//! Normals follow the shapes linearly: `n = normalize(n_rest + Σ w · Δn_shape)`, where a
+//! Normals follow the shapes linearly: `n = n_rest + Σ w · Δn_shape` (the vertex shader
+//! normalises after skinning, so the sum is uploaded as it is), where a
 //! shape's `Δn` at a vertex is the change of the face normals around it at full weight
 //! (`N(p_rest + offset) − N(p_rest)`, `N` the normalised area-weighted sum of the normals of the
 //! batch's triangles at the vertex), computed once when the renderer is built. At weight 0 that
 //! is exactly the stored normal, so the neutral face looks as before, and a closed eyelid or an
-//! open jaw is lit like the surface it has become. Per frame the cost is one multiply-add of
-//! position and normal per vertex of each active shape, and one normalisation per moved vertex
-//! (measured by `signrt bench`: "face blend").
+//! open jaw is lit like the surface it has become. Per frame the cost is a copy of the rest
+//! prefix and one multiply-add of position and normal per vertex of each active shape
+//! (`cargo bench -p signrt --bench face`; `signrt bench`: "face blend").
 
 use glam::Vec3;
 
 use crate::face::{FaceWeights, NEUTRAL_FACE};
-use crate::face_shapes::{blend_into, is_active, FaceShapes};
+use crate::face_shapes::{is_active, FaceShapes};
 use crate::mesh::SkinnedMesh;
 
 /// Face state of one batch (see the module docs).
@@ -23,13 +24,10 @@ use crate::mesh::SkinnedMesh;
 pub struct FaceBlend {
     /// The shapes over batch-local vertices `0..count`.
     shapes: FaceShapes,
-    /// Identity map local vertex → output slot (`blend_into`'s `local`).
-    local: Vec<u16>,
     rest_positions: Vec<[f32; 3]>,
     rest_normals: Vec<[f32; 3]>,
     /// Per shape (as in `shapes`), the normal change at each of its vertices at weight 1.
     normal_deltas: Vec<Vec<[f32; 3]>>,
-    normal_sums: Vec<Vec3>,
     /// The blended prefix, what the renderer uploads.
     pub positions: Vec<[f32; 3]>,
     pub normals: Vec<[f32; 3]>,
@@ -40,7 +38,7 @@ impl FaceBlend {
     /// For a batch whose first `count` vertices are the moved ones and whose `mesh.face` holds
     /// the shapes over them; `None` when nothing moves.
     pub fn new(mesh: &SkinnedMesh, count: usize) -> Option<FaceBlend> {
-        if count == 0 || mesh.face.is_empty() {
+        if count == 0 || mesh.face.is_empty() || mesh.face.validate(count).is_err() {
             return None;
         }
         let triangles: Vec<[u16; 3]> = mesh
@@ -72,11 +70,9 @@ impl FaceBlend {
             .collect();
         Some(FaceBlend {
             shapes: mesh.face.clone(),
-            local: (0..count as u16).collect(),
             rest_positions: mesh.positions[..count].to_vec(),
             rest_normals: mesh.normals[..count].to_vec(),
             normal_deltas,
-            normal_sums: vec![Vec3::ZERO; count],
             positions: mesh.positions[..count].to_vec(),
             normals: mesh.normals[..count].to_vec(),
             applied: NEUTRAL_FACE,
@@ -85,7 +81,7 @@ impl FaceBlend {
 
     /// Moved vertices (the length of the uploaded prefix).
     pub fn count(&self) -> usize {
-        self.local.len()
+        self.positions.len()
     }
 
     /// Blend `weights`; returns whether the output changed (and so needs uploading).
@@ -99,26 +95,24 @@ impl FaceBlend {
             self.normals.copy_from_slice(&self.rest_normals);
             return true;
         }
-        blend_into(&self.shapes, weights, &self.local, &mut self.positions);
-        for (n, r) in self.normal_sums.iter_mut().zip(&self.rest_normals) {
-            *n = Vec3::from(*r);
-        }
+        self.normals.copy_from_slice(&self.rest_normals);
+        // The shapes are over local vertices 0..count (checked in `new`): direct indexing.
         for (s, deltas) in self.shapes.shapes.iter().zip(&self.normal_deltas) {
             let w = weights[s.channel as usize];
             if w.abs() <= crate::face_shapes::MIN_WEIGHT || !w.is_finite() {
                 continue;
             }
-            for (&v, d) in s.vertices.iter().zip(deltas) {
-                self.normal_sums[v as usize] += w * Vec3::from(*d);
+            for ((&v, o), d) in s.vertices.iter().zip(&s.offsets).zip(deltas) {
+                let v = v as usize;
+                let p = &mut self.positions[v];
+                p[0] += w * o[0];
+                p[1] += w * o[1];
+                p[2] += w * o[2];
+                let n = &mut self.normals[v];
+                n[0] += w * d[0];
+                n[1] += w * d[1];
+                n[2] += w * d[2];
             }
-        }
-        for ((n, sum), r) in self
-            .normals
-            .iter_mut()
-            .zip(&self.normal_sums)
-            .zip(&self.rest_normals)
-        {
-            *n = sum.normalize_or(Vec3::from(*r)).to_array();
         }
         true
     }
@@ -179,7 +173,8 @@ mod tests {
         w[face_channel("jawOpen").unwrap()] = 1.0;
         assert!(f.update(&w));
         assert_eq!(f.positions[0], [0.0, 0.0, 0.5]);
-        assert!(f.normals[0][2] < 0.99, "the normal tilts with the surface");
+        let n = Vec3::from(f.normals[0]).normalize();
+        assert!(n.z < 0.99, "the normal tilts with the surface: {n}");
         assert!(!f.update(&w), "same weights: no new upload");
         assert!(f.update(&NEUTRAL_FACE));
         assert_eq!(f.positions[0], [0.0, 0.0, 0.0]);

@@ -1,0 +1,99 @@
+//! The face blend on the CPU (`render::face_blend`, what `Renderer::set_face` runs): the
+//! default avatar's 52 shapes, a face that changes every frame (jaw, smile, brows, a blink: four
+//! to six shapes at once), in µs per frame and, when valgrind is installed, in instructions per
+//! frame counted by callgrind inside `FaceBlend::update` only (the stable figure). Prints
+//! figures; asserts nothing about time.
+//!
+//! `cargo bench -p signrt --bench face`
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use signrt::face::{face_channel, FaceWeights, NEUTRAL_FACE};
+use signrt::format::Archive;
+use signrt::render::batch;
+use signrt::render::face_blend::FaceBlend;
+
+static DICT: &[u8] = include_bytes!("../../assets/default.sign");
+const COUNTED_FRAMES: usize = 2000;
+const CHILD_ENV: &str = "SIGNRT_FACE_CALLGRIND_CHILD";
+
+fn blends() -> Vec<FaceBlend> {
+    let archive = Archive::open(DICT).expect("built-in dictionary");
+    let bytes = archive
+        .avatar_bytes()
+        .expect("avatar entry")
+        .expect("an avatar");
+    let avatar = signrt::Avatar::decode(&bytes).expect("avatar decodes");
+    let mut batches = batch::split(&avatar.mesh, signrt::render::MAX_GPU_JOINTS).expect("batches");
+    batches
+        .iter_mut()
+        .filter_map(|b| {
+            let n = batch::face_first(b, &avatar.mesh.face);
+            FaceBlend::new(&b.mesh, n)
+        })
+        .collect()
+}
+
+/// The same test face as `signrt bench`.
+fn face_at(t: f32) -> FaceWeights {
+    let mut w = NEUTRAL_FACE;
+    let ch = |n: &str| face_channel(n).expect("channel");
+    let s = (t * 3.0).sin() * 0.5 + 0.5;
+    w[ch("jawOpen")] = 0.4 * s;
+    w[ch("mouthSmileLeft")] = 0.3 * (1.0 - s);
+    w[ch("mouthSmileRight")] = 0.3 * (1.0 - s);
+    w[ch("browInnerUp")] = 0.5 * s;
+    let blink = if t % 3.0 < 0.15 { 1.0 } else { 0.0 };
+    w[ch("eyeBlinkLeft")] = blink;
+    w[ch("eyeBlinkRight")] = blink;
+    w
+}
+
+fn run(frames: usize) -> f64 {
+    let mut b = blends();
+    let t0 = Instant::now();
+    for f in 0..frames {
+        let w = face_at(f as f32 / 60.0);
+        for x in &mut b {
+            black_box(x.update(black_box(&w)));
+        }
+    }
+    t0.elapsed().as_secs_f64() * 1e6 / frames as f64
+}
+
+fn callgrind_per_frame() -> Result<f64, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let out = std::process::Command::new("valgrind")
+        .args([
+            "--tool=callgrind",
+            "--callgrind-out-file=/dev/null",
+            "--toggle-collect=*FaceBlend*update*",
+        ])
+        .arg(&exe)
+        .env(CHILD_ENV, "1")
+        .output()
+        .map_err(|e| format!("valgrind not runnable ({e}); install it for this figure"))?;
+    let err = String::from_utf8_lossy(&out.stderr);
+    let collected = err
+        .lines()
+        .find_map(|l| l.split("Collected :").nth(1))
+        .and_then(|n| n.trim().parse::<f64>().ok())
+        .ok_or_else(|| format!("no 'Collected' line from callgrind: {}", err.trim()))?;
+    Ok(collected / COUNTED_FRAMES as f64)
+}
+
+fn main() {
+    if std::env::var_os(CHILD_ENV).is_some() {
+        run(COUNTED_FRAMES);
+        return;
+    }
+    let vertices: usize = blends().iter().map(FaceBlend::count).sum();
+    run(200);
+    let us = run(3000);
+    println!("face blend: {vertices} vertices moved by 52 shapes; {us:.2} us per changed frame");
+    match callgrind_per_frame() {
+        Ok(ir) => println!("face blend (callgrind): {ir:.0} instructions per changed frame"),
+        Err(e) => println!("face blend (callgrind): skipped: {e}"),
+    }
+}
