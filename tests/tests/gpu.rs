@@ -458,8 +458,8 @@ fn face_pictures(ctx: &mut Ctx) -> CaseResult {
     let mut world = vec![Transform::IDENTITY; avatar.skeleton.len()];
     avatar.skeleton.rest_world(&mut world);
     let cam = Camera::preset(View::Front).framing(
-        world[head].translation + glam::Vec3::new(0.0, 0.08, 0.0),
-        0.13,
+        world[head].translation + glam::Vec3::new(0.0, 0.03, 0.0),
+        0.14,
     );
     let pal = avatar.rest_palette();
     let mut target = Offscreen::new(ctx, SIZE, SIZE, 1);
@@ -483,12 +483,23 @@ fn face_pictures(ctx: &mut Ctx) -> CaseResult {
             .face
             .shape(signrt::face::face_channel(name).expect("channel"))
             .expect("shape");
-        let c = shape
+        // Where the visible surface moves most: the centroid weighted by how far each vertex
+        // moves, over the front 3 cm of what the shape moves (not the tongue inside).
+        let front = shape
             .vertices
             .iter()
-            .map(|&v| glam::Vec3::from(avatar.mesh.positions[v as usize]))
-            .sum::<glam::Vec3>()
-            / shape.vertices.len() as f32;
+            .map(|&v| avatar.mesh.positions[v as usize][2])
+            .fold(f32::MIN, f32::max);
+        let (mut c, mut total) = (glam::Vec3::ZERO, 0.0);
+        for (&v, o) in shape.vertices.iter().zip(&shape.offsets) {
+            if avatar.mesh.positions[v as usize][2] < front - 0.03 {
+                continue;
+            }
+            let m = glam::Vec3::from(*o).length();
+            c += glam::Vec3::from(avatar.mesh.positions[v as usize]) * m;
+            total += m;
+        }
+        let c = c / total;
         let p = vp * c.extend(1.0);
         let (x, y) = (p.x / p.w, p.y / p.w);
         ((x * 0.5 + 0.5) * SIZE as f32, (0.5 - y * 0.5) * SIZE as f32)
@@ -502,14 +513,29 @@ fn face_pictures(ctx: &mut Ctx) -> CaseResult {
             })
             .count()
     };
-    let (mouth, left, right) = (
-        changed_near(project("jawOpen")),
-        changed_near(project("eyeBlinkLeft")),
-        changed_near(project("eyeBlinkRight")),
+    let (pm, pl, pr) = (
+        project("jawOpen"),
+        project("eyeBlinkLeft"),
+        project("eyeBlinkRight"),
     );
+    let inside = |(x, y): (f32, f32)| {
+        (14.0..SIZE as f32 - 14.0).contains(&x) && (14.0..SIZE as f32 - 14.0).contains(&y)
+    };
+    if !(inside(pm) && inside(pl) && inside(pr)) {
+        return Err(format!(
+            "the close-up misses mouth or eyes: {pm:?} {pl:?} {pr:?}"
+        ));
+    }
+    let (mouth, left, right) = (changed_near(pm), changed_near(pl), changed_near(pr));
+    for (name, img) in [("face_neutral", &neutral), ("face_moved", &moved)] {
+        if let Ok(f) = std::fs::File::create(out_dir().join(format!("{name}.png"))) {
+            let _ = output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, img);
+        }
+    }
     let (all, _) = diff(&neutral, &moved);
     let detail = format!(
-        "{face_vertices} face vertices; changed px: {all} in all, {mouth} at the mouth, {left} and {right} at the eyes"
+        "{face_vertices} face vertices; changed px: {all} in all, {mouth} at the mouth ({:.0}, {:.0}), {left} and {right} at the eyes ({:.0}, {:.0}), ({:.0}, {:.0})",
+        pm.0, pm.1, pl.0, pl.1, pr.0, pr.1
     );
     if back != neutral {
         return Err(format!(
