@@ -627,7 +627,7 @@ pub fn convert_with_report(
         "clavicle_l",
         "clavicle_r",
     ]
-    .map(|n| joint(n))
+    .map(&joint)
     .into_iter()
     .collect::<Result<Vec<_>, _>>()?;
     w.cut(
