@@ -87,6 +87,11 @@ impl Signer {
         self.inner.frame(plan, t)
     }
 
+    /// Moves the avatar's clock (blinks, breathing) on by `dt` seconds.
+    pub fn advance_clock(&mut self, dt: f32) {
+        self.inner.advance_clock(dt);
+    }
+
     /// Bytes of decoded clips the player holds (bounded by its cache).
     pub fn cached_bytes(&self) -> usize {
         self.inner.player.cached_bytes()
@@ -182,12 +187,7 @@ impl App {
             background: false,
             gl_contexts: 0,
             error: None,
-            empty: Plan {
-                items: Vec::new(),
-                duration: 0.0,
-                speed: 1.0,
-                truncated: false,
-            },
+            empty: Plan::empty(),
         }
     }
 
@@ -258,6 +258,7 @@ impl App {
         }
         if !self.background {
             self.kiosk.advance(dt);
+            self.signer.advance_clock(dt);
         }
         let more = self
             .current
