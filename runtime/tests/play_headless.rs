@@ -66,7 +66,7 @@ fn headless_y4m_has_one_frame_per_tick_of_the_plan() {
 /// The message the GIF and MP4 budgets are stated for (6.3 s: a greeting, a signed word and a
 /// spelled name, ZH-A-NG).
 const SIX_SECOND_MESSAGE: &str = "你好，我叫张。";
-/// A GIF of that message at the default size (480×800) and rate (30 fps) stays under this.
+/// A GIF of that message at the GIF defaults (360×600, 15 fps) stays under this.
 const GIF_BUDGET_BYTES: u64 = 1_500_000;
 
 fn plan_duration(stderr: &str) -> f32 {
@@ -77,10 +77,11 @@ fn plan_duration(stderr: &str) -> f32 {
         .unwrap_or_else(|| panic!("no plan duration in: {stderr}"))
 }
 
-/// The shared palette and frame differencing keep a default-size GIF of a 6 s message under
-/// 1.5 MB (13.4 MB with a palette per frame), and every frame is there.
+/// The shared palette, frame differencing and the GIF defaults (360×600, 15 fps) keep a GIF of
+/// a 6 s message under 1.5 MB (13.4 MB with a palette per frame at 480×800, 30 fps), and every
+/// frame is there.
 #[test]
-fn gif_of_a_six_second_message_at_the_default_size_fits_the_budget() {
+fn gif_of_a_six_second_message_at_the_gif_defaults_fits_the_budget() {
     let dir = std::env::temp_dir().join(format!("signrt-gif-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("msg.gif");
@@ -103,14 +104,14 @@ fn gif_of_a_six_second_message_at_the_default_size_fits_the_budget() {
     let mut dec = opts
         .read_info(std::io::BufReader::new(std::fs::File::open(&out).unwrap()))
         .unwrap();
-    assert_eq!((dec.width(), dec.height()), (480, 800));
+    assert_eq!((dec.width(), dec.height()), (360, 600));
     let mut frames = 0;
     while dec.read_next_frame().unwrap().is_some() {
         frames += 1;
     }
     assert_eq!(
         frames,
-        ((duration as f64 * 30.0 - 1e-6).ceil() as usize).max(1)
+        ((duration as f64 * 15.0 - 1e-6).ceil() as usize).max(1)
     );
     println!("{SIX_SECOND_MESSAGE}: {duration} s, {frames} frames, {size} bytes");
     assert!(size <= GIF_BUDGET_BYTES, "{size} bytes");

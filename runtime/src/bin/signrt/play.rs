@@ -36,12 +36,13 @@ pub struct PlayArgs {
     /// Frames = sum over messages of ceil(plan duration × fps), at t = k / fps.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Picture size WxH (window size when interactive).
-    #[arg(long, default_value = "480x800", value_parser = parse_size)]
-    pub size: (u32, u32),
-    /// Headless frames per second.
-    #[arg(long, default_value_t = 30)]
-    pub fps: u32,
+    /// Picture size WxH (window size when interactive): 480x800, or 360x600 for a `.gif`.
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Headless frames per second: 30, or 15 for a `.gif` (GIF has no inter-frame motion coding:
+    /// 15 fps at 360x600 keeps a GIF of a 6 s message under 1.5 MB while the avatar breathes).
+    #[arg(long)]
+    pub fps: Option<u32>,
     /// Background: hex RGB (`dde0e6`, `#dde0e6`) or `transparent`.
     #[arg(long, default_value = "dde0e6", value_parser = parse_background)]
     pub background: [f32; 4],
@@ -70,6 +71,21 @@ pub struct PlayArgs {
     /// (ARKit names, see `runtime/src/face.rs`): to look at the avatar's face shapes.
     #[arg(long, value_parser = parse_face, default_value = "")]
     pub face: FaceOverride,
+}
+
+fn is_gif(out: &std::path::Path) -> bool {
+    out.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+}
+
+/// Picture size of a headless render: the one asked for, else 480×800 (360×600 for a GIF).
+pub fn headless_size(asked: Option<(u32, u32)>, out: &std::path::Path) -> (u32, u32) {
+    asked.unwrap_or(if is_gif(out) { (360, 600) } else { (480, 800) })
+}
+
+/// Frames per second of a headless render: the one asked for, else 30 (15 for a GIF).
+pub fn headless_fps(asked: Option<u32>, out: &std::path::Path) -> u32 {
+    asked.unwrap_or(if is_gif(out) { 15 } else { 30 }).max(1)
 }
 
 /// Channels held at fixed weights (`--face`).
@@ -227,9 +243,10 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     eprintln!("plan duration: {} s", p.plan.duration);
                     plans.push((t.clone(), p));
                 }
-                let (w, h) = args.size;
+                let (w, h) = headless_size(args.size, &out);
                 let offscreen = Offscreen::new(&mut *ctx, w, h, 4);
-                let writer = output::open(&out, w, h, (args.fps.max(1), 1))
+                let fps = headless_fps(args.fps, &out);
+                let writer = output::open(&out, w, h, (fps, 1))
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 Ok(Box::new(Headless {
                     ctx,
@@ -241,7 +258,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     message: 0,
                     frame: 0,
                     total: 0,
-                    fps: args.fps.max(1),
+                    fps,
                     camera: Camera::preset(args.view).with_mirror(args.mirror),
                     clear: args.background,
                     subtitles: !args.no_subtitle,
@@ -267,7 +284,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         None
     };
     eprintln!("signrt play: {KEYS}");
-    let (w, h) = args.size;
+    let (w, h) = args.size.unwrap_or((480, 800));
     let conf = miniquad::conf::Conf {
         fullscreen: args.fullscreen,
         window_resizable: true,
