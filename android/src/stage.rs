@@ -281,16 +281,17 @@ impl EventHandler for Stage {
         let (subtitle, status) = (&mut self.subtitle, &mut self.status);
         let drawn = with_app(self.dictionary, |app| {
             let camera = Camera::preset(app.kiosk.view).with_mirror(app.kiosk.mirror);
-            let result = match app.pose() {
-                Ok(palette) => {
+            let result = match app.frame() {
+                Ok((palette, face)) => {
+                    renderer.set_face(face);
                     renderer.draw(ctx, palette, &camera, Viewport::full(wi, hi));
                     Ok(())
                 }
                 Err(e) => Err(e),
             };
-            app.subtitle(subtitle);
+            let mark = app.subtitle(subtitle).unwrap_or(0..0);
             with_inbox(|inbox| app.status(inbox, status));
-            (result, app.kiosk.paused)
+            (result, app.kiosk.paused, mark)
         });
         let s = controls::scale(w, h);
         let bar = controls::bar_height(w, h) as i32;
@@ -298,15 +299,15 @@ impl EventHandler for Stage {
             scale: s,
             ..SubtitleStyle::default()
         };
-        let paused = match drawn {
-            Ok((Ok(()), paused)) => paused,
-            Ok((Err(e), paused)) => {
+        let (paused, mark) = match drawn {
+            Ok((Ok(()), paused, mark)) => (paused, mark),
+            Ok((Err(e), paused, mark)) => {
                 self.report(e);
-                paused
+                (paused, mark)
             }
             Err(e) => {
                 self.report(e);
-                false
+                (false, 0..0)
             }
         };
         // Status along the top, the sign's gloss just above the control bar.
@@ -328,9 +329,10 @@ impl EventHandler for Stage {
                 width: wi,
                 height: hi - bar,
             };
-            self.renderer.draw_subtitle(
+            self.renderer.draw_subtitle_marked(
                 &mut *self.ctx,
                 &self.subtitle,
+                mark,
                 above_bar,
                 &SubtitleStyle::default(),
             );

@@ -17,5 +17,6 @@ pub mod metric;
 pub mod notes;
 pub mod quantize;
 pub mod reduce;
+pub mod skin_quality;
 pub mod source;
 pub mod stats;

@@ -126,6 +126,24 @@ const RUNS: [Run; 6] = [
     },
 ];
 
+/// The face drawn in the benchmark: the motion's where it moves, else a test face that keeps
+/// moving (jaw, smile, brows; a blink every 3 s), so the face blend runs every frame.
+fn bench_face(motion: &crate::face::FaceWeights, t: f32, out: &mut crate::face::FaceWeights) {
+    *out = *motion;
+    if crate::face_shapes::is_active(motion) {
+        return;
+    }
+    let ch = |n: &str| crate::face::face_channel(n).expect("channel name");
+    let s = (t * 3.0).sin() * 0.5 + 0.5;
+    out[ch("jawOpen")] = 0.4 * s;
+    out[ch("mouthSmileLeft")] = 0.3 * (1.0 - s);
+    out[ch("mouthSmileRight")] = 0.3 * (1.0 - s);
+    out[ch("browInnerUp")] = 0.5 * s;
+    let blink = if t % 3.0 < 0.15 { 1.0 } else { 0.0 };
+    out[ch("eyeBlinkLeft")] = blink;
+    out[ch("eyeBlinkRight")] = blink;
+}
+
 /// One timed loop's result.
 #[derive(Clone, Debug)]
 pub struct Timed {
@@ -135,6 +153,8 @@ pub struct Timed {
     /// no GL), GL calls (driver; llvmpipe shades vertices here), finish (glFinish or read-back).
     sample_us: f64,
     palette_us: f64,
+    /// Face blend (CPU, the vertices the shapes move) inside `prepare_us`.
+    face_us: f64,
     prepare_us: f64,
     submit_us: f64,
     finish_us: f64,
@@ -156,6 +176,7 @@ impl Timed {
             fps: m / (n / self.fps.max(1e-9) + 1.0 / o.fps.max(1e-9)),
             sample_us: mean(self.sample_us, o.sample_us),
             palette_us: mean(self.palette_us, o.palette_us),
+            face_us: mean(self.face_us, o.face_us),
             prepare_us: mean(self.prepare_us, o.prepare_us),
             submit_us: mean(self.submit_us, o.submit_us),
             finish_us: mean(self.finish_us, o.finish_us),
@@ -182,6 +203,8 @@ pub struct Figures {
     frames: usize,
     vertices: usize,
     triangles: usize,
+    face_shapes: usize,
+    face_vertices: usize,
     /// `GL_VERSION`.
     renderer: String,
     /// CPUs this process may run on.
@@ -240,23 +263,33 @@ fn timed(
         _ => off.viewport(),
     };
     let mut line = String::with_capacity(256);
+    let mut face = crate::face::NEUTRAL_FACE;
     // Returns the frame's work, seconds.
-    let mut frame = |k: usize, t: &mut [f64; 5]| -> Result<f64, String> {
+    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<f64, String> {
         // 60 frames per second of the sentence, looping.
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
         let s0 = Instant::now();
-        crate::subtitle::subtitle_line(&mut line, text, tp, &signer.lexicon, time);
+        let mark =
+            crate::subtitle::subtitle_line_marked(&mut line, text, tp, &signer.lexicon, time)
+                .unwrap_or(0..0);
         let a = Instant::now();
         // The avatar's clock runs on across loops of the sentence (blinks and breathing).
         signer.set_clock(k as f32 / 60.0);
         signer.sample(plan, time)?;
         let b = Instant::now();
-        let palette = signer.skin();
+        signer.skin();
         let c = Instant::now();
         if run.scene != Scene::ClearOnly {
+            // The face always moves here (the motion's face, or else a test face), so its blend
+            // is part of every frame's cost.
+            bench_face(signer.face(), time, &mut face);
+            let f0 = Instant::now();
+            renderer.set_face(&face);
+            t[5] += f0.elapsed().as_secs_f64();
+            let palette = signer.palette();
             renderer.prepare(palette, &camera, vp);
-            renderer.prepare_subtitle(&line, vp, &style);
+            renderer.prepare_subtitle_marked(&line, mark, vp, &style);
         }
         let d = Instant::now();
         off.begin(ctx, CLEAR);
@@ -284,11 +317,11 @@ fn timed(
         Ok((f - s0).as_secs_f64())
     };
     // Warm up: shader variants compiled, buffers resident.
-    let mut t = [0.0; 5];
+    let mut t = [0.0; 6];
     for k in 0..10 {
         frame(k, &mut t)?;
     }
-    let mut t = [0.0; 5];
+    let mut t = [0.0; 6];
     let mut frame_ms = Vec::with_capacity(frames);
     let start = Instant::now();
     let mut pacer = pacing.hz().map(|hz| Pacer::new(hz, 0.0));
@@ -309,6 +342,7 @@ fn timed(
         fps: frames as f64 / elapsed.max(1e-9),
         sample_us: us(t[0]),
         palette_us: us(t[1]),
+        face_us: us(t[5]),
         prepare_us: us(t[2]),
         submit_us: us(t[3]),
         finish_us: us(t[4]),
@@ -417,7 +451,7 @@ pub fn report(f: &Figures, json: bool) -> String {
              clip decode        {:.2} us\n\
              pose               {:.2} us (sample + FK + palette, archive rig)\n\
              sentence           {} words, {:.2} s; avatar {} vertices, {} triangles\n\
-             frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (uniforms, subtitle)\n\
+             frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (face blend {:.2} over {} vertices, uniforms, subtitle)\n\
              GL calls           {:.2} us (draw submission; llvmpipe shades vertices here)\n\
              GL                 {}; {} ({})\n\
              device             {} {}, {}; CPU {}\n\
@@ -439,6 +473,8 @@ pub fn report(f: &Figures, json: bool) -> String {
             r.sample_us,
             r.palette_us,
             r.prepare_us,
+            r.face_us,
+            f.face_vertices,
             r.submit_us,
             f.renderer,
             or_q(&f.gl_renderer),

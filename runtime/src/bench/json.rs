@@ -33,6 +33,9 @@ struct Json<'a> {
     height: u32,
     vertices: usize,
     triangles: usize,
+    /// The avatar's face blend shapes, and the vertices they move (blended on the CPU).
+    face_shapes: usize,
+    face_vertices: usize,
     /// `GL_VERSION`.
     gl: &'a str,
     /// CPUs this process may run on.
@@ -67,6 +70,8 @@ struct FrameCpu {
     sampling: f64,
     palette: f64,
     prepare: f64,
+    /// The face blend, part of `prepare`.
+    face_blend: f64,
     total: f64,
     draw_submission: f64,
 }
@@ -146,6 +151,7 @@ pub fn to_json(f: &Figures) -> String {
             sampling: round(r.sample_us, 2),
             palette: round(r.palette_us, 2),
             prepare: round(r.prepare_us, 2),
+            face_blend: round(r.face_us, 2),
             total: round(r.cpu_us(), 2),
             draw_submission: round(r.submit_us, 2),
         },
@@ -155,6 +161,8 @@ pub fn to_json(f: &Figures) -> String {
         height: reference.height,
         vertices: f.vertices,
         triangles: f.triangles,
+        face_shapes: f.face_shapes,
+        face_vertices: f.face_vertices,
         gl: &f.renderer,
         cpus: f.cpus,
         lp_num_threads: f.lp_num_threads.as_deref(),

@@ -141,7 +141,9 @@ impl Bench {
 
     /// Free the GPU resources and gather the figures (with the device and GL strings).
     pub fn finish(mut self, ctx: &mut dyn RenderingBackend) -> Result<Figures, BenchError> {
+        let mut face_vertices = 0;
         if let Some(r) = self.renderer.take() {
+            face_vertices = r.face_vertices();
             r.delete(ctx);
         }
         if !self.is_done() {
@@ -174,6 +176,8 @@ impl Bench {
             frames: self.per_round * ROUNDS,
             vertices: signer.avatar.mesh.vertex_count(),
             triangles: signer.avatar.mesh.triangle_count(),
+            face_shapes: signer.avatar.mesh.face.len(),
+            face_vertices,
             renderer: ctx.info().gl_version_string.clone(),
             gl_renderer: gl_string(GL_RENDERER),
             gl_vendor: gl_string(miniquad::gl::GL_VENDOR),

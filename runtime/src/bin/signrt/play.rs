@@ -1,5 +1,6 @@
 //! `signrt play`: a window that signs text (or each line of stdin in turn), or, with
-//! `--headless --out PATH`, the same frames rendered offscreen into a PNG sequence, GIF or y4m.
+//! `--headless --out PATH`, the same frames rendered offscreen into a PNG sequence, MP4, GIF or
+//! y4m.
 
 use std::io::BufRead;
 use std::path::PathBuf;
@@ -7,13 +8,14 @@ use std::sync::mpsc::{self, Receiver};
 use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
+use signrt::face::FaceWeights;
 use signrt::format::Archive;
 use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk};
 use signrt::output::{self, FrameWriter};
 use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::signer::Signer;
-use signrt::subtitle::subtitle_line;
+use signrt::subtitle::subtitle_line_marked;
 use signrt::text::TextPlan;
 
 const KEYS: &str = "Keys: Space pause/resume, R replay, + / - speed, 1 front, 2 three-quarter, \
@@ -28,16 +30,19 @@ pub struct PlayArgs {
     /// Render offscreen to --out and exit instead of opening an interactive window.
     #[arg(long, requires = "out")]
     pub headless: bool,
-    /// Headless output: a path ending in `/` (numbered PNG sequence), `.gif` or `.y4m`.
+    /// Headless output: a path ending in `/` (numbered PNG sequence), `.mp4` (H.264, to share:
+    /// phones, browsers, TVs), `.gif` (one shared palette, only changed pixels per frame) or
+    /// `.y4m` (raw YUV for other encoders).
     /// Frames = sum over messages of ceil(plan duration × fps), at t = k / fps.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Picture size WxH (window size when interactive).
-    #[arg(long, default_value = "480x800", value_parser = parse_size)]
-    pub size: (u32, u32),
-    /// Headless frames per second.
-    #[arg(long, default_value_t = 30)]
-    pub fps: u32,
+    /// Picture size WxH (window size when interactive): 480x800, or 360x600 for a `.gif`.
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Headless frames per second: 30, or 15 for a `.gif` (GIF has no inter-frame motion coding:
+    /// 15 fps at 360x600 keeps a GIF of a 6 s message under 1.5 MB while the avatar breathes).
+    #[arg(long)]
+    pub fps: Option<u32>,
     /// Background: hex RGB (`dde0e6`, `#dde0e6`) or `transparent`.
     #[arg(long, default_value = "dde0e6", value_parser = parse_background)]
     pub background: [f32; 4],
@@ -62,6 +67,58 @@ pub struct PlayArgs {
     /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
     #[arg(long)]
     pub spell_rejected: bool,
+    /// Hold face channels at fixed weights over the motion's, e.g. `jawOpen=1,eyeBlinkLeft=0.5`
+    /// (ARKit names, see `runtime/src/face.rs`): to look at the avatar's face shapes.
+    #[arg(long, value_parser = parse_face, default_value = "")]
+    pub face: FaceOverride,
+}
+
+fn is_gif(out: &std::path::Path) -> bool {
+    out.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gif"))
+}
+
+/// Picture size of a headless render: the one asked for, else 480×800 (360×600 for a GIF).
+pub fn headless_size(asked: Option<(u32, u32)>, out: &std::path::Path) -> (u32, u32) {
+    asked.unwrap_or(if is_gif(out) { (360, 600) } else { (480, 800) })
+}
+
+/// Frames per second of a headless render: the one asked for, else 30 (15 for a GIF).
+pub fn headless_fps(asked: Option<u32>, out: &std::path::Path) -> u32 {
+    asked.unwrap_or(if is_gif(out) { 15 } else { 30 }).max(1)
+}
+
+/// Channels held at fixed weights (`--face`).
+pub type FaceOverride = Vec<(usize, f32)>;
+
+pub fn parse_face(s: &str) -> Result<FaceOverride, String> {
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let (name, w) = p
+                .split_once('=')
+                .ok_or_else(|| format!("face {p:?}: expected CHANNEL=WEIGHT"))?;
+            let c = signrt::face::face_channel(name.trim()).ok_or_else(|| {
+                format!("face channel {name:?}: not an ARKit name (e.g. jawOpen)")
+            })?;
+            let w: f32 = w
+                .trim()
+                .parse()
+                .ok()
+                .filter(|w: &f32| (0.0..=1.0).contains(w))
+                .ok_or_else(|| format!("face weight {w:?}: expected 0 to 1"))?;
+            Ok((c, w))
+        })
+        .collect()
+}
+
+/// The motion's face with the `--face` channels replaced.
+fn with_face_override(face: &FaceWeights, over: &FaceOverride) -> FaceWeights {
+    let mut f = *face;
+    for &(c, w) in over {
+        f[c] = w;
+    }
+    f
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -186,9 +243,10 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     eprintln!("plan duration: {} s", p.plan.duration);
                     plans.push((t.clone(), p));
                 }
-                let (w, h) = args.size;
+                let (w, h) = headless_size(args.size, &out);
                 let offscreen = Offscreen::new(&mut *ctx, w, h, 4);
-                let writer = output::open(&out, w, h, (args.fps.max(1), 1))
+                let fps = headless_fps(args.fps, &out);
+                let writer = output::open(&out, w, h, (fps, 1))
                     .map_err(|e| format!("{}: {e}", out.display()))?;
                 Ok(Box::new(Headless {
                     ctx,
@@ -200,12 +258,13 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     message: 0,
                     frame: 0,
                     total: 0,
-                    fps: args.fps.max(1),
+                    fps,
                     camera: Camera::preset(args.view).with_mirror(args.mirror),
                     clear: args.background,
                     subtitles: !args.no_subtitle,
                     line: String::new(),
                     out,
+                    face_override: args.face.clone(),
                 }))
             },
         );
@@ -225,7 +284,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         None
     };
     eprintln!("signrt play: {KEYS}");
-    let (w, h) = args.size;
+    let (w, h) = args.size.unwrap_or((480, 800));
     let conf = miniquad::conf::Conf {
         fullscreen: args.fullscreen,
         window_resizable: true,
@@ -263,6 +322,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             exit_when_done: args.exit_when_done,
             stdin_open: args.text.is_none(),
             line: String::new(),
+            face_override: args.face.clone(),
         }))
     })
 }
@@ -283,6 +343,7 @@ struct Headless {
     subtitles: bool,
     line: String,
     out: PathBuf,
+    face_override: FaceOverride,
 }
 
 /// Frames rendered for a plan: ceil(duration × fps), at least one.
@@ -312,20 +373,24 @@ impl Headless {
         let t = self.frame as f32 / self.fps as f32;
         // The avatar's clock runs through all messages: blinks and breathing go on.
         self.signer.set_clock(self.total as f32 / self.fps as f32);
+        let mut mark = 0..0;
         if self.subtitles {
-            subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
+            mark = subtitle_line_marked(&mut self.line, text, tp, &self.signer.lexicon, t)
+                .unwrap_or(0..0);
         }
-        let palette = self.signer.pose(plan, t)?;
+        let (palette, face) = self.signer.frame(plan, t)?;
+        self.renderer
+            .set_face(&with_face_override(face, &self.face_override));
         let style = SubtitleStyle::default();
-        let sub = (self.subtitles && !self.line.is_empty()).then_some((self.line.as_str(), &style));
-        let rgba = self.offscreen.render(
-            &mut *self.ctx,
-            &mut self.renderer,
-            palette,
-            &self.camera,
-            self.clear,
-            sub,
-        );
+        let ctx = &mut *self.ctx;
+        self.offscreen.begin(ctx, self.clear);
+        let vp = self.offscreen.viewport();
+        self.renderer.draw(ctx, palette, &self.camera, vp);
+        if self.subtitles && !self.line.is_empty() {
+            self.renderer
+                .draw_subtitle_marked(ctx, &self.line, mark, vp, &style);
+        }
+        let rgba = self.offscreen.finish(ctx);
         if let Some(w) = self.writer.as_mut() {
             w.write_frame(rgba).map_err(|e| e.to_string())?;
         }
@@ -373,6 +438,7 @@ struct Interactive {
     exit_when_done: bool,
     stdin_open: bool,
     line: String,
+    face_override: FaceOverride,
 }
 
 impl Interactive {
@@ -440,29 +506,34 @@ impl EventHandler for Interactive {
         self.ctx
             .begin_default_pass(PassAction::clear_color(r, g, b, a));
         let t = self.kiosk.time();
-        let palette = match &self.plan {
+        let mut mark = 0..0;
+        let frame = match &self.plan {
             Some(p) => {
                 if self.subtitles {
-                    subtitle_line(
+                    mark = subtitle_line_marked(
                         &mut self.line,
                         self.kiosk.current().unwrap_or(""),
                         p,
                         &self.signer.lexicon,
                         t,
-                    );
+                    )
+                    .unwrap_or(0..0);
                 }
-                self.signer.pose(&p.plan, t)
+                self.signer.frame(&p.plan, t)
             }
             None => {
                 self.line.clear();
                 let empty = Plan::empty();
-                self.signer.pose(&empty, 0.0)
+                self.signer.frame(&empty, 0.0)
             }
         };
-        match palette {
-            Ok(palette) => self
-                .renderer
-                .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp),
+        match frame {
+            Ok((palette, face)) => {
+                self.renderer
+                    .set_face(&with_face_override(face, &self.face_override));
+                self.renderer
+                    .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp)
+            }
             Err(e) => fail(e),
         }
         if self.subtitles {
@@ -474,9 +545,10 @@ impl EventHandler for Interactive {
                 let _ = write!(self.line, "  x{}", self.kiosk.speed());
             }
             if !self.line.is_empty() {
-                self.renderer.draw_subtitle(
+                self.renderer.draw_subtitle_marked(
                     &mut *self.ctx,
                     &self.line,
+                    mark,
                     vp,
                     &SubtitleStyle::default(),
                 );
