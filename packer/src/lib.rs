@@ -4,6 +4,7 @@
 //! [`metric`] → the runtime's clip encoder → archive.
 
 pub mod build;
+pub mod check;
 pub mod compress;
 pub mod dictionary;
 pub mod edit;
@@ -13,6 +14,7 @@ pub mod import;
 pub mod lexicon_build;
 pub mod lexicon_source;
 pub mod metric;
+pub mod posture;
 pub mod quantize;
 pub mod reduce;
 pub mod source;

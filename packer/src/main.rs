@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use signpack::build::{build, BuildOptions};
+use signpack::check::{check, CheckOptions};
 use signpack::compress::{CompressOptions, Reduction};
 use signpack::stats::{stats, StatsOptions};
 
@@ -59,6 +60,42 @@ enum Command {
         /// One JSON object instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// How the archive's signing looks, measured (issue #10): per entry and in total, the elbow's
+    /// rise (median, max), the contact point's distance from its place and the hand's orientation
+    /// error at the holds (with --source), joint-limit violations; over planned sentences (with
+    /// --sentences), frames with an elbow above the shoulder, wrist speed and jerk at the
+    /// planner's seams against inside signs, seconds per Han character and per spelled letter;
+    /// real signers' figures beside them (with --real-pose). Ends with issue #10's targets, each
+    /// met or not; exits non-zero when one is not met and --strict is given.
+    Check {
+        archive: PathBuf,
+        /// The dictionary the archive was built from: where each hand should be and how it
+        /// should be turned (the contact and orientation figures need it).
+        #[arg(long)]
+        source: Option<PathBuf>,
+        /// A text corpus to plan and play at speed 1, one message per line (repeatable).
+        #[arg(long)]
+        sentences: Vec<PathBuf>,
+        /// Take this tab-separated column of each corpus line (1-based), e.g. 2 for Tatoeba's
+        /// Chinese sentences or the SMS corpus' messages.
+        #[arg(long)]
+        column: Option<usize>,
+        /// Skip each corpus' first line (a header).
+        #[arg(long)]
+        header: bool,
+        /// Plan at most this many messages of each corpus, evenly spread over it.
+        #[arg(long)]
+        max_sentences: Option<usize>,
+        /// MediaPipe .pose files (or folders of them) of real signers, measured the same way.
+        #[arg(long)]
+        real_pose: Vec<PathBuf>,
+        /// One JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Exit with status 1 when a target is not met.
+        #[arg(long)]
+        strict: bool,
     },
     /// Write one word's decoded clip as BVH, with the source's frame count and frame time.
     Export {
@@ -134,6 +171,38 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 println!("{}", report.to_json());
             } else {
                 print!("{}", report.to_table());
+            }
+        }
+        Command::Check {
+            archive,
+            source,
+            sentences,
+            column,
+            header,
+            max_sentences,
+            real_pose,
+            json,
+            strict,
+        } => {
+            let bytes =
+                std::fs::read(&archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+            let options = CheckOptions {
+                source,
+                sentences,
+                column,
+                header,
+                max_sentences,
+                real_pose,
+            };
+            let report = check(&bytes, &options)?;
+            if json {
+                println!("{}", report.to_json());
+            } else {
+                print!("{}", report.to_table());
+            }
+            let missed = report.targets.iter().filter(|t| !t.met).count();
+            if strict && missed > 0 {
+                return Err(format!("{missed} of {} targets not met", report.targets.len()).into());
             }
         }
         Command::Export {

@@ -118,6 +118,9 @@ pub enum Contact {
     Palm,
     /// The tip of finger 0 (thumb) … 4 (pinky).
     Tip(usize),
+    /// The wrist: the hand turns about it (fingerspelling, where the arm stays and the hand
+    /// changes).
+    Wrist,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -303,9 +306,10 @@ fn parse_hand(raw: &RawHand) -> Result<HandSpec, String> {
     }
     let contact = match raw.contact.as_deref() {
         None | Some("palm") => Contact::Palm,
+        Some("wrist") => Contact::Wrist,
         Some(f) => Contact::Tip(
             super::handshape::finger_index(f)
-                .ok_or(format!("contact {f:?} is not palm or a finger"))?,
+                .ok_or(format!("contact {f:?} is not palm, wrist or a finger"))?,
         ),
     };
     Ok(HandSpec {

@@ -335,7 +335,7 @@ pub(crate) mod test_rig {
 
 #[cfg(test)]
 mod dictionary_tests {
-    use super::motion::{generate_on, Body};
+    use super::motion::{generate_on, orientation_error, Body};
     use super::test_rig::{avatar_skeleton, rig};
     use super::*;
 
@@ -527,20 +527,6 @@ mod dictionary_tests {
             failures.len(),
             failures.join("\n")
         );
-    }
-
-    /// The angle (degrees) between the hand's orientation on `frame` and the one its description
-    /// asks for: the larger of the palm normal's and the extended fingers' angles to the described
-    /// palm (made perpendicular to the fingers, as the generator's frame does) and finger direction.
-    fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec) -> f64 {
-        let world = rig.fk(frame);
-        let arm = rig.arm(side);
-        let r = world[arm.hand].0;
-        let finger = spec.direction.normalize();
-        let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
-        let palm_err = (r * arm.palm_normal_local).angle_between(palm);
-        let finger_err = (r * arm.finger_dir_local).angle_between(finger);
-        palm_err.max(finger_err).to_degrees()
     }
 
     /// Sorted values' `q` quantile (nearest rank).

@@ -48,6 +48,16 @@ pub fn generate(
     generate_on(sign, &rig, &HandshapeLibrary::builtin(), fps)
 }
 
+/// The eyes and the mouth from the head joint on the default avatar (measured on its mesh: the
+/// eyeballs' centre line at 3.1 cm above the head joint and their fronts 12–13.5 cm before it;
+/// the lips' meeting line 3.9 cm below it and 14–16 cm before it): a point of the skin at the
+/// feature's centre, its half width and its half height, metres.
+const EYES_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, 0.031, 0.122), 0.05, 0.018);
+const MOUTH_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, -0.039, 0.142), 0.028, 0.015);
+/// How far in front of a feature a hand still hides it (a hand held farther out is in the
+/// signing space, not over the face), metres.
+pub const COVER_DEPTH_M: f64 = 0.15;
+
 /// Where things are on the rest pose, for resolving places.
 pub struct Body {
     pub head: DVec3,
@@ -71,6 +81,25 @@ impl Body {
                 world[rig.arm(Side::Right).upperarm].1,
             ],
         }
+    }
+
+    /// The face feature a hand point at `p` hides from a viewer in front, if any: `p` lies in
+    /// front of the feature's skin (up to [`COVER_DEPTH_M`]) within its outline.
+    pub fn face_feature(&self, p: DVec3) -> Option<FaceFeature> {
+        [
+            (FaceFeature::Eyes, EYES_REGION),
+            (FaceFeature::Mouth, MOUTH_REGION),
+        ]
+        .into_iter()
+        .find(|(_, (centre, half_width, half_height))| {
+            let c = self.head + *centre;
+            let d = p - c;
+            d.x.abs() <= *half_width
+                && d.y.abs() <= *half_height
+                && d.z >= -0.01
+                && d.z <= COVER_DEPTH_M
+        })
+        .map(|(f, _)| f)
     }
 
     /// The place's point for a hand on `side`, and the direction "away from the body" there.
@@ -157,6 +186,28 @@ impl Body {
             c + d.normalize_or(DVec3::Z) * radius
         }
     }
+}
+
+/// The angle (degrees) between the hand's orientation on `frame` (local rotations) and the one
+/// `spec` asks for: the larger of the palm normal's and the extended fingers' angles to the
+/// described palm (made perpendicular to the fingers, as the generator's frame does) and finger
+/// direction.
+pub fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec) -> f64 {
+    let world = rig.fk(frame);
+    let arm = rig.arm(side);
+    let r = world[arm.hand].0;
+    let finger = spec.direction.normalize();
+    let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
+    let palm_err = (r * arm.palm_normal_local).angle_between(palm);
+    let finger_err = (r * arm.finger_dir_local).angle_between(finger);
+    palm_err.max(finger_err).to_degrees()
+}
+
+/// A part of the face a hand can hide from the viewer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceFeature {
+    Eyes,
+    Mouth,
 }
 
 /// A capsule (a sphere where `a == b`).
@@ -305,8 +356,8 @@ struct HandPlan {
     part: DVec3,
 }
 
-/// The movement's offset at `u` ∈ [0, 1] of the movement phase.
-fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
+/// The movement's offset at `u` ∈ [0, 1] of the movement phase (world, metres).
+pub fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
     let m = &spec.movement;
     let r = m.repeat.max(1) as f64;
     match &m.path {
@@ -392,6 +443,7 @@ fn plan_hand(
     let point = match spec.contact {
         Contact::Palm => rig.palm_centre(&w, side),
         Contact::Tip(f) => rig.tip_in(&w, side, f),
+        Contact::Wrist => hp,
     };
     let offset = hr.conjugate() * (point - hp);
     let mut points = Vec::new();
@@ -1250,6 +1302,7 @@ direction = "out"
         match c {
             Contact::Palm => rig.palm_centre(world, side),
             Contact::Tip(f) => rig.tip_in(world, side, f),
+            Contact::Wrist => world[rig.arm(side).hand].1,
         }
     }
 
