@@ -49,11 +49,11 @@ pub fn generate(
 }
 
 /// The eyes and the mouth from the head joint on the default avatar (measured on its mesh: the
-/// eyeballs' centre line at 3.1 cm above the head joint and their fronts 12–13.5 cm before it;
-/// the lips' meeting line 3.9 cm below it and 14–16 cm before it): a point of the skin at the
+/// eyeballs' centre line 3.1 cm above the head joint, the skin over them 12.3 cm before it; the
+/// lips' meeting line 4 cm below it, 13.7–14 cm before it): a point of the skin at the
 /// feature's centre, its half width and its half height, metres.
-const EYES_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, 0.031, 0.122), 0.05, 0.018);
-const MOUTH_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, -0.039, 0.142), 0.028, 0.015);
+const EYES_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, 0.031, 0.123), 0.05, 0.018);
+const MOUTH_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, -0.040, 0.137), 0.028, 0.015);
 /// How far in front of a feature a hand still hides it (a hand held farther out is in the
 /// signing space, not over the face), metres.
 pub const COVER_DEPTH_M: f64 = 0.15;
@@ -108,18 +108,20 @@ impl Body {
         let v = DVec3::new;
         let h = self.head;
         Some(match place {
-            "head-top" => (h + v(0.0, 0.21, 0.02), DVec3::Y),
-            "forehead" => (h + v(0.0, 0.14, 0.11), DVec3::Z),
-            "eyes" => (h + v(0.0, 0.10, 0.11), DVec3::Z),
-            "nose" => (h + v(0.0, 0.06, 0.13), DVec3::Z),
-            "mouth" => (h + v(0.0, 0.015, 0.115), DVec3::Z),
-            "chin" => (h + v(0.0, -0.025, 0.10), DVec3::Z),
-            "cheek" => (h + v(0.06 * sx, 0.05, 0.085), v(sx, 0.0, 0.6).normalize()),
-            "ear" => (h + v(0.085 * sx, 0.07, 0.0), v(sx, 0.0, 0.0)),
-            "neck" => (self.neck + v(0.0, 0.03, 0.08), DVec3::Z),
-            "shoulder" => (self.shoulders[side as usize] + v(0.0, 0.03, 0.09), DVec3::Z),
-            "chest" => (self.chest + v(0.0, 0.15, 0.16), DVec3::Z),
-            "belly" => (self.belly + v(0.0, 0.07, 0.17), DVec3::Z),
+            // Points on the skin of the default avatar (ray-cast on its mesh; a test holds each
+            // within a centimetre of the surface, `out` pointing away from it).
+            "head-top" => (h + v(0.0, 0.145, 0.005), DVec3::Y),
+            "forehead" => (h + v(0.0, 0.086, 0.132), DVec3::Z),
+            "eyes" => (h + v(0.0, 0.031, 0.135), DVec3::Z),
+            "nose" => (h + v(0.0, -0.004, 0.152), DVec3::Z),
+            "mouth" => (h + v(0.0, -0.040, 0.139), DVec3::Z),
+            "chin" => (h + v(0.0, -0.074, 0.130), DVec3::Z),
+            "cheek" => (h + v(0.055 * sx, -0.01, 0.108), v(sx, 0.0, 0.8).normalize()),
+            "ear" => (h + v(0.088 * sx, 0.026, 0.024), v(sx, 0.0, 0.0)),
+            "neck" => (self.neck + v(0.0, 0.0, 0.062), DVec3::Z),
+            "shoulder" => (self.shoulders[side as usize] + v(0.0, 0.02, 0.055), DVec3::Z),
+            "chest" => (self.chest + v(0.0, 0.154, 0.105), DVec3::Z),
+            "belly" => (self.belly + v(0.0, 0.07, 0.148), DVec3::Z),
             "neutral" => (self.chest + v(0.10 * sx, 0.14, 0.25), DVec3::Z),
             "neutral-high" => (self.chest + v(0.10 * sx, 0.28, 0.32), DVec3::Z),
             "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.32), DVec3::Z),
@@ -1351,6 +1353,86 @@ direction = "out"
                 );
             }
         }
+    }
+
+    /// Distance from `p` to the triangle `a b c` (the closest point by its region, as in
+    /// Ericson, Real-Time Collision Detection, 5.1.5).
+    fn to_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
+        let (ab, ac, ap) = (b - a, c - a, p - a);
+        let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+        if d1 <= 0.0 && d2 <= 0.0 {
+            return p.distance(a);
+        }
+        let bp = p - b;
+        let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+        if d3 >= 0.0 && d4 <= d3 {
+            return p.distance(b);
+        }
+        let cp = p - c;
+        let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+        if d6 >= 0.0 && d5 <= d6 {
+            return p.distance(c);
+        }
+        let vc = d1 * d4 - d3 * d2;
+        if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+            return p.distance(a + ab * (d1 / (d1 - d3)));
+        }
+        let vb = d5 * d2 - d1 * d6;
+        if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+            return p.distance(a + ac * (d2 / (d2 - d6)));
+        }
+        let va = d3 * d6 - d5 * d4;
+        if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+            return p.distance(b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))));
+        }
+        let denom = 1.0 / (va + vb + vc);
+        p.distance(a + ab * (vb * denom) + ac * (vc * denom))
+    }
+
+    /// The places on the body (not the signing space) lie on the avatar's skin: each within
+    /// 1 cm of its mesh, and 3 cm along the place's outward direction at least 2 cm farther
+    /// from it. (The table was 4-7 cm off on the face before issue #10: "mouth" was at the nose,
+    /// "eyes" at the forehead, "chest" 5 cm in front of it.)
+    #[test]
+    fn body_places_lie_on_the_avatars_skin() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/avatar/mpfb2-body.srav");
+        let avatar = signrt::Avatar::decode(&std::fs::read(path).unwrap()).unwrap();
+        let rig = Rig::new(&avatar.skeleton).unwrap();
+        let world = rig.fk(&rig.rest_rotation);
+        // The mesh is bound in the rest pose.
+        for (j, inv) in avatar.inverse_bind.iter().enumerate() {
+            let bind = inv.inverse().translation.as_dvec3();
+            assert!(bind.distance(world[j].1) < 1e-3, "joint {j} not bound at rest");
+        }
+        let body = Body::new(&rig, &world);
+        let v = |i: u16| DVec3::from(avatar.mesh.positions[i as usize].map(f64::from));
+        let to_skin = |p: DVec3| {
+            avatar
+                .mesh
+                .indices
+                .chunks(3)
+                .map(|t| to_triangle(p, v(t[0]), v(t[1]), v(t[2])))
+                .fold(f64::MAX, f64::min)
+        };
+        let places = [
+            "head-top", "forehead", "eyes", "nose", "mouth", "chin", "cheek", "ear", "neck",
+            "shoulder", "chest", "belly",
+        ];
+        let mut failures = Vec::new();
+        for place in places {
+            for side in [Side::Left, Side::Right] {
+                let (p, out) = body.place(place, side).unwrap();
+                let (on, off) = (to_skin(p), to_skin(p + out * 0.03));
+                if on > 0.01 || off < on + 0.02 {
+                    failures.push(format!(
+                        "{place} ({side:?}): {:.1} cm from the skin, {:.1} cm 3 cm out",
+                        on * 100.0,
+                        off * 100.0
+                    ));
+                }
+            }
+        }
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
     }
 
     /// The start hold's first frame: the first of the generator's useful span.
