@@ -15,8 +15,10 @@
 //! visible" step, whereas 7.15 m would never be reached). Then
 //!
 //! `frames = 0 if D < Θ else min(ceil((D − Θ) / K) + 1, cap)`, Θ = [`TRANSITION_THETA_CM`],
-//! K = [`TRANSITION_CM_PER_FRAME`], cap = [`MAX_TRANSITION_FRAMES`] ([`MAX_LETTER_TRANSITION_FRAMES`]
-//! between two letters of one word),
+//! K = [`TRANSITION_CM_PER_FRAME`], cap = [`MAX_TRANSITION_FRAMES`]. Between two letters of one
+//! fingerspelled word the arm barely moves (D is small) while the handshape and the hand's turn
+//! change, which D does not see: there the frames are at least [`MIN_LETTER_TRANSITION_FRAMES`]
+//! and at most [`MAX_LETTER_TRANSITION_FRAMES`],
 //!
 //! counted at [`TRANSITION_FPS`]. A transition lasts `(frames + 1) / TRANSITION_FPS` seconds at
 //! speed 1: with no inserted frame the seam still takes the one frame interval that consecutive
@@ -35,7 +37,8 @@
 //!
 //! # Other items
 //! Letters play their clip's span and then hold its last frame until at least `letter_hold / s`
-//! has passed. Pauses hold the last pose (before the first sign: its first pose). Omit and Skip
+//! has passed: with the default 0.2 s and a letter clip of 0.2 s, a letter and the transition
+//! from the one before take 0.37–0.4 s at speed 1, about 2.5 letters a second. Pauses hold the last pose (before the first sign: its first pose). Omit and Skip
 //! items, and letters the dictionary lacks (as Skip), take no time but stay in the list so the
 //! source coverage is complete: the non-empty `src` ranges of the items, in order, are the
 //! input's. A fingerspelled word's whole `src` goes to its first item; later letters and every
@@ -66,8 +69,12 @@ pub const TRANSITION_CM_PER_FRAME: f32 = 6.0;
 pub const TRANSITION_FPS: f32 = 30.0;
 /// At most this many inserted frames between signs (1 s at 30 fps).
 pub const MAX_TRANSITION_FRAMES: u16 = 30;
-/// At most this many between two letters of one fingerspelled word (0.2 s).
-pub const MAX_LETTER_TRANSITION_FRAMES: u16 = 6;
+/// At most this many between two letters of one fingerspelled word (0.2 s with the seam's own
+/// frame interval).
+pub const MAX_LETTER_TRANSITION_FRAMES: u16 = 5;
+/// At least this many between two letters of one word (0.167 s): the fingers change shape even
+/// where the wrist stays, and a handshape does not change in one frame.
+pub const MIN_LETTER_TRANSITION_FRAMES: u16 = 4;
 /// The most items a plan holds.
 pub const MAX_PLAN_ITEMS: usize = 4096;
 pub const MIN_SPEED: f32 = 0.5;
@@ -246,7 +253,7 @@ impl Default for PlanOptions {
     fn default() -> Self {
         PlanOptions {
             speed: 1.0,
-            letter_hold: 0.3,
+            letter_hold: 0.2,
             pause_short: 0.25,
             pause_long: 0.6,
             hands: None,
@@ -469,12 +476,11 @@ impl<S: ClipSource> Planner<'_, S> {
         if let Some(prev) = self.last {
             let d = transition_distance_cm(&prev.hands, &first);
             let same_word = letter_of.is_some() && prev.letter_of == letter_of;
-            let cap = if same_word {
-                MAX_LETTER_TRANSITION_FRAMES
+            let frames = if same_word {
+                transition_frames(d, MAX_LETTER_TRANSITION_FRAMES).max(MIN_LETTER_TRANSITION_FRAMES)
             } else {
-                MAX_TRANSITION_FRAMES
+                transition_frames(d, MAX_TRANSITION_FRAMES)
             };
-            let frames = transition_frames(d, cap);
             let mut tr = PlanItem::new(ItemKind::Transition, self.here(), self.t);
             tr.clip = Some(prev.clip);
             tr.clip_from = prev.time;
@@ -665,7 +671,7 @@ mod tests {
             prev = f;
         }
         assert_eq!(prev, MAX_TRANSITION_FRAMES);
-        assert_eq!(transition_frames(1e9, MAX_LETTER_TRANSITION_FRAMES), 6);
+        assert_eq!(transition_frames(1e9, MAX_LETTER_TRANSITION_FRAMES), 5);
     }
 
     #[test]
@@ -849,12 +855,21 @@ mod archive_tests {
     #[test]
     fn no_pose_jump_at_seams() {
         with_demo(|a, player| {
+            // Two one-letter words A A: between words the D rule alone, so a bare seam.
+            let mut input = sentence(a);
+            let letter_a = a.find_clip("A").unwrap();
+            for src in [32..33, 33..34] {
+                input.push(PlanInput::Spell {
+                    letters: vec![Some(letter_a)],
+                    src,
+                });
+            }
             for speed in [0.5, 1.0, 2.0] {
                 let opts = PlanOptions {
                     speed,
                     ..PlanOptions::default()
                 };
-                let p = plan(player, &sentence(a), &opts).unwrap();
+                let p = plan(player, &input, &opts).unwrap();
                 let tr = |i: &&PlanItem| i.kind == ItemKind::Transition;
                 assert!(
                     p.items.iter().filter(tr).any(|i| i.frames > 5),
@@ -1108,7 +1123,7 @@ mod archive_tests {
                 .collect();
             assert_eq!(letters.len(), 3);
             for l in &letters {
-                assert!(l.dur >= 0.3 - 1e-6, "{}", l.dur);
+                assert!(l.dur >= 0.2 - 1e-6, "{}", l.dur);
                 assert!(
                     l.play < l.dur,
                     "the letter clip is short: the rest is a hold"
@@ -1127,13 +1142,18 @@ mod archive_tests {
             );
             assert_eq!(p.items[first + 1].kind, ItemKind::Skip);
             assert_eq!(p.items[first + 1].dur, 0.0);
-            // Transitions between letters of one word are short.
+            // Transitions between letters of one word are short, but give the handshape time
+            // to change.
+            let mut between = 0;
             for w in p.items[first..].windows(2) {
                 if w[1].kind == ItemKind::Spell && w[0].kind == ItemKind::Transition {
+                    between += 1;
                     assert!(w[0].frames <= MAX_LETTER_TRANSITION_FRAMES);
-                    assert!(w[0].dur <= 0.25);
+                    assert!(w[0].frames >= MIN_LETTER_TRANSITION_FRAMES);
+                    assert!(w[0].eased && w[0].dur <= 0.2 + 1e-6 && w[0].dur >= 0.16);
                 }
             }
+            assert!(between >= 1);
         });
     }
 
