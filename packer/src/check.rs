@@ -8,8 +8,8 @@
 //!   should be turned): at the start hold (the span's first frame) and the end hold (its last),
 //!   the distance of each hand's contact point from its place (touch 0, near 4 cm, far 12 cm out
 //!   from the body; at the end hold moved by the description's movement), and the angle between
-//!   the hand's palm and finger directions and the described ones; whether a hand covers the eyes
-//!   or the mouth at a hold;
+//!   the hand's palm and finger directions and the described ones; whether a hand's palm (wrist,
+//!   knuckles, palm centre: not a single finger) covers the eyes or the mouth at a hold;
 //! - on the generator's rig (MakeHuman joint names): joint-limit violations ([`limits`]);
 //! - the wrist's peak speed inside the sign.
 //!
@@ -40,7 +40,7 @@ use signrt::{Skeleton, Transform, MAX_JOINTS};
 use crate::dictionary::Dictionary;
 use crate::generate::description::{Contact, HandSpec, SignDescription};
 use crate::generate::limits::limited_joints;
-use crate::generate::motion::{orientation_error, path_offset, Body, FaceFeature};
+use crate::generate::motion::{orientation_error, palm_points, path_offset, Body, FaceFeature};
 use crate::generate::{Rig, Side};
 use crate::import::pose::PoseFile;
 use crate::posture::{elbow_rise, quantile, shoulder_width, upper_arm_rise};
@@ -363,23 +363,6 @@ fn contact_point(rig: &Rig, world: &crate::generate::World, side: Side, c: Conta
     }
 }
 
-/// The hand's bone-line points (finger joints, fingertips, palm centre, and the middle of each
-/// finger bone), for what the hand covers.
-fn hand_points(rig: &Rig, world: &crate::generate::World, side: Side) -> Vec<DVec3> {
-    let arm = rig.arm(side);
-    let mut out = vec![rig.palm_centre(world, side)];
-    for f in 0..5 {
-        let mut chain: Vec<DVec3> = arm.fingers[f].iter().map(|&j| world[j].1).collect();
-        chain.push(rig.tip_in(world, side, f));
-        for w in chain.windows(2) {
-            out.push(w[0]);
-            out.push((w[0] + w[1]) * 0.5);
-        }
-        out.push(chain[chain.len() - 1]);
-    }
-    out
-}
-
 /// The measures of one entry.
 struct EntryContext<'a> {
     skeleton: &'a Skeleton,
@@ -492,7 +475,7 @@ fn check_entry(
                     contact_cm,
                     orientation_deg: orientation_error(rig, &frames_f64[frame], side, spec),
                 });
-                for p in hand_points(rig, &w, side) {
+                for p in palm_points(rig, &w, side) {
                     match body.face_feature(p) {
                         Some(FaceFeature::Eyes) => covers_eyes = true,
                         Some(FaceFeature::Mouth) => covers_mouth = true,

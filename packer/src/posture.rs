@@ -18,26 +18,43 @@
 //! The upper-arm score of RULA (McAtamney & Corlett, "RULA: a survey method for the
 //! investigation of work-related upper limb disorders", Applied Ergonomics 24(2), 1993): 1 for an
 //! upper arm within 20° of hanging, 2 for 20–45°, 3 for 45–90°, 4 above 90°, one more when the
-//! arm is abducted. RULA's bands are steps; the generator compares candidate elbows that differ by
-//! a few degrees, so [`upper_arm_score`] runs linearly between the bands' middles (10°, 32.5°,
-//! 67.5°, 112.5° score 1, 2, 3, 4; beyond, one more point per 22.5°) and ramps the abduction point
-//! in from 20° to 45° out from the body's side. A hanging arm scores 1, one lifted to shoulder
-//! height about 3.5. The generator trades these points against degrees of hand orientation at
-//! [`ORIENTATION_DEG_PER_POINT`], so an elbow is lifted only where that buys the hand a lot.
+//! arm is abducted. Real signers work in the second band (their upper arm's median is about 35°
+//! from hanging), so the first two bands are taken as one (see [`BAND_EDGES_DEG`]). RULA's bands
+//! are steps; the generator compares candidate elbows a few degrees apart, so [`upper_arm_score`]
+//! smooths each step over the 20° below its band edge (the abduction point likewise, up to 35°
+//! out from the side), and adds a slope of one point per
+//! [`SLOPE_DEG_PER_POINT`] degrees so that within a band the lower elbow still wins. A hanging arm
+//! scores 1, one 40° forward 1.9, one raised forward to shoulder height 4.0, out to the side 5.0.
+//! The generator trades these points against degrees of hand orientation at
+//! [`ORIENTATION_DEG_PER_POINT`]: lifting the elbow from 40° to 100° has to buy the hand more than
+//! 100° of orientation, from hanging to 40° more than 25°.
 
 use glam::DVec3;
 
-/// The upper arm's angle from hanging (degrees) at which the continuous score is 1, 2, 3, 4:
-/// the middles of RULA's upper-arm bands (0–20°, 20–45°, 45–90°, 90–135° taken for the last).
-const BAND_MIDDLES_DEG: [f64; 4] = [10.0, 32.5, 67.5, 112.5];
-/// Past the last middle, one more point per this many degrees.
-const STEEP_DEG_PER_POINT: f64 = 22.5;
-/// RULA's "+1 if the upper arm is abducted", ramped in over this range of the upper arm's angle
-/// out from the body's side (degrees, in the front view).
-const ABDUCTION_RAMP_DEG: (f64, f64) = (20.0, 45.0);
-/// Degrees of hand orientation error one point of [`upper_arm_score`] is worth to the generator:
-/// lifting the elbow from hanging (1) to 45° (about 2.4) must buy more than 40° of orientation.
-pub const ORIENTATION_DEG_PER_POINT: f64 = 30.0;
+/// RULA's upper-arm band edges counted: the upper arm's angle from hanging, degrees, past which
+/// the score steps up by one. RULA's first edge (20°) is left out: real signers hold the upper
+/// arm about 35° from hanging (the median of `../shared/data/pose`, see `signpack check
+/// --real-pose`), so signing's ordinary posture lies in RULA's second band, and a step at 20°
+/// would pin the elbow to the side where a signer's rises a little.
+const BAND_EDGES_DEG: [f64; 2] = [45.0, 90.0];
+/// Each step of the score is a smooth ramp over twice this many degrees up to its edge: from the
+/// edge on, the score is RULA's next band's, as RULA has it.
+const STEP_HALF_WIDTH_DEG: f64 = 10.0;
+/// RULA's "+1 if the upper arm is abducted": the upper arm's angle out from the body's side (in
+/// the front view) from which the point is given whole, degrees (ramped in over the 20° before:
+/// an elbow slightly out, as a relaxed arm hangs, costs nothing).
+const ABDUCTION_EDGE_DEG: f64 = 35.0;
+/// Within a band, one more point per this many degrees of elevation.
+const SLOPE_DEG_PER_POINT: f64 = 90.0;
+/// Degrees of hand orientation error one point of [`upper_arm_score`] is worth to the generator.
+pub const ORIENTATION_DEG_PER_POINT: f64 = 40.0;
+
+/// A smooth step 0 → 1 that ends at `edge` (smoothstep over the 2·[`STEP_HALF_WIDTH_DEG`]
+/// before it).
+fn step(x: f64, edge: f64) -> f64 {
+    let u = ((x - edge) / (2.0 * STEP_HALF_WIDTH_DEG) + 1.0).clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
+}
 
 /// The issue's elbow rise: `(elbow height − shoulder height) / shoulder width` (+Y up).
 pub fn elbow_rise(shoulder: DVec3, elbow: DVec3, shoulder_width: f64) -> f64 {
@@ -76,19 +93,12 @@ pub fn upper_arm_abduction_deg(shoulder: DVec3, elbow: DVec3, side: f64) -> f64 
 /// the upper arm's elevation, plus up to one point for abduction.
 pub fn upper_arm_score(shoulder: DVec3, elbow: DVec3, side: f64) -> f64 {
     let elevation = upper_arm_elevation_deg(shoulder, elbow);
-    let m = BAND_MIDDLES_DEG;
-    let raised = if elevation <= m[0] {
-        1.0
-    } else if elevation >= m[3] {
-        4.0 + (elevation - m[3]) / STEEP_DEG_PER_POINT
-    } else {
-        let k = (0..3).find(|&k| elevation < m[k + 1]).unwrap_or(2);
-        1.0 + k as f64 + (elevation - m[k]) / (m[k + 1] - m[k])
-    };
-    let (a0, a1) = ABDUCTION_RAMP_DEG;
-    let abducted =
-        ((upper_arm_abduction_deg(shoulder, elbow, side) - a0) / (a1 - a0)).clamp(0.0, 1.0);
-    raised + abducted
+    let bands: f64 = BAND_EDGES_DEG.iter().map(|&e| step(elevation, e)).sum();
+    let abducted = step(
+        upper_arm_abduction_deg(shoulder, elbow, side),
+        ABDUCTION_EDGE_DEG,
+    );
+    1.0 + bands + abducted + elevation / SLOPE_DEG_PER_POINT
 }
 
 /// Values' `q` quantile by nearest rank (`q` in 0..=1); NaN for none.
@@ -133,20 +143,27 @@ mod tests {
             let r = deg.to_radians();
             s + DVec3::new(0.0, -r.cos(), r.sin()) * 0.25
         };
-        assert_eq!(upper_arm_score(s, at(0.0), -1.0), 1.0);
-        assert_eq!(upper_arm_score(s, at(10.0), -1.0), 1.0);
-        for (deg, band) in [(20.0, 1.0), (45.0, 2.0), (90.0, 3.0), (120.0, 4.0)] {
-            // Within a point of RULA's own (stepped) score at that angle.
-            let got = upper_arm_score(s, at(deg), -1.0);
-            assert!((got - band).abs() <= 1.0, "{deg}°: {got}");
+        let score = |deg: f64| upper_arm_score(s, at(deg), -1.0);
+        assert!((score(0.0) - 1.0).abs() < 1e-12);
+        // Away from the band edges, RULA's own score (its first two bands as one) plus the slope.
+        for (deg, band) in [(5.0, 1.0), (20.0, 1.0), (60.0, 2.0), (120.0, 3.0)] {
+            let want = band + deg / SLOPE_DEG_PER_POINT;
+            assert!((score(deg) - want).abs() < 1e-9, "{deg}°: {}", score(deg));
+        }
+        // The next band's score from each edge on, half of it 10° before, and never falling.
+        for (deg, band) in [(45.0, 2.0), (35.0, 1.5), (90.0, 3.0), (80.0, 2.5)] {
+            assert!(
+                (score(deg) - band - deg / SLOPE_DEG_PER_POINT).abs() < 1e-9,
+                "{deg}"
+            );
         }
         let mut last = 0.0;
-        for deg in (0..=170).step_by(5) {
-            let got = upper_arm_score(s, at(deg as f64), -1.0);
-            assert!(got >= last, "{deg}°");
+        for deg in 0..=170 {
+            let got = score(deg as f64);
+            assert!(got > last, "{deg}°");
             last = got;
         }
-        // Abduction adds up to one point (fully from 45° out).
+        // Abduction adds up to one point.
         let a = 50f64.to_radians();
         let side_out = DVec3::new(-a.sin(), -a.cos(), 0.0) * 0.25;
         let forward = DVec3::new(0.0, -a.cos(), a.sin()) * 0.25;

@@ -21,7 +21,7 @@ use serde::Deserialize;
 use super::GenerateError;
 
 /// Places a hand can be put, resolved on the skeleton by [`super::motion`].
-pub const PLACES: [&str; 17] = [
+pub const PLACES: [&str; 18] = [
     "head-top",
     "forehead",
     "eyes",
@@ -39,6 +39,7 @@ pub const PLACES: [&str; 17] = [
     "neutral-low",
     "side",
     "other-hand",
+    "spelling",
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -147,6 +148,20 @@ pub struct SignDescription {
     pub nondominant: Option<HandSpec>,
     /// Seconds of the movement (or of the hold, for a sign without movement).
     pub duration: f64,
+    /// Seconds of each hold before and after the movement; `None`: the default
+    /// ([`super::motion::hold_seconds`]).
+    pub hold: Option<f64>,
+}
+
+impl SignDescription {
+    /// Whether nothing moves while the sign is made: no path, no wiggle, no change of handshape.
+    pub fn is_static(&self) -> bool {
+        std::iter::once(&self.dominant)
+            .chain(&self.nondominant)
+            .all(|h| {
+                h.movement.path == Path3::None && !h.movement.wiggle && h.end_handshape.is_none()
+            })
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -165,6 +180,8 @@ struct RawSign {
     hand: RawHand,
     #[serde(default)]
     duration: Option<f64>,
+    #[serde(default)]
+    hold: Option<f64>,
     #[serde(default)]
     nondominant: Option<RawHand>,
     #[serde(default)]
@@ -275,7 +292,7 @@ pub fn parse_location(text: &str) -> Result<Location, String> {
     }
     let distance = match words.next() {
         None => {
-            if place.starts_with("neutral") {
+            if place.starts_with("neutral") || place == "spelling" {
                 Distance::Touch
             } else {
                 Distance::Near
@@ -391,6 +408,11 @@ pub fn parse_signs(
         if !(0.1..=5.0).contains(&duration) {
             return Err(err(format!("duration {duration} s is outside 0.1..5")));
         }
+        if let Some(h) = raw.hold {
+            if !(0.0..=1.0).contains(&h) {
+                return Err(err(format!("hold {h} s is outside 0..1")));
+            }
+        }
         out.push((
             name.clone(),
             SignDescription {
@@ -400,6 +422,7 @@ pub fn parse_signs(
                 dominant,
                 nondominant,
                 duration,
+                hold: raw.hold,
             },
         ));
     }

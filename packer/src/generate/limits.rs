@@ -214,9 +214,32 @@ impl LimitedJoint {
         if clamped.angle_between(local) < 1e-9 {
             return local;
         }
-        let l = &self.limits;
         let m = self.measure(rig, clamped);
-        let mut k = [m.flexion, m.deviation, m.twist];
+        self.search(rig, local, [m.flexion, m.deviation, m.twist], 8.0)
+    }
+
+    /// [`LimitedJoint::nearest`] searched from `seed` (a rotation within the limits, such as the
+    /// previous frame's): the nearest rotation in the seed's neighbourhood, so a sequence of
+    /// targets that moves smoothly gives rotations that do too (the search from the clamp can
+    /// jump between two near-equal optima from one frame to the next).
+    pub fn nearest_from(&self, rig: &Rig, local: DQuat, seed: DQuat) -> DQuat {
+        if self.clamp(rig, local).angle_between(local) < 1e-9 {
+            return local;
+        }
+        let m = self.measure(rig, seed);
+        let l = &self.limits;
+        let start = [
+            m.flexion.clamp(l.flexion.lo, l.flexion.hi),
+            m.deviation.clamp(l.deviation.lo, l.deviation.hi),
+            m.twist.clamp(l.twist.lo, l.twist.hi),
+        ];
+        self.search(rig, local, start, 2.0)
+    }
+
+    /// Pattern search over the three angles within their ranges from `start`, the first step
+    /// `step` degrees, down to a quarter degree: the rotation nearest `local`.
+    fn search(&self, rig: &Rig, local: DQuat, start: [f64; 3], step: f64) -> DQuat {
+        let l = &self.limits;
         let ranges = [l.flexion, l.deviation, l.twist];
         let eval = |k: &[f64; 3]| {
             let q = self.compose(
@@ -229,8 +252,9 @@ impl LimitedJoint {
             );
             (q.angle_between(local), q)
         };
-        let (mut best, mut q) = (clamped.angle_between(local), clamped);
-        let mut step = 8.0;
+        let mut k = start;
+        let (mut best, mut q) = eval(&k);
+        let mut step = step;
         while step >= 0.25 {
             let mut improved = false;
             for i in 0..3 {

@@ -594,18 +594,25 @@ mod dictionary_tests {
             report.join("\n")
         );
         assert!(start.len() >= 579, "{}", start.len());
-        // What the swivelled elbow and the wrist's nearest in-range orientation reach (before
-        // them: start median 15.7°, p90 60.4°, max 100.6°, 203 entries over 30°). With neutral
-        // space 34 cm in front of the chest the arm was nearly straight and "palm out, fingers
-        // up" (most letters and digits, 49 entries) stayed 40° off; neutral space now sits closer
-        // and higher, where fingerspelling happens (start p90 39.9° -> 26.1°, 89 -> 40 over 30°).
+        // Issue #10 trades orientation for posture: the elbow stays low and the orientation
+        // gives way where a natural arm cannot turn the hand as described (before it, the elbow
+        // was swivelled up to 120° for a few degrees of palm direction: start median 1.7°, p90
+        // 26.2°, max 71°, 40 over 30°, with 13 % of the entries lifting an elbow above the
+        // shoulder). The issue's median (≤ 10°) is held. Its p90 (≤ 35°) is not reached: what
+        // remains above it are descriptions a low elbow cannot meet (fingers down with the palm
+        // in, flat hands against the chest with the fingers up, an index pointing out from the
+        // forehead or the mouth, which would put the hand in the head and is tilted out of it),
+        // held here at what the posture-first arm reaches so that it does not get worse.
         for ((what, (median, p90, max, over)), (p90_bound, max_bound, over_bound)) in
             ["start hold", "end hold"]
                 .iter()
                 .zip(&stats)
-                .zip([(27.0, 70.0, 40), (30.0, 72.0, 53)])
+                .zip([(40.5, 115.0, 86), (42.5, 125.0, 127)])
         {
-            assert!(*median <= 5.0, "{what}: median {median:.1}°");
+            assert!(
+                *median <= 10.0,
+                "{what}: median {median:.1}° (issue #10: at most 10°)"
+            );
             assert!(*p90 <= p90_bound, "{what}: p90 {p90:.1}°");
             assert!(*max <= max_bound, "{what}: max {max:.1}°");
             assert!(*over <= over_bound, "{what}: {over} entries over 30°");

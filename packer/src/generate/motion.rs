@@ -18,13 +18,24 @@ use super::{GenerateError, Rig, Side, World};
 use crate::source::SourceClip;
 
 /// Radius of the torso capsule the wrists are kept out of (spine_01 → neck_01), metres.
-pub const TORSO_RADIUS_M: f64 = 0.13;
+pub const TORSO_RADIUS_M: f64 = 0.125;
 /// The largest joint rotation a transition frame may make (radians), before easing's peak.
 const MAX_STEP_RAD: f64 = 0.07;
-const HOLD_S: f64 = 0.12;
+/// Seconds of each hold before and after a sign's movement unless its description says.
+const HOLD_S: f64 = 0.1;
 const MIN_TRANSITION_S: f64 = 0.25;
 const WIGGLE_HZ: f64 = 3.0;
 const WIGGLE_RAD: f64 = 0.26;
+
+/// Seconds of each of the sign's holds, before and after its movement: the description's
+/// `hold`, else [`HOLD_S`]; none for a static sign, whose whole duration is its hold.
+pub fn hold_seconds(sign: &SignDescription) -> f64 {
+    if sign.is_static() {
+        0.0
+    } else {
+        sign.hold.unwrap_or(HOLD_S)
+    }
+}
 
 /// Minimum-jerk easing 0 → 1.
 pub fn min_jerk(u: f64) -> f64 {
@@ -54,6 +65,15 @@ pub fn generate(
 /// feature's centre, its half width and its half height, metres.
 const EYES_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, 0.031, 0.123), 0.05, 0.018);
 const MOUTH_REGION: (DVec3, f64, f64) = (DVec3::new(0.0, -0.040, 0.137), 0.028, 0.015);
+/// The face's capsule from the head joint: its axis' ends and radius (metres), measured on the
+/// default avatar's mesh: its front on the brow, the lips and the chin (the nose tip 1.8 cm out
+/// of it), its sides a little inside the skin of the forehead's and the cheeks' fronts (a hand
+/// resting on the cheek or the temple is not in it).
+const FACE_CAPSULE: (DVec3, DVec3, f64) = (
+    DVec3::new(0.0, -0.05, 0.074),
+    DVec3::new(0.0, 0.06, 0.074),
+    0.06,
+);
 /// How far in front of a feature a hand still hides it (a hand held farther out is in the
 /// signing space, not over the face), metres.
 pub const COVER_DEPTH_M: f64 = 0.15;
@@ -83,8 +103,31 @@ impl Body {
         }
     }
 
-    /// The face feature a hand point at `p` hides from a viewer in front, if any: `p` lies in
-    /// front of the feature's skin (up to [`COVER_DEPTH_M`]) within its outline.
+    /// How far a hand point at `p` lies inside the outline of a face feature it hides (the
+    /// smaller of its margins to the outline's edges, metres; negative: it hides none), for a
+    /// hand whose place is `place` (which may hide its own feature: a hand at the mouth covers
+    /// the mouth).
+    pub fn covering(&self, p: DVec3, place: &str) -> f64 {
+        let mut worst = f64::MIN;
+        for (feature, (centre, half_width, half_height)) in [
+            (FaceFeature::Eyes, EYES_REGION),
+            (FaceFeature::Mouth, MOUTH_REGION),
+        ] {
+            if feature.place() == place {
+                continue;
+            }
+            let d = p - (self.head + centre);
+            if d.z < -0.01 || d.z > COVER_DEPTH_M {
+                continue;
+            }
+            worst = worst.max((half_width - d.x.abs()).min(half_height - d.y.abs()));
+        }
+        worst
+    }
+
+    /// The face feature a point of the palm at `p` ([`palm_points`]) hides from a viewer in
+    /// front, if any: `p` lies in front of the feature's skin (up to [`COVER_DEPTH_M`]) within
+    /// its outline.
     pub fn face_feature(&self, p: DVec3) -> Option<FaceFeature> {
         [
             (FaceFeature::Eyes, EYES_REGION),
@@ -111,7 +154,13 @@ impl Body {
             // Points on the skin of the default avatar (ray-cast on its mesh; a test holds each
             // within a centimetre of the surface, `out` pointing away from it).
             "head-top" => (h + v(0.0, 0.145, 0.005), DVec3::Y),
-            "forehead" => (h + v(0.0, 0.086, 0.132), DVec3::Z),
+            // On the hand's side of the forehead, toward the temple, where a signer's index or
+            // fingertips come to it from the side (a hand at the middle of the forehead hangs
+            // over the eyes).
+            "forehead" => (
+                h + v(0.055 * sx, 0.086, 0.1),
+                v(0.6 * sx, 0.0, 0.8).normalize(),
+            ),
             "eyes" => (h + v(0.0, 0.031, 0.135), DVec3::Z),
             "nose" => (h + v(0.0, -0.004, 0.152), DVec3::Z),
             "mouth" => (h + v(0.0, -0.040, 0.139), DVec3::Z),
@@ -119,27 +168,45 @@ impl Body {
             "cheek" => (h + v(0.055 * sx, -0.01, 0.108), v(sx, 0.0, 0.8).normalize()),
             "ear" => (h + v(0.088 * sx, 0.026, 0.024), v(sx, 0.0, 0.0)),
             "neck" => (self.neck + v(0.0, 0.0, 0.062), DVec3::Z),
-            "shoulder" => (self.shoulders[side as usize] + v(0.0, 0.02, 0.055), DVec3::Z),
+            "shoulder" => (
+                self.shoulders[side as usize] + v(0.0, 0.02, 0.055),
+                DVec3::Z,
+            ),
             "chest" => (self.chest + v(0.0, 0.154, 0.105), DVec3::Z),
             "belly" => (self.belly + v(0.0, 0.07, 0.148), DVec3::Z),
-            "neutral" => (self.chest + v(0.10 * sx, 0.14, 0.25), DVec3::Z),
-            "neutral-high" => (self.chest + v(0.10 * sx, 0.28, 0.32), DVec3::Z),
-            "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.32), DVec3::Z),
+            "neutral" => (self.chest + v(0.10 * sx, 0.17, 0.25), DVec3::Z),
+            "neutral-high" => (self.chest + v(0.10 * sx, 0.26, 0.28), DVec3::Z),
+            "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.27), DVec3::Z),
             "side" => (
                 self.shoulders[side as usize] + v(0.12 * sx, -0.22, 0.18),
                 v(sx, 0.0, 0.0),
             ),
             "other-hand" => (self.chest + v(0.0, 0.03, 0.32), DVec3::Z),
+            // Where fingerspelling is held: in front of the shoulder, a little toward the
+            // midline, at its height (the fingers of an upright hand reach the chin), close
+            // enough that the upper arm hangs and the forearm rises at about 60°.
+            "spelling" => (
+                self.shoulders[side as usize] + v(-0.048 * sx, -0.02, 0.225),
+                DVec3::Z,
+            ),
             _ => return None,
         })
     }
 
     /// The coarse body the hands are kept out of while signing: the torso (spine_01 → spine_03,
-    /// 11 cm), the neck (neck_01 → head, 6 cm) and the head (a 9 cm sphere 7 cm above the head
-    /// joint), on the rest pose (the generator does not move the spine or the head).
-    pub fn volumes(&self) -> [Volume; 3] {
+    /// 11 cm), the neck (neck_01 → head, 6 cm), the head (a 9 cm sphere 7 cm above the head
+    /// joint) and the face (a vertical 6 cm capsule from the chin to the brow, whose front lies
+    /// on the avatar's face: the sphere alone left the face 4-6 cm in front of it, so fingers
+    /// could pass through the forehead or the nose), on the rest pose (the generator does not
+    /// move the spine or the head).
+    pub fn volumes(&self) -> [Volume; 4] {
         let skull = self.head + DVec3::new(0.0, 0.07, 0.0);
         [
+            Volume {
+                a: self.head + FACE_CAPSULE.0,
+                b: self.head + FACE_CAPSULE.1,
+                radius: FACE_CAPSULE.2,
+            },
             Volume {
                 a: self.spine_bottom,
                 b: self.chest,
@@ -176,6 +243,16 @@ impl Body {
     }
 
     /// Pushes `p` out of the torso capsule.
+    /// How far `p` is inside the capsule [`Body::outside_torso`] pushes the wrist out of.
+    pub fn torso_depth(&self, p: DVec3, radius: f64) -> f64 {
+        Volume {
+            a: self.spine_bottom,
+            b: self.neck,
+            radius,
+        }
+        .depth(p)
+    }
+
     pub fn outside_torso(&self, p: DVec3, radius: f64) -> DVec3 {
         let (a, b) = (self.spine_bottom, self.neck);
         let ab = b - a;
@@ -210,6 +287,16 @@ pub fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec
 pub enum FaceFeature {
     Eyes,
     Mouth,
+}
+
+impl FaceFeature {
+    /// The place of a hand that may cover it.
+    pub fn place(self) -> &'static str {
+        match self {
+            FaceFeature::Eyes => "eyes",
+            FaceFeature::Mouth => "mouth",
+        }
+    }
 }
 
 /// A capsule (a sphere where `a == b`).
@@ -319,6 +406,7 @@ pub fn arc_lerp(centre: DVec3, a: DVec3, b: DVec3, t: f64) -> DVec3 {
 }
 
 /// One hand's resolved plan.
+#[derive(Clone)]
 struct HandPlan {
     side: Side,
     axes: HandAxes,
@@ -334,8 +422,18 @@ struct HandPlan {
     swivel: (f64, f64),
     /// The largest swivel the plan may choose, radians.
     max_swivel: f64,
+    /// Whether a hand in the body or over the face is tilted ([`keep_clear`]).
+    tilt: bool,
     /// Wrist target at the start of the movement.
     wrist_start: DVec3,
+    /// The wrist where the movement ends (the contact point at its place moved by the path, the
+    /// hand as the wrist holds it there).
+    wrist_end: DVec3,
+    /// The hand world rotation the arm is fitted for: the described one, or the tilt of it that
+    /// keeps the hand out of the body ([`keep_clear`]); `orientation` is what the wrist reaches
+    /// of it at the start, and what it aims for through the movement (the hand's clearance of
+    /// the body is checked for that).
+    aim: DQuat,
     /// The contact point's target (for tests and the hold check).
     target: DVec3,
     spec: HandSpec,
@@ -477,7 +575,10 @@ fn plan_hand(
         described: orientation,
         swivel: (0.0, 0.0),
         max_swivel,
+        tilt: true,
         wrist_start,
+        wrist_end: wrist_start,
+        aim: orientation,
         target,
         spec: spec.clone(),
         lengths: arm_lengths(rig, world_rest, side),
@@ -499,8 +600,9 @@ fn plan_hands(
     lib: &HandshapeLibrary,
     world_rest: &World,
     body: &Body,
-    max_swivel: f64,
+    attempt: Attempt,
 ) -> Result<Vec<HandPlan>, GenerateError> {
+    let max_swivel = attempt.max_swivel_deg.to_radians();
     let mut plans = vec![plan_hand(
         sign,
         &sign.dominant,
@@ -524,6 +626,7 @@ fn plan_hands(
         )?);
     }
     for p in &mut plans {
+        p.tilt = attempt.tilt;
         fit_wrist(rig, p, world_rest, body);
     }
     if sign.hands == Hands::Both
@@ -535,17 +638,30 @@ fn plan_hands(
     }
     for p in &mut plans {
         keep_clear(rig, p, world_rest, body);
+        if p.max_swivel == 0.0 && !p.tilt {
+            // The last resort holds the start's orientation through the movement.
+            p.aim = p.orientation;
+        }
         fit_end_swivel(rig, p, world_rest, body, sign.duration);
+        // Where the wrist ends: the contact point on its place moved along the path, with the
+        // hand as the wrist holds it on the end's arm.
+        let contact = p.target + path_offset(&p.spec, 1.0);
+        let (held, _) = held_orientation(rig, p, world_rest, body, p.aim, contact, p.swivel.1);
+        let path_end = p.wrist_start + path_offset(&p.spec, 1.0);
+        let correction = contact - held * p.offset - path_end;
+        // A hand the end's arm turns far from the start's would have the wrist cross the
+        // body's clearance, which is checked along the path: a few centimetres at most.
+        p.wrist_end = path_end + correction.clamp_length_max(MAX_END_CORRECTION_M);
     }
     Ok(plans)
 }
 
-/// The elbow's swivel is searched over ±[`SWIVEL_RANGE_DEG`] in [`SWIVEL_STEP_DEG`] steps.
+/// The elbow's swivel (about the shoulder–wrist line) is searched over ±[`SWIVEL_RANGE_DEG`] of
+/// the hint field's elbow ([`super::ik::pole`]) in [`SWIVEL_STEP_DEG`] steps for the natural
+/// elbow, and turned from that by at most [`SWIVEL_COMFORT_DEG`] for the hand's orientation.
 const SWIVEL_RANGE_DEG: f64 = 120.0;
+const SWIVEL_COMFORT_DEG: f64 = 90.0;
 const SWIVEL_STEP_DEG: f64 = 5.0;
-/// What a degree of swivel away from the natural elbow costs, in degrees of hand orientation
-/// error: the elbow moves off its natural place only where that buys the hand its orientation.
-const SWIVEL_COST: f64 = 0.03;
 /// What a degree of swivel change between the movement's start and end costs, likewise.
 const SWIVEL_CHANGE_COST: f64 = 0.03;
 /// The most the swivel may change over the movement, radians per second of its duration (at
@@ -554,6 +670,14 @@ const SWIVEL_CHANGE_PER_S: f64 = 1.0;
 /// A swivelled elbow must stay this far outside the body volumes (its centre, metres): an
 /// elbow turned in toward the torso would put the upper arm into it.
 const ELBOW_CLEARANCE_M: f64 = 0.05;
+
+/// The arm's posture on `ik` in degrees of hand orientation: RULA's upper-arm score
+/// ([`crate::posture::upper_arm_score`]) at [`crate::posture::ORIENTATION_DEG_PER_POINT`].
+fn posture_cost(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) -> f64 {
+    let shoulder = world_rest[plan.arm_joints.0].1;
+    crate::posture::ORIENTATION_DEG_PER_POINT
+        * crate::posture::upper_arm_score(shoulder, ik.elbow, plan.side.sign())
+}
 
 fn wrist_joint(rig: &Rig, plan: &HandPlan) -> LimitedJoint {
     let hand = rig.arm(plan.side).hand;
@@ -622,65 +746,97 @@ fn held_orientation(
     (orientation, ik)
 }
 
-/// The swivel candidates up to `max` radians either way, natural first.
-fn swivels(max: f64) -> impl Iterator<Item = f64> {
-    let n = (max.to_degrees().min(SWIVEL_RANGE_DEG) / SWIVEL_STEP_DEG + 1e-9) as i32;
-    (0..=2 * n).map(move |k| {
-        let k = if k % 2 == 1 { (k + 1) / 2 } else { -(k / 2) };
-        (k as f64 * SWIVEL_STEP_DEG).to_radians()
-    })
+/// The swivel candidates up to `max` radians either way of `centre`, `centre` first, and within
+/// ±[`SWIVEL_RANGE_DEG`] of the hint field's elbow.
+fn swivels_around(centre: f64, max: f64) -> impl Iterator<Item = f64> {
+    let n = (max.to_degrees().min(2.0 * SWIVEL_RANGE_DEG) / SWIVEL_STEP_DEG + 1e-9) as i32;
+    let range = SWIVEL_RANGE_DEG.to_radians() + 1e-9;
+    (0..=2 * n)
+        .map(move |k| {
+            let k = if k % 2 == 1 { (k + 1) / 2 } else { -(k / 2) };
+            centre + (k as f64 * SWIVEL_STEP_DEG).to_radians()
+        })
+        .filter(move |s| s.abs() <= range)
+}
+
+/// The natural elbow for a wrist at `wrist`: of the swivels within ±[`SWIVEL_RANGE_DEG`] of the
+/// hint field's, the one of the least posture cost (RULA: the elbow as low as the place allows,
+/// and not out to the side), an elbow clear of the body.
+fn natural_swivel(plan: &HandPlan, world_rest: &World, body: &Body, wrist: DVec3) -> f64 {
+    if plan.max_swivel == 0.0 && !plan.tilt {
+        // The last resort: the hint field's own elbow, which turns smoothly wherever the hand
+        // goes.
+        return 0.0;
+    }
+    let elbow = world_rest[plan.arm_joints.1].1;
+    let mut best = (f64::MAX, 0.0);
+    for swivel in swivels_around(0.0, SWIVEL_RANGE_DEG.to_radians()) {
+        let ik = solve_arm(plan, world_rest, body, elbow, wrist, swivel);
+        if body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let cost = posture_cost(plan, world_rest, &ik);
+        if cost < best.0 {
+            best = (cost, swivel);
+        }
+    }
+    best.1
 }
 
 /// Gives the hand the planned orientation (`plan.orientation` on entry) as nearly as the wrist's
-/// range allows at the movement's start, choosing the elbow's swivel for it: as a signer does,
-/// the elbow is raised or dropped (and the forearm turned with it) until the wrist can hold the
-/// hand comfortably, each degree away from the natural elbow weighed against the orientation
-/// error it saves. The contact point stays on its target.
+/// range allows at the movement's start, choosing the elbow's swivel for it as a signer does:
+/// the arm takes its natural posture ([`natural_swivel`]), the wrist (with the forearm's twist,
+/// which the rig carries in the hand joint) turns the hand, and the elbow is turned up to
+/// `plan.max_swivel` away from its natural place only where the orientation that buys outweighs
+/// the posture it costs ([`posture_cost`]). The contact point stays on its target.
 fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
     let desired = plan.orientation;
+    let natural = natural_swivel(plan, world_rest, body, plan.target - desired * plan.offset);
     let mut best: Option<(f64, DQuat, f64)> = None;
-    for swivel in swivels(plan.max_swivel) {
+    for swivel in swivels_around(natural, plan.max_swivel) {
         let (held, ik) =
             held_orientation(rig, plan, world_rest, body, desired, plan.target, swivel);
-        if swivel != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+        if swivel != natural && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
             continue;
         }
-        let cost =
-            held.angle_between(desired).to_degrees() + SWIVEL_COST * swivel.abs().to_degrees();
+        let cost = held.angle_between(desired).to_degrees() + posture_cost(plan, world_rest, &ik);
         if best.is_none_or(|b| cost < b.0) {
             best = Some((cost, held, swivel));
         }
     }
     let (_, held, swivel) = best.expect("the natural swivel is a candidate");
+    plan.aim = desired;
     plan.orientation = held;
     plan.swivel = (swivel, swivel);
     plan.wrist_start = plan.target - plan.orientation * plan.offset;
 }
 
 /// The swivel at the movement's end: where the movement takes the wrist, the elbow that lets
-/// the wrist hold the hand's orientation best, weighed against its distance from the natural
-/// elbow and its change from the start (which is bounded by the movement's duration).
+/// the wrist hold the hand's orientation best, weighed against its posture and its change from
+/// the start (which is bounded by the movement's duration), within `plan.max_swivel` of the
+/// natural elbow there.
 fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body, duration: f64) {
     let wrist_limits = wrist_joint(rig, plan);
     let wrist = plan.wrist_start + path_offset(&plan.spec, 1.0);
     let elbow = world_rest[rig.arm(plan.side).lowerarm].1;
     let start = plan.swivel.0;
+    let natural = natural_swivel(plan, world_rest, body, wrist);
     let max_change = SWIVEL_CHANGE_PER_S * duration;
     let mut best: Option<(f64, f64)> = None;
-    for offset in swivels(2.0 * plan.max_swivel) {
-        let swivel = start + offset;
-        if offset.abs() > max_change || swivel.abs() > plan.max_swivel + 1e-9 {
+    for swivel in swivels_around(start, max_change) {
+        let offset = swivel - start;
+        if (swivel - natural).abs() > plan.max_swivel + 1e-9 && offset != 0.0 {
             continue;
         }
         let ik = solve_arm(plan, world_rest, body, elbow, wrist, swivel);
-        if offset != 0.0 && swivel != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+        if offset != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
             continue;
         }
         let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
         let hand = (lower_world.conjugate() * plan.orientation).normalize();
         let held = lower_world * wrist_limits.nearest(rig, hand);
         let cost = held.angle_between(plan.orientation).to_degrees()
-            + SWIVEL_COST * swivel.abs().to_degrees()
+            + posture_cost(plan, world_rest, &ik)
             + SWIVEL_CHANGE_COST * offset.abs().to_degrees();
         if best.is_none_or(|b| cost < b.0) {
             best = Some((cost, swivel));
@@ -743,7 +899,7 @@ fn place_on_other_hand(
     let mut total = 0.0;
     for _ in 0..64 {
         let apart = arms_excess(d, nd, world_rest, body);
-        let (into_body, _) = excess(d, body, d.orientation, d.target);
+        let (into_body, _, _) = excess(d, body, d.orientation, d.target);
         if (apart <= 0.0 || total > MAX_SEPARATION_M) && into_body <= 0.0 {
             break;
         }
@@ -752,7 +908,7 @@ fn place_on_other_hand(
             total += step;
             d.target += out * step;
         }
-        let (into_body, _) = excess(d, body, d.orientation, d.target);
+        let (into_body, _, _) = excess(d, body, d.orientation, d.target);
         if into_body > 0.0 {
             let shift = d.out * (into_body + 2e-3);
             d.target += shift;
@@ -810,52 +966,117 @@ fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f
 }
 
 /// How far the deepest point of the hand goes past [`CONTACT_ALLOWANCE_M`] into the body over
-/// the sign's movement, with the hand turned to `orientation` and its contact point at `target`.
-fn excess(plan: &HandPlan, body: &Body, orientation: DQuat, target: DVec3) -> (f64, DVec3) {
+/// the sign's movement, with the hand turned to `orientation` and its contact point at `target`,
+/// and where that point is from the contact point; and how far a point of the hand lies inside
+/// a face feature it must not cover ([`Body::covering`]) at the holds.
+fn excess(plan: &HandPlan, body: &Body, orientation: DQuat, target: DVec3) -> (f64, DVec3, f64) {
     const SAMPLES: usize = 24;
     let wrist = target - orientation * plan.offset;
-    let mut worst = (f64::MIN, DVec3::ZERO);
+    let mut worst = (f64::MIN, DVec3::ZERO, f64::MIN);
     for k in 0..=SAMPLES {
         let along = path_offset(&plan.spec, k as f64 / SAMPLES as f64);
         for &p in &plan.points {
             let q = wrist + along + orientation * p;
             let d = body.depth(q) - CONTACT_ALLOWANCE_M;
             if d > worst.0 {
-                worst = (d, orientation * (p - plan.offset));
+                worst.0 = d;
+                worst.1 = orientation * (p - plan.offset);
+            }
+        }
+        // The wrist where the arm cannot put it (the IK pushes it out of the torso capsule,
+        // which would take the contact point off its place).
+        let d = body.torso_depth(wrist + along, TORSO_RADIUS_M);
+        if d > worst.0 {
+            worst.0 = d;
+            worst.1 = -(orientation * plan.offset);
+        }
+        if k == 0 || k == SAMPLES {
+            // The palm's points of the start handshape, and the wrist.
+            let palm = PALM_POINTS.iter().map(|&i| plan.points[i]);
+            for p in palm.chain(std::iter::once(DVec3::ZERO)) {
+                let q = wrist + along + orientation * p;
+                worst.2 = worst.2.max(body.covering(q, &plan.spec.location.place));
             }
         }
     }
     worst
 }
 
-/// Keeps the hand out of the body during the sign. A hand that the description puts into the
-/// head or the torso (an index tip on the forehead with the finger straight up puts the curled
-/// fingers in the nose) is tilted about its contact point, away from the body, by the smallest
-/// angle (in 3° steps, up to [`MAX_TILT_DEG`]) that clears it, so the contact stays where the
-/// description puts it; where no tilt clears it the hand is moved away along the place's
+/// Of a [`HandPlan`]'s points, the palm's: the four knuckles and the palm centre.
+const PALM_POINTS: [usize; 5] = [3, 6, 9, 12, 20];
+
+/// The points of the hand's palm that hide what is behind them from a viewer (a finger passing
+/// in front of the mouth does not): the wrist, the four knuckles and the palm centre.
+pub fn palm_points(rig: &Rig, world: &World, side: Side) -> [DVec3; 6] {
+    let arm = rig.arm(side);
+    let k = |f: usize| world[arm.fingers[f][0]].1;
+    [
+        world[arm.hand].1,
+        k(1),
+        k(2),
+        k(3),
+        k(4),
+        rig.palm_centre(world, side),
+    ]
+}
+
+/// Keeps the hand out of the body during the sign, and off the eyes and the mouth unless its
+/// place is there. A hand that the description puts into the head or the torso (an index tip on
+/// the forehead with the finger pointing out puts the hand in the forehead) or over a face
+/// feature (the hand below an index tip on the forehead hides the eyes) is tilted about its
+/// contact point, by the smallest angle (in 3° steps, up to [`MAX_TILT_DEG`]) that clears it,
+/// so the contact stays where the description puts it: away from the body, or about the
+/// place's outward direction (the hand swings to one side, as a signer's comes to the temple
+/// from the side). Where no tilt clears the body the hand is moved away along the place's
 /// outward direction instead.
 fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
-    let (mut over, deepest) = excess(plan, body, plan.orientation, plan.target);
-    if over <= 0.0 {
+    let clear = |e: (f64, DVec3, f64)| e.0 <= 0.0 && e.2 <= 0.0;
+    let first = excess(plan, body, plan.orientation, plan.target);
+    if clear(first) {
         return;
     }
-    let original = plan.orientation;
+    let (mut over, deepest, _) = first;
+    let original = (plan.orientation, plan.aim);
     let described = plan.described;
-    let axis = deepest.cross(plan.out);
-    if axis.length() > 1e-6 {
-        let axis = axis.normalize();
-        let steps = (MAX_TILT_DEG / 3.0) as usize;
-        for k in 1..=steps {
+    let mut axes = vec![plan.out, -plan.out];
+    let away = deepest.cross(plan.out);
+    if over > 0.0 && away.length() > 1e-6 {
+        axes.insert(0, away.normalize());
+    }
+    let steps = if plan.tilt {
+        (MAX_TILT_DEG / 3.0) as usize
+    } else {
+        0
+    };
+    // The least tilt that clears; failing that, the least that clears the body.
+    let mut body_clear: Option<(DQuat, f64)> = None;
+    for k in 1..=steps {
+        for &axis in &axes {
             let turn = DQuat::from_axis_angle(axis, (3.0 * k as f64).to_radians());
             // The tilted hand as the wrist's range lets the forearm hold it.
             plan.orientation = (turn * described).normalize();
             fit_wrist(rig, plan, world_rest, body);
-            if excess(plan, body, plan.orientation, plan.target).0 <= 0.0 {
+            let e = excess(plan, body, plan.orientation, plan.target);
+            if clear(e) {
                 return;
+            }
+            if e.0 <= 0.0 && body_clear.is_none() {
+                body_clear = Some((plan.aim, 3.0 * k as f64));
             }
         }
     }
-    plan.orientation = original;
+    if let Some((aim, _)) = body_clear {
+        plan.orientation = aim;
+        fit_wrist(rig, plan, world_rest, body);
+        return;
+    }
+    (plan.orientation, plan.aim) = original;
+    if over <= 0.0 {
+        // Only a face feature is covered, and no tilt uncovers it.
+        plan.orientation = described;
+        fit_wrist(rig, plan, world_rest, body);
+        return;
+    }
     for _ in 0..32 {
         if over <= 0.0 {
             break;
@@ -927,6 +1148,36 @@ fn solve_arm(
     )
 }
 
+/// How far the wrist may be moved off the path over the movement so that the contact point
+/// ends on its place where the end's arm turns the hand (metres).
+const MAX_END_CORRECTION_M: f64 = 0.03;
+
+/// The most the hand's rotation under the forearm turns from one frame of the movement to the
+/// next (radians; 3.6 rad/s at 30 frames a second).
+const HAND_STEP_RAD: f64 = 0.12;
+
+/// What one frame of an arm hands to the next, so neighbouring frames solve alike.
+#[derive(Clone, Copy, Debug)]
+struct ArmState {
+    /// The elbow (FABRIK's starting guess).
+    elbow: DVec3,
+    /// The hand's local rotation while signing (the wrist's nearest in-range rotation is
+    /// searched from it), and the rotation it was the nearest to (a hold, which asks for the
+    /// same, keeps it exactly).
+    hand: Option<DQuat>,
+    wanted: Option<DQuat>,
+}
+
+impl ArmState {
+    fn at_rest(rig: &Rig, world_rest: &World, side: Side) -> ArmState {
+        ArmState {
+            elbow: world_rest[rig.arm(side).lowerarm].1,
+            hand: None,
+            wanted: None,
+        }
+    }
+}
+
 /// Pose of one hand on the arm at a phase: writes the arm, hand and finger locals.
 #[allow(clippy::too_many_arguments)]
 fn pose_hand(
@@ -936,14 +1187,13 @@ fn pose_hand(
     rig: &Rig,
     world_rest: &World,
     body: &Body,
-    elbow: &mut DVec3,
+    state: &mut ArmState,
     local: &mut [DQuat],
 ) -> f64 {
     let arm = rig.arm(plan.side);
     let shoulder = world_rest[arm.upperarm].1;
     let rest_wrist = world_rest[arm.hand].1;
     let rest_orient = world_rest[arm.hand].0;
-    let sign_end = plan.wrist_start + path_offset(&plan.spec, 1.0);
     let (wrist, orient, angles, wiggle) = match phase {
         Phase::In(u) => {
             let s = min_jerk(u);
@@ -962,9 +1212,12 @@ fn pose_hand(
             } else {
                 0.0
             };
+            // Along the path, and from the start's wrist to the end's (each puts the contact
+            // point on its place with the hand as the wrist holds it there).
+            let path_end = plan.wrist_start + path_offset(&plan.spec, 1.0);
             (
-                plan.wrist_start + path_offset(&plan.spec, u),
-                plan.orientation,
+                plan.wrist_start + path_offset(&plan.spec, u) + (plan.wrist_end - path_end) * s,
+                plan.orientation.slerp(plan.aim, s),
                 plan.start.lerp(&plan.end, s),
                 wig,
             )
@@ -972,7 +1225,7 @@ fn pose_hand(
         Phase::Out(u) => {
             let s = min_jerk(u);
             (
-                arc_lerp(shoulder, sign_end, rest_wrist, s)
+                arc_lerp(shoulder, plan.wrist_end, rest_wrist, s)
                     + plan.part * (std::f64::consts::PI * s).sin(),
                 plan.orientation.slerp(rest_orient, s),
                 plan.end.scaled(1.0 - s),
@@ -987,7 +1240,7 @@ fn pose_hand(
             angles.flex[f][0] += wiggle * WIGGLE_RAD * phase.sin();
         }
     }
-    let elbow_guess = *elbow;
+    let elbow_guess = state.elbow;
     let mut wrist = wrist;
     let mut round = 0;
     let ik = loop {
@@ -1005,20 +1258,42 @@ fn pose_hand(
                 .hand_local
                 .1
                 .slerp(rig.rest_rotation[arm.hand], min_jerk(u)),
-            // The nearest the wrist's range allows, which the clamp below leaves as it is.
-            Phase::Sign(_) => plan
-                .limits
-                .iter()
-                .find(|j| j.joint == arm.hand)
-                .expect("the wrist is limited")
-                .nearest(rig, (lower_world.conjugate() * orient).normalize()),
+            // The nearest the wrist's range allows (searched from the previous frame's, so it
+            // moves smoothly), which the clamp below leaves as it is.
+            Phase::Sign(_) => {
+                let wrist_limits = wrist_joint(rig, plan);
+                let want = (lower_world.conjugate() * orient).normalize();
+                // A hold asks for the same rotation on every frame, up to the IK's convergence.
+                let same = state.wanted.is_some_and(|w| w.angle_between(want) < 1e-5);
+                let held = match state.hand {
+                    Some(seed) if same => seed,
+                    // At most HAND_STEP_RAD from the last frame's: where the nearest in-range
+                    // rotation moves from one optimum to another, the hand turns across.
+                    Some(seed) => {
+                        let next = wrist_limits.nearest_from(rig, want, seed);
+                        let step = seed.angle_between(next);
+                        if step > HAND_STEP_RAD {
+                            seed.slerp(next, HAND_STEP_RAD / step)
+                        } else {
+                            next
+                        }
+                    }
+                    None => wrist_limits.nearest(rig, want),
+                };
+                state.hand = Some(held);
+                state.wanted = Some(want);
+                held
+            }
         };
         plan.axes.apply(rig, plan.side, &angles, local);
         // Every joint within its anatomical range: an orientation the forearm cannot give the
         // hand is met as nearly as the wrist allows.
         clamp_arm(rig, &plan.limits, local);
         round += 1;
-        if matches!(phase, Phase::Sign(_)) || round == 4 {
+        if matches!(phase, Phase::Sign(_)) {
+            break ik;
+        }
+        if round == 4 {
             break ik;
         }
         // On the way in and out, fingers that would pass through the body (the hand turning
@@ -1041,7 +1316,7 @@ fn pose_hand(
         }
         wrist += outward * (over + 2e-3);
     };
-    *elbow = ik.elbow;
+    state.elbow = ik.elbow;
     ik.residual
 }
 
@@ -1073,26 +1348,65 @@ pub fn generate_spanned(
     }
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    for (k, &max) in SWIVEL_LEVELS_DEG.iter().enumerate() {
-        let plans = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
-        let (clip, span) = generate_planned(sign, rig, &world_rest, &body, plans, fps)?;
-        if k + 1 == SWIVEL_LEVELS_DEG.len() || clip_is_sound(rig, &body, &clip) {
-            return Ok((clip, span));
+    let (_, clip, span) = choose_plans(sign, rig, lib, &world_rest, &body, fps)?;
+    Ok((clip, span))
+}
+
+/// One way of planning a sign's hands: how far the elbow may swivel from its natural place
+/// (degrees), and whether a hand the description puts into the body or over the face is tilted
+/// about its contact point ([`keep_clear`]) before it is moved away instead.
+#[derive(Clone, Copy, Debug)]
+struct Attempt {
+    max_swivel_deg: f64,
+    tilt: bool,
+}
+
+/// The plans tried in turn, and the clip of the first that is sound ([`clip_is_sound`]); the
+/// last is taken whatever it gives.
+fn choose_plans(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    world_rest: &World,
+    body: &Body,
+    fps: f64,
+) -> Result<(Vec<HandPlan>, SourceClip, (usize, usize)), GenerateError> {
+    let attempts = SWIVEL_LEVELS_DEG
+        .iter()
+        .map(|&d| Attempt {
+            max_swivel_deg: d,
+            tilt: true,
+        })
+        .chain([SWIVEL_COMFORT_DEG, 0.0].map(|d| Attempt {
+            max_swivel_deg: d,
+            tilt: false,
+        }));
+    let n = SWIVEL_LEVELS_DEG.len() + 2;
+    for (k, attempt) in attempts.enumerate() {
+        let plans = plan_hands(sign, rig, lib, world_rest, body, attempt)?;
+        let (clip, span) = generate_planned(sign, rig, world_rest, body, plans.clone(), fps)?;
+        if k + 1 == n || clip_is_sound(rig, body, &clip) {
+            return Ok((plans, clip, span));
         }
     }
-    unreachable!("the last swivel level is always taken")
+    unreachable!("the last attempt is always taken")
 }
 
 /// The largest elbow swivel tried first, then smaller ones: a clip whose swivelled elbows make a
 /// joint step too far between frames, or put a hand into the body or the other arm (the elbow's
 /// turn moves the forearm, which the other hand passes on its way in and out), is made again
-/// with the elbows nearer their natural place, down to the natural elbow.
-const SWIVEL_LEVELS_DEG: [f64; 4] = [SWIVEL_RANGE_DEG, 60.0, 30.0, 0.0];
+/// with the elbows nearer their natural place, down to the natural elbow; then, the same without
+/// tilting the hand (a tilted hand can bring the wrist next to the shoulder, where the elbow
+/// swings fast).
+const SWIVEL_LEVELS_DEG: [f64; 4] = [SWIVEL_COMFORT_DEG, 30.0, 15.0, 0.0];
 /// [`clip_is_sound`]'s bounds: a joint's rotation between frames, radians, and how far a
 /// fingertip or the palm centre may go into the coarse body or the other arm's capsule, metres
 /// (below the dictionary tests' 0.25 rad and 3 cm, for a margin).
 const SOUND_STEP_RAD: f64 = 0.22;
 const SOUND_DEPTH_M: f64 = 0.027;
+/// And how close a wrist may come to the spine–neck line (the dictionary tests' 12 cm and a
+/// margin; the IK keeps it [`TORSO_RADIUS_M`] away where it reaches).
+const SOUND_WRIST_TORSO_M: f64 = 0.121;
 
 /// Whether every frame's joint steps and hand points are within [`SOUND_STEP_RAD`] and
 /// [`SOUND_DEPTH_M`].
@@ -1113,6 +1427,10 @@ fn clip_is_sound(rig: &Rig, body: &Body, clip: &SourceClip) -> bool {
         }
         let w = rig.fk(frame);
         for (side, other) in [(Side::Left, Side::Right), (Side::Right, Side::Left)] {
+            // The wrist outside the capsule the IK keeps it out of, with a margin.
+            if body.torso_depth(w[rig.arm(side).hand].1, SOUND_WRIST_TORSO_M) > 0.0 {
+                return false;
+            }
             let o = rig.arm(other);
             let (s, e, h) = (w[o.upperarm].1, w[o.lowerarm].1, w[o.hand].1);
             let points = (0..5)
@@ -1141,14 +1459,21 @@ fn generate_planned(
     // Transition lengths from the largest joint rotation between rest and the sign's poses.
     // Joints no hand drives (the idle arm of a one-handed sign) stay at the relaxed idle pose.
     let idle = rig.idle_rotation();
-    let pose_at = |phase: Phase| {
+    // The pose at the end of `phases`, each arm solved through them in turn.
+    let pose_through = |phases: &[Phase]| {
         let mut local = idle.clone();
         for p in &plans {
-            let mut elbow = world_rest[rig.arm(p.side).lowerarm].1;
-            pose_hand(p, phase, 0.0, rig, world_rest, body, &mut elbow, &mut local);
+            let mut state = ArmState::at_rest(rig, world_rest, p.side);
+            for &phase in phases {
+                pose_hand(p, phase, 0.0, rig, world_rest, body, &mut state, &mut local);
+            }
         }
         local
     };
+    const TRACK_STEPS: usize = 24;
+    let through_sign: Vec<Phase> = (0..=TRACK_STEPS)
+        .map(|k| Phase::Sign(k as f64 / TRACK_STEPS as f64))
+        .collect();
     let largest = |a: &[DQuat], b: &[DQuat]| {
         a.iter()
             .zip(b)
@@ -1159,8 +1484,8 @@ fn generate_planned(
         let frames = (angle * 1.875 / MAX_STEP_RAD).ceil() as usize;
         frames.max((MIN_TRANSITION_S * fps).ceil() as usize)
     };
-    let start = pose_at(Phase::Sign(0.0));
-    let end = pose_at(Phase::Sign(1.0));
+    let start = pose_through(&through_sign[..1]);
+    let end = pose_through(&through_sign);
     let mut plans = plans;
     for p in &mut plans {
         let hand = rig.arm(p.side).hand;
@@ -1168,20 +1493,23 @@ fn generate_planned(
     }
     let timeline = Timeline {
         frames_in: transition(largest(&idle, &start)),
-        frames_hold: (HOLD_S * fps).round() as usize,
+        frames_hold: (hold_seconds(sign) * fps).round() as usize,
         frames_move: (sign.duration * fps).round().max(1.0) as usize,
         frames_out: transition(largest(&end, &idle)),
     };
     let n = timeline.total();
     let mut rotations: Vec<Vec<DQuat>> = Vec::with_capacity(n);
-    let mut elbows: Vec<DVec3> = plans
+    let mut states: Vec<ArmState> = plans
         .iter()
-        .map(|p| world_rest[rig.arm(p.side).lowerarm].1)
+        .map(|p| ArmState::at_rest(rig, world_rest, p.side))
         .collect();
     for i in 0..n {
         let mut local = idle.clone();
         let phase = timeline.phase(i);
-        for (p, elbow) in plans.iter().zip(elbows.iter_mut()) {
+        for (p, state) in plans.iter().zip(states.iter_mut()) {
+            if matches!(phase, Phase::Sign(_)) && state.hand.is_none() {
+                state.hand = Some(p.hand_local.0);
+            }
             pose_hand(
                 p,
                 phase,
@@ -1189,7 +1517,7 @@ fn generate_planned(
                 rig,
                 world_rest,
                 body,
-                elbow,
+                state,
                 &mut local,
             );
         }
@@ -1232,23 +1560,8 @@ pub fn hold_targets(
 ) -> Result<Vec<(Side, DVec3, Contact)>, GenerateError> {
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    // The plan of the swivel level the clip at `fps` takes.
-    let mut plans = None;
-    for (k, &max) in SWIVEL_LEVELS_DEG.iter().enumerate() {
-        let p = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
-        if k + 1 == SWIVEL_LEVELS_DEG.len() {
-            plans = Some(p);
-            break;
-        }
-        let check = plan_hands(sign, rig, lib, &world_rest, &body, max.to_radians())?;
-        let (clip, _) = generate_planned(sign, rig, &world_rest, &body, check, fps)?;
-        if clip_is_sound(rig, &body, &clip) {
-            plans = Some(p);
-            break;
-        }
-    }
+    let (plans, _, _) = choose_plans(sign, rig, lib, &world_rest, &body, fps)?;
     Ok(plans
-        .expect("the last swivel level is always taken")
         .into_iter()
         .map(|p| (p.side, p.target, p.spec.contact))
         .collect())
@@ -1322,7 +1635,7 @@ direction = "out"
             // The useful span runs from that frame to the end hold's last frame, after which
             // the return to rest begins.
             let (_, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
-            let hold_frames = (HOLD_S * 30.0).round() as usize;
+            let hold_frames = (hold_seconds(&sign) * 30.0).round() as usize;
             let moved = |a: usize, b: usize| {
                 clip.rotations[a]
                     .iter()
@@ -1395,14 +1708,20 @@ direction = "out"
     /// "eyes" at the forehead, "chest" 5 cm in front of it.)
     #[test]
     fn body_places_lie_on_the_avatars_skin() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/avatar/mpfb2-body.srav");
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../assets/avatar/mpfb2-body.srav"
+        );
         let avatar = signrt::Avatar::decode(&std::fs::read(path).unwrap()).unwrap();
         let rig = Rig::new(&avatar.skeleton).unwrap();
         let world = rig.fk(&rig.rest_rotation);
         // The mesh is bound in the rest pose.
         for (j, inv) in avatar.inverse_bind.iter().enumerate() {
             let bind = inv.inverse().translation.as_dvec3();
-            assert!(bind.distance(world[j].1) < 1e-3, "joint {j} not bound at rest");
+            assert!(
+                bind.distance(world[j].1) < 1e-3,
+                "joint {j} not bound at rest"
+            );
         }
         let body = Body::new(&rig, &world);
         let v = |i: u16| DVec3::from(avatar.mesh.positions[i as usize].map(f64::from));
