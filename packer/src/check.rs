@@ -51,6 +51,12 @@ pub const SENTENCE_FPS: f32 = 30.0;
 /// within the codec's tolerance (1 mm on virtual vertices 3 cm out, up to 1.9° of a joint's
 /// turn), so a generated pose on its limit may decode a little past it.
 pub const LIMIT_TOLERANCE_DEG: f64 = 2.0;
+/// Real signers' upper-arm length in shoulder widths (MediaPipe's shoulder points), the median
+/// over the signing samples of `../shared/data/pose` (`dummy-lexicon/*.pose`, `mediapipe.pose`,
+/// `mediapipe_long.pose`, `viewer-example.pose`; `signpack check --real-pose` prints it): the
+/// issue's elbow-rise bounds were set beside real signers' figures, so divided by this they are
+/// the same bounds in upper-arm lengths, which any body can be held to.
+pub const REAL_UPPER_ARM_PER_SHOULDER_WIDTH: f64 = 0.99;
 /// Where a contact point counts as at its place, metres.
 pub const CONTACT_TOLERANCE_M: f64 = 0.02;
 
@@ -620,7 +626,10 @@ fn check_sentences(
         }
         // Frames at 30 per second.
         let n = (plan.duration as f64 / dt).ceil() as usize;
-        let mut wrists: Vec<(DVec3, bool)> = Vec::with_capacity(n);
+        // Each sample's wrist and the item playing; a step between two samples is at a seam
+        // when a transition plays anywhere between them (a one-frame seam can fall between
+        // two samples).
+        let mut wrists: Vec<(DVec3, usize)> = Vec::with_capacity(n);
         for k in 0..n {
             let t = (k as f64 * dt) as f32;
             player.pose_at(plan, t)?;
@@ -631,14 +640,20 @@ fn check_sentences(
                 above += 1;
             }
             ua.push(upper_arm_rise(j[1].0, j[1].1));
-            let seam = plan
+            let item = plan
                 .item_at(t)
-                .is_some_and(|i| plan.items[i].kind == ItemKind::Transition);
-            wrists.push((j[1].2, seam));
+                .unwrap_or(plan.items.len().saturating_sub(1));
+            wrists.push((j[1].2, item));
         }
+        let seam = |from: usize, to: usize| {
+            let (a, b) = (wrists[from].1, wrists[to].1);
+            plan.items[a.min(b)..=a.max(b)]
+                .iter()
+                .any(|it| it.kind == ItemKind::Transition)
+        };
         for k in 1..wrists.len() {
             let v = wrists[k].0.distance(wrists[k - 1].0) / dt;
-            if wrists[k].1 || wrists[k - 1].1 {
+            if seam(k - 1, k) {
                 seam_speed.push(v);
             } else {
                 sign_speed.push(v);
@@ -647,7 +662,7 @@ fn check_sentences(
         for k in 3..wrists.len() {
             let p = |i: usize| wrists[i].0;
             let jerk = ((p(k) - p(k - 3)) - 3.0 * (p(k - 1) - p(k - 2))).length() / (dt * dt * dt);
-            if (k - 3..=k).any(|i| wrists[i].1) {
+            if seam(k - 3, k) {
                 seam_jerk.push(jerk);
             } else {
                 sign_jerk.push(jerk);
@@ -967,11 +982,17 @@ impl Check {
                 at_most_in(&mut out, String::from($name), $value, $bound)
             };
         }
+        let per_upper_arm = |bound: f64| bound / REAL_UPPER_ARM_PER_SHOULDER_WIDTH;
         if let Some(g) = self.group("letters and digits") {
             at_most!(
-                "letters and digits: median elbow rise (issue's figure)",
+                "letters and digits: median elbow rise (issue's figure; a hanging elbow measures minus the upper arm's length in shoulder widths)",
                 g.elbow_rise_median,
                 -0.70,
+            );
+            at_most!(
+                "letters and digits: median upper-arm rise (the issue's bound in upper-arm lengths)",
+                g.upper_arm_rise_median,
+                per_upper_arm(-0.70),
             );
             at_most!(
                 "letters and digits: frames with an elbow above the shoulder",
@@ -984,6 +1005,11 @@ impl Check {
                 "words: median elbow rise (issue's figure)",
                 g.elbow_rise_median,
                 -0.60,
+            );
+            at_most!(
+                "words: median upper-arm rise (the issue's bound in upper-arm lengths)",
+                g.upper_arm_rise_median,
+                per_upper_arm(-0.60),
             );
             at_most!(
                 "words: share of entries lifting an elbow above the shoulder",

@@ -18,22 +18,24 @@
 //! The upper-arm score of RULA (McAtamney & Corlett, "RULA: a survey method for the
 //! investigation of work-related upper limb disorders", Applied Ergonomics 24(2), 1993): 1 for an
 //! upper arm within 20° of hanging, 2 for 20–45°, 3 for 45–90°, 4 above 90°, one more when the
-//! arm is abducted. Real signers work in the second band (their upper arm's median is about 35°
+//! arm is abducted. Real signers work in the second band (their upper arm's median is about 30°
 //! from hanging), so the first two bands are taken as one (see [`BAND_EDGES_DEG`]). RULA's bands
 //! are steps; the generator compares candidate elbows a few degrees apart, so [`upper_arm_score`]
 //! smooths each step over the 20° below its band edge (the abduction point likewise, up to 35°
 //! out from the side), and adds a slope of one point per
 //! [`SLOPE_DEG_PER_POINT`] degrees so that within a band the lower elbow still wins. A hanging arm
-//! scores 1, one 40° forward 1.9, one raised forward to shoulder height 4.0, out to the side 5.0.
+//! scores 1, one 30° forward 1.5, 40° forward 2.3, raised forward to shoulder height 4.0, out to
+//! the side there 5.0.
 //! The generator trades these points against degrees of hand orientation at
 //! [`ORIENTATION_DEG_PER_POINT`]: lifting the elbow from 40° to 100° has to buy the hand more than
-//! 100° of orientation, from hanging to 40° more than 25°.
+//! 70° of orientation, from hanging to 30° more than 20°.
 
 use glam::DVec3;
 
 /// RULA's upper-arm band edges counted: the upper arm's angle from hanging, degrees, past which
 /// the score steps up by one. RULA's first edge (20°) is left out: real signers hold the upper
-/// arm about 35° from hanging (the median of `../shared/data/pose`, see `signpack check
+/// arm about 30° from hanging (upper-arm rise −0.88, the median of the signing samples of
+/// `../shared/data/pose`, see `signpack check
 /// --real-pose`), so signing's ordinary posture lies in RULA's second band, and a step at 20°
 /// would pin the elbow to the side where a signer's rises a little.
 const BAND_EDGES_DEG: [f64; 2] = [45.0, 90.0];

@@ -1361,6 +1361,9 @@ struct Attempt {
     tilt: bool,
 }
 
+/// The plans a clip was made from, the clip and its useful span.
+type Chosen = (Vec<HandPlan>, SourceClip, (usize, usize));
+
 /// The plans tried in turn, and the clip of the first that is sound ([`clip_is_sound`]); the
 /// last is taken whatever it gives.
 fn choose_plans(
@@ -1370,7 +1373,7 @@ fn choose_plans(
     world_rest: &World,
     body: &Body,
     fps: f64,
-) -> Result<(Vec<HandPlan>, SourceClip, (usize, usize)), GenerateError> {
+) -> Result<Chosen, GenerateError> {
     let attempts = SWIVEL_LEVELS_DEG
         .iter()
         .map(|&d| Attempt {
