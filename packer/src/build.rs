@@ -30,6 +30,10 @@ pub enum BuildError {
     Lexicon(#[from] signrt::lexicon::BuildError),
     #[error("word {word:?}: {what}")]
     Generate { word: String, what: String },
+    #[error(transparent)]
+    Pose(#[from] crate::import::pose::PoseError),
+    #[error(transparent)]
+    Solve(#[from] crate::import::pose_solve::SolveError),
     #[error("{path}: not a usable avatar: {what}")]
     Avatar { path: String, what: String },
     #[error("writing the archive: {0}")]
@@ -58,6 +62,8 @@ pub struct ClipReport {
     pub seconds: f64,
     pub max_error_m: f32,
     pub p99_error_m: f32,
+    /// Largest face weight error (0 for a clip without a face).
+    pub face_max_error: f32,
 }
 
 #[derive(Clone, Debug)]
@@ -65,6 +71,10 @@ pub struct BuildReport {
     pub clips: Vec<ClipReport>,
     pub archive_bytes: usize,
     pub joints: usize,
+    /// Verdicts of the dictionary's review file stored in the lexicon: (right, wrong, unsure).
+    pub reviewed: (usize, usize, usize),
+    /// Glosses the review file judges that the dictionary does not have (their verdicts are not stored).
+    pub unmatched_reviews: Vec<String>,
 }
 
 /// Builds the archive bytes for a dictionary.
@@ -92,7 +102,7 @@ pub fn build_archive(
     let mut reports = Vec::new();
     let total = dict.entries.len();
     for (i, entry) in dict.entries.iter().enumerate() {
-        let (s, clip) = load_source(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
+        let (s, clip, note) = load_source_noted(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
         let skel = match &skeleton {
             Some(k) => {
                 check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
@@ -125,10 +135,16 @@ pub fn build_archive(
             seconds: clip.frame_count() as f64 * clip.frame_time,
             max_error_m: out.errors.max(),
             p99_error_m: out.errors.p99(),
+            face_max_error: out.face_max_error,
         };
         if options.progress {
+            let face = if clip.face.is_some() {
+                format!(", face max {:.4}", report.face_max_error)
+            } else {
+                String::new()
+            };
             eprintln!(
-                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm ({:.1} s)",
+                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm{face} ({:.1} s)",
                 i + 1,
                 report.gloss,
                 report.frames,
@@ -138,6 +154,9 @@ pub fn build_archive(
                 started.elapsed().as_secs_f64(),
                 width = total.to_string().len(),
             );
+            if let Some(note) = note {
+                eprintln!("    {note}");
+            }
         }
         records.push(ClipRecord {
             gloss: entry.gloss.clone(),
@@ -154,11 +173,32 @@ pub fn build_archive(
     writer.clips = records;
     writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
+    let notes: Vec<(String, String)> = dict.entries.iter().map(crate::notes::entry_note).collect();
+    writer.notes = Some(signrt::format::encode_notes(&notes));
     let bytes = writer.to_bytes()?;
+    let unmatched_reviews: Vec<String> = dict
+        .unmatched_reviews()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let matched = |v| {
+        dict.reviews
+            .reviews
+            .iter()
+            .filter(|(g, x)| x.verdict == v && !unmatched_reviews.contains(g))
+            .count()
+    };
+    let reviewed = (
+        matched(signrt::lexicon::Verdict::Right),
+        matched(signrt::lexicon::Verdict::Wrong),
+        matched(signrt::lexicon::Verdict::Unsure),
+    );
     let report = BuildReport {
         clips: reports,
         archive_bytes: bytes.len(),
         joints,
+        reviewed,
+        unmatched_reviews,
     };
     Ok((bytes, report))
 }
@@ -174,7 +214,15 @@ pub fn load_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
 ) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
-    let (skeleton, mut clip) = load_base_source(entry, avatar)?;
+    load_source_noted(entry, avatar).map(|(s, c, _)| (s, c))
+}
+
+/// [`load_source`], with a line on how landmarks were solved (for progress).
+fn load_source_noted(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::source::SourceClip, Option<String>), BuildError> {
+    let (skeleton, mut clip, note) = load_base_source(entry, avatar)?;
     // Edits state the hand's place and palm for the first frame of the useful span.
     let reference = entry.start.unwrap_or(0) as usize;
     for edit in &entry.edits {
@@ -185,15 +233,41 @@ pub fn load_source(
             }
         })?;
     }
-    Ok((skeleton, clip))
+    Ok((skeleton, clip, note))
+}
+
+/// Solves a `.pose` entry's landmarks onto the avatar's rig.
+pub fn solve_pose_entry(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+) -> Result<(Skeleton, crate::import::pose_solve::Solved), BuildError> {
+    let skeleton = avatar.ok_or_else(|| BuildError::Generate {
+        word: entry.gloss.clone(),
+        what: "a .pose sign needs an avatar (`avatar = ...` in the dictionary)".into(),
+    })?;
+    let rig = crate::generate::Rig::new(skeleton).map_err(|e| BuildError::Avatar {
+        path: entry.bvh.display().to_string(),
+        what: e.to_string(),
+    })?;
+    let pose = crate::import::pose::PoseFile::read(&entry.bvh)?;
+    let solved = crate::import::pose_solve::solve(&pose, &entry.bvh, &rig)?;
+    Ok((skeleton.clone(), solved))
 }
 
 fn load_base_source(
     entry: &crate::dictionary::Entry,
     avatar: Option<&Skeleton>,
-) -> Result<(Skeleton, crate::source::SourceClip), BuildError> {
+) -> Result<(Skeleton, crate::source::SourceClip, Option<String>), BuildError> {
+    if entry.pose {
+        let (skeleton, solved) = solve_pose_entry(entry, avatar)?;
+        let note = solved.summary();
+        return Ok((skeleton, solved.clip, Some(note)));
+    }
     match &entry.generated {
-        None => Ok(read_bvh(&entry.bvh)?),
+        None => {
+            let (s, c) = read_bvh(&entry.bvh)?;
+            Ok((s, c, None))
+        }
         Some(desc) => {
             let skeleton = avatar.ok_or_else(|| BuildError::Generate {
                 word: entry.gloss.clone(),
@@ -208,7 +282,9 @@ fn load_base_source(
             let (clip, (first, last)) =
                 crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
                     .map_err(gen_err)?;
-            Ok((skeleton.clone(), clip.span(first, last)))
+            let mut clip = clip.span(first, last);
+            crate::generate::nonmanual::apply_nonmanual(&desc.nonmanual, skeleton, &mut clip);
+            Ok((skeleton.clone(), clip, None))
         }
     }
 }

@@ -1,9 +1,10 @@
-//! The dictionary source: a TOML file naming each word's motion, or a folder of `.bvh` files.
+//! The dictionary source: a TOML file naming each word's motion, or a folder of `.bvh` and
+//! `.pose` files (one word per file, named by its stem).
 //!
 //! ```toml
 //! # paths are relative to this file
 //! [words.hello]
-//! bvh = "motions/hello.bvh"
+//! bvh = "motions/hello.bvh"   # or: pose = "recordings/hello.pose" (landmarks, solved onto the avatar)
 //! start = 12          # optional: first frame of the useful span (0-based)
 //! end = 80            # optional: last frame of the useful span, inclusive
 //! pos = "interjection" # optional part of speech
@@ -18,6 +19,9 @@
 //! location = "chest near"     # optional: the hand moved there by IK, its orientation kept
 //! hand = "dominant"           # optional: dominant (default) | nondominant
 //! ```
+//!
+//! A top-level `review = "review.toml"` names the verdicts of Deaf signers on the signs (the file the
+//! review page exports, [`signrt::review`]); the build stores each sign's verdict in the lexicon.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -39,8 +43,15 @@ pub enum DictionaryError {
         word: String,
         what: String,
     },
-    #[error("{path}: no words (expected `[words.NAME]` tables, or .bvh files in a folder)")]
+    #[error(
+        "{path}: no words (expected `[words.NAME]` tables, or .bvh or .pose files in a folder)"
+    )]
     Empty { path: String },
+    #[error("{path}: {source}")]
+    Review {
+        path: String,
+        source: signrt::review::ReviewError,
+    },
 }
 
 #[derive(Debug, Deserialize)]
@@ -53,6 +64,8 @@ struct File {
     signs: Option<SignFiles>,
     /// Synonyms and function words in the descriptions' format (`assets/signs/lexicon.toml`).
     lexicon_file: Option<PathBuf>,
+    /// Verdicts of Deaf signers on the signs (`review.toml`, written by the review page).
+    review: Option<PathBuf>,
     #[serde(default)]
     lexicon: RawLexicon,
     #[serde(default)]
@@ -91,6 +104,8 @@ struct RawLexicon {
 #[serde(deny_unknown_fields)]
 struct RawEntry {
     bvh: Option<PathBuf>,
+    /// Landmarks (a `.pose` file) solved onto the avatar instead of captured joint rotations.
+    pose: Option<PathBuf>,
     start: Option<u32>,
     end: Option<u32>,
     pos: Option<String>,
@@ -109,8 +124,12 @@ struct RawEntry {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Entry {
     pub gloss: String,
-    /// The captured motion; empty when the sign is generated from `generated`.
+    /// The captured motion (a BVH file, or a `.pose` landmark file when `pose` is set); empty
+    /// when the sign is generated from `generated`.
     pub bvh: PathBuf,
+    /// `bvh` is a `.pose` landmark file, solved onto the avatar's rig
+    /// ([`crate::import::pose_solve`]).
+    pub pose: bool,
     pub generated: Option<crate::generate::SignDescription>,
     /// Edits applied in order to the motion of `bvh` or `generated` (the root of a `base`
     /// chain), the root's first.
@@ -130,6 +149,22 @@ pub struct Dictionary {
     /// Extra variant → base word mappings.
     pub synonyms: Vec<(String, String)>,
     pub function_words: Vec<String>,
+    /// The review file the dictionary names, if any, and its verdicts (empty without one).
+    pub review_path: Option<PathBuf>,
+    pub reviews: signrt::review::ReviewFile,
+}
+
+impl Dictionary {
+    /// Glosses the review file judges that are no entry of the dictionary (a word renamed or
+    /// removed since it was reviewed): their verdicts go nowhere, so the build warns about them.
+    pub fn unmatched_reviews(&self) -> Vec<&str> {
+        self.reviews
+            .reviews
+            .keys()
+            .filter(|g| !self.entries.iter().any(|e| &e.gloss == *g))
+            .map(String::as_str)
+            .collect()
+    }
 }
 
 impl Dictionary {
@@ -144,14 +179,28 @@ impl Dictionary {
             let mut entries = Vec::new();
             for e in std::fs::read_dir(path).map_err(io)? {
                 let p = e.map_err(io)?.path();
-                if p.extension().is_some_and(|x| x.eq_ignore_ascii_case("bvh")) {
+                let is = |ext: &str| p.extension().is_some_and(|x| x.eq_ignore_ascii_case(ext));
+                let pose = is("pose");
+                if is("bvh") || pose {
                     let gloss = p
                         .file_stem()
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_default();
+                    if let Some(other) = entries.iter().find(|e: &&Entry| e.gloss == gloss) {
+                        return Err(DictionaryError::Entry {
+                            path: path.display().to_string(),
+                            word: gloss,
+                            what: format!(
+                                "two files for one word: {} and {}",
+                                other.bvh.display(),
+                                p.display()
+                            ),
+                        });
+                    }
                     entries.push(Entry {
                         gloss,
                         bvh: p,
+                        pose,
                         generated: None,
                         edits: Vec::new(),
                         start: None,
@@ -162,11 +211,15 @@ impl Dictionary {
                 }
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
+            // Landmarks are solved onto an avatar's rig: the built-in one (a folder names none).
+            let avatar = entries.iter().any(|e| e.pose).then(default_avatar_path);
             Dictionary {
                 entries,
-                avatar: None,
+                avatar,
                 synonyms: Vec::new(),
                 function_words: Vec::new(),
+                review_path: None,
+                reviews: Default::default(),
             }
         } else {
             let text = std::fs::read_to_string(path).map_err(io)?;
@@ -211,15 +264,25 @@ impl Dictionary {
                 rotate: raw.rotate.as_deref(),
                 location: raw.location.as_deref(),
             };
-            let bvh = match (&raw.base, &raw.bvh) {
-                (Some(_), Some(_)) => return Err(bad("give bvh or base, not both")),
-                (None, None) => return Err(bad("needs bvh (a capture) or base (a word to edit)")),
+            let (captured, pose) = match (&raw.bvh, &raw.pose) {
+                (Some(_), Some(_)) => return Err(bad("give bvh or pose, not both")),
+                (Some(b), None) => (Some(b.clone()), false),
+                (None, Some(p)) => (Some(p.clone()), true),
+                (None, None) => (None, false),
+            };
+            let bvh = match (&raw.base, captured) {
+                (Some(_), Some(_)) => return Err(bad("give bvh (or pose) or base, not both")),
+                (None, None) => {
+                    return Err(bad(
+                        "needs bvh (a capture), pose (landmarks) or base (a word to edit)",
+                    ))
+                }
                 (Some(base), None) => {
                     let edit = crate::edit::Edit::parse(base, &edit_fields).map_err(|e| bad(&e))?;
                     pending.push((gloss.clone(), base.clone(), edit, raw));
                     continue;
                 }
-                (None, Some(bvh)) => bvh.clone(),
+                (None, Some(file)) => file,
             };
             if edit_fields.hand.is_some()
                 || edit_fields.handshape.is_some()
@@ -231,6 +294,7 @@ impl Dictionary {
             }
             entries.push(Entry {
                 bvh: base.join(&bvh),
+                pose,
                 generated: None,
                 edits: Vec::new(),
                 start: raw.start,
@@ -281,6 +345,7 @@ impl Dictionary {
                     entries.push(Entry {
                         gloss,
                         bvh: PathBuf::new(),
+                        pose: false,
                         generated: Some(desc),
                         edits: Vec::new(),
                         start: None,
@@ -300,16 +365,45 @@ impl Dictionary {
             synonyms.extend(x.synonyms);
             function_words.extend(x.function_words);
         }
+        let avatar = match file.avatar {
+            Some(a) => Some(base.join(a)),
+            None => entries.iter().any(|e| e.pose).then(default_avatar_path),
+        };
+        let review_path = file.review.map(|r| base.join(r));
+        let reviews = match &review_path {
+            Some(p) => {
+                let shown = p.display().to_string();
+                let text = std::fs::read_to_string(p).map_err(|source| DictionaryError::Io {
+                    path: shown.clone(),
+                    source,
+                })?;
+                signrt::review::ReviewFile::parse(&text).map_err(|source| {
+                    DictionaryError::Review {
+                        path: shown,
+                        source,
+                    }
+                })?
+            }
+            None => Default::default(),
+        };
         Ok(Dictionary {
             entries,
-            avatar: file.avatar.map(|a| base.join(a)),
+            avatar,
             synonyms,
             function_words,
+            review_path,
+            reviews,
         })
     }
 }
 
 use crate::edit::RawEdit;
+
+/// The avatar landmark files are solved onto where a dictionary names none: the one this
+/// checkout carries (`assets/avatar/mpfb2-body.srav`, the default dictionary's).
+pub fn default_avatar_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/avatar/mpfb2-body.srav")
+}
 
 /// Each edited word as an entry: the motion of the root of its `base` chain with the chain's edits
 /// in order. Unknown bases and cycles are errors naming the word.
@@ -354,6 +448,7 @@ fn resolve_edits(
         out.push(Entry {
             gloss: gloss.clone(),
             bvh: root.bvh.clone(),
+            pose: root.pose,
             generated: root.generated.clone(),
             edits,
             start: raw.start.or(root.start),
@@ -397,6 +492,43 @@ mod tests {
         assert!(e.to_string().starts_with("d.toml:"), "{e}");
         let e = Dictionary::parse("[words.a\n", Path::new("d.toml")).unwrap_err();
         assert!(matches!(e, DictionaryError::Toml { .. }));
+    }
+
+    #[test]
+    fn pose_entries_name_landmark_files_and_get_the_default_avatar() {
+        let d = Dictionary::parse(
+            "[words.essen]\npose = \"rec/essen.pose\"\nstart = 2\n",
+            Path::new("/d/dict.toml"),
+        )
+        .unwrap();
+        let e = &d.entries[0];
+        assert!(e.pose);
+        assert_eq!(e.bvh, PathBuf::from("/d/rec/essen.pose"));
+        assert_eq!((e.start, e.end), (Some(2), None));
+        assert_eq!(d.avatar, Some(default_avatar_path()));
+        assert!(default_avatar_path().exists());
+        let named = Dictionary::parse(
+            "avatar = \"a.srav\"\n[words.essen]\npose = \"essen.pose\"\n",
+            Path::new("/d/dict.toml"),
+        )
+        .unwrap();
+        assert_eq!(named.avatar, Some(PathBuf::from("/d/a.srav")));
+        let bvh_only = Dictionary::parse("[words.a]\nbvh = \"a.bvh\"\n", Path::new("d.toml"));
+        assert_eq!(bvh_only.unwrap().avatar, None);
+        for (text, what) in [
+            (
+                "[words.a]\nbvh = \"a.bvh\"\npose = \"a.pose\"\n",
+                "give bvh or pose, not both",
+            ),
+            (
+                "[words.a]\nbase = \"b\"\npose = \"a.pose\"\nhandshape = \"fist\"\n",
+                "or base, not both",
+            ),
+            ("[words.a]\npos = \"noun\"\n", "pose (landmarks)"),
+        ] {
+            let e = Dictionary::parse(text, Path::new("d.toml")).unwrap_err();
+            assert!(e.to_string().contains(what), "{e}");
+        }
     }
 
     /// A fresh folder under the system's temporary folder, for tests that need files.

@@ -30,9 +30,10 @@ enum ReductionArg {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build an archive from a dictionary file (TOML) or a folder of .bvh files (one word per file).
+    /// Build an archive from a dictionary file (TOML) or a folder of .bvh / .pose files (one word
+    /// per file; .pose landmarks are solved onto the avatar).
     Build {
-        /// Dictionary TOML file, or a folder of .bvh files named by word.
+        /// Dictionary TOML file, or a folder of .bvh and .pose files named by word.
         source: PathBuf,
         /// Archive to write (replaced atomically).
         #[arg(short, long)]
@@ -97,7 +98,8 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
-    /// Write one word's decoded clip as BVH, with the source's frame count and frame time.
+    /// Write one word's decoded clip as BVH, with the source's frame count and frame time; a clip
+    /// with a face also gets OUT.face.csv beside it (a row per frame, the 52 face weights).
     Export {
         archive: PathBuf,
         word: String,
@@ -144,6 +146,21 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress: !quiet,
             };
             let report = build(&source, &output, &options)?;
+            if !report.unmatched_reviews.is_empty() {
+                eprintln!(
+                    "warning: the review file judges {} gloss(es) the dictionary does not have (not stored): {}",
+                    report.unmatched_reviews.len(),
+                    report.unmatched_reviews.join(", ")
+                );
+            }
+            let (right, wrong, unsure) = report.reviewed;
+            if right + wrong + unsure > 0 {
+                eprintln!(
+                    "review: {} of {} signs reviewed ({right} right, {wrong} wrong, {unsure} unsure)",
+                    right + wrong + unsure,
+                    report.clips.len()
+                );
+            }
             let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
             let max = report
                 .clips
@@ -219,6 +236,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let clip = a.decode_clip(i)?;
             let bvh = signpack::export::clip_to_bvh(a.skeleton(), &clip);
             signpack::build::write_atomic(&output, bvh.to_text().as_bytes())?;
+            if clip.has_face() {
+                let csv = signpack::export::clip_face_csv(&clip);
+                let path = signrt::export::face_csv_path(&output);
+                signpack::build::write_atomic(&path, csv.as_bytes())?;
+            }
         }
     }
     Ok(())

@@ -10,6 +10,7 @@
 //! direction = "out"         # a direction: which way the extended fingers point
 //! movement = "straight out small"
 //! duration = 0.8
+//! face = "smile"            # optional face, mouth and head gestures (see `super::nonmanual`)
 //! ```
 
 use std::collections::BTreeMap;
@@ -151,6 +152,8 @@ pub struct SignDescription {
     /// Seconds of each hold before and after the movement; `None`: the default
     /// ([`super::motion::hold_seconds`]).
     pub hold: Option<f64>,
+    /// Face, mouth and head gestures the sign carries.
+    pub nonmanual: super::nonmanual::SignNonManual,
 }
 
 impl SignDescription {
@@ -186,6 +189,12 @@ struct RawSign {
     nondominant: Option<RawHand>,
     #[serde(default)]
     note: Option<String>,
+    #[serde(default)]
+    face: Option<String>,
+    #[serde(default)]
+    mouth: Option<String>,
+    #[serde(default)]
+    head: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -413,6 +422,12 @@ pub fn parse_signs(
                 return Err(err(format!("hold {h} s is outside 0..1")));
             }
         }
+        let nonmanual = super::nonmanual::parse_nonmanual(
+            raw.face.as_deref(),
+            raw.mouth.as_deref(),
+            raw.head.as_deref(),
+        )
+        .map_err(&err)?;
         out.push((
             name.clone(),
             SignDescription {
@@ -423,6 +438,7 @@ pub fn parse_signs(
                 nondominant,
                 duration,
                 hold: raw.hold,
+                nonmanual,
             },
         ));
     }

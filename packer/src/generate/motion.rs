@@ -1550,6 +1550,7 @@ fn generate_planned(
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; joints],
         rotations,
+        face: None,
     };
     Ok((clip, span))
 }

@@ -7,9 +7,12 @@ use thiserror::Error;
 
 use super::normalize::fold;
 use super::{
-    is_han, Letter, COST_SCALE, HEADER_LEN, LETTER_COUNT, MAGIC, MAX_FORM_CHARS, NONE16, NONE32,
-    NO_POS, SECTION_COUNT, VERSION,
+    is_han, Letter, Verdict, COST_SCALE, HEADER_LEN, LETTER_COUNT, MAGIC, MAX_FORM_CHARS, NONE16,
+    NONE32, NO_POS, SECTION_COUNT, VERSION,
 };
+
+/// Most sign ids the `signs` section may cover: a verdict on sign `n` makes a table of `n + 1` statuses.
+pub const MAX_REVIEWED_SIGNS: u32 = 1 << 20;
 
 /// Why a lexicon could not be built, naming the form at fault.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -40,6 +43,7 @@ pub struct LexiconBuilder {
     t2s: BTreeMap<char, char>,
     letters: [u32; LETTER_COUNT],
     total: Option<u64>,
+    verdicts: BTreeMap<u32, Option<Verdict>>,
 }
 
 impl Default for LexiconBuilder {
@@ -52,6 +56,7 @@ impl Default for LexiconBuilder {
             t2s: BTreeMap::new(),
             letters: [NONE32; LETTER_COUNT],
             total: None,
+            verdicts: BTreeMap::new(),
         }
     }
 }
@@ -121,6 +126,13 @@ impl LexiconBuilder {
     /// The sign of a manual-alphabet letter or number.
     pub fn letter(&mut self, l: Letter, sign: u32) -> &mut Self {
         self.letters[l as usize] = sign;
+        self
+    }
+
+    /// The review verdict on sign `sign` (a clip index); `None` records it as not reviewed. A later call for
+    /// the same sign wins; signs below the last one given read as not reviewed.
+    pub fn sign_verdict(&mut self, sign: u32, verdict: Option<Verdict>) -> &mut Self {
+        self.verdicts.insert(sign, verdict);
         self
     }
 
@@ -384,6 +396,21 @@ impl LexiconBuilder {
         for &v in &self.letters {
             put_u32(&mut letters, v);
         }
+        // Review statuses: one byte per sign id up to the last one given a verdict.
+        let n_statuses = self
+            .verdicts
+            .keys()
+            .next_back()
+            .map_or(0, |&k| k as u64 + 1);
+        if n_statuses > MAX_REVIEWED_SIGNS as u64 {
+            return Err(BuildError::TooLarge {
+                what: "sign id of a review verdict",
+            });
+        }
+        let mut statuses = vec![Verdict::code(None); n_statuses as usize];
+        for (&sign, &v) in &self.verdicts {
+            statuses[sign as usize] = Verdict::code(v);
+        }
         if strings.len() > u32::MAX as usize / 2 {
             return Err(BuildError::TooLarge {
                 what: "string pool",
@@ -400,6 +427,7 @@ impl LexiconBuilder {
             &index_bytes,
             &t2s,
             &letters,
+            &statuses,
         ];
         let mut out =
             Vec::with_capacity(HEADER_LEN + sections.iter().map(|s| s.len()).sum::<usize>());

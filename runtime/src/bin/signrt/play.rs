@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::format::Archive;
-use signrt::kiosk::{action_for_drag, action_for_key, Action, Key, Kiosk};
+use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk};
 use signrt::output::{self, FrameWriter};
 use signrt::plan::Plan;
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
@@ -59,6 +59,9 @@ pub struct PlayArgs {
     /// No subtitle strip.
     #[arg(long)]
     pub no_subtitle: bool,
+    /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
+    #[arg(long)]
+    pub spell_rejected: bool,
 }
 
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -174,6 +177,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             },
             move |mut ctx| {
                 let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+                signer.text_options.spell_rejected = args.spell_rejected;
                 let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
@@ -228,7 +232,8 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         ..window_conf("signrt", w as i32, h as i32)
     };
     run_miniquad(conf, move |mut ctx| {
-        let signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+        signer.text_options.spell_rejected = args.spell_rejected;
         let renderer =
             Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
         let mut kiosk = Kiosk::new();
@@ -305,6 +310,8 @@ impl Headless {
             return Ok(false);
         }
         let t = self.frame as f32 / self.fps as f32;
+        // The avatar's clock runs through all messages: blinks and breathing go on.
+        self.signer.set_clock(self.total as f32 / self.fps as f32);
         if self.subtitles {
             subtitle_line(&mut self.line, text, tp, &self.signer.lexicon, t);
         }
@@ -400,6 +407,8 @@ impl EventHandler for Interactive {
             }
         }
         self.kiosk.advance(dt);
+        // Life goes on while paused and between messages.
+        self.signer.advance_clock(dt);
         if let Some(req) = self.kiosk.plan_request() {
             match self.signer.plan_glossed(&req.text, req.speed) {
                 Ok(p) => {
@@ -436,12 +445,7 @@ impl EventHandler for Interactive {
             }
             None => {
                 self.line.clear();
-                let empty = Plan {
-                    items: Vec::new(),
-                    duration: 0.0,
-                    speed: 1.0,
-                    truncated: false,
-                };
+                let empty = Plan::empty();
                 self.signer.pose(&empty, 0.0)
             }
         };
@@ -473,25 +477,7 @@ impl EventHandler for Interactive {
     }
 
     fn key_down_event(&mut self, key: KeyCode, _mods: KeyMods, _repeat: bool) {
-        let key = match key {
-            KeyCode::Space => Key::Space,
-            KeyCode::Left => Key::Left,
-            KeyCode::Right => Key::Right,
-            KeyCode::Up => Key::Up,
-            KeyCode::Down => Key::Down,
-            KeyCode::Escape => Key::Escape,
-            KeyCode::KpAdd | KeyCode::Equal => Key::Char('+'),
-            KeyCode::KpSubtract | KeyCode::Minus => Key::Char('-'),
-            KeyCode::Key1 | KeyCode::Kp1 => Key::Char('1'),
-            KeyCode::Key2 | KeyCode::Kp2 => Key::Char('2'),
-            KeyCode::Key3 | KeyCode::Kp3 => Key::Char('3'),
-            KeyCode::R => Key::Char('r'),
-            KeyCode::M => Key::Char('m'),
-            KeyCode::F => Key::Char('f'),
-            KeyCode::Q => Key::Char('q'),
-            _ => return,
-        };
-        if let Some(action) = action_for_key(key) {
+        if let Some(action) = key_of(key).and_then(action_for_key) {
             self.act(action);
         }
     }
