@@ -325,16 +325,18 @@ mod plan_tests {
     use crate::player::Player;
     use crate::testkit;
 
-    /// A minute of spelled words between signs and pauses.
+    /// A minute of spelled words between signs and pauses (words of 6 to 10 letters: at 0.37 s a
+    /// letter, a quarter of the time or more is spelling).
     fn spelling_plan(a: &Archive, player: &mut Player) -> Plan {
         let c = |g: &str| a.find_clip(g).unwrap();
         let mut input = Vec::new();
         for k in 0..40 {
-            let letters = match k % 3 {
-                0 => vec![Some(c("A")), Some(c("B")), Some(c("A"))],
-                1 => vec![Some(c("B")), Some(c("A"))],
-                _ => vec![Some(c("A")), Some(c("B")), Some(c("B")), Some(c("A"))],
+            let word = match k % 3 {
+                0 => "ABAABAAB",
+                1 => "BABABA",
+                _ => "ABBAABBAAB",
             };
+            let letters = word.chars().map(|l| Some(c(&l.to_string()))).collect();
             input.push(PlanInput::Spell {
                 letters,
                 src: 3 * k..3 * k + 1,
