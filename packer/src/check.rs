@@ -1273,3 +1273,41 @@ impl Check {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corpora_are_read_by_column_without_bom_header_or_blank_lines() {
+        let dir = std::env::temp_dir().join(format!("signpack-check-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("c.tsv");
+        std::fs::write(
+            &path,
+            "\u{feff}Label\tSMS\nham\t你好。\n\nspam\t \nham\tHi there\n",
+        )
+        .unwrap();
+        let all = read_corpus(&path, Some(2), true).unwrap();
+        assert_eq!(all, ["你好。", "Hi there"]);
+        let lines = read_corpus(&path, None, false).unwrap();
+        assert_eq!(lines[0], "Label\tSMS");
+        assert!(matches!(
+            read_corpus(&dir.join("missing.tsv"), None, false),
+            Err(CheckError::Io { .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn entry_kinds_and_bad_archives() {
+        assert_eq!(EntryKind::of("ZH"), EntryKind::Letter);
+        assert_eq!(EntryKind::of("10"), EntryKind::Digit);
+        assert_eq!(EntryKind::of("十"), EntryKind::Word);
+        assert!(matches!(
+            check(b"not an archive", &CheckOptions::default()),
+            Err(CheckError::Archive(_))
+        ));
+        assert!(is_han('汉') && !is_han('a') && !is_han('。'));
+    }
+}
