@@ -22,7 +22,7 @@ use serde::Deserialize;
 use super::GenerateError;
 
 /// Places a hand can be put, resolved on the skeleton by [`super::motion`].
-pub const PLACES: [&str; 17] = [
+pub const PLACES: [&str; 18] = [
     "head-top",
     "forehead",
     "eyes",
@@ -40,6 +40,7 @@ pub const PLACES: [&str; 17] = [
     "neutral-low",
     "side",
     "other-hand",
+    "spelling",
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -119,6 +120,9 @@ pub enum Contact {
     Palm,
     /// The tip of finger 0 (thumb) … 4 (pinky).
     Tip(usize),
+    /// The wrist: the hand turns about it (fingerspelling, where the arm stays and the hand
+    /// changes).
+    Wrist,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -145,8 +149,22 @@ pub struct SignDescription {
     pub nondominant: Option<HandSpec>,
     /// Seconds of the movement (or of the hold, for a sign without movement).
     pub duration: f64,
+    /// Seconds of each hold before and after the movement; `None`: the default
+    /// ([`super::motion::hold_seconds`]).
+    pub hold: Option<f64>,
     /// Face, mouth and head gestures the sign carries.
     pub nonmanual: super::nonmanual::SignNonManual,
+}
+
+impl SignDescription {
+    /// Whether nothing moves while the sign is made: no path, no wiggle, no change of handshape.
+    pub fn is_static(&self) -> bool {
+        std::iter::once(&self.dominant)
+            .chain(&self.nondominant)
+            .all(|h| {
+                h.movement.path == Path3::None && !h.movement.wiggle && h.end_handshape.is_none()
+            })
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -165,6 +183,8 @@ struct RawSign {
     hand: RawHand,
     #[serde(default)]
     duration: Option<f64>,
+    #[serde(default)]
+    hold: Option<f64>,
     #[serde(default)]
     nondominant: Option<RawHand>,
     #[serde(default)]
@@ -281,7 +301,7 @@ pub fn parse_location(text: &str) -> Result<Location, String> {
     }
     let distance = match words.next() {
         None => {
-            if place.starts_with("neutral") {
+            if place.starts_with("neutral") || place == "spelling" {
                 Distance::Touch
             } else {
                 Distance::Near
@@ -312,9 +332,10 @@ fn parse_hand(raw: &RawHand) -> Result<HandSpec, String> {
     }
     let contact = match raw.contact.as_deref() {
         None | Some("palm") => Contact::Palm,
+        Some("wrist") => Contact::Wrist,
         Some(f) => Contact::Tip(
             super::handshape::finger_index(f)
-                .ok_or(format!("contact {f:?} is not palm or a finger"))?,
+                .ok_or(format!("contact {f:?} is not palm, wrist or a finger"))?,
         ),
     };
     Ok(HandSpec {
@@ -396,6 +417,11 @@ pub fn parse_signs(
         if !(0.1..=5.0).contains(&duration) {
             return Err(err(format!("duration {duration} s is outside 0.1..5")));
         }
+        if let Some(h) = raw.hold {
+            if !(0.0..=1.0).contains(&h) {
+                return Err(err(format!("hold {h} s is outside 0..1")));
+            }
+        }
         let nonmanual = super::nonmanual::parse_nonmanual(
             raw.face.as_deref(),
             raw.mouth.as_deref(),
@@ -411,6 +437,7 @@ pub fn parse_signs(
                 dominant,
                 nondominant,
                 duration,
+                hold: raw.hold,
                 nonmanual,
             },
         ));
