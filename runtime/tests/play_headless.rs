@@ -63,9 +63,10 @@ fn headless_y4m_has_one_frame_per_tick_of_the_plan() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The message the GIF and MP4 budgets are stated for (6.3 s: a greeting, a signed word and a
-/// spelled name, ZH-A-NG).
-const SIX_SECOND_MESSAGE: &str = "你好，我叫张。";
+/// The message the GIF and MP4 budgets are stated for (6.4 s: a greeting, signed words and a
+/// name partly spelled, W-A-NG 小 M-I-NG; `你好，我叫张。` took 6.3 s before fingerspelling got
+/// faster and now takes 4.4 s).
+const SIX_SECOND_MESSAGE: &str = "你好，我叫王小明。";
 /// A GIF of that message at the GIF defaults (360×600, 15 fps) stays under this.
 const GIF_BUDGET_BYTES: u64 = 1_500_000;
 
