@@ -9,7 +9,8 @@
 //! cargo run --release -p signpack --example avatar_landmarks -- measure /tmp/idle.json
 //! ```
 //!
-//! `write` makes an archive whose one word, `idle`, holds the rig's idle pose (arms hanging);
+//! `write` makes an archive whose one word, `idle`, holds the rig's idle pose (arms hanging; with
+//! `--rest` the rig's rest pose, the A-pose, and `measure ... --rest` measures that);
 //! the picture is rendered at the player's default size (480×800) and front view; `measure`
 //! unprojects the landmarks with that camera at the shoulders' depth (shoulders) and 10 cm in
 //! front of the head joint (face), and prints them against the rig's joints.
@@ -31,12 +32,16 @@ fn rig() -> (Vec<u8>, signrt::Skeleton, Rig) {
     (bytes, skeleton, rig)
 }
 
-fn write(out: &str) {
+fn write(out: &str, pose: &str) {
     let (bytes, skeleton, rig) = rig();
     let n = 10;
+    let rotations = match pose {
+        "rest" => rig.rest_rotation.clone(),
+        _ => rig.idle_rotation(),
+    };
     let clip = SourceClip {
         frame_time: 0.1,
-        rotations: vec![rig.idle_rotation(); n],
+        rotations: vec![rotations; n],
         translations: vec![rig.rest_translation.clone(); n],
         rotation_dofs: vec![Vec::new(); n],
         translation_channels: vec![false; rig.parents.len()],
@@ -86,9 +91,13 @@ fn unproject(x: f32, y: f32, z0: f32) -> Vec3 {
     a + (b - a) * ((z0 - a.z) / (b.z - a.z))
 }
 
-fn measure(path: &str) {
+fn measure(path: &str, rest: bool) {
     let (_, _, rig) = rig();
-    let world = rig.fk(&rig.idle_rotation());
+    let world = rig.fk(&if rest {
+        rig.rest_rotation.clone()
+    } else {
+        rig.idle_rotation()
+    });
     let text = std::fs::read_to_string(path).expect("the landmarks JSON");
     let v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
     let at = |name: &str, z: f64| -> DVec3 {
@@ -137,10 +146,14 @@ fn measure(path: &str) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
-        ["write", out] => write(out),
-        ["measure", json] => measure(json),
+        ["write", out] => write(out, "idle"),
+        ["write", out, "--rest"] => write(out, "rest"),
+        ["measure", json] => measure(json, false),
+        ["measure", json, "--rest"] => measure(json, true),
         _ => {
-            eprintln!("usage: avatar_landmarks write OUT.sign | measure LANDMARKS.json");
+            eprintln!(
+                "usage: avatar_landmarks write OUT.sign [--rest] | measure LANDMARKS.json [--rest]"
+            );
             std::process::exit(2);
         }
     }

@@ -107,18 +107,11 @@ fn solved_samples_match_their_source_in_the_front_view() {
     }
     let (w, el, f) = all.medians();
     let floor = median(&mut all.elbow_floor.clone());
-    let excess: Vec<f64> = all
-        .elbow
-        .iter()
-        .zip(&all.elbow_floor)
-        .map(|(e, fl)| e - fl)
-        .collect();
-    let excess = median(&mut excess.clone());
     let (ws, es) = all.seen_medians();
     let wh = median(&mut all.hand_wrist.clone());
     println!(
         "{}\nall {} files: wrist {w:.3} (seen {ws:.3}, hand model's {wh:.3}), elbow {el:.3} (seen {es:.3}; proportions \
-         alone {floor:.3}, the solve's excess over them {excess:.3}), fingers {f:.1}° (medians; \
+         alone {floor:.3}), fingers {f:.1}° (medians; \
          {} wrist, {} finger measurements)",
         lines.join("\n"),
         files.len(),
@@ -129,12 +122,15 @@ fn solved_samples_match_their_source_in_the_front_view() {
     // Issue #12's bounds: wrist ≤ 0.12 (against either model's wrist), fingers ≤ 25°.
     assert!(w <= 0.12 && wh <= 0.12, "wrist median {w:.3}, {wh:.3}");
     assert!(f <= 25.0, "finger direction median {f:.1}°");
-    // The issue's elbow bound (≤ 0.15) is not reachable on this avatar: its upper arm is 0.745
-    // of its shoulder width where the signers' are 0.85–1.0, which alone leaves 0.112 (median).
-    // What the solve adds to that is held here (measured 0.036).
+    // The issue's elbow bound. Before the avatar got human proportions (its upper arm 0.228 m,
+    // 0.745 of its shoulder width where the signers' are 0.85-1.0) it was not reachable: the
+    // proportions alone left 0.119 (how much farther the signer's elbow is from the shoulder
+    // than the avatar's upper arm reaches), and the median was 0.183. With the upper arm at
+    // Drillis & Contini's 0.186 of the stature (0.310 m) nothing is left to the proportions.
+    assert!(el <= 0.15, "elbow median {el:.3} (issue #12: at most 0.15)");
     assert!(
-        excess <= 0.06,
-        "elbow error beyond what the proportions force: {excess:.3}"
+        floor <= 0.01,
+        "the avatar's upper arm falls short of the signers' elbows by {floor:.3} (median)"
     );
 }
 

@@ -16,6 +16,15 @@
 //! all in Blender's frame; the result is then carried into the runtime frame (−90° about X). So a
 //! bone's local axes are the ones Blender (and motion retargeted in Blender) uses.
 //!
+//! # Proportions
+//! MPFB2's base body has a short upper arm: 0.228 m for a stature of 1.666 m (0.137 of it), where
+//! Drillis & Contini's segment table has 0.186 (0.310 m); a hanging elbow stopped at the lowest
+//! ribs. Each upper arm is lengthened to the table's length ([`UPPER_ARM_PER_STATURE`]): the
+//! elbow joint and every joint below it move along the bone, and the mesh follows by its skin
+//! weights and its projection on the bone (`ArmLengthening`), so the sleeve stretches evenly
+//! from the armpit to the elbow and the hand keeps its shape. The forearm, the hand and the
+//! shoulder joints' breadth are within 7 % of the table and kept (the constant's notes).
+//!
 //! # Mesh
 //! The OBJ group `body` plus the two eyeball helpers (`helper-l-eye`, `helper-r-eye`, weighted to
 //! `head` in the weights file): without them the eye sockets are see-through holes, and the face
@@ -34,8 +43,8 @@
 //!    penalty for moving them), and the whole mesh is simplified to the budget.
 //!
 //! Both passes carry the vertex colours as attributes so the part boundaries (cuffs, hairline,
-//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,070 vertices, of
-//! which 9,439 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 18,217
+//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,068 vertices, of
+//! which 9,444 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 18,158
 //! vertex offsets in all.
 //!
 //! # Colours and seams
@@ -96,6 +105,9 @@ pub struct AvatarOptions {
     /// The Face Units folder (`*.target` per ARKit channel); default: `faceunits01` beside the
     /// MPFB2 folder.
     pub face_units: Option<PathBuf>,
+    /// The upper arm's length (shoulder joint → elbow joint) as a share of the stature
+    /// ([`UPPER_ARM_PER_STATURE`]); `None` keeps the source's.
+    pub upper_arm_per_stature: Option<f32>,
 }
 
 impl Default for AvatarOptions {
@@ -111,6 +123,7 @@ impl Default for AvatarOptions {
             eye_white: [230, 228, 220, 255],
             tongue: [168, 82, 82, 255],
             face_units: None,
+            upper_arm_per_stature: Some(UPPER_ARM_PER_STATURE),
         }
     }
 }
@@ -164,6 +177,11 @@ pub struct ConvertReport {
     /// offsets in all.
     pub face_shapes: usize,
     pub face_offsets: usize,
+    /// The body's height (soles to the top of the head), and the upper arm's length (shoulder
+    /// joint → elbow joint, both arms alike) in the source and in the avatar, metres.
+    pub stature: f32,
+    pub upper_arm_source: f32,
+    pub upper_arm: f32,
 }
 
 #[derive(Deserialize)]
@@ -416,14 +434,66 @@ pub fn convert_with_report(
         };
         Ok(v)
     };
+    // --- Proportions: each upper arm lengthened to its anthropometric share of the stature
+    // (see `ArmLengthening`); the elbow joint and every joint below it move along the bone.
+    let stature = obj
+        .vertices
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| **u == Some(0))
+        .map(|(v, _)| to_metres(*v).y)
+        .fold(0.0, f32::max);
+    report.stature = stature;
+    let mut lengthenings = Vec::new();
+    for side in ["l", "r"] {
+        let bone = |n: String| {
+            rig.get(&n).map(|b| (n.clone(), b)).ok_or(AvatarError::Rig {
+                bone: n,
+                what: "missing".into(),
+            })
+        };
+        let (upper_name, upper) = bone(format!("upperarm_{side}"))?;
+        let (lower_name, lower) = bone(format!("lowerarm_{side}"))?;
+        let shoulder = point(&upper_name, &upper.head)?;
+        let elbow = point(&lower_name, &lower.head)?;
+        let length = shoulder.distance(elbow);
+        report.upper_arm_source = length;
+        let target = options
+            .upper_arm_per_stature
+            .map_or(length, |r| r * stature);
+        report.upper_arm = target;
+        lengthenings.push(ArmLengthening {
+            upperarm: index_of[upper_name.as_str()],
+            lowerarm: index_of[lower_name.as_str()],
+            shoulder,
+            dir: (elbow - shoulder) / length,
+            length,
+            delta: target - length,
+        });
+    }
     let mut names = Vec::new();
-    let mut parents = Vec::new();
+    let mut parents: Vec<Option<usize>> = Vec::new();
     let mut world = Vec::new();
     let mut heads = Vec::new();
+    let mut source_heads = Vec::new();
     for &name in &order {
         let b = &rig[name];
-        let head = point(name, &b.head)?;
-        let tail = point(name, &b.tail)?;
+        let j = index_of[name];
+        let parent = (!b.parent.is_empty()).then(|| index_of[b.parent.as_str()]);
+        let (mut head, mut tail) = (point(name, &b.head)?, point(name, &b.tail)?);
+        source_heads.push(head);
+        for l in &lengthenings {
+            // Parents come first, so this bone's ancestors are in `parents` already.
+            let below =
+                std::iter::successors(Some(j), |&k| if k == j { parent } else { parents[k] })
+                    .any(|k| k == l.lowerarm);
+            if below {
+                head += l.dir * l.delta;
+            }
+            if below || j == l.upperarm {
+                tail += l.dir * l.delta;
+            }
+        }
         let dir_rt = (tail - head).normalize_or_zero();
         if dir_rt == Vec3::ZERO {
             return Err(AvatarError::Rig {
@@ -438,11 +508,7 @@ pub fn convert_with_report(
         });
         heads.push(head);
         names.push(name.to_owned());
-        parents.push(if b.parent.is_empty() {
-            None
-        } else {
-            Some(index_of[b.parent.as_str()])
-        });
+        parents.push(parent);
     }
     let local: Vec<Transform> = world
         .iter()
@@ -483,17 +549,6 @@ pub fn convert_with_report(
     report.source_vertices = nv0;
     report.source_triangles = w.indices.len() / 3;
 
-    // --- Smooth normals on the full-resolution mesh (area weighted, seams ignored).
-    let mut normals = vec![Vec3::ZERO; nv0];
-    for t in w.indices.chunks_exact(3) {
-        let [a, b, c] = [t[0], t[1], t[2]].map(|i| w.positions[i as usize]);
-        let n = (b - a).cross(c - a);
-        for &i in t {
-            normals[i as usize] += n;
-        }
-    }
-    w.normals = normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect();
-
     // --- Skin weights (all influences, as floats, until quantisation).
     w.influences = vec![Vec::new(); nv0];
     for (bone, list) in &weights.weights {
@@ -510,10 +565,10 @@ pub fn convert_with_report(
         if inf.is_empty() {
             report.unweighted_vertices += 1;
             let p = w.positions[v];
-            let nearest = (0..heads.len())
+            let nearest = (0..source_heads.len())
                 .min_by(|&a, &b| {
-                    p.distance_squared(heads[a])
-                        .total_cmp(&p.distance_squared(heads[b]))
+                    p.distance_squared(source_heads[a])
+                        .total_cmp(&p.distance_squared(source_heads[b]))
                 })
                 .unwrap_or(0);
             inf.push((nearest, 1.0));
@@ -577,6 +632,22 @@ pub fn convert_with_report(
         skeleton.len(),
         THUMB_SMOOTHING_PASSES,
     );
+
+    // --- The upper arms' mesh stretched along the bone with the skeleton (see `ArmLengthening`).
+    for l in &lengthenings {
+        l.stretch(&skeleton, &mut w.positions, &w.influences);
+    }
+
+    // --- Smooth normals on the full-resolution mesh, in the new proportions (area weighted, seams ignored).
+    let mut normals = vec![Vec3::ZERO; nv0];
+    for t in w.indices.chunks_exact(3) {
+        let [a, b, c] = [t[0], t[1], t[2]].map(|i| w.positions[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            normals[i as usize] += n;
+        }
+    }
+    w.normals = normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect();
 
     // --- Body parts by dominant bone; the three named regions' planes.
     let dominant = |inf: &[(usize, f32)]| {
@@ -905,6 +976,73 @@ pub fn convert_with_report(
         },
         report,
     ))
+}
+
+/// The upper arm's length as a share of the stature: Drillis & Contini's segment table
+/// (R. Drillis, R. Contini, "Body segment parameters", Technical Report 1166-03, New York
+/// University, 1966; Winter, "Biomechanics and Motor Control of Human Movement", fig. 4.1:
+/// shoulder joint to elbow joint 0.186 H). MPFB2's base body has 0.137 H (0.228 m of 1.666 m),
+/// so a hanging elbow stopped at the lowest ribs, 0.68 shoulder widths below the shoulder where
+/// real signers' hang 0.99 below (MediaPipe landmarks of `../shared/data/pose`). Its other arm
+/// segments are the table's within 7 %: the forearm 0.136 H (table 0.146 H; with the upper arm
+/// lengthened the hanging wrist is at 0.483 H and the fingertips at 0.377 H, the table's 0.485 H
+/// and 0.377 H), the hand (wrist joint to the middle fingertip) 0.106 H (0.108 H); the shoulder
+/// joints 0.335 m apart inside a 0.41-0.45 m wide shoulder girdle (the table's biacromial
+/// breadth, 0.259 H, is 0.431 m). Those are kept.
+pub const UPPER_ARM_PER_STATURE: f32 = 0.186;
+
+/// One upper arm lengthened by `delta` metres: the elbow joint and every joint below it move
+/// along `dir` (shoulder → elbow), and the mesh follows, stretched along the bone.
+#[derive(Clone, Copy, Debug)]
+struct ArmLengthening {
+    upperarm: usize,
+    lowerarm: usize,
+    /// The shoulder joint and the unit direction to the elbow joint, as the source has them.
+    shoulder: Vec3,
+    dir: Vec3,
+    /// The source's upper-arm length, metres.
+    length: f32,
+    delta: f32,
+}
+
+impl ArmLengthening {
+    /// How far along the lengthening a vertex moves (0: not at all, 1: with the elbow), from
+    /// its skin weights: a bone below the elbow carries it whole; the upper and the lower arm
+    /// carry it by the vertex's projection on the upper arm's bone (0 at the shoulder joint, 1
+    /// at the elbow's), so the sleeve stretches evenly from the shoulder to the elbow, and the
+    /// armpit and the elbow's crease, where the weights pass from one bone to the next, move
+    /// by the same rule as the rest; other bones (the clavicle, the spine) do not move it.
+    fn share(&self, skeleton: &Skeleton, p: Vec3, influences: &[(usize, f32)]) -> f32 {
+        let along = ((p - self.shoulder).dot(self.dir) / self.length).clamp(0.0, 1.0);
+        influences
+            .iter()
+            .map(|&(j, weight)| {
+                let carried = if j == self.upperarm || j == self.lowerarm {
+                    along
+                } else if skeleton.is_descendant(j, self.lowerarm) {
+                    1.0
+                } else {
+                    0.0
+                };
+                weight * carried
+            })
+            .sum()
+    }
+
+    /// Moves every vertex by its [`ArmLengthening::share`] of the lengthening.
+    fn stretch(
+        &self,
+        skeleton: &Skeleton,
+        positions: &mut [Vec3],
+        influences: &[Vec<(usize, f32)>],
+    ) {
+        if self.delta == 0.0 {
+            return;
+        }
+        for (p, inf) in positions.iter_mut().zip(influences) {
+            *p += self.dir * (self.delta * self.share(skeleton, *p, inf));
+        }
+    }
 }
 
 /// The working mesh of the conversion, before decimation: full resolution, one entry per vertex
@@ -1292,6 +1430,94 @@ mod tests {
         assert!(world[s.find("hand_l").unwrap()].translation.x > 0.3);
         assert!(world[s.find("hand_r").unwrap()].translation.x < -0.3);
         assert!(world[s.find("head").unwrap()].translation.y > 1.4);
+    }
+
+    /// Drillis & Contini's segment lengths (shares of the stature): the upper arm as the table
+    /// has it, the forearm and the hand within the 7 % they were already in, the shoulder
+    /// joints where MPFB2 has them; hanging, the wrist at the table's height.
+    #[test]
+    fn the_arms_have_human_proportions() {
+        let Some((a, r)) = converted() else { return };
+        let s = &a.skeleton;
+        let mut world = vec![Transform::IDENTITY; s.len()];
+        s.rest_world(&mut world);
+        let at = |n: &str| world[s.find(n).unwrap()].translation;
+        let h = r.stature;
+        assert!((1.6..1.75).contains(&h), "stature {h}");
+        assert!((r.upper_arm_source - 0.2276).abs() < 1e-3, "{r:?}");
+        for side in ["l", "r"] {
+            let j = |n: &str| at(&format!("{n}_{side}"));
+            let upper = j("upperarm").distance(j("lowerarm"));
+            let fore = j("lowerarm").distance(j("hand"));
+            let hand = j("hand").distance(j("middle_01"))
+                + j("middle_01").distance(j("middle_02"))
+                + j("middle_02").distance(j("middle_03"));
+            assert!(
+                (upper / h - UPPER_ARM_PER_STATURE).abs() < 0.001,
+                "{side}: {upper}"
+            );
+            assert!(
+                (fore / h / 0.146 - 1.0).abs() < 0.075,
+                "{side}: forearm {fore}"
+            );
+            // The rig has no fingertip joint: the last phalanx (about 2 cm) is left out.
+            assert!((0.085..0.105).contains(&(hand / h)), "{side}: hand {hand}");
+            // Hanging straight, the wrist at the table's 0.485 of the stature, within 2 cm.
+            let wrist = j("upperarm").y - upper - fore;
+            assert!((wrist - 0.485 * h).abs() < 0.02, "{side}: wrist at {wrist}");
+        }
+        let breadth = at("upperarm_l").distance(at("upperarm_r"));
+        assert!(
+            (breadth - 0.3354).abs() < 1e-3,
+            "shoulder joints {breadth} apart"
+        );
+    }
+
+    /// The upper arm stretches evenly along its bone: a vertex moves by the lengthening times
+    /// its projection on the bone where the upper and lower arm carry it, wholly below the
+    /// elbow, not at all on the clavicle or the spine, and only along the bone.
+    #[test]
+    fn the_lengthening_stretches_the_sleeve_evenly_along_the_bone() {
+        let s = Skeleton::new(
+            ["spine", "clavicle", "upperarm", "lowerarm", "hand"]
+                .map(String::from)
+                .to_vec(),
+            vec![None, Some(0), Some(1), Some(2), Some(3)],
+            vec![Transform::IDENTITY; 5],
+        )
+        .unwrap();
+        let l = ArmLengthening {
+            upperarm: 2,
+            lowerarm: 3,
+            shoulder: Vec3::new(0.2, 1.3, 0.0),
+            dir: Vec3::new(0.6, -0.8, 0.0),
+            length: 0.25,
+            delta: 0.05,
+        };
+        let along = |t: f32, side: f32| l.shoulder + l.dir * (l.length * t) + Vec3::Z * side;
+        let share = |p: Vec3, inf: &[(usize, f32)]| l.share(&s, p, inf);
+        for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            assert!((share(along(t, 0.04), &[(2, 1.0)]) - t).abs() < 1e-6);
+            // Weights passing to the forearm at the elbow's crease follow the same rule.
+            assert!((share(along(t, -0.04), &[(2, 0.4), (3, 0.6)]) - t).abs() < 1e-6);
+        }
+        assert_eq!(share(along(1.4, 0.0), &[(3, 1.0)]), 1.0);
+        assert_eq!(share(along(2.0, 0.0), &[(4, 1.0)]), 1.0);
+        assert_eq!(share(along(-0.2, 0.0), &[(2, 1.0)]), 0.0);
+        // The armpit: half on the spine, half on the upper arm, a fifth of the way along.
+        assert!((share(along(0.2, 0.05), &[(0, 0.5), (2, 0.5)]) - 0.1).abs() < 1e-6);
+        assert_eq!(share(along(0.5, 0.1), &[(1, 1.0)]), 0.0);
+        let before = [along(0.5, 0.05), along(1.5, 0.0), along(0.3, 0.1)];
+        let mut after = before;
+        let influences = [vec![(2, 1.0)], vec![(4, 1.0)], vec![(1, 1.0)]];
+        l.stretch(&s, &mut after, &influences);
+        for (b, a) in before.iter().zip(&after) {
+            let moved = *a - *b;
+            assert!(moved.cross(l.dir).length() < 1e-6, "only along the bone");
+        }
+        assert!(((after[0] - before[0]).length() - 0.025).abs() < 1e-6);
+        assert!(((after[1] - before[1]).length() - 0.05).abs() < 1e-6);
+        assert_eq!(after[2], before[2]);
     }
 
     #[test]
