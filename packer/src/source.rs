@@ -11,6 +11,9 @@ use crate::import::bvh::{euler_to_quat, Bvh, BvhError, Channel};
 
 /// BVH files are in centimetres; the runtime works in metres.
 const BVH_UNIT_M: f64 = 0.01;
+/// The farthest a joint's translation may be from its parent, metres: far beyond any body, and far
+/// inside f32's range, into which the runtime's skeleton and clips convert.
+pub const MAX_TRANSLATION_M: f64 = 1e6;
 
 #[derive(Clone, Debug)]
 pub struct SourceClip {
@@ -83,6 +86,19 @@ pub enum SourceError {
 /// The skeleton a BVH file describes: joints with their offsets as rest translations (metres) and
 /// identity rest rotations. End sites carry no motion and are left out.
 pub fn bvh_skeleton(bvh: &Bvh, path: &Path) -> Result<Skeleton, SourceError> {
+    if let Some(j) = bvh.joints.iter().find(|j| {
+        j.offset
+            .iter()
+            .any(|v| (v * BVH_UNIT_M).abs() > MAX_TRANSLATION_M)
+    }) {
+        return Err(SourceError::Unsupported {
+            path: path.display().to_string(),
+            what: format!(
+                "joint {:?}: OFFSET {:?} is farther than {MAX_TRANSLATION_M} m",
+                j.name, j.offset
+            ),
+        });
+    }
     let names = bvh.joints.iter().map(|j| j.name.clone()).collect();
     let parents = bvh.joints.iter().map(|j| j.parent).collect();
     let rest = bvh
@@ -183,7 +199,21 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
                 }
             }
             rot.push(q);
-            tr.push(DVec3::from_array(t) * BVH_UNIT_M);
+            let t = DVec3::from_array(t) * BVH_UNIT_M;
+            if t.abs().max_element() > MAX_TRANSLATION_M {
+                return Err(SourceError::Unsupported {
+                    path: path.display().to_string(),
+                    what: format!(
+                        "frame {}, joint {:?}: position ({}, {}, {}) cm is farther than {MAX_TRANSLATION_M} m",
+                        rotations.len() + 1,
+                        joint.name,
+                        t.x / BVH_UNIT_M,
+                        t.y / BVH_UNIT_M,
+                        t.z / BVH_UNIT_M
+                    ),
+                });
+            }
+            tr.push(t);
         }
         previous.clone_from(&rot);
         rotations.push(rot);
@@ -215,4 +245,30 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
 pub fn read_bvh(path: &Path) -> Result<(Skeleton, SourceClip), SourceError> {
     let bvh = Bvh::read(path)?;
     Ok((bvh_skeleton(&bvh, path)?, bvh_clip(&bvh, path)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bvh(offset: &str, value: &str) -> Bvh {
+        let text = format!(
+            "HIERARCHY\nROOT a\n{{\n  OFFSET {offset}\n  CHANNELS 3 Xposition Yposition Zposition\n}}\n\
+             MOTION\nFrames: 1\nFrame Time: 0.033\n0 0 {value}\n"
+        );
+        Bvh::parse(text.as_bytes(), Path::new("far.bvh")).unwrap()
+    }
+
+    /// Finite in the file's f64, but past f32 in metres: refused, not turned into infinity.
+    #[test]
+    fn positions_beyond_any_body_are_refused() {
+        let p = Path::new("far.bvh");
+        assert!(bvh_clip(&bvh("0 0 0", "-120"), p).is_ok());
+        let e = bvh_clip(&bvh("0 0 0", "-1e45"), p).unwrap_err().to_string();
+        assert!(e.contains("frame 1") && e.contains("farther than"), "{e}");
+        let e = bvh_skeleton(&bvh("0 1e40 0", "0"), p)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("OFFSET") && e.contains("farther than"), "{e}");
+    }
 }

@@ -603,28 +603,77 @@ mod tests {
         assert!(left > 100 && right > 100, "{left} {right}");
     }
 
+    /// The avatar has no checksum of its own (the archive's CRC-32 covers it: see
+    /// `format::tests::every_flip_in_an_entry_is_caught`); what its layout can tell, it must:
+    /// every cut, every flip of the header (magic, version, counts: the exact length depends on
+    /// them) and of the weight planes (each vertex's four sum to 255) is an error. A flip where
+    /// every value is valid (positions, normals, colours) decodes, and changes nothing else.
     #[test]
-    fn corrupt_or_truncated_bytes_never_panic() {
+    fn corruption_is_detected_where_the_layout_can_tell() {
         let mut rng = Lcg(7);
         for cut in (0..ASSET.len()).step_by(97).chain([ASSET.len() - 1]) {
-            assert!(Avatar::decode(&ASSET[..cut]).is_err());
+            assert!(Avatar::decode(&ASSET[..cut]).is_err(), "cut at {cut}");
         }
-        let mut bytes = ASSET.to_vec();
-        for _ in 0..300 {
-            let flips = 1 + rng.next() as usize % 4;
-            let saved = bytes.clone();
-            for _ in 0..flips {
-                // Bias towards the header and skeleton, where the structure lives.
-                let n = if rng.next().is_multiple_of(2) {
-                    4000.min(bytes.len())
-                } else {
-                    bytes.len()
-                };
-                let at = rng.next() as usize % n;
-                bytes[at] ^= 1 << (rng.next() % 8);
+        let good = load();
+        let (nv, ni) = (good.mesh.vertex_count(), good.mesh.indices.len());
+        let mesh_start = ASSET.len() - (24 + 20 * nv + 2 * ni);
+        let plane = |k: usize| mesh_start + 24 + k * nv; // k-th V-byte plane after the bounds
+        let flipped = |at: usize, bit: u32| {
+            let mut b = ASSET.to_vec();
+            b[at] ^= 1 << bit;
+            Avatar::decode(&b)
+        };
+        for at in 0..13 {
+            for bit in 0..8 {
+                assert!(flipped(at, bit).is_err(), "header byte {at} bit {bit}");
             }
-            let _ = Avatar::decode(&bytes);
-            bytes = saved;
+        }
+        let weights = plane(6 + 2 + 4 + 4)..plane(6 + 2 + 4 + 4 + 4);
+        for _ in 0..400 {
+            let at = weights.start + rng.next() as usize % weights.len();
+            assert!(
+                matches!(
+                    flipped(at, rng.next() % 8),
+                    Err(AvatarError::BadVertex { .. })
+                ),
+                "weight byte {}",
+                at - weights.start
+            );
+        }
+        let same_but = |a: &Avatar, except: &str| {
+            assert_eq!(a.skeleton, good.skeleton);
+            assert_eq!(a.inverse_bind, good.inverse_bind);
+            let m = (&a.mesh, &good.mesh);
+            assert!(except == "positions" || m.0.positions == m.1.positions);
+            assert!(except == "normals" || m.0.normals == m.1.normals);
+            assert!(except == "colours" || m.0.colors == m.1.colors);
+            assert_eq!(m.0.joints, m.1.joints);
+            assert_eq!(m.0.weights, m.1.weights);
+            assert_eq!(m.0.indices, m.1.indices);
+        };
+        for _ in 0..100 {
+            // Positions: delta-coded, so the flipped vertex and those after it move.
+            let at = plane(0) + rng.next() as usize % (6 * nv);
+            let a = flipped(at, rng.next() % 8).expect("any position is valid");
+            same_but(&a, "positions");
+            let v = (at - plane(0)) % (2 * nv) / 2;
+            assert_eq!(a.mesh.positions[..v], good.mesh.positions[..v]);
+            assert_ne!(a.mesh.positions[v], good.mesh.positions[v]);
+            // Normals and colours: one vertex each.
+            for (what, first, planes) in [("normals", 6, 2), ("colours", 8, 4)] {
+                let k = rng.next() as usize % (planes * nv);
+                let a = flipped(plane(first) + k, rng.next() % 8).expect("any value is valid");
+                same_but(&a, what);
+                let v = k % nv;
+                let changed = |x: usize| match what {
+                    "normals" => a.mesh.normals[x] != good.mesh.normals[x],
+                    _ => a.mesh.colors[x] != good.mesh.colors[x],
+                };
+                assert!(
+                    (0..nv).all(|x| changed(x) == (x == v)),
+                    "{what} of vertex {v}"
+                );
+            }
         }
         let mut extra = ASSET.to_vec();
         extra.push(0);

@@ -9,6 +9,15 @@ use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+/// The most joints a BVH file may declare: motion-capture skeletons have a few hundred at most
+/// (the archive holds [`signrt::MAX_JOINTS`]).
+pub const MAX_BVH_JOINTS: usize = 1024;
+/// The most frames a BVH file may declare: over nine hours at 30 fps.
+pub const MAX_BVH_FRAMES: usize = 1 << 20;
+/// The most motion values (frames × channels) a BVH file may declare: 256 MiB as f64. Checked
+/// at the `Frames:` line, before any row is read.
+pub const MAX_BVH_VALUES: usize = 1 << 25;
+
 /// One channel of a joint, as named in a `CHANNELS` line.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Channel {
@@ -188,6 +197,12 @@ pub enum BvhError {
         name: String,
         first_line: usize,
     },
+    #[error("{at}: {what}: more than the {limit} a BVH file may have")]
+    TooLarge {
+        at: Location,
+        what: String,
+        limit: usize,
+    },
 }
 
 impl BvhError {
@@ -206,7 +221,8 @@ impl BvhError {
             | BvhError::BadChannels { at, .. }
             | BvhError::MissingMotion { at }
             | BvhError::BadFrameTime { at, .. }
-            | BvhError::DuplicateJoint { at, .. } => Some(at.line),
+            | BvhError::DuplicateJoint { at, .. }
+            | BvhError::TooLarge { at, .. } => Some(at.line),
         }
     }
 }
@@ -361,8 +377,8 @@ impl Bvh {
         })?;
         let mut t = Tokens::new(text, path);
         let joints = parse_hierarchy(&mut t)?;
-        let (frame_count, frame_time) = parse_motion_header(&mut t)?;
         let channel_count = joints.iter().map(|j| j.channels.len()).sum();
+        let (frame_count, frame_time) = parse_motion_header(&mut t, channel_count)?;
         let frames = parse_frames(&t, frame_count, channel_count)?;
         Ok(Bvh {
             joints,
@@ -509,6 +525,13 @@ fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
             keyword("JOINT")
         };
         if is_joint {
+            if joints.len() == MAX_BVH_JOINTS {
+                return Err(BvhError::TooLarge {
+                    at: t.at(line),
+                    what: format!("joint {}", MAX_BVH_JOINTS + 1),
+                    limit: MAX_BVH_JOINTS,
+                });
+            }
             let (name, name_line) = t.expect_any("a joint name")?;
             if name == "{" || name == "}" {
                 return Err(BvhError::Unexpected {
@@ -604,8 +627,8 @@ fn parse_channels(t: &mut Tokens) -> Result<Vec<Channel>, BvhError> {
     Ok(channels)
 }
 
-/// `Frames: N` and `Frame Time: T`, after `MOTION`.
-fn parse_motion_header(t: &mut Tokens) -> Result<(usize, f64), BvhError> {
+/// `Frames: N` and `Frame Time: T`, after `MOTION`; `channels` values per frame.
+fn parse_motion_header(t: &mut Tokens, channels: usize) -> Result<(usize, f64), BvhError> {
     t.expect("Frames:")?;
     let (word, line) = t.expect_any("a frame count")?;
     let count = word.parse::<usize>().map_err(|_| BvhError::Unexpected {
@@ -613,6 +636,20 @@ fn parse_motion_header(t: &mut Tokens) -> Result<(usize, f64), BvhError> {
         expected: "a frame count",
         found: clip(word),
     })?;
+    if count > MAX_BVH_FRAMES {
+        return Err(BvhError::TooLarge {
+            at: t.at(line),
+            what: format!("{count} frames"),
+            limit: MAX_BVH_FRAMES,
+        });
+    }
+    if count.saturating_mul(channels) > MAX_BVH_VALUES {
+        return Err(BvhError::TooLarge {
+            at: t.at(line),
+            what: format!("{count} frames × {channels} channels"),
+            limit: MAX_BVH_VALUES,
+        });
+    }
     t.expect("Frame")?;
     t.expect("Time:")?;
     let (word, line) = t.expect_any("a frame time")?;
@@ -1241,10 +1278,45 @@ Frame Time: 0.5
             text += &"} ".repeat(n);
             text + "\nMOTION\nFrames: 1\nFrame Time: 1\n" + &"0 ".repeat(n) + "\n"
         };
-        let b = parse(&deep(100_000)).unwrap();
-        assert_eq!(b.joints[99_999].parent, Some(99_998));
-        let b = parse(&deep(2_000)).unwrap();
+        let b = parse(&deep(MAX_BVH_JOINTS)).unwrap();
+        assert_eq!(
+            b.joints[MAX_BVH_JOINTS - 1].parent,
+            Some(MAX_BVH_JOINTS - 2)
+        );
         assert_eq!(parse(&b.to_text()).unwrap(), b);
+        // Deeper than any skeleton: refused at the joint past the limit, with its line.
+        let e = parse(&deep(100_000)).unwrap_err();
+        assert!(matches!(e, BvhError::TooLarge { .. }), "{e}");
+        assert_eq!(e.line(), Some(MAX_BVH_JOINTS + 2), "{e}");
+    }
+
+    #[test]
+    fn absurd_frame_counts_are_refused_at_the_frames_line() {
+        let motion = SMALL.find("Frames:").unwrap();
+        let line = SMALL[..motion].lines().count() + 1;
+        for frames in [MAX_BVH_FRAMES + 1, usize::MAX] {
+            let text = format!(
+                "{}Frames: {frames}\nFrame Time: 0.1\n0 0 0\n",
+                &SMALL[..motion]
+            );
+            let (e, l) = err_line(&text);
+            assert!(matches!(e, BvhError::TooLarge { .. }), "{e}");
+            assert_eq!(l, line, "{e}");
+        }
+        // Within the frame limit but not the value limit: 2^20 frames of 40 joints × 6 channels.
+        let mut text = String::from("HIERARCHY\n");
+        for i in 0..40 {
+            let kind = if i == 0 { "ROOT" } else { "JOINT" };
+            text += &format!(
+                "{kind} j{i} {{ OFFSET 0 1 0 CHANNELS 6 Xposition Yposition Zposition \
+                 Xrotation Yrotation Zrotation\n"
+            );
+        }
+        text += &"}\n".repeat(40);
+        text += &format!("MOTION\nFrames: {MAX_BVH_FRAMES}\nFrame Time: 1\n");
+        let (e, l) = err_line(&text);
+        assert_eq!(l, 83, "{e}");
+        assert!(e.to_string().contains("channels"), "{e}");
     }
 
     #[test]

@@ -27,6 +27,10 @@ pub const MAX_POINTS: usize = 4096;
 pub const MAX_COMPONENTS: usize = 64;
 /// The most people kept per frame in the body block (the solver uses the first).
 pub const MAX_PEOPLE: usize = 16;
+/// The most landmarks (frames × points) a file may hold: 64 MiB of [`Landmark`]s, over seven
+/// minutes of MediaPipe Holistic (576 points) at 24 fps. Checked before the frames are allocated,
+/// since a v0.0 frame without people takes 2 bytes of file but a whole row of missing points.
+pub const MAX_LANDMARKS: usize = 1 << 22;
 
 #[derive(Debug, thiserror::Error)]
 pub enum PoseError {
@@ -142,7 +146,13 @@ impl PoseFile {
         let mut components = Vec::with_capacity(count);
         let mut total = 0usize;
         for _ in 0..count {
+            let name_at = r.at;
             let name = r.string("component name")?;
+            // Points are found by component and point name: two components of one name would
+            // make the second unreachable.
+            if components.iter().any(|c: &Component| c.name == name) {
+                return Err(r.bad(name_at, format!("component {name:?} appears twice")));
+            }
             let format_at = r.at;
             let format = match r.string("point format")?.as_str() {
                 "XYZC" => PointFormat::Xyzc,
@@ -243,6 +253,20 @@ impl PoseFile {
     pub fn frame_count(&self) -> usize {
         self.frames.len()
     }
+}
+
+/// `frames × points` within [`MAX_LANDMARKS`], or an error naming the frame count at `at`.
+fn check_landmarks(r: &Reader, at: usize, frames: usize, points: usize) -> Result<(), PoseError> {
+    if frames.saturating_mul(points) > MAX_LANDMARKS {
+        return Err(r.bad(
+            at,
+            format!(
+                "{frames} frames × {points} points is more than the {MAX_LANDMARKS} landmarks \
+                 a file may hold"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 struct Reader<'a> {
@@ -367,6 +391,7 @@ impl Reader<'_> {
                 format!("frame count {stored_frames}, but the body holds {frames} frames"),
             ));
         }
+        check_landmarks(self, fps_at, frames, points)?;
         let data = self.at;
         let conf = data + frames * people * points * dims * 4;
         let mut out = Vec::with_capacity(frames);
@@ -401,6 +426,7 @@ impl Reader<'_> {
         if 2 * frames > self.left() {
             return Err(self.bad(frames_at, format!("{frames} frames do not fit the file")));
         }
+        check_landmarks(self, frames_at, frames, formats.len())?;
         let fps = if fps > 0.0 { fps } else { 24.0 };
         let person_bytes = 2 + formats.iter().map(|f| 4 * (f.dims() + 1)).sum::<usize>();
         let missing = Landmark {
@@ -567,6 +593,52 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("version"));
+    }
+
+    #[test]
+    fn a_component_name_given_twice_is_an_error() {
+        // tiny_v02 names its components BODY and FLAT: make both BODY.
+        let mut b = tiny_v02(1);
+        let at = b.windows(4).position(|w| w == b"FLAT").unwrap();
+        b[at..at + 4].copy_from_slice(b"BODY");
+        let e = PoseFile::parse(&b, Path::new("twice.pose")).unwrap_err();
+        assert!(e.to_string().contains("\"BODY\" appears twice"), "{e}");
+    }
+
+    #[test]
+    fn frames_without_people_cannot_claim_gigabytes() {
+        // v0.0 (OpenPose): 4096 points and 65,535 frames with nobody in them take 140 KB of
+        // file but would be 4 GiB of missing landmarks.
+        let v0 = |frames: u16| {
+            let mut b = Vec::new();
+            let s = |b: &mut Vec<u8>, t: &str| {
+                b.extend((t.len() as u16).to_le_bytes());
+                b.extend(t.as_bytes());
+            };
+            b.extend(0.0f32.to_le_bytes());
+            for v in [640u16, 480, 0, 1] {
+                b.extend(v.to_le_bytes());
+            }
+            s(&mut b, "pose_keypoints_2d");
+            s(&mut b, "XYC");
+            for v in [4096u16, 0, 0] {
+                b.extend(v.to_le_bytes());
+            }
+            for _ in 0..4096 {
+                s(&mut b, "");
+            }
+            b.extend(25u16.to_le_bytes());
+            b.extend(frames.to_le_bytes());
+            b.extend(vec![0u8; 2 * frames as usize]);
+            b
+        };
+        let e = PoseFile::parse(&v0(u16::MAX), Path::new("empty.pose"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("landmarks") && e.contains("65535 frames"), "{e}");
+        let few = PoseFile::parse(&v0(100), Path::new("empty.pose")).unwrap();
+        assert_eq!(few.frame_count(), 100);
+        assert!(few.frames.iter().flatten().all(|l| !l.present()));
     }
 
     #[test]

@@ -42,6 +42,17 @@ pub const MAX_STEP_EXPONENT: u8 = 128;
 /// Largest magnitude of a quantised value, chosen so that a second-order prediction residual
 /// (at most 4 × MAX_QUANT) stays inside the integer coder's range of 2^30.
 pub const MAX_QUANT: i32 = 1 << 26;
+/// The most bytes of key data (kept-frame list, animated rotations and translations, face weights)
+/// a clip stream may decode into per byte of stream: a stream of `n` bytes never makes the decoder
+/// allocate more than `MAX_DECODE_EXPANSION · n + DECODE_SLACK_BYTES`, however its counts read.
+/// Real clips stay far below it (the default dictionary's worst is 15.6, see
+/// `real_clips_stay_within_the_decode_bound`); a stream claiming more is refused as corrupt before
+/// anything is allocated, and the archive writer, which decodes every clip, refuses to write one.
+pub const MAX_DECODE_EXPANSION: usize = 64;
+/// What a clip's decoding may allocate whatever its length: the per-joint base pose (at most
+/// [`crate::MAX_JOINTS`] transforms), the kept-frame list of up to [`MAX_CLIP_FRAMES`] frames,
+/// the decoder's copy of the stream and the track lists.
+pub const DECODE_SLACK_BYTES: usize = 16 * 1024;
 
 /// The step of a track with this exponent.
 #[inline]
@@ -173,6 +184,7 @@ pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError
     let mut io = Decoder::new(bytes).ok_or(CodecError::OddLength)?;
     let mut cx = Contexts::default();
     let (frame_count, frame_time_us) = read_header(&mut io, &mut cx)?;
+    // The kept-frame list is at most MAX_CLIP_FRAMES × 2 bytes, inside DECODE_SLACK_BYTES.
     let mut keys = Vec::with_capacity(frame_count as usize);
     keys.push(0u16);
     let mut kept = true;
@@ -218,6 +230,20 @@ pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError
     let rot_joints: Vec<u8> = animated(0).map(|j| j as u8).collect();
     let trans_joints: Vec<u8> = animated(1).map(|j| j as u8).collect();
     let nk = keys.len();
+    // Key data against the budget, leaving room for what every clip allocates: the stream's
+    // copy (1 × its length) and up to 12 KiB of kept-frame list, base pose and track lists.
+    let budget =
+        (MAX_DECODE_EXPANSION - 1).saturating_mul(bytes.len()) + DECODE_SLACK_BYTES - 12 * 1024;
+    // Per key: its frame, two residual buffers of three i32, the animated rotations and
+    // translations, and per animated face track two f32 (decoded, then transposed).
+    let key_bytes = |face_tracks: usize| {
+        nk * (2 + 24 + 16 * rot_joints.len() + 12 * trans_joints.len() + 8 * face_tracks)
+    };
+    if key_bytes(0) > budget {
+        return Err(CodecError::Corrupt(
+            "clip claims more key data than its stream can hold",
+        ));
+    }
     let mut rot = vec![Quat::IDENTITY; nk * rot_joints.len()];
     let mut trans = vec![Vec3::ZERO; nk * trans_joints.len()];
     let mut values = vec![[0i32; 3]; nk];
@@ -260,7 +286,9 @@ pub fn decode_clip(bytes: &[u8], skeleton: &Skeleton) -> Result<Clip, CodecError
             }
         }
     }
-    let face = decode_face(&mut io, &mut cx.face, nk)?;
+    let face = decode_face(&mut io, &mut cx.face, nk, |tracks| {
+        key_bytes(tracks) <= budget
+    })?;
     if io.failed() {
         return Err(CodecError::Corrupt("range coder out of sync"));
     }
@@ -287,15 +315,24 @@ struct DecodedFace {
     values: Vec<f32>,
 }
 
-/// Stream elements 7–8: the face tracks, for a clip of `keys` kept keys.
+/// Stream elements 7–8: the face tracks, for a clip of `keys` kept keys; `fits(n)` says whether
+/// `n` animated face tracks stay within the clip's decode budget.
 fn decode_face(
     io: &mut impl BitIo,
     cx: &mut FaceContexts,
     keys: usize,
+    fits: impl Fn(usize) -> bool,
 ) -> Result<DecodedFace, CodecError> {
     let count = code_uint(io, &mut cx.count, 0) as usize;
     if count > FACE_CHANNELS {
         return Err(CodecError::Corrupt("more face tracks than face channels"));
+    }
+    // Each animated track holds `keys` weights twice while it is transposed: checked against the
+    // budget before any is allocated (constant tracks cost 8 bytes each).
+    if !fits(count) {
+        return Err(CodecError::Corrupt(
+            "clip claims more key data than its stream can hold",
+        ));
     }
     let mut out = DecodedFace {
         constant: Vec::new(),
@@ -616,14 +653,22 @@ mod tests {
         }
     }
 
+    /// A clip stream has no checksum of its own (the archive's CRC-32 covers it: see
+    /// `format::tests::every_flip_in_an_entry_is_caught`), so a flipped bit may decode. What the
+    /// stream itself can tell is checked exactly: an odd length is `OddLength`, a stream cut to
+    /// nothing is corrupt, and whatever does decode is a clip the player can use (keys in order,
+    /// first and last frame kept, unit rotations, finite values), never garbage.
     #[test]
-    fn corrupt_streams_are_errors_not_panics() {
+    fn corrupt_streams_are_errors_or_valid_clips() {
         let n = 6;
         let s = skeleton(n);
         let mut q = quantized(60, n, 3);
         q.face = face_tracks(60);
         let bytes = encode_clip(&q);
         let mut seed = 99u64;
+        let (mut errors, mut decoded) = (0, 0);
+        let mut pose = vec![Transform::IDENTITY; n];
+        let mut face = crate::face::NEUTRAL_FACE;
         for i in 0..3000 {
             seed ^= seed << 13;
             seed ^= seed >> 7;
@@ -635,8 +680,71 @@ mod tests {
                 let k = seed as usize % b.len();
                 b[k] ^= 1 << ((seed >> 40) % 8);
             }
-            let _ = decode_clip(&b, &s);
+            match decode_clip(&b, &s) {
+                Err(_) => errors += 1,
+                Ok(clip) => {
+                    decoded += 1;
+                    let keys = clip.key_frames();
+                    assert_eq!(keys[0], 0, "round {i}");
+                    assert_eq!(*keys.last().unwrap() as u32, clip.frame_count() - 1);
+                    assert!(keys.windows(2).all(|w| w[0] < w[1]), "round {i}");
+                    assert!(clip.frame_count() <= MAX_CLIP_FRAMES);
+                    assert!(clip.frame_time() > 0.0 && clip.frame_time() <= 1.0);
+                    for &f in keys {
+                        clip.sample_frame(f as f32, &mut pose);
+                        for t in &pose {
+                            assert!(t.rotation.is_normalized(), "round {i}: {t:?}");
+                            assert!(t.translation.is_finite(), "round {i}: {t:?}");
+                        }
+                        clip.sample_face_frame(f as f32, &mut face);
+                        assert!(face.iter().all(|w| w.is_finite()), "round {i}");
+                    }
+                }
+            }
         }
+        assert!(
+            errors > 0 && decoded > 0,
+            "{errors} errors, {decoded} decoded"
+        );
         assert_eq!(decode_clip(&bytes[..3], &s), Err(CodecError::OddLength));
+        for odd in (1..bytes.len()).step_by(2) {
+            assert_eq!(decode_clip(&bytes[..odd], &s), Err(CodecError::OddLength));
+        }
+        // An empty stream reads as all zeros: one frame of frame time 0, refused.
+        assert!(matches!(decode_clip(&[], &s), Err(CodecError::Corrupt(_))));
+    }
+
+    /// A stream cannot make the decoder allocate more than its bound: a valid stream of a clip
+    /// of 4096 frames whose 64 joints all turn and move at a constant rate (every prediction
+    /// residual 0) codes in a few kilobytes, and is refused before its keys are allocated.
+    #[test]
+    fn streams_claiming_more_than_their_bound_are_refused() {
+        let n = crate::MAX_JOINTS;
+        let s = skeleton(n);
+        let frames = MAX_CLIP_FRAMES as usize;
+        let ramp = QuantTrack {
+            step_exponent: 40,
+            values: (0..frames as i32).map(|f| [f, 0, 0]).collect(),
+        };
+        let q = QuantizedClip {
+            frame_time: 1.0 / 30.0,
+            kept: vec![true; frames],
+            rotations: vec![ramp.clone(); n],
+            translations: vec![ramp; n],
+            face: Vec::new(),
+        };
+        let bytes = encode_clip(&q);
+        let claimed = frames * (16 + 12) * n;
+        assert!(
+            claimed > MAX_DECODE_EXPANSION * bytes.len() + DECODE_SLACK_BYTES,
+            "{} bytes claim {claimed}",
+            bytes.len()
+        );
+        assert_eq!(
+            decode_clip(&bytes, &s),
+            Err(CodecError::Corrupt(
+                "clip claims more key data than its stream can hold"
+            ))
+        );
     }
 }

@@ -27,6 +27,22 @@ pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
 /// The format version this runtime reads and writes.
 pub const VERSION: u16 = 3;
 
+/// A deflated entry may inflate to at most this many times its compressed size, plus
+/// [`INFLATION_SLACK_BYTES`]: deflate can reach about 1000 : 1, so without this bound a few
+/// kilobytes could claim (and make the reader allocate) megabytes. The default archive's entries
+/// inflate by at most 2.5; the writer stores an entry that would deflate better than this instead.
+pub const MAX_INFLATION: u64 = 8;
+/// See [`MAX_INFLATION`]: the allowance for short entries, whose deflate headers dominate.
+pub const INFLATION_SLACK_BYTES: u64 = 4096;
+/// The largest entry the reader inflates, whatever its compressed size.
+pub const MAX_INFLATED_BYTES: u64 = 64 << 20;
+
+/// Whether a deflated entry of `compressed` bytes may claim `uncompressed` bytes (FORMAT.md §1.2).
+pub fn inflation_allowed(compressed: u64, uncompressed: u64) -> bool {
+    uncompressed <= MAX_INFLATED_BYTES
+        && uncompressed <= compressed.saturating_mul(MAX_INFLATION) + INFLATION_SLACK_BYTES
+}
+
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
 pub(crate) const ENTRY_INDEX: &str = "index";
@@ -340,16 +356,24 @@ fn entry<'a>(
         }
         Ok(Some(Cow::Borrowed(data)))
     } else {
-        // Cap the size so a corrupt header cannot make us allocate gigabytes.
-        if file.size() > 64 << 20 {
+        // Bound the size by the compressed bytes, so a corrupt header cannot make us allocate
+        // more than MAX_INFLATION times what the entry occupies.
+        let size = file.size();
+        if size > MAX_INFLATED_BYTES {
             return Err(malformed("entry larger than 64 MiB"));
         }
-        let mut out = Vec::with_capacity(file.size() as usize);
-        let read = file.read_to_end(&mut out);
+        if !inflation_allowed(file.compressed_size(), size) {
+            return Err(malformed(
+                "entry claims to inflate to more than 8 times its compressed size",
+            ));
+        }
+        let mut out = Vec::with_capacity(size as usize);
+        // Never inflate past the claimed size: one byte more shows the claim is false.
+        let read = (&mut file).take(size + 1).read_to_end(&mut out);
         // zip checks the CRC only when it reaches the size the header claims; a corrupt size
         // would slip past it, so check the inflated bytes ourselves.
         let found = crc32fast::hash(&out);
-        if read.is_err() || found != expected {
+        if read.is_err() || out.len() as u64 != size || found != expected {
             return Err(ArchiveError::Checksum {
                 entry: name,
                 expected,

@@ -40,6 +40,22 @@ pub enum WriteError {
     Io(#[from] std::io::Error),
 }
 
+/// The zip of `entries` (name, bytes, deflate?), in order, with fixed timestamps and settings.
+fn write_zip(entries: &[(&str, &[u8], bool)]) -> Result<Vec<u8>, WriteError> {
+    let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
+    let stored = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .last_modified_time(zip::DateTime::default());
+    let deflated = stored
+        .compression_method(zip::CompressionMethod::Deflated)
+        .compression_level(Some(9));
+    for (name, data, compress) in entries {
+        zip.start_file(*name, if *compress { deflated } else { stored })?;
+        zip.write_all(data)?;
+    }
+    Ok(zip.finish()?.into_inner())
+}
+
 /// Everything an archive holds, gathered before writing.
 pub struct ArchiveWriter {
     pub skeleton: Skeleton,
@@ -95,33 +111,39 @@ impl ArchiveWriter {
             .flat_map(|c| c.data.iter().copied())
             .collect();
 
-        let mut zip = zip::ZipWriter::new(Cursor::new(Vec::new()));
-        let stored = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Stored)
-            .last_modified_time(zip::DateTime::default());
-        let deflated = stored
-            .compression_method(zip::CompressionMethod::Deflated)
-            .compression_level(Some(9));
-        let mut put = |name: &str, data: &[u8], compress: bool| -> Result<(), WriteError> {
-            // Deflate only where it pays: the entropy-coded clips never shrink.
-            zip.start_file(name, if compress { deflated } else { stored })?;
-            zip.write_all(data)?;
-            Ok(())
-        };
-        put(ENTRY_HEADER, &header.out, false)?;
-        put(ENTRY_SKELETON, &skeleton::encode(&self.skeleton), true)?;
-        put(ENTRY_INDEX, &index.out, true)?;
-        put(ENTRY_CLIPS, &clips, false)?;
+        let skeleton = skeleton::encode(&self.skeleton);
+        // (name, bytes, deflate?): deflate only where it pays; the entropy-coded clips never shrink.
+        let mut entries: Vec<(&str, &[u8], bool)> = vec![
+            (ENTRY_HEADER, &header.out, false),
+            (ENTRY_SKELETON, &skeleton, true),
+            (ENTRY_INDEX, &index.out, true),
+            (ENTRY_CLIPS, &clips, false),
+        ];
         if let Some(l) = &self.lexicon {
-            put(ENTRY_LEXICON, l, true)?;
+            entries.push((ENTRY_LEXICON, l, true));
         }
         if let Some(a) = &self.avatar {
-            put(ENTRY_AVATAR, a, true)?;
+            entries.push((ENTRY_AVATAR, a, true));
         }
         if let Some(a) = &anchors {
-            put(ENTRY_ANCHORS, a, true)?;
+            entries.push((ENTRY_ANCHORS, a, true));
         }
-        Ok(zip.finish()?.into_inner())
+        let bytes = write_zip(&entries)?;
+        // An entry that deflates better than the reader's MAX_INFLATION allows (long runs of
+        // equal bytes) is stored instead, so that every archive written can be read.
+        let mut zip = zip::ZipArchive::new(Cursor::new(&bytes[..]))?;
+        let mut changed = false;
+        for e in entries.iter_mut().filter(|e| e.2) {
+            let f = zip.by_name(e.0)?;
+            if !inflation_allowed(f.compressed_size(), f.size()) {
+                e.2 = false;
+                changed = true;
+            }
+        }
+        if changed {
+            return write_zip(&entries);
+        }
+        Ok(bytes)
     }
 
     /// The `anchors` entry (FORMAT.md §10): every clip decoded as the runtime decodes it, sampled at both ends of
