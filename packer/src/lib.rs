@@ -9,6 +9,7 @@ pub mod dictionary;
 pub mod edit;
 pub mod export;
 pub mod face;
+pub mod fuzz;
 pub mod generate;
 pub mod import;
 pub mod lexicon_build;

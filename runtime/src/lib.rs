@@ -13,6 +13,8 @@ pub mod codec;
 pub mod export;
 pub mod face;
 pub mod format;
+#[cfg(feature = "write")]
+pub mod fuzz;
 pub mod kiosk;
 pub mod life;
 pub mod mesh;
