@@ -74,8 +74,9 @@ if ! cargo run -q --release -p signrt-tests --example fuzz_seeds -- fuzz/seeds; 
   exit 1
 fi
 echo "fuzzing: building the targets"
-if ! (cd fuzz && cargo +nightly fuzz build -s none --target-dir "$target_dir" >/dev/null); then
-  echo "fuzzing: the targets do not build"
+if ! (cd fuzz && cargo +nightly fuzz build -s none --target-dir "$target_dir" >../fuzz/logs/build.log 2>&1); then
+  echo "fuzzing: the targets do not build (fuzz/logs/build.log):"
+  tail -20 fuzz/logs/build.log
   exit 1
 fi
 bin_dir="$target_dir/x86_64-unknown-linux-gnu/release"

@@ -328,19 +328,33 @@ mod tests {
         assert!(bytes.len() < 160, "{} bytes", bytes.len());
     }
 
+    /// The range coder cannot tell garbage from a stream (the archive's CRC-32 does), but what
+    /// it reads from any bytes stays in range: an unsigned value has at most MAX_PREFIX bits
+    /// below its leading one, so it is below 2^31 − 1, and a signed one within ±(2^31 − 1);
+    /// reading on past the end is zeros, not a panic; an odd length is refused.
     #[test]
-    fn garbage_decodes_without_panic() {
+    fn garbage_decodes_to_bounded_values() {
         let mut s = 7u64;
-        for len in [0usize, 2, 4, 10, 100] {
-            let bytes: Vec<u8> = (0..len).map(|_| xorshift(&mut s) as u8).collect();
-            let Some(mut dec) = Decoder::new(&bytes) else {
-                continue;
-            };
-            let mut ctx = IntContext::default();
-            for _ in 0..1000 {
-                code_int(&mut dec, &mut ctx, 0, 0);
+        for len in [0usize, 2, 4, 10, 100, 1000] {
+            for _ in 0..20 {
+                let bytes: Vec<u8> = (0..len).map(|_| xorshift(&mut s) as u8).collect();
+                let mut dec = Decoder::new(&bytes).expect("even length");
+                let (mut ictx, mut uctx) = (IntContext::default(), UintContext::default());
+                for _ in 0..500 {
+                    let u = code_uint(&mut dec, &mut uctx, 0);
+                    assert!(u < (1 << (MAX_PREFIX + 1)) - 1, "{u}");
+                    let v = code_int(&mut dec, &mut ictx, 0, 0);
+                    assert!(v.unsigned_abs() < 1 << (MAX_PREFIX + 1), "{v}");
+                }
             }
         }
+        // The longest value a writer can code is clamped to 2^30 − 2, and reads back as it.
+        let mut enc = Encoder::new();
+        code_uint(&mut enc, &mut UintContext::default(), u32::MAX);
+        let bytes = enc.finish();
+        let mut dec = Decoder::new(&bytes).unwrap();
+        let u = code_uint(&mut dec, &mut UintContext::default(), 0);
+        assert_eq!(u, (1 << MAX_PREFIX) - 2);
         assert!(Decoder::new(&[1, 2, 3]).is_none());
     }
 }

@@ -525,6 +525,115 @@ mod tests {
         );
     }
 
+    /// Every stored byte of every entry is covered by the entry's CRC-32 (FORMAT.md §1.2), and
+    /// CRC-32 detects every single-bit error: each flip is a checksum error naming that entry.
+    /// In a deflated entry a flip may instead land in the padding bits after the deflate stream's
+    /// last block, which inflate never reads: then the entry's bytes come out unchanged. Clip
+    /// streams, the lexicon and the avatar have no checksum of their own; this is theirs.
+    #[test]
+    fn every_flip_in_an_entry_is_caught() {
+        let (s, clips) = crate::testkit::demo_clips();
+        let mut w = crate::testkit::archive_writer(&s, &clips);
+        w.lexicon = Some(crate::testkit::demo_lexicon().build().unwrap());
+        w.avatar = Some((0..600u32).map(|i| (i * i % 251) as u8).collect());
+        let bytes = w.to_bytes().unwrap();
+        let clean = Archive::open(&bytes).unwrap();
+        assert!(clean.has_anchors() && clean.lexicon_bytes().is_some());
+        let mut zip = zip::ZipArchive::new(Cursor::new(&bytes[..])).unwrap();
+        let mut entries = Vec::new();
+        for i in 0..zip.len() {
+            let f = zip.by_index(i).unwrap();
+            let stored = f.compression() == zip::CompressionMethod::Stored;
+            let (start, len) = (
+                f.data_start().unwrap() as usize,
+                f.compressed_size() as usize,
+            );
+            entries.push((f.name().unwrap().to_string(), stored, start..start + len));
+        }
+        assert_eq!(entries.len(), 7, "{entries:?}");
+        let (mut flips, mut unread) = (0, 0);
+        for (name, stored, range) in &entries {
+            for at in range.clone() {
+                for bit in 0..8 {
+                    let mut b = bytes.clone();
+                    b[at] ^= 1 << bit;
+                    flips += 1;
+                    let result = Archive::open(&b).and_then(|a| {
+                        a.avatar_bytes()?;
+                        Ok(a)
+                    });
+                    match result {
+                        Err(ArchiveError::Checksum { entry, .. }) if entry == name => {}
+                        Ok(a) if !stored => {
+                            // Unread padding: everything reads as before.
+                            unread += 1;
+                            assert_eq!(a.skeleton(), clean.skeleton(), "{name}");
+                            assert_eq!(a.clips(), clean.clips(), "{name}");
+                            assert_eq!(a.lexicon_bytes(), clean.lexicon_bytes(), "{name}");
+                            assert_eq!(a.avatar_bytes().unwrap(), clean.avatar_bytes().unwrap());
+                            let o = a.anchors.as_ref().map(|x| x.data.to_vec());
+                            assert_eq!(o, clean.anchors.as_ref().map(|x| x.data.to_vec()));
+                        }
+                        other => panic!(
+                            "{name} (stored: {stored}) byte {} bit {bit}: {:?}",
+                            at - range.start,
+                            other.err()
+                        ),
+                    }
+                }
+            }
+        }
+        // Padding is at most 7 bits at the end of each deflate stream.
+        assert!(
+            unread <= 7 * entries.len(),
+            "{unread} of {flips} flips unread"
+        );
+    }
+
+    /// A deflated entry may not claim more than MAX_INFLATION times its compressed size: 64 MiB
+    /// of zeros deflate to 64 KB; the reader refuses them before allocating, and the writer
+    /// stores such an entry instead of deflating it.
+    #[test]
+    fn deflate_bombs_are_refused_and_never_written() {
+        use std::io::Write;
+        let (_, good) = archive();
+        let zeros = vec![0u8; MAX_INFLATED_BYTES as usize];
+        // Rebuild `good` with a lexicon entry of zeros, deflated whatever the ratio.
+        let mut src = zip::ZipArchive::new(Cursor::new(&good[..])).unwrap();
+        let mut out = zip::ZipWriter::new(Cursor::new(Vec::new()));
+        for i in 0..src.len() {
+            let f = src.by_index(i).unwrap();
+            let name = f.name().unwrap().to_string();
+            if name == ENTRY_LEXICON {
+                let o = zip::write::SimpleFileOptions::default()
+                    .compression_method(zip::CompressionMethod::Deflated);
+                out.start_file(name, o).unwrap();
+                out.write_all(&zeros).unwrap();
+            } else {
+                out.raw_copy_file(f).unwrap();
+            }
+        }
+        let bomb = out.finish().unwrap().into_inner();
+        assert!(bomb.len() < 200_000, "{} bytes", bomb.len());
+        match Archive::open(&bomb) {
+            Err(ArchiveError::Malformed { entry, what, .. }) => {
+                assert_eq!(entry, ENTRY_LEXICON);
+                assert!(what.contains("inflate"), "{what}");
+            }
+            other => panic!("{:?}", other.err()),
+        }
+        // The writer keeps such an entry readable by storing it.
+        let (s, _) = archive();
+        let mut w = ArchiveWriter::new(s);
+        w.lexicon = Some(vec![0u8; 1 << 20]);
+        let bytes = w.to_bytes().unwrap();
+        let a = Archive::open(&bytes).unwrap();
+        assert_eq!(a.lexicon_bytes().map(<[u8]>::len), Some(1 << 20));
+        let mut z = zip::ZipArchive::new(Cursor::new(&bytes[..])).unwrap();
+        let f = z.by_name(ENTRY_LEXICON).unwrap();
+        assert_eq!(f.compression(), zip::CompressionMethod::Stored);
+    }
+
     #[test]
     fn rejects_truncated_corrupt_and_wrong_version() {
         let (_, bytes) = archive();

@@ -94,6 +94,8 @@ pub enum LexiconError {
         len: usize,
         record: usize,
     },
+    #[error("lexicon: reserved field at byte {offset} is not 0")]
+    Reserved { offset: usize },
     #[error("lexicon: entry {index}: {what}")]
     Entry { index: u32, what: &'static str },
     #[error("lexicon: trie node {index}: {what}")]
@@ -224,6 +226,9 @@ impl<'a> Lexicon<'a> {
         }
         let total = rd_u32(bytes, 8);
         let unknown_cost = rd_u16(bytes, 12);
+        if rd_u16(bytes, 14) != 0 {
+            return Err(LexiconError::Reserved { offset: 14 });
+        }
         let mut s: [&[u8]; SECTION_COUNT] = [&[]; SECTION_COUNT];
         for (i, slot) in s.iter_mut().enumerate() {
             let offset = rd_u32(bytes, 16 + 8 * i);
@@ -337,6 +342,9 @@ impl<'a> Lexicon<'a> {
             prev = form.as_bytes();
             let kind = e[6];
             let pos = e[7];
+            if rd_u16(e, 10) != 0 {
+                return Err(err("reserved field is not 0"));
+            }
             if pos != NO_POS && pos as u32 >= n_pos {
                 return Err(err("part of speech out of range"));
             }
@@ -823,11 +831,45 @@ mod tests {
         assert!(Lexicon::parse(&b).is_err());
     }
 
-    /// Flip random bytes and truncate at every length: parse must return an error or a lexicon that segments
-    /// without panicking and still covers its input.
+    /// The lexicon has no checksum of its own (the archive's CRC-32 covers it: see
+    /// `format::tests::every_flip_in_an_entry_is_caught`). Where its layout can tell, a flip is
+    /// an error: every bit of the magic, version, section count and reserved fields, of the
+    /// letters section's length (exactly 164), of the root's label (0), of every entry's kind
+    /// above its low two bits (0, 1 or 2) and of its reserved field, and every cut. Other flips
+    /// may parse (a cost, a sign id, a pinyin slot can hold any value): then the lexicon must
+    /// still segment any text into contiguous pieces that cover it.
     #[test]
-    fn corrupt_input_never_panics() {
+    fn corruption_is_detected_where_the_layout_can_tell() {
         let bytes = testlex::build();
+        let flipped = |at: usize, bit: u32| {
+            let mut b = bytes.clone();
+            b[at] ^= 1 << bit;
+            Lexicon::parse(&b).map(|_| ())
+        };
+        let section = |i: usize| {
+            let o = rd_u32(&bytes, 16 + 8 * i) as usize;
+            o..o + rd_u32(&bytes, 20 + 8 * i) as usize
+        };
+        let mut must_fail: Vec<(usize, u32)> = Vec::new();
+        for at in (0..8)
+            .chain(14..16)
+            .chain(20 + 8 * sec::LETTERS..24 + 8 * sec::LETTERS)
+        {
+            must_fail.extend((0..8).map(|bit| (at, bit)));
+        }
+        let root = section(sec::TRIE).start;
+        must_fail.extend((0..32).map(|bit| (root + bit as usize / 8, bit % 8)));
+        for e in section(sec::ENTRIES).step_by(ENTRY_LEN) {
+            must_fail.extend((2..8).map(|bit| (e + 6, bit)));
+            must_fail.extend((0..16).map(|bit| (e + 10 + bit as usize / 8, bit % 8)));
+        }
+        for &(at, bit) in &must_fail {
+            assert!(flipped(at, bit).is_err(), "byte {at} bit {bit}");
+        }
+        for cut in 0..bytes.len() {
+            assert!(Lexicon::parse(&bytes[..cut]).is_err(), "cut at {cut}");
+        }
+
         let text = "研究生命起源。他说的确实在理！Thank you, 謝謝 ZHANG 123 😀 ＡＢＣ";
         let mut out = Vec::new();
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
@@ -838,16 +880,12 @@ mod tests {
             seed
         };
         let mut parsed = 0;
-        for round in 0..3000 {
+        for _ in 0..3000 {
             let mut b = bytes.clone();
             let flips = 1 + (rnd() % 4) as usize;
             for _ in 0..flips {
                 let i = (rnd() as usize) % b.len();
                 b[i] ^= 1 << (rnd() % 8);
-            }
-            if round % 3 == 0 {
-                let cut = (rnd() as usize) % b.len();
-                b.truncate(cut);
             }
             if let Ok(lex) = Lexicon::parse(&b) {
                 parsed += 1;
@@ -862,12 +900,9 @@ mod tests {
                 }
             }
         }
-        for cut in 0..bytes.len() {
-            let _ = Lexicon::parse(&bytes[..cut]);
-        }
         assert!(
             parsed > 0,
-            "some single flips land in costs or sign ids and still parse"
+            "some flips land in costs or sign ids and still parse"
         );
     }
 }
