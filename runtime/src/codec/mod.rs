@@ -45,7 +45,7 @@ pub const MAX_QUANT: i32 = 1 << 26;
 /// The most bytes of key data (kept-frame list, animated rotations and translations, face weights)
 /// a clip stream may decode into per byte of stream: a stream of `n` bytes never makes the decoder
 /// allocate more than `MAX_DECODE_EXPANSION · n + DECODE_SLACK_BYTES`, however its counts read.
-/// Real clips stay far below it (the default dictionary's worst is 15.6, see
+/// Real clips stay far below it (the default dictionary's worst is 15.5, see
 /// `real_clips_stay_within_the_decode_bound`); a stream claiming more is refused as corrupt before
 /// anything is allocated, and the archive writer, which decodes every clip, refuses to write one.
 pub const MAX_DECODE_EXPANSION: usize = 64;
@@ -712,6 +712,29 @@ mod tests {
         }
         // An empty stream reads as all zeros: one frame of frame time 0, refused.
         assert!(matches!(decode_clip(&[], &s), Err(CodecError::Corrupt(_))));
+    }
+
+    /// The default dictionary's clips decode into far less key data per stream byte than the
+    /// reader's bound allows (at least half of it to spare), so the bound refuses no real clip.
+    #[test]
+    fn real_clips_stay_within_the_decode_bound() {
+        let bytes = include_bytes!("../../../assets/default.sign");
+        let a = crate::format::Archive::open(bytes).unwrap();
+        let (mut worst, mut at) = (0.0f64, 0);
+        for i in 0..a.clips().len() {
+            let c = a.decode_clip(i).unwrap();
+            let key_data =
+                c.keys.len() * 2 + c.rot.len() * 16 + c.trans.len() * 12 + c.face.len() * 4;
+            let ratio = key_data as f64 / a.clip_bytes(i).len() as f64;
+            if ratio > worst {
+                (worst, at) = (ratio, i);
+            }
+        }
+        println!(
+            "worst clip {:?}: {worst:.1} bytes of key data per stream byte (bound {MAX_DECODE_EXPANSION})",
+            a.clips()[at].gloss
+        );
+        assert!(worst <= MAX_DECODE_EXPANSION as f64 / 2.0, "{worst}");
     }
 
     /// A stream cannot make the decoder allocate more than its bound: a valid stream of a clip

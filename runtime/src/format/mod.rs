@@ -27,6 +27,18 @@ pub const MAGIC: [u8; 8] = *b"SIGNRT\x1a\x00";
 /// The format version this runtime reads and writes.
 pub const VERSION: u16 = 3;
 
+/// Reading one entry of an archive (inflating it, then decoding it: the index's records, a clip
+/// stream, the avatar) allocates at most this many times the bytes the entry occupies in the file,
+/// plus [`ENTRY_SLACK_BYTES`], whatever the bytes say: a deflated entry inflates to at most
+/// [`MAX_INFLATION`] times its size, an index record of at least 12 bytes becomes one
+/// [`ClipInfo`] (72 bytes and its strings), a clip stream decodes into at most
+/// [`crate::codec::MAX_DECODE_EXPANSION`] times its bytes, an avatar into about twice its
+/// inflated bytes. Held with a counting allocator by `runtime/tests/entry_bounds.rs`.
+pub const MAX_ENTRY_EXPANSION: usize = 64;
+/// See [`MAX_ENTRY_EXPANSION`]: what reading an entry may allocate whatever its size (the
+/// skeleton's at most 64 joints, the lexicon's lookup tables, a clip's fixed costs).
+pub const ENTRY_SLACK_BYTES: usize = 64 * 1024;
+
 /// A deflated entry may inflate to at most this many times its compressed size, plus
 /// [`INFLATION_SLACK_BYTES`]: deflate can reach about 1000 : 1, so without this bound a few
 /// kilobytes could claim (and make the reader allocate) megabytes. The default archive's entries
