@@ -8,7 +8,8 @@
 //!
 //! - [`bvh`]: a BVH file: parsed, written back and parsed again (the same), made a skeleton and
 //!   a source clip as `signpack build` does.
-//! - [`pose`]: a `.pose` landmark file.
+//! - [`pose`]: a `.pose` landmark file, solved onto the default avatar's rig as `signpack build`
+//!   solves it (files of at most [`MAX_SOLVED_FRAMES`] frames).
 //! - [`description`]: a sign description file (TOML), each sign (the first few) generated on the
 //!   default avatar as `signpack build` generates it.
 //! - [`dictionary`]: a dictionary TOML file, in a folder that holds nothing (so every path it
@@ -55,8 +56,12 @@ pub fn bvh(data: &[u8]) {
     }
 }
 
+/// Files longer than this are read but not solved (solving takes about a millisecond a frame).
+pub const MAX_SOLVED_FRAMES: usize = 64;
+
 pub fn pose(data: &[u8]) {
-    let Ok(p) = PoseFile::parse(data, Path::new("fuzz.pose")) else {
+    let path = Path::new("fuzz.pose");
+    let Ok(p) = PoseFile::parse(data, path) else {
         return;
     };
     let points: usize = p.components.iter().map(|c| c.points.len()).sum();
@@ -80,6 +85,18 @@ pub fn pose(data: &[u8]) {
         }
     }
     let _ = p.frames.iter().flatten().filter(|l| l.present()).count();
+    if p.frame_count() <= MAX_SOLVED_FRAMES {
+        let skeleton = avatar_skeleton();
+        if let Ok(solved) = crate::import::pose_solve::solve(&p, path, avatar_rig()) {
+            assert_eq!(solved.clip.frame_count(), p.frame_count());
+            check_clip(skeleton, &solved.clip);
+        }
+    }
+}
+
+fn avatar_rig() -> &'static crate::generate::Rig {
+    static R: OnceLock<crate::generate::Rig> = OnceLock::new();
+    R.get_or_init(|| crate::generate::Rig::new(avatar_skeleton()).expect("the avatar's rig"))
 }
 
 fn avatar_skeleton() -> &'static Skeleton {
@@ -103,6 +120,7 @@ pub fn description(data: &[u8]) {
         let entry = Entry {
             gloss,
             bvh: Default::default(),
+            pose: false,
             generated: Some(desc),
             edits: Vec::new(),
             start: None,

@@ -29,9 +29,10 @@ enum ReductionArg {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build an archive from a dictionary file (TOML) or a folder of .bvh files (one word per file).
+    /// Build an archive from a dictionary file (TOML) or a folder of .bvh / .pose files (one word
+    /// per file; .pose landmarks are solved onto the avatar).
     Build {
-        /// Dictionary TOML file, or a folder of .bvh files named by word.
+        /// Dictionary TOML file, or a folder of .bvh and .pose files named by word.
         source: PathBuf,
         /// Archive to write (replaced atomically).
         #[arg(short, long)]
@@ -108,6 +109,21 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress: !quiet,
             };
             let report = build(&source, &output, &options)?;
+            if !report.unmatched_reviews.is_empty() {
+                eprintln!(
+                    "warning: the review file judges {} gloss(es) the dictionary does not have (not stored): {}",
+                    report.unmatched_reviews.len(),
+                    report.unmatched_reviews.join(", ")
+                );
+            }
+            let (right, wrong, unsure) = report.reviewed;
+            if right + wrong + unsure > 0 {
+                eprintln!(
+                    "review: {} of {} signs reviewed ({right} right, {wrong} wrong, {unsure} unsure)",
+                    right + wrong + unsure,
+                    report.clips.len()
+                );
+            }
             let seconds: f64 = report.clips.iter().map(|c| c.seconds).sum();
             let max = report
                 .clips

@@ -6,7 +6,8 @@
 //! them; on input that reads, it checks what a successful read promises (a decoded clip samples to
 //! finite unit rotations, a plan covers its text…), so a broken promise is a finding too.
 //!
-//! - [`archive`]: the bytes are an archive file: [`Archive::open`], then every entry decoded.
+//! - [`archive`]: the bytes are an archive file: [`Archive::open`], then every entry decoded
+//!   (clips, lexicon with its review statuses, avatar, anchors, notes).
 //! - [`entries`]: the bytes are the entries of an archive ([`encode_entries`]), written into a
 //!   zip with correct checksums before [`archive`] reads it: mutations reach the entries'
 //!   decoders instead of stopping at the CRC.
@@ -97,6 +98,14 @@ fn read_everything(a: &Archive) {
             exercise_lexicon(&lex, a.clips().len());
         }
     }
+    if let Ok(Some(notes)) = a.notes() {
+        assert_eq!(notes.len(), a.clips().len());
+        for i in 0..notes.len() {
+            let n = notes.get(i).expect("a note per clip");
+            let _ = (n.description.len(), n.source.len());
+        }
+        assert!(notes.get(notes.len()).is_none());
+    }
     if let Ok(Some(bytes)) = a.avatar_bytes() {
         if let Ok(avatar) = crate::Avatar::decode(&bytes) {
             let palette = avatar.rest_palette();
@@ -136,6 +145,18 @@ fn exercise_lexicon(lex: &Lexicon, clips: usize) {
             let _ = lex.simplify(c);
         }
         let _ = lex.find(text);
+        segments.clear();
+        if lex.spell(text, 7, &mut segments).is_ok() {
+            let mut at = 7;
+            for s in &segments {
+                assert_eq!(s.src.start, at, "spelled segments are contiguous");
+                at = s.src.end;
+            }
+            assert_eq!(at, 7 + text.len(), "spelled segments cover the text");
+        }
+    }
+    for sign in (0..lex.review_statuses().min(4096) as u32).chain([u32::MAX]) {
+        let _ = lex.verdict(sign);
     }
     // Every entry, bounded so a huge table cannot make one input slow.
     for i in (0..lex.len().min(4096) as u32).chain([u32::MAX]) {

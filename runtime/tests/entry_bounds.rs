@@ -109,6 +109,30 @@ fn no_entry_allocates_more_than_its_bound() {
     let mut clip_worst = Worst::new("clip decode");
     let mut avatar_worst = Worst::new("avatar read + decode");
 
+    // How much the real entries inflate, against MAX_INFLATION.
+    {
+        use std::io::Read;
+        let mut z = zip::ZipArchive::new(Cursor::new(DICT)).unwrap();
+        let mut ratios = Vec::new();
+        for i in 0..z.len() {
+            let mut f = z.by_index(i).unwrap();
+            if f.compression() != zip::CompressionMethod::Stored {
+                let mut v = Vec::new();
+                f.read_to_end(&mut v).unwrap();
+                ratios.push(format!(
+                    "{} {:.2}",
+                    f.name().unwrap(),
+                    v.len() as f64 / f.compressed_size() as f64
+                ));
+            }
+        }
+        println!(
+            "default archive, inflation of each deflated entry (limit {}): {}",
+            signrt::format::MAX_INFLATION,
+            ratios.join(", ")
+        );
+    }
+
     // Real archives: opening reads every entry but `clips` (read in place) and `avatar` (on
     // request); each clip and the avatar are read on their own.
     for bytes in &archives {
@@ -188,7 +212,7 @@ fn no_entry_allocates_more_than_its_bound() {
         if !deflate {
             assert_eq!(r.unwrap(), n as usize, "the stored index opens");
         }
-        // Deflated, 600 KB of one repeated record shrink far more than 8 times: refused.
+        // Deflated, 600 KB of one repeated record shrink far more than 16 times: refused.
         let read = stored(&zip).iter().map(|e| e.1).sum::<usize>();
         assert!(
             peak <= entry_bound(read),

@@ -123,6 +123,23 @@ fn mini_archive(a: &Archive, picks: &[usize], avatar: bool) -> Vec<u8> {
     for (t, s) in [('們', '们'), ('謝', '谢'), ('張', '张')] {
         lex.traditional(t, s).pinyin(s, "x");
     }
+    if avatar {
+        // Review verdicts (lexicon v2) and notes (archive v4) ride with the avatar seeds.
+        use signrt::lexicon::Verdict;
+        for (k, v) in [Some(Verdict::Right), Some(Verdict::Wrong), None]
+            .iter()
+            .enumerate()
+        {
+            if k < picks.len() {
+                lex.sign_verdict(k as u32, *v);
+            }
+        }
+        let notes: Vec<(String, String)> = picks
+            .iter()
+            .map(|&i| (format!("描述 {i}"), "seed".to_string()))
+            .collect();
+        w.notes = Some(signrt::format::encode_notes(&notes));
+    }
     w.lexicon = Some(lex.build().expect("seed lexicon"));
     if avatar {
         let (skeleton, mesh) = signrt::render::synth::box_man();
@@ -177,6 +194,7 @@ fn archives(s: &mut Seeds) {
             .map(|g| Entry {
                 gloss: g.into(),
                 bvh: dir.join(format!("{g}.bvh")),
+                pose: false,
                 generated: None,
                 edits: Vec::new(),
                 start: None,
@@ -190,6 +208,8 @@ fn archives(s: &mut Seeds) {
             avatar: None,
             synonyms: Vec::new(),
             function_words: Vec::new(),
+            review_path: None,
+            reviews: Default::default(),
         };
         let options = signpack::build::BuildOptions {
             compress: Default::default(),
