@@ -59,8 +59,9 @@ dict_of() {
 }
 max_len_of() {
   case "$1" in
-    archive|entries|pose) echo 65536 ;;
-    text) echo 16384 ;;
+    archive|entries) echo 24576 ;;
+    pose) echo 65536 ;;
+    text) echo 2048 ;;
     *) echo 32768 ;;
   esac
 }

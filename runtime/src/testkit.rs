@@ -309,3 +309,77 @@ pub fn demo_archive_with_lexicon() -> (Skeleton, Vec<u8>) {
     let bytes = w.to_bytes().expect("demo archive");
     (s, bytes)
 }
+
+/// Whether the tests run on CI: `CI` set to anything but empty, `0` or `false` (CI services set
+/// `CI=true`). There a tool the tests need that is missing (Xvfb, Mesa) is a failure, not a skip:
+/// a green run must have drawn its pixels.
+pub fn on_ci() -> bool {
+    ci_value(std::env::var("CI").ok().as_deref())
+}
+
+/// [`on_ci`] for a value of `CI` (`None`: unset).
+pub fn ci_value(v: Option<&str>) -> bool {
+    v.is_some_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
+}
+
+/// Whether golden images are to be rewritten: only with `UPDATE_GOLDEN=1` exactly (any other
+/// value, `0` included, compares as usual), and never on CI, where asking for it is an error.
+pub fn update_golden() -> Result<bool, String> {
+    update_golden_value(std::env::var("UPDATE_GOLDEN").ok().as_deref(), on_ci())
+}
+
+/// [`update_golden`] for a value of `UPDATE_GOLDEN` (`None`: unset) and whether CI is set.
+pub fn update_golden_value(v: Option<&str>, ci: bool) -> Result<bool, String> {
+    match v {
+        Some("1") if ci => Err(
+            "UPDATE_GOLDEN=1 on CI: golden images are rewritten only on purpose, by hand".into(),
+        ),
+        v => Ok(v == Some("1")),
+    }
+}
+
+/// A test that cannot run here: on CI a failure (panics with `why`), elsewhere a skip (prints
+/// `skipped: why` and returns false).
+pub fn skip_unless_ci(why: &str) -> bool {
+    if on_ci() {
+        panic!("{why} (CI is set: on CI this is a failure, not a skip)");
+    }
+    println!("skipped: {why}");
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ci_and_golden_updates_follow_their_variables() {
+        for (v, ci) in [
+            (None, false),
+            (Some(""), false),
+            (Some("0"), false),
+            (Some("false"), false),
+            (Some("FALSE"), false),
+            (Some("true"), true),
+            (Some("1"), true),
+            (Some("yes"), true),
+        ] {
+            assert_eq!(ci_value(v), ci, "CI={v:?}");
+        }
+        assert_eq!(update_golden_value(None, false), Ok(false));
+        assert_eq!(update_golden_value(Some("1"), false), Ok(true));
+        for other in ["0", "", "true", "yes", "2", " 1"] {
+            assert_eq!(
+                update_golden_value(Some(other), false),
+                Ok(false),
+                "{other:?}"
+            );
+            assert_eq!(
+                update_golden_value(Some(other), true),
+                Ok(false),
+                "{other:?}"
+            );
+        }
+        assert!(update_golden_value(Some("1"), true).is_err());
+    }
+}

@@ -1,6 +1,6 @@
 //! `signrt play --headless` renders ceil(plan duration × fps) frames (summed over messages) into
 //! a y4m file. Runs the binary under `xvfb-run` when DISPLAY is unset; skips (with a message)
-//! when neither a display nor xvfb-run is available.
+//! when neither a display nor xvfb-run is available, except on CI (`CI` set), where that fails.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -22,7 +22,9 @@ fn signrt(args: &[&str]) -> Option<std::process::Output> {
         c.args(["-a", "-s", "-screen 0 640x480x24", bin]);
         c
     } else {
-        eprintln!("SKIPPED: no DISPLAY and no xvfb-run; install xvfb to run this test");
+        signrt::testkit::skip_unless_ci(
+            "no DISPLAY and no xvfb-run; install xvfb (.ci/apt-packages.txt) to run this test",
+        );
         return None;
     };
     Some(cmd.args(args).output().expect("run signrt"))

@@ -6,10 +6,11 @@
 //!   GLSL 100 shaders compile and run at the phone floor.
 //!
 //! The parent process runs each mode as a child process and prints `N passed, N failed`. With no
-//! `DISPLAY` it re-runs itself under `xvfb-run` if that exists, else skips (exit 0).
+//! `DISPLAY` it re-runs itself under `xvfb-run` if that exists, else skips (exit 0) — except on
+//! CI (`CI` set, see `signrt::testkit::on_ci`), where no display is a failure: CI must draw.
 //!
-//! Environment: `UPDATE_GOLDEN=1` rewrites `tests/golden/*.png`; `SIGNRT_GPU_MODES=glx` (or
-//! `gles2`) runs one mode.
+//! Environment: `UPDATE_GOLDEN=1` (exactly; never on CI, where it fails) rewrites
+//! `tests/golden/*.png`; `SIGNRT_GPU_MODES=glx` (or `gles2`) runs one mode.
 
 use signrt::output::{self, FrameWriter};
 use signrt::render::{
@@ -60,6 +61,13 @@ fn main() -> ExitCode {
                     ExitCode::FAILURE
                 }
             };
+        }
+        if signrt::testkit::on_ci() {
+            println!(
+                "gpu tests FAILED: no display and no xvfb-run (install .ci/apt-packages.txt); \
+                 CI is set, where rendering tests must run"
+            );
+            return ExitCode::FAILURE;
         }
         println!("gpu tests skipped: no display (run under xvfb-run)");
         return ExitCode::SUCCESS;
@@ -460,7 +468,7 @@ fn golden(ctx: &mut Ctx, may_update: bool) -> CaseResult {
         Some("HELLO 123"),
     )?;
     let path = golden_dir().join("box_man_3q_128.png");
-    if std::env::var_os("UPDATE_GOLDEN").is_some() && may_update {
+    if signrt::testkit::update_golden()? && may_update {
         let f = std::fs::File::create(&path).map_err(|e| e.to_string())?;
         output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, &img)
             .map_err(|e| e.to_string())?;
