@@ -343,7 +343,10 @@ fn palm_depth(
             })
             .sum::<f64>()
     };
-    // Coarse grid over tilts (slopes up to 4, 76°), then a local refinement.
+    // Coarse grid over tilts (slopes up to 4, 76°), then a local refinement within the same
+    // range: on landmarks far outside any picture the cost can keep falling along a slope that
+    // grows without end, and an unbounded search would never stop.
+    const MAX_SLOPE: f64 = 4.0;
     let mut best = (f64::MAX, 0.0, 0.0);
     let steps = 40;
     for i in -steps..=steps {
@@ -359,6 +362,9 @@ fn palm_depth(
     while step > 1e-4 {
         let mut moved = false;
         for (da, db) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
+            if (best.1 + da).abs() > MAX_SLOPE || (best.2 + db).abs() > MAX_SLOPE {
+                continue;
+            }
             let c = cost(best.1 + da, best.2 + db);
             if c < best.0 {
                 best = (c, best.1 + da, best.2 + db);
@@ -416,6 +422,148 @@ mod tests {
             0.0,
             "seen longer than it is: in the picture"
         );
+    }
+
+    /// Landmarks far outside any picture (a corrupt file: coordinates up to 1e30) once made the
+    /// palm fit's refinement march on forever (found by the `pose` fuzz target; these are the
+    /// points it reached): it ends, within the grid's range of tilts.
+    #[test]
+    fn the_palm_fit_ends_on_absurd_landmarks() {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut pts: Vec<DVec3> = [
+                [35053063444751.29, 23.738732208741936, -0.0],
+                [
+                    -0.999998189030543,
+                    4.554912982314936e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    130947.53786163114,
+                    -536641997.0225241,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -3.5917282420420652e+16,
+                    -24332.012861712315,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.999998189030543,
+                    4.554912982331511e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    511.20093011772286,
+                    3.4744386946835237e-10,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -6420404633.126773,
+                    9.47736990507435e+21,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.9999981871719684,
+                    4.554930367889446e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.5002871998900218,
+                    7.940184193143848e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.999998189030543,
+                    4.2702740177967395e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.999998189030543,
+                    1.1702948911587936e-10,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.999998189030543,
+                    4.554912982314936e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -104873981524521.78,
+                    1.5480792462087784e+26,
+                    6.185185330031059e+27,
+                ],
+                [
+                    -2.3498650121515282e+21,
+                    -1591906231.3704166,
+                    6.185183844134746e+27,
+                ],
+                [
+                    1.4746179890408014e+20,
+                    2254049406394597.0,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -1.3709364018768455,
+                    547554064969.74725,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.9999981669538901,
+                    -32588.071746010708,
+                    6.185183844134746e+27,
+                ],
+                [
+                    -0.999998189030543,
+                    4.559370567012107e-13,
+                    6.185183844134746e+27,
+                ],
+                [
+                    4.3077490853596486e+17,
+                    -6.35880974478011e+29,
+                    6.18518382090713e+27,
+                ],
+                [
+                    -0.9999981891477455,
+                    4.537252876172124e-13,
+                    6.185183936043829e+27,
+                ],
+                [
+                    -0.9999981891175979,
+                    128.50442243498728,
+                    6.185183843773028e+27,
+                ],
+            ]
+            .iter()
+            .map(|&p: &[f64; 3]| DVec3::from_array(p))
+            .collect();
+            let given: Vec<f64> = pts.iter().map(|p| p.z).collect();
+            let forearm = DVec3::new(
+                4.567060063465078e-10,
+                1.8614555234882579e-09,
+                1.3119446034561887e-06,
+            );
+            let lens = [
+                3.6017258770280744e+16,
+                35053063444240.09,
+                1.5153709540844926e+23,
+                2.526454517473139e+30,
+                35053063444752.29,
+            ];
+            let bone = |_: usize, k: usize| match k {
+                1 => lens[0],
+                5 => lens[1],
+                9 => lens[2],
+                13 => lens[3],
+                _ => lens[4],
+            };
+            palm_depth(&mut pts, &given, false, forearm, &bone);
+            let _ = tx.send(pts);
+        });
+        let pts = rx
+            .recv_timeout(std::time::Duration::from_secs(20))
+            .expect("the palm fit ends");
+        assert_eq!(pts.len(), 21);
     }
 
     /// A flat hand tilted back 40° about X, its Z removed: the palm fit finds the tilt again
