@@ -43,6 +43,33 @@ pub enum BuildError {
         path: String,
         source: std::io::Error,
     },
+    /// Every problem [`crate::preflight::check`] found, before anything was compressed.
+    #[error(
+        "{} problems, found before compressing anything:\n{}",
+        .0.len(),
+        list(.0)
+    )]
+    Checks(Vec<BuildError>),
+    /// Every problem found while making the clips (compression stops at the first).
+    #[error("{} problems:\n{}", .0.len(), list(.0))]
+    Problems(Vec<BuildError>),
+}
+
+fn list(problems: &[BuildError]) -> String {
+    problems
+        .iter()
+        .map(|p| format!("  - {p}"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `problems` as one error: itself when there is one.
+fn all(mut problems: Vec<BuildError>, many: fn(Vec<BuildError>) -> BuildError) -> BuildError {
+    if problems.len() == 1 {
+        problems.remove(0)
+    } else {
+        many(problems)
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -83,29 +110,31 @@ pub fn build_archive(
     options: &BuildOptions,
 ) -> Result<(Vec<u8>, BuildReport), BuildError> {
     let started = Instant::now();
-    let avatar = match &dict.avatar {
-        Some(path) => {
-            let bytes = std::fs::read(path).map_err(|source| BuildError::Io {
-                path: path.display().to_string(),
-                source,
-            })?;
-            let a = signrt::Avatar::decode(&bytes).map_err(|e| BuildError::Avatar {
-                path: path.display().to_string(),
-                what: e.to_string(),
-            })?;
-            Some((bytes, a))
-        }
-        None => None,
-    };
+    // Everything that can be checked without the expensive work, all at once.
+    let checked = crate::preflight::check(dict).map_err(|p| all(p, BuildError::Checks))?;
+    let avatar = checked.avatar;
     let mut skeleton: Option<Skeleton> = None;
     let mut records = Vec::new();
     let mut reports = Vec::new();
+    // What only making the clips finds; once there is one, the rest are made (to find theirs)
+    // but not compressed: the archive will not be written.
+    let mut problems: Vec<BuildError> = Vec::new();
     let total = dict.entries.len();
     for (i, entry) in dict.entries.iter().enumerate() {
-        let (s, clip, note) = load_source_noted(entry, avatar.as_ref().map(|(_, a)| &a.skeleton))?;
+        let (s, clip, note) =
+            match load_source_noted(entry, avatar.as_ref().map(|(_, a)| &a.skeleton)) {
+                Ok(x) => x,
+                Err(e) => {
+                    problems.push(e);
+                    continue;
+                }
+            };
         let skel = match &skeleton {
             Some(k) => {
-                check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
+                if let Err(e) = check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh) {
+                    problems.push(e.into());
+                    continue;
+                }
                 k
             }
             None => skeleton.insert(s),
@@ -114,19 +143,35 @@ pub fn build_archive(
         let start = entry.start.unwrap_or(0);
         let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
         if start > end || end as usize >= frames {
-            return Err(BuildError::Span {
+            problems.push(BuildError::Span {
                 path: entry.bvh.display().to_string(),
                 start,
                 end,
                 frames,
             });
+            continue;
         }
-        let out = compress_clip(skel, &clip, &options.compress).map_err(|source| {
-            BuildError::Compress {
-                path: entry.bvh.display().to_string(),
-                source,
+        if !problems.is_empty() {
+            if options.progress {
+                eprintln!(
+                    "[{:>width$}/{total}] {}: made, not compressed (the build has failed)",
+                    i + 1,
+                    entry.gloss,
+                    width = total.to_string().len(),
+                );
             }
-        })?;
+            continue;
+        }
+        let out = match compress_clip(skel, &clip, &options.compress) {
+            Ok(out) => out,
+            Err(source) => {
+                problems.push(BuildError::Compress {
+                    path: entry.bvh.display().to_string(),
+                    source,
+                });
+                continue;
+            }
+        };
         let report = ClipReport {
             gloss: entry.gloss.clone(),
             frames,
@@ -167,11 +212,14 @@ pub fn build_archive(
         });
         reports.push(report);
     }
+    if !problems.is_empty() {
+        return Err(all(problems, BuildError::Problems));
+    }
     let skeleton = skeleton.expect("a loaded dictionary has at least one word");
     let joints = skeleton.len();
     let mut writer = ArchiveWriter::new(skeleton);
     writer.clips = records;
-    writer.lexicon = Some(crate::lexicon_build::build_lexicon(dict)?);
+    writer.lexicon = Some(checked.lexicon);
     writer.avatar = avatar.map(|(bytes, _)| bytes);
     let notes: Vec<(String, String)> = dict.entries.iter().map(crate::notes::entry_note).collect();
     writer.notes = Some(signrt::format::encode_notes(&notes));

@@ -52,6 +52,15 @@ pub enum DictionaryError {
         path: String,
         source: signrt::review::ReviewError,
     },
+    #[error(
+        "{path}: {} problems:\n{}",
+        problems.len(),
+        problems.iter().map(|p| format!("  - {p}")).collect::<Vec<_>>().join("\n")
+    )]
+    Problems {
+        path: String,
+        problems: Vec<DictionaryError>,
+    },
 }
 
 #[derive(Debug, Deserialize)]
@@ -234,12 +243,17 @@ impl Dictionary {
     }
 
     /// Parses TOML text; BVH paths are resolved against the file's folder.
+    ///
+    /// Every problem is reported, not only the first: a bad word, a sign file that does not
+    /// read, a sign described twice… each becomes one item of [`DictionaryError::Problems`]
+    /// (a TOML syntax error stops the parse at once: what follows it cannot be read).
     pub fn parse(text: &str, path: &Path) -> Result<Dictionary, DictionaryError> {
         let file: File = toml::from_str(text).map_err(|e| DictionaryError::Toml {
             path: path.display().to_string(),
             message: e.to_string().trim_end().replace('\n', " "),
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
+        let mut problems: Vec<DictionaryError> = Vec::new();
         let mut entries = Vec::new();
         // Edited words, resolved once every captured and described word is known.
         let mut pending: Vec<(String, String, crate::edit::Edit, RawEntry)> = Vec::new();
@@ -250,11 +264,13 @@ impl Dictionary {
                 what: what.to_string(),
             };
             if gloss.trim().is_empty() || gloss.len() > 255 {
-                return Err(bad("a word must have 1 to 255 bytes"));
+                problems.push(bad("a word must have 1 to 255 bytes"));
+                continue;
             }
             if let (Some(s), Some(e)) = (raw.start, raw.end) {
                 if s > e {
-                    return Err(bad("start is after end"));
+                    problems.push(bad("start is after end"));
+                    continue;
                 }
             }
             let edit_fields = RawEdit {
@@ -265,21 +281,30 @@ impl Dictionary {
                 location: raw.location.as_deref(),
             };
             let (captured, pose) = match (&raw.bvh, &raw.pose) {
-                (Some(_), Some(_)) => return Err(bad("give bvh or pose, not both")),
+                (Some(_), Some(_)) => {
+                    problems.push(bad("give bvh or pose, not both"));
+                    continue;
+                }
                 (Some(b), None) => (Some(b.clone()), false),
                 (None, Some(p)) => (Some(p.clone()), true),
                 (None, None) => (None, false),
             };
             let bvh = match (&raw.base, captured) {
-                (Some(_), Some(_)) => return Err(bad("give bvh (or pose) or base, not both")),
+                (Some(_), Some(_)) => {
+                    problems.push(bad("give bvh (or pose) or base, not both"));
+                    continue;
+                }
                 (None, None) => {
-                    return Err(bad(
+                    problems.push(bad(
                         "needs bvh (a capture), pose (landmarks) or base (a word to edit)",
-                    ))
+                    ));
+                    continue;
                 }
                 (Some(base), None) => {
-                    let edit = crate::edit::Edit::parse(base, &edit_fields).map_err(|e| bad(&e))?;
-                    pending.push((gloss.clone(), base.clone(), edit, raw));
+                    match crate::edit::Edit::parse(base, &edit_fields) {
+                        Ok(edit) => pending.push((gloss.clone(), base.clone(), edit, raw)),
+                        Err(e) => problems.push(bad(&e)),
+                    }
                     continue;
                 }
                 (None, Some(file)) => file,
@@ -290,7 +315,8 @@ impl Dictionary {
                 || edit_fields.rotate.is_some()
                 || edit_fields.location.is_some()
             {
-                return Err(bad("hand, handshape, palm, rotate and location edit a base word: they need base = \"WORD\""));
+                problems.push(bad("hand, handshape, palm, rotate and location edit a base word: they need base = \"WORD\""));
+                continue;
             }
             entries.push(Entry {
                 bvh: base.join(&bvh),
@@ -306,40 +332,49 @@ impl Dictionary {
         }
         let mut synonyms: Vec<(String, String)> = file.lexicon.synonyms.into_iter().collect();
         let mut function_words = file.lexicon.omit;
-        let gen_err = |e: crate::generate::GenerateError| DictionaryError::Toml {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        // A sign file's errors, one problem each.
+        let gen_errs = |e: crate::generate::GenerateError| -> Vec<DictionaryError> {
+            e.into_list()
+                .into_iter()
+                .map(|e| DictionaryError::Toml {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                })
+                .collect()
         };
         if let Some(signs) = &file.signs {
             // Which sign file described each generated gloss, to name both in a duplicate's error.
             let mut described: BTreeMap<String, PathBuf> = BTreeMap::new();
             for signs in signs.paths() {
                 let signs = base.join(signs);
-                for (gloss, desc) in crate::generate::load_signs(&signs).map_err(gen_err)? {
+                let described_here = match crate::generate::load_signs(&signs) {
+                    Ok(d) => d,
+                    Err(e) => {
+                        problems.extend(gen_errs(e));
+                        continue;
+                    }
+                };
+                for (gloss, desc) in described_here {
+                    let twice = |what: String| DictionaryError::Entry {
+                        path: path.display().to_string(),
+                        word: gloss.clone(),
+                        what,
+                    };
                     if let Some(first) = described.get(&gloss) {
-                        return Err(DictionaryError::Entry {
-                            path: path.display().to_string(),
-                            word: gloss,
-                            what: format!(
-                                "described twice, in {} and in {}",
-                                first.display(),
-                                signs.display()
-                            ),
-                        });
+                        problems.push(twice(format!(
+                            "described twice, in {} and in {}",
+                            first.display(),
+                            signs.display()
+                        )));
+                        continue;
                     }
                     if entries.iter().any(|e| e.gloss == gloss) {
-                        return Err(DictionaryError::Entry {
-                            path: path.display().to_string(),
-                            word: gloss,
-                            what: "both captured and described".into(),
-                        });
+                        problems.push(twice("both captured and described".into()));
+                        continue;
                     }
                     if pending.iter().any(|p| p.0 == gloss) {
-                        return Err(DictionaryError::Entry {
-                            path: path.display().to_string(),
-                            word: gloss,
-                            what: "both edited and described".into(),
-                        });
+                        problems.push(twice("both edited and described".into()));
+                        continue;
                     }
                     described.insert(gloss.clone(), signs.clone());
                     entries.push(Entry {
@@ -357,13 +392,17 @@ impl Dictionary {
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
         }
-        let resolved = resolve_edits(&entries, &pending, path)?;
+        let resolved = resolve_edits(&entries, &pending, path, &mut problems);
         entries.extend(resolved);
         entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
         if let Some(extras) = &file.lexicon_file {
-            let x = crate::generate::load_lexicon_extras(&base.join(extras)).map_err(gen_err)?;
-            synonyms.extend(x.synonyms);
-            function_words.extend(x.function_words);
+            match crate::generate::load_lexicon_extras(&base.join(extras)) {
+                Ok(x) => {
+                    synonyms.extend(x.synonyms);
+                    function_words.extend(x.function_words);
+                }
+                Err(e) => problems.extend(gen_errs(e)),
+            }
         }
         let avatar = match file.avatar {
             Some(a) => Some(base.join(a)),
@@ -373,19 +412,36 @@ impl Dictionary {
         let reviews = match &review_path {
             Some(p) => {
                 let shown = p.display().to_string();
-                let text = std::fs::read_to_string(p).map_err(|source| DictionaryError::Io {
-                    path: shown.clone(),
-                    source,
-                })?;
-                signrt::review::ReviewFile::parse(&text).map_err(|source| {
-                    DictionaryError::Review {
-                        path: shown,
+                let read = std::fs::read_to_string(p)
+                    .map_err(|source| DictionaryError::Io {
+                        path: shown.clone(),
                         source,
-                    }
-                })?
+                    })
+                    .and_then(|text| {
+                        signrt::review::ReviewFile::parse(&text).map_err(|source| {
+                            DictionaryError::Review {
+                                path: shown,
+                                source,
+                            }
+                        })
+                    });
+                read.unwrap_or_else(|e| {
+                    problems.push(e);
+                    Default::default()
+                })
             }
             None => Default::default(),
         };
+        match problems.len() {
+            0 => {}
+            1 => return Err(problems.remove(0)),
+            _ => {
+                return Err(DictionaryError::Problems {
+                    path: path.display().to_string(),
+                    problems,
+                })
+            }
+        }
         Ok(Dictionary {
             entries,
             avatar,
@@ -411,9 +467,10 @@ fn resolve_edits(
     entries: &[Entry],
     pending: &[(String, String, crate::edit::Edit, RawEntry)],
     path: &Path,
-) -> Result<Vec<Entry>, DictionaryError> {
+    problems: &mut Vec<DictionaryError>,
+) -> Vec<Entry> {
     let mut out = Vec::new();
-    for (gloss, _, _, raw) in pending {
+    'words: for (gloss, _, _, raw) in pending {
         let bad = |what: String| DictionaryError::Entry {
             path: path.display().to_string(),
             word: gloss.clone(),
@@ -428,19 +485,21 @@ fn resolve_edits(
                 let base = p.1.as_str();
                 if chain.contains(&base) {
                     chain.push(base);
-                    return Err(bad(format!(
+                    problems.push(bad(format!(
                         "base words form a cycle: {}",
                         chain.join(" -> ")
                     )));
+                    continue 'words;
                 }
                 chain.push(base);
                 word = base;
             } else if let Some(e) = entries.iter().find(|e| e.gloss == word) {
                 break e;
             } else {
-                return Err(bad(format!(
+                problems.push(bad(format!(
                     "base word {word:?} is not in the dictionary (captured, described or edited)"
                 )));
+                continue 'words;
             }
         };
         edits.extend(root.edits.iter().cloned().rev());
@@ -457,7 +516,7 @@ fn resolve_edits(
             synonyms: raw.synonyms.clone(),
         });
     }
-    Ok(out)
+    out
 }
 
 #[cfg(test)]

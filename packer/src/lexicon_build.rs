@@ -27,6 +27,12 @@ pub fn letter_of(gloss: &str) -> Option<Letter> {
 
 /// The lexicon bytes for `dict`, whose clip `i` is `dict.entries[i]`.
 pub fn build_lexicon(dict: &Dictionary) -> Result<Vec<u8>, signrt::lexicon::BuildError> {
+    lexicon_builder(dict).build()
+}
+
+/// Everything [`build_lexicon`] puts in the lexicon, not laid out yet: its
+/// [`LexiconBuilder::problems`] are the dictionary's lexicon conflicts, all at once.
+pub fn lexicon_builder(dict: &Dictionary) -> LexiconBuilder {
     let needs_jieba = dict
         .entries
         .iter()
@@ -88,5 +94,5 @@ pub fn build_lexicon(dict: &Dictionary) -> Result<Vec<u8>, signrt::lexicon::Buil
         add_pinyin(&mut b);
         add_traditional(&mut b);
     }
-    b.build()
+    b
 }

@@ -16,6 +16,7 @@ pub mod lexicon_build;
 pub mod lexicon_source;
 pub mod metric;
 pub mod notes;
+pub mod preflight;
 pub mod quantize;
 pub mod reduce;
 pub mod source;

@@ -361,7 +361,27 @@ pub fn parse_signs(
         message: e.to_string(),
     })?;
     let mut out = Vec::with_capacity(file.signs.len());
+    let mut problems = Vec::new();
     for (name, raw) in file.signs {
+        match parse_sign(name, raw, path) {
+            Ok(sign) => out.push(sign),
+            Err(e) => problems.push(e),
+        }
+    }
+    match problems.len() {
+        0 => Ok(out),
+        1 => Err(problems.remove(0)),
+        _ => Err(GenerateError::Many(problems)),
+    }
+}
+
+/// One sign of a sign file.
+fn parse_sign(
+    name: String,
+    raw: RawSign,
+    path: &str,
+) -> Result<(String, SignDescription), GenerateError> {
+    {
         let err = |what: String| GenerateError::Sign {
             sign: name.clone(),
             what: format!("{path}: {what}"),
@@ -402,7 +422,7 @@ pub fn parse_signs(
             raw.head.as_deref(),
         )
         .map_err(&err)?;
-        out.push((
+        Ok((
             name.clone(),
             SignDescription {
                 name,
@@ -413,9 +433,8 @@ pub fn parse_signs(
                 duration,
                 nonmanual,
             },
-        ));
+        ))
     }
-    Ok(out)
 }
 
 pub fn load_signs(path: &Path) -> Result<Vec<(String, SignDescription)>, GenerateError> {

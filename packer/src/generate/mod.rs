@@ -35,10 +35,23 @@ pub enum GenerateError {
     Sign { sign: String, what: String },
     #[error("handshape {0:?} is not in the handshape library")]
     UnknownHandshape(String),
+    /// Several at once (a sign file with several bad signs).
+    #[error("{}", .0.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "))]
+    Many(Vec<GenerateError>),
     #[error(
         "skeleton lacks joint {0:?} (the generator needs the MakeHuman/MPFB2 arm and finger names)"
     )]
     MissingJoint(String),
+}
+
+impl GenerateError {
+    /// The errors this one stands for: [`GenerateError::Many`]'s list, or itself.
+    pub fn into_list(self) -> Vec<GenerateError> {
+        match self {
+            GenerateError::Many(list) => list,
+            e => vec![e],
+        }
+    }
 }
 
 /// Which arm: `Right` is the dominant hand (`*_r` bones, on −X).

@@ -23,6 +23,15 @@ pub enum BuildError {
     FormTooLong { form: String },
     #[error("lexicon: form {form:?} given twice (after folding)")]
     Duplicate { form: String },
+    #[error(
+        "lexicon: {} are one form, {folded:?}, after folding (case, width, traditional → \
+         simplified): give the word once",
+        written.iter().map(|w| format!("{w:?}")).collect::<Vec<_>>().join(", ")
+    )]
+    Conflict {
+        folded: String,
+        written: Vec<String>,
+    },
     #[error("lexicon: synonym {form:?} names base {base:?}, which is no word")]
     MissingBase { form: String, base: String },
     #[error("lexicon: more than 255 parts of speech")]
@@ -176,6 +185,65 @@ impl LexiconBuilder {
             });
         }
         Ok(out)
+    }
+
+    /// Every reason [`LexiconBuilder::build`] would refuse these entries, all at once (`build`
+    /// stops at the first), without laying anything out: forms that are empty or too long, forms
+    /// written differently that fold to one (`備` and `备`: [`BuildError::Conflict`], naming
+    /// them as written), synonyms whose base is no word, too many parts of speech. Call it once
+    /// everything is added: folding uses the traditional → simplified table.
+    pub fn problems(&self) -> Vec<BuildError> {
+        let mut out = Vec::new();
+        // Folded form → (kind, as written); kind 0 word, 1 synonym, 2 function word.
+        let mut forms: BTreeMap<String, Vec<(u8, &str)>> = BTreeMap::new();
+        let all = self
+            .words
+            .iter()
+            .map(|w| (0, w.0.as_str()))
+            .chain(self.synonyms.iter().map(|s| (1, s.0.as_str())))
+            .chain(self.functions.iter().map(|f| (2, f.0.as_str())));
+        for (kind, form) in all {
+            match self.normalize_form(form) {
+                Ok(f) => forms.entry(f).or_default().push((kind, form)),
+                Err(e) => out.push(e),
+            }
+        }
+        for (folded, written) in &forms {
+            if written.len() > 1 {
+                let mut w: Vec<String> = written.iter().map(|(_, f)| f.to_string()).collect();
+                w.dedup();
+                out.push(if w.len() == 1 {
+                    BuildError::Duplicate {
+                        form: folded.clone(),
+                    }
+                } else {
+                    BuildError::Conflict {
+                        folded: folded.clone(),
+                        written: w,
+                    }
+                });
+            }
+        }
+        for (form, base, _) in &self.synonyms {
+            let word = self
+                .normalize_form(base)
+                .ok()
+                .and_then(|b| forms.get(&b))
+                .is_some_and(|w| w.iter().any(|(kind, _)| *kind == 0));
+            if !word {
+                out.push(BuildError::MissingBase {
+                    form: form.clone(),
+                    base: base.clone(),
+                });
+            }
+        }
+        let mut pos: Vec<&str> = self.words.iter().filter_map(|w| w.3.as_deref()).collect();
+        pos.sort_unstable();
+        pos.dedup();
+        if pos.len() > NO_POS as usize {
+            out.push(BuildError::TooManyPos);
+        }
+        out
     }
 
     /// Lay out the bytes.
@@ -454,6 +522,61 @@ impl LexiconBuilder {
 mod tests {
     use super::*;
     use crate::lexicon::Lexicon;
+
+    #[test]
+    fn problems_are_all_found_at_once() {
+        let mut b = LexiconBuilder::new();
+        b.traditional('備', '备')
+            .word("备", 1, 10, None)
+            .word("準備", 2, 10, None)
+            .word("准备", 3, 10, None)
+            .word("備", 4, 10, None)
+            .word("hello", 5, 10, None)
+            .word("HELLO", 6, 10, None)
+            .word("  ", 7, 1, None)
+            .synonym("您好", "你好", None)
+            .synonym("嗨", "hello", None);
+        b.traditional('準', '准');
+        let p = b.problems();
+        let text: Vec<String> = p.iter().map(|e| e.to_string()).collect();
+        assert_eq!(p.len(), 5, "{text:#?}");
+        assert!(p.contains(&BuildError::Conflict {
+            folded: "备".into(),
+            written: vec!["备".into(), "備".into()]
+        }));
+        assert!(p.contains(&BuildError::Conflict {
+            folded: "准备".into(),
+            written: vec!["準備".into(), "准备".into()]
+        }));
+        assert!(p.contains(&BuildError::Conflict {
+            folded: "hello".into(),
+            written: vec!["hello".into(), "HELLO".into()]
+        }));
+        assert!(p.contains(&BuildError::EmptyForm));
+        assert!(p.contains(&BuildError::MissingBase {
+            form: "您好".into(),
+            base: "你好".into()
+        }));
+        assert!(
+            text[..]
+                .iter()
+                .any(|t| t.contains("\"备\", \"備\" are one form")),
+            "{text:#?}"
+        );
+        // What `build` refuses, `problems` lists; what it builds, `problems` passes.
+        assert!(b.build().is_err());
+        assert!(testlex_like().problems().is_empty());
+        assert!(testlex_like().build().is_ok());
+    }
+
+    fn testlex_like() -> LexiconBuilder {
+        let mut b = LexiconBuilder::new();
+        b.traditional('謝', '谢')
+            .word("谢谢", 1, 10, Some("v"))
+            .synonym("謝了", "谢谢", None)
+            .function_word("的", 100);
+        b
+    }
 
     #[test]
     fn errors_name_the_form() {
