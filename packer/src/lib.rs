@@ -4,6 +4,7 @@
 //! [`metric`] → the runtime's clip encoder → archive.
 
 pub mod build;
+pub mod check;
 pub mod compress;
 pub mod dictionary;
 pub mod edit;
@@ -16,8 +17,10 @@ pub mod lexicon_build;
 pub mod lexicon_source;
 pub mod metric;
 pub mod notes;
+pub mod posture;
 pub mod preflight;
 pub mod quantize;
 pub mod reduce;
+pub mod skin_quality;
 pub mod source;
 pub mod stats;

@@ -8,10 +8,13 @@
 
 pub mod alloc_stats;
 pub mod avatar;
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod clip;
 pub mod codec;
 pub mod export;
 pub mod face;
+pub mod face_shapes;
 pub mod format;
 #[cfg(feature = "write")]
 pub mod fuzz;

@@ -145,6 +145,19 @@ impl<'a> Signer<'a> {
         Ok(self.skin())
     }
 
+    /// The palette [`Signer::skin`] built last.
+    pub fn palette(&self) -> &[Transform] {
+        &self.palette[..self.avatar.skeleton.len()]
+    }
+
+    /// The palette and the face at `t` seconds into `plan`: what a renderer draws each frame
+    /// (`Renderer::set_face` takes the face, `Renderer::draw` the palette).
+    pub fn frame(&mut self, plan: &Plan, t: f32) -> Result<(&[Transform], &FaceWeights), String> {
+        self.sample(plan, t)?;
+        let n = self.skin().len();
+        Ok((&self.palette[..n], self.player.face()))
+    }
+
     /// The face's weights at the last sample ([`crate::face`] channel order, 0 … 1): the clips'
     /// face tracks, the plan's non-manual markers and the blinks.
     pub fn face(&self) -> &FaceWeights {

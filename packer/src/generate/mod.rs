@@ -349,7 +349,7 @@ pub(crate) mod test_rig {
 
 #[cfg(test)]
 mod dictionary_tests {
-    use super::motion::{generate_on, Body};
+    use super::motion::{generate_on, orientation_error, Body};
     use super::test_rig::{avatar_skeleton, rig};
     use super::*;
 
@@ -543,20 +543,6 @@ mod dictionary_tests {
         );
     }
 
-    /// The angle (degrees) between the hand's orientation on `frame` and the one its description
-    /// asks for: the larger of the palm normal's and the extended fingers' angles to the described
-    /// palm (made perpendicular to the fingers, as the generator's frame does) and finger direction.
-    fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec) -> f64 {
-        let world = rig.fk(frame);
-        let arm = rig.arm(side);
-        let r = world[arm.hand].0;
-        let finger = spec.direction.normalize();
-        let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
-        let palm_err = (r * arm.palm_normal_local).angle_between(palm);
-        let finger_err = (r * arm.finger_dir_local).angle_between(finger);
-        palm_err.max(finger_err).to_degrees()
-    }
-
     /// Sorted values' `q` quantile (nearest rank).
     fn quantile(sorted: &[f64], q: f64) -> f64 {
         let k = ((sorted.len() as f64 * q).ceil() as usize).clamp(1, sorted.len());
@@ -622,18 +608,25 @@ mod dictionary_tests {
             report.join("\n")
         );
         assert!(start.len() >= 579, "{}", start.len());
-        // What the swivelled elbow and the wrist's nearest in-range orientation reach (before
-        // them: start median 15.7°, p90 60.4°, max 100.6°, 203 entries over 30°). With neutral
-        // space 34 cm in front of the chest the arm was nearly straight and "palm out, fingers
-        // up" (most letters and digits, 49 entries) stayed 40° off; neutral space now sits closer
-        // and higher, where fingerspelling happens (start p90 39.9° -> 26.1°, 89 -> 40 over 30°).
+        // Issue #10 trades orientation for posture: the elbow stays low and the orientation
+        // gives way where a natural arm cannot turn the hand as described (before it, the elbow
+        // was swivelled up to 120° for a few degrees of palm direction: start median 1.7°, p90
+        // 26.2°, max 71°, 40 over 30°, with 13 % of the entries lifting an elbow above the
+        // shoulder). The issue's median (≤ 10°) is held. Its p90 (≤ 35°) is not reached: what
+        // remains above it are descriptions a low elbow cannot meet (fingers down with the palm
+        // in, flat hands against the chest with the fingers up, an index pointing out from the
+        // forehead or the mouth, which would put the hand in the head and is tilted out of it),
+        // held here at what the posture-first arm reaches so that it does not get worse.
         for ((what, (median, p90, max, over)), (p90_bound, max_bound, over_bound)) in
             ["start hold", "end hold"]
                 .iter()
                 .zip(&stats)
-                .zip([(27.0, 70.0, 40), (30.0, 72.0, 53)])
+                .zip([(40.5, 115.0, 86), (42.5, 125.0, 127)])
         {
-            assert!(*median <= 5.0, "{what}: median {median:.1}°");
+            assert!(
+                *median <= 10.0,
+                "{what}: median {median:.1}° (issue #10: at most 10°)"
+            );
             assert!(*p90 <= p90_bound, "{what}: p90 {p90:.1}°");
             assert!(*max <= max_bound, "{what}: max {max:.1}°");
             assert!(*over <= over_bound, "{what}: {over} entries over 30°");
