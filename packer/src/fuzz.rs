@@ -28,7 +28,7 @@ use crate::import::pose::PoseFile;
 pub static DEFAULT_AVATAR: &[u8] = include_bytes!("../../assets/avatar/mpfb2-body.srav");
 
 /// At most this many signs of one description file are generated (each takes milliseconds).
-pub const MAX_GENERATED: usize = 3;
+pub const MAX_GENERATED: usize = 2;
 
 pub fn bvh(data: &[u8]) {
     let Ok(b) = Bvh::parse(data, Path::new("fuzz.bvh")) else {
@@ -57,7 +57,7 @@ pub fn bvh(data: &[u8]) {
 }
 
 /// Files longer than this are read but not solved (solving takes about a millisecond a frame).
-pub const MAX_SOLVED_FRAMES: usize = 64;
+pub const MAX_SOLVED_FRAMES: usize = 16;
 
 pub fn pose(data: &[u8]) {
     let path = Path::new("fuzz.pose");

@@ -7,7 +7,7 @@
 //! finite unit rotations, a plan covers its text…), so a broken promise is a finding too.
 //!
 //! - [`archive`]: the bytes are an archive file: [`Archive::open`], then every entry decoded
-//!   (clips, lexicon with its review statuses, avatar, anchors, notes).
+//!   (clips, lexicon with its review statuses, avatar with its face shapes, anchors, notes).
 //! - [`entries`]: the bytes are the entries of an archive ([`encode_entries`]), written into a
 //!   zip with correct checksums before [`archive`] reads it: mutations reach the entries'
 //!   decoders instead of stopping at the CRC.
@@ -115,6 +115,16 @@ fn read_everything(a: &Archive) {
                 .indices
                 .iter()
                 .all(|&i| (i as usize) < mesh.vertex_count()));
+            // The face shapes (avatar v2) blended in at full weight, as the renderer does.
+            let moved = mesh.face.moved_vertices();
+            let mut local = vec![u16::MAX; mesh.vertex_count()];
+            for (k, &v) in moved.iter().enumerate() {
+                local[v as usize] = k as u16;
+            }
+            let mut face_positions: Vec<[f32; 3]> =
+                moved.iter().map(|&v| mesh.positions[v as usize]).collect();
+            crate::face_shapes::blend_into(&mesh.face, &[1.0; 52], &local, &mut face_positions);
+            assert!(face_positions.iter().flatten().all(|x| x.is_finite()));
             let retarget = crate::retarget::Retarget::new(skeleton, &avatar.skeleton);
             let mut out = vec![Transform::IDENTITY; avatar.skeleton.len()];
             retarget.apply(skeleton.rest(), &mut out);

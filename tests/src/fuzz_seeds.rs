@@ -142,7 +142,22 @@ fn mini_archive(a: &Archive, picks: &[usize], avatar: bool) -> Vec<u8> {
     }
     w.lexicon = Some(lex.build().expect("seed lexicon"));
     if avatar {
-        let (skeleton, mesh) = signrt::render::synth::box_man();
+        let (skeleton, mut mesh) = signrt::render::synth::box_man();
+        // Two face shapes (avatar v2): a blink-like and a jaw-like offset on a few vertices.
+        use signrt::face_shapes::{FaceShape, FaceShapes};
+        mesh.face = FaceShapes {
+            shapes: [(8u8, 0.002f32), (24, -0.01)]
+                .iter()
+                .map(|&(channel, d)| FaceShape {
+                    channel,
+                    vertices: (0..mesh.vertex_count() as u16).step_by(7).collect(),
+                    offsets: (0..mesh.vertex_count())
+                        .step_by(7)
+                        .map(|_| [0.0, d, 0.0])
+                        .collect(),
+                })
+                .collect(),
+        };
         let mut world = vec![signrt::Transform::IDENTITY; skeleton.len()];
         skeleton.rest_world(&mut world);
         let inverse_bind = world.iter().map(signrt::Transform::inverse).collect();
