@@ -16,6 +16,11 @@ const NORMAL_SPEED: usize = 3;
 /// Seconds a finished message stays on its last pose before the next one starts.
 pub const HOLD_AFTER: f32 = 1.0;
 
+/// Messages the queue holds waiting. A reader feeding the queue ([`Kiosk::has_room`]) waits
+/// while it is full rather than dropping a message or growing without bound: a kiosk fed faster
+/// than it signs keeps its memory, and its source (a pipe) waits.
+pub const MAX_QUEUED: usize = 32;
+
 /// What [`Kiosk::plan_request`] asks the app to plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanRequest {
@@ -80,6 +85,11 @@ impl Kiosk {
 
     pub fn queued(&self) -> usize {
         self.queue.len()
+    }
+
+    /// Whether the queue has room for another message (fewer than [`MAX_QUEUED`] wait).
+    pub fn has_room(&self) -> bool {
+        self.queue.len() < MAX_QUEUED
     }
 
     /// The message playing (or last played).

@@ -24,6 +24,7 @@ pub mod mesh;
 pub mod nonmanual;
 pub mod output;
 pub mod plan;
+pub mod playback;
 pub mod player;
 pub mod render;
 pub mod retarget;

@@ -25,7 +25,9 @@ fn signrt(args: &[&str]) -> Option<std::process::Output> {
         c.args(["-a", "-s", "-screen 0 640x480x24", bin]);
         c
     } else {
-        println!("skipped: no DISPLAY and no xvfb-run; install xvfb to run this test");
+        signrt::testkit::skip_unless_ci(
+            "no DISPLAY and no xvfb-run; install xvfb (.ci/apt-packages.txt) to run this test",
+        );
         return None;
     };
     Some(cmd.args(args).output().expect("run signrt"))

@@ -1,8 +1,8 @@
 //! The kiosk set-up of `deploy/`: the script `signrt-kiosk` runs `signrt play` full screen on a
 //! FIFO opened read-write, so every line written to it is signed, in order, however many writers
 //! come and go (each `echo >` opens and closes it); the systemd unit is one systemd accepts.
-//! The player runs under `xvfb-run` (skipped without it); the unit check needs
-//! `systemd-analyze` (skipped without it).
+//! The player runs under `xvfb-run` (skipped without it, except on CI, where that fails); the
+//! unit check needs `systemd-analyze` (skipped without it).
 
 use std::io::{BufRead, BufReader, Write};
 use std::os::unix::process::CommandExt;
@@ -45,7 +45,7 @@ fn wait_for(
 #[test]
 fn every_line_written_to_the_fifo_is_signed_in_order() {
     if !have("xvfb-run") || !have("mkfifo") {
-        println!("skipped: xvfb-run or mkfifo not found");
+        signrt::testkit::skip_unless_ci("xvfb-run or mkfifo not found");
         return;
     }
     let dir = std::env::temp_dir().join(format!("signrt-kiosk-{}", std::process::id()));

@@ -4,7 +4,7 @@
 use signrt::face::face_channel;
 use signrt::format::Archive;
 use signrt::kiosk::Kiosk;
-use signrt::plan::Plan;
+use signrt::playback::KioskPlayback;
 use signrt::signer::Signer;
 
 static DICT: &[u8] = include_bytes!("../../assets/default.sign");
@@ -12,31 +12,26 @@ static DICT: &[u8] = include_bytes!("../../assets/default.sign");
 #[test]
 fn the_avatar_lives_between_messages() {
     let archive = Archive::open(DICT).unwrap();
-    let mut signer = Signer::new(&archive).unwrap();
+    let signer = Signer::new(&archive).unwrap();
     let head = signer.avatar.skeleton.find("head").unwrap();
+    let bind = signer.avatar.inverse_bind[head].inverse();
     let lid = face_channel("eyeBlinkLeft").unwrap();
-    let mut kiosk = Kiosk::new();
-    kiosk.push("你好。");
-    let mut plan = Plan::empty();
+    // The window's kiosk loop (signrt::playback), without the window.
+    let mut playback = KioskPlayback::new(signer, Kiosk::new());
+    playback.kiosk.push("你好。");
     let dt = 1.0 / 30.0;
     let (mut idle_frames, mut blinks, mut closed) = (0usize, 0usize, false);
     let mut idle_heads: Vec<glam::Vec3> = Vec::new();
     for _ in 0..(30.0 / dt) as usize {
-        kiosk.advance(dt);
-        signer.advance_clock(dt);
-        if let Some(req) = kiosk.plan_request() {
-            let tp = signer.plan_glossed(&req.text, req.speed).unwrap();
-            kiosk.planned(tp.plan.duration);
-            plan = tp.plan;
-        }
-        let palette = signer.pose(&plan, kiosk.time()).unwrap().to_vec();
-        if kiosk.idle() {
+        playback.update(dt);
+        let (palette, face, _) = playback.frame(None).unwrap();
+        let head_at = palette[head].mul(&bind).translation;
+        let shut = face[lid] > 0.5;
+        if playback.kiosk.idle() {
             idle_frames += 1;
             // The head joint's world position: palette · bind pose.
-            let bind = signer.avatar.inverse_bind[head].inverse();
-            idle_heads.push(palette[head].mul(&bind).translation);
+            idle_heads.push(head_at);
         }
-        let shut = signer.face()[lid] > 0.5;
         blinks += (shut && !closed) as usize;
         closed = shut;
     }

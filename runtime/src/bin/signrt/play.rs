@@ -6,13 +6,14 @@ use std::io::BufRead;
 use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver};
 use std::sync::Mutex;
+use std::time::Instant;
 
 use miniquad::{window, EventHandler, KeyCode, KeyMods, MouseButton, PassAction, RenderingBackend};
 use signrt::face::FaceWeights;
 use signrt::format::Archive;
-use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk};
+use signrt::kiosk::{action_for_drag, action_for_key, key_of, Action, Kiosk, MAX_QUEUED};
 use signrt::output::{self, FrameWriter};
-use signrt::plan::Plan;
+use signrt::playback::{KioskPlayback, Started};
 use signrt::render::{window_conf, Camera, Offscreen, Renderer, SubtitleStyle, View, Viewport};
 use signrt::signer::Signer;
 use signrt::subtitle::subtitle_line_marked;
@@ -30,6 +31,13 @@ pub struct PlayArgs {
     /// Render offscreen to --out and exit instead of opening an interactive window.
     #[arg(long, requires = "out")]
     pub headless: bool,
+    /// Kiosk soak: run the kiosk (TEXT, or each line of stdin in turn, through the same queue,
+    /// plans, poses, faces and subtitles as the window) on a simulated clock of --fps frames a
+    /// second, as fast as the CPU allows, drawing nothing (no window, no GL). Prints one JSON
+    /// line per message started ({"message", "text", "duration_s", "clock_s", "frames",
+    /// "heap_live", "heap_peak", "rss_kib"}) and a last one with the totals ({"done", ...}).
+    #[arg(long, conflicts_with_all = ["headless", "out"])]
+    pub simulate: bool,
     /// Headless output: a path ending in `/` (numbered PNG sequence), `.mp4` (H.264, to share:
     /// phones, browsers, TVs), `.gif` (one shared palette, only changed pixels per frame) or
     /// `.y4m` (raw YUV for other encoders).
@@ -213,6 +221,9 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         return Err(format!("speed {}: expected 0.5 to 2", args.speed));
     }
     let archive = leak_archive(dict)?;
+    if args.simulate {
+        return simulate(&args, archive);
+    }
     if args.headless {
         let out = args.out.clone().ok_or("--headless needs --out PATH")?;
         let texts: Vec<String> = match &args.text {
@@ -271,7 +282,9 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
     }
 
     let rx = if args.text.is_none() {
-        let (tx, rx) = mpsc::channel();
+        // Bounded: while the kiosk's queue is full the reader waits (and so does the pipe
+        // feeding it), so a kiosk fed faster than it signs neither drops a message nor grows.
+        let (tx, rx) = mpsc::sync_channel(MAX_QUEUED);
         std::thread::spawn(move || {
             for line in std::io::stdin().lock().lines().map_while(Result::ok) {
                 if tx.send(line).is_err() {
@@ -291,29 +304,13 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
         ..window_conf("signrt", w as i32, h as i32)
     };
     run_miniquad(conf, move |mut ctx| {
-        let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
-        signer.text_options.spell_rejected = args.spell_rejected;
-        let renderer =
-            Renderer::new(&mut *ctx, &signer.avatar.mesh).map_err(|e| format!("renderer: {e}"))?;
-        let mut kiosk = Kiosk::new();
-        kiosk.mirror = args.mirror;
-        kiosk.view = args.view;
-        kiosk.fullscreen = args.fullscreen;
-        while kiosk.speed() < args.speed - 1e-3 && kiosk.speed() < 2.0 {
-            kiosk.step_speed(1);
-        }
-        while kiosk.speed() > args.speed + 1e-3 && kiosk.speed() > 0.5 {
-            kiosk.step_speed(-1);
-        }
-        if let Some(t) = &args.text {
-            kiosk.push(t);
-        }
+        let playback = kiosk_playback(&args, archive)?;
+        let renderer = Renderer::new(&mut *ctx, &playback.signer.avatar.mesh)
+            .map_err(|e| format!("renderer: {e}"))?;
         Ok(Box::new(Interactive {
             ctx,
             renderer,
-            signer,
-            kiosk,
-            plan: None,
+            playback,
             rx,
             last: miniquad::date::now(),
             drag: None,
@@ -325,6 +322,139 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             face_override: args.face.clone(),
         }))
     })
+}
+
+/// The kiosk of `signrt play` (window or `--simulate`): the signer on `archive`, the speed,
+/// view and mirror asked for, and TEXT queued if given.
+fn kiosk_playback(
+    args: &PlayArgs,
+    archive: &'static Archive<'static>,
+) -> Result<KioskPlayback<'static>, String> {
+    let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
+    signer.text_options.spell_rejected = args.spell_rejected;
+    let mut kiosk = Kiosk::new();
+    kiosk.mirror = args.mirror;
+    kiosk.view = args.view;
+    kiosk.fullscreen = args.fullscreen;
+    while kiosk.speed() < args.speed - 1e-3 && kiosk.speed() < 2.0 {
+        kiosk.step_speed(1);
+    }
+    while kiosk.speed() > args.speed + 1e-3 && kiosk.speed() > 0.5 {
+        kiosk.step_speed(-1);
+    }
+    if let Some(t) = &args.text {
+        kiosk.push(t);
+    }
+    Ok(KioskPlayback::new(signer, kiosk))
+}
+
+/// Resident memory of this process in KiB (VmRSS), where /proc says.
+fn rss_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn json_opt(v: Option<u64>) -> String {
+    v.map_or("null".into(), |v| v.to_string())
+}
+
+/// `signrt play --simulate`: the kiosk on a simulated clock, drawing nothing (see `--help`).
+/// Messages come from TEXT or stdin as the queue has room (so a long input is never all in
+/// memory); the run ends when the input has ended and the last message has played.
+fn simulate(args: &PlayArgs, archive: &'static Archive<'static>) -> Result<(), String> {
+    use std::io::Write;
+    let fps = args.fps.unwrap_or(30).max(1);
+    let dt = 1.0 / fps as f32;
+    let mut playback = kiosk_playback(args, archive)?;
+    let mut input: Box<dyn Iterator<Item = String>> = match &args.text {
+        Some(_) => Box::new(std::iter::empty()),
+        None => Box::new(std::io::stdin().lock().lines().map_while(Result::ok)),
+    };
+    let started_at = Instant::now();
+    let baseline = signrt::alloc_stats::live();
+    let rss_first = rss_kib();
+    let (mut messages_in, mut played, mut failed) = (args.text.is_some() as usize, 0, 0);
+    let (mut frames, mut heap_max, mut rss_max) = (0u64, baseline, rss_first.unwrap_or(0));
+    let mut ended = args.text.is_some();
+    let mut line = String::new();
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let write_err = |e: std::io::Error| format!("writing the soak report: {e}");
+    loop {
+        while !ended && playback.kiosk.has_room() {
+            match input.next() {
+                Some(l) if l.trim().is_empty() => {}
+                Some(l) => {
+                    messages_in += 1;
+                    playback.kiosk.push(&l);
+                }
+                None => ended = true,
+            }
+        }
+        if let Some(s) = playback.update(dt) {
+            let (text, duration) = match s {
+                Started::Message { text, duration } => (text, duration),
+                Started::Failed { text, error } => {
+                    eprintln!("signrt play: cannot sign {text:?}: {error}");
+                    failed += 1;
+                    (text, 0.0)
+                }
+            };
+            played += 1;
+            let rss = rss_kib();
+            rss_max = rss_max.max(rss.unwrap_or(0));
+            writeln!(
+                out,
+                "{{\"message\":{played},\"text\":{},\"duration_s\":{duration},\"clock_s\":{},\
+                 \"frames\":{frames},\"heap_live\":{},\"heap_peak\":{},\"rss_kib\":{}}}",
+                crate::json_string(&text),
+                playback.signer.clock(),
+                signrt::alloc_stats::live(),
+                signrt::alloc_stats::peak(),
+                json_opt(rss)
+            )
+            .map_err(write_err)?;
+        }
+        let subtitle = (!args.no_subtitle).then_some(&mut line);
+        playback.frame(subtitle)?;
+        frames += 1;
+        heap_max = heap_max.max(signrt::alloc_stats::live());
+        if ended && playback.kiosk.idle() {
+            break;
+        }
+    }
+    let rss_end = rss_kib();
+    writeln!(
+        out,
+        "{{\"done\":true,\"messages_in\":{messages_in},\"messages_played\":{played},\
+         \"messages_failed\":{failed},\"frames\":{frames},\"simulated_s\":{},\"wall_s\":{:.3},\
+         \"heap_baseline\":{baseline},\"heap_live_max\":{heap_max},\"heap_live_end\":{},\
+         \"heap_peak\":{},\"clip_cache_bytes\":{},\"rss_kib_first\":{},\"rss_kib_max\":{},\
+         \"rss_kib_end\":{}}}",
+        playback.signer.clock(),
+        started_at.elapsed().as_secs_f64(),
+        signrt::alloc_stats::live(),
+        signrt::alloc_stats::peak(),
+        playback.signer.player.cached_bytes(),
+        json_opt(rss_first),
+        rss_max.max(rss_end.unwrap_or(0)),
+        json_opt(rss_end)
+    )
+    .map_err(write_err)?;
+    out.flush().map_err(write_err)?;
+    eprintln!(
+        "signrt play --simulate: {played} of {messages_in} messages played ({failed} could not be \
+         signed), {frames} frames, {:.0} s simulated in {:.1} s; heap beyond the opened signer: \
+         at most {} B (clip cache {} B), resident {} -> {} KiB",
+        playback.signer.clock(),
+        started_at.elapsed().as_secs_f64(),
+        heap_max.saturating_sub(baseline),
+        playback.signer.player.cached_bytes(),
+        json_opt(rss_first),
+        json_opt(rss_end)
+    );
+    Ok(())
 }
 
 struct Headless {
@@ -427,9 +557,7 @@ impl EventHandler for Headless {
 struct Interactive {
     ctx: Box<dyn RenderingBackend>,
     renderer: Renderer,
-    signer: Signer<'static>,
-    kiosk: Kiosk,
-    plan: Option<TextPlan>,
+    playback: KioskPlayback<'static>,
     rx: Option<Receiver<String>>,
     last: f64,
     drag: Option<(f32, f32)>,
@@ -445,12 +573,13 @@ impl Interactive {
     /// Keys and drags go through the GL-free state (`Kiosk::apply`, tested there); only the
     /// window calls (fullscreen, quit) happen here.
     fn act(&mut self, action: Action) {
-        let fullscreen = self.kiosk.fullscreen;
-        if !self.kiosk.apply(action) {
+        let kiosk = &mut self.playback.kiosk;
+        let fullscreen = kiosk.fullscreen;
+        if !kiosk.apply(action) {
             window::order_quit();
         }
-        if self.kiosk.fullscreen != fullscreen {
-            window::set_fullscreen(self.kiosk.fullscreen);
+        if kiosk.fullscreen != fullscreen {
+            window::set_fullscreen(kiosk.fullscreen);
         }
     }
 }
@@ -461,9 +590,9 @@ impl EventHandler for Interactive {
         let dt = (now - self.last).clamp(0.0, 0.25) as f32;
         self.last = now;
         if let Some(rx) = &self.rx {
-            loop {
+            while self.playback.kiosk.has_room() {
                 match rx.try_recv() {
-                    Ok(line) => self.kiosk.push(&line),
+                    Ok(line) => self.playback.kiosk.push(&line),
                     Err(mpsc::TryRecvError::Empty) => break,
                     Err(mpsc::TryRecvError::Disconnected) => {
                         self.stdin_open = false;
@@ -472,29 +601,18 @@ impl EventHandler for Interactive {
                 }
             }
         }
-        self.kiosk.advance(dt);
-        // Life goes on while paused and between messages.
-        self.signer.advance_clock(dt);
-        if let Some(req) = self.kiosk.plan_request() {
-            match self.signer.plan_glossed(&req.text, req.speed) {
-                Ok(p) => {
-                    // One line per message: a kiosk's journal says what it signed, and when.
-                    eprintln!(
-                        "signrt play: signing {:?} ({:.2} s)",
-                        req.text, p.plan.duration
-                    );
-                    self.kiosk.planned(p.plan.duration);
-                    self.plan = Some(p);
-                }
-                // A message that cannot be signed is skipped, not the player (a kiosk stays up).
-                Err(e) => {
-                    eprintln!("signrt play: cannot sign {:?}: {e}", req.text);
-                    self.plan = None;
-                    self.kiosk.planned(0.0);
-                }
+        // One line per message: a kiosk's journal says what it signed, and when. A message that
+        // cannot be signed is skipped, not the player (a kiosk stays up).
+        match self.playback.update(dt) {
+            Some(Started::Message { text, duration }) => {
+                eprintln!("signrt play: signing {text:?} ({duration:.2} s)")
             }
+            Some(Started::Failed { text, error }) => {
+                eprintln!("signrt play: cannot sign {text:?}: {error}")
+            }
+            None => {}
         }
-        if self.exit_when_done && !self.stdin_open && self.kiosk.idle() {
+        if self.exit_when_done && !self.stdin_open && self.playback.kiosk.idle() {
             window::order_quit();
         }
     }
@@ -505,44 +623,26 @@ impl EventHandler for Interactive {
         let [r, g, b, a] = self.clear;
         self.ctx
             .begin_default_pass(PassAction::clear_color(r, g, b, a));
-        let t = self.kiosk.time();
+        let line = self.subtitles.then_some(&mut self.line);
+        let camera = self.playback.kiosk.camera();
         let mut mark = 0..0;
-        let frame = match &self.plan {
-            Some(p) => {
-                if self.subtitles {
-                    mark = subtitle_line_marked(
-                        &mut self.line,
-                        self.kiosk.current().unwrap_or(""),
-                        p,
-                        &self.signer.lexicon,
-                        t,
-                    )
-                    .unwrap_or(0..0);
-                }
-                self.signer.frame(&p.plan, t)
-            }
-            None => {
-                self.line.clear();
-                let empty = Plan::empty();
-                self.signer.frame(&empty, 0.0)
-            }
-        };
-        match frame {
-            Ok((palette, face)) => {
+        match self.playback.frame(line) {
+            Ok((palette, face, m)) => {
+                mark = m;
                 self.renderer
                     .set_face(&with_face_override(face, &self.face_override));
-                self.renderer
-                    .draw(&mut *self.ctx, palette, &self.kiosk.camera(), vp)
+                self.renderer.draw(&mut *self.ctx, palette, &camera, vp)
             }
             Err(e) => fail(e),
         }
         if self.subtitles {
             use std::fmt::Write;
-            if self.kiosk.paused {
+            let kiosk = &self.playback.kiosk;
+            if kiosk.paused {
                 self.line.push_str("  [PAUSED]");
             }
-            if self.kiosk.speed() != 1.0 {
-                let _ = write!(self.line, "  x{}", self.kiosk.speed());
+            if kiosk.speed() != 1.0 {
+                let _ = write!(self.line, "  x{}", kiosk.speed());
             }
             if !self.line.is_empty() {
                 self.renderer.draw_subtitle_marked(
