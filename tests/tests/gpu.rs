@@ -291,6 +291,15 @@ impl Tests {
             },
         );
         self.case(
+            "golden images: the default avatar signing (3 poses, front and three-quarter)",
+            || {
+                avatar_goldens(
+                    ctx,
+                    !gles2 || std::env::var_os("SIGNRT_GPU_MODES").is_some(),
+                )
+            },
+        );
+        self.case(
             "mirror = horizontal flip (winding and culling follow)",
             || mirror(ctx),
         );
@@ -641,8 +650,71 @@ fn diff(a: &[u8], b: &[u8]) -> (usize, u8) {
     (off, max)
 }
 
+/// What comparing a picture with its golden image gave.
+enum Golden {
+    /// Rewritten (`UPDATE_GOLDEN=1`).
+    Updated(PathBuf),
+    /// Within the tolerance: pixels off, largest channel difference.
+    Matches(usize, u8),
+}
+
+/// Compares `img` (`w`×`h` RGBA) with `tests/golden/NAME.png`, or rewrites it when asked to
+/// (`UPDATE_GOLDEN=1` exactly, never on CI) and `may_update`. A mismatch leaves the picture in
+/// `target/tmp/gpu/NAME.actual.png` and is an error.
+fn check_golden(
+    name: &str,
+    w: u32,
+    h: u32,
+    img: &[u8],
+    may_update: bool,
+) -> Result<Golden, String> {
+    let path = golden_dir().join(format!("{name}.png"));
+    if signrt::testkit::update_golden()? && may_update {
+        let f = std::fs::File::create(&path).map_err(|e| e.to_string())?;
+        output::write_png(std::io::BufWriter::new(f), w, h, img).map_err(|e| e.to_string())?;
+        return Ok(Golden::Updated(path));
+    }
+    let want = read_golden(name, w, h)?;
+    let (off, max) = diff(img, &want);
+    let total = (w * h) as usize;
+    if off as f64 > GOLDEN_MAX_OFF * total as f64 {
+        let actual = out_dir().join(format!("{name}.actual.png"));
+        if let Ok(f) = std::fs::File::create(&actual) {
+            let _ = output::write_png(std::io::BufWriter::new(f), w, h, img);
+        }
+        return Err(format!(
+            "{name}: {off} of {total} pixels differ by > {GOLDEN_CHANNEL_TOL} (limit {:.1} %), \
+             max Δ {max}; actual image in {}",
+            GOLDEN_MAX_OFF * 100.0,
+            actual.display()
+        ));
+    }
+    Ok(Golden::Matches(off, max))
+}
+
+/// The pixels of `tests/golden/NAME.png`, which must be `w`×`h`.
+fn read_golden(name: &str, w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let path = golden_dir().join(format!("{name}.png"));
+    let bytes = std::fs::read(&path).map_err(|e| {
+        format!(
+            "{}: {e} (run with UPDATE_GOLDEN=1 to create it)",
+            path.display()
+        )
+    })?;
+    let (gw, gh, want) = output::read_png(&bytes).map_err(|e| e.to_string())?;
+    if (gw, gh) != (w, h) {
+        return Err(format!("{name}: golden is {gw}×{gh}, expected {w}×{h}"));
+    }
+    Ok(want)
+}
+
+fn passes(img: &[u8], want: &[u8], pixels: u32) -> bool {
+    diff(img, want).0 as f64 <= GOLDEN_MAX_OFF * pixels as f64
+}
+
 fn golden(ctx: &mut Ctx, may_update: bool) -> CaseResult {
     const SIZE: u32 = 128;
+    const NAME: &str = "box_man_3q_128";
     let img = box_man_frame(
         ctx,
         SIZE,
@@ -651,36 +723,10 @@ fn golden(ctx: &mut Ctx, may_update: bool) -> CaseResult {
         BG,
         Some("HELLO 123"),
     )?;
-    let path = golden_dir().join("box_man_3q_128.png");
-    if signrt::testkit::update_golden()? && may_update {
-        let f = std::fs::File::create(&path).map_err(|e| e.to_string())?;
-        output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, &img)
-            .map_err(|e| e.to_string())?;
-        return Ok(format!("rewrote {}", path.display()));
-    }
-    let bytes = std::fs::read(&path).map_err(|e| {
-        format!(
-            "{}: {e} (run with UPDATE_GOLDEN=1 to create it)",
-            path.display()
-        )
-    })?;
-    let (w, h, want) = output::read_png(&bytes).map_err(|e| e.to_string())?;
-    if (w, h) != (SIZE, SIZE) {
-        return Err(format!("golden is {w}×{h}, expected {SIZE}×{SIZE}"));
-    }
-    let (off, max) = diff(&img, &want);
-    let total = (SIZE * SIZE) as usize;
-    let detail = format!(
-        "{off} of {total} pixels differ by > {GOLDEN_CHANNEL_TOL} (limit {:.1} %), max Δ {max}",
-        GOLDEN_MAX_OFF * 100.0
-    );
-    if off as f64 > GOLDEN_MAX_OFF * total as f64 {
-        let actual = out_dir().join("box_man_3q_128.actual.png");
-        if let Ok(f) = std::fs::File::create(&actual) {
-            let _ = output::write_png(std::io::BufWriter::new(f), SIZE, SIZE, &img);
-        }
-        return Err(format!("{detail}; actual image in {}", actual.display()));
-    }
+    let (off, max) = match check_golden(NAME, SIZE, SIZE, &img, may_update)? {
+        Golden::Updated(path) => return Ok(format!("rewrote {}", path.display())),
+        Golden::Matches(off, max) => (off, max),
+    };
     // Negative control: a slightly different pose must not pass the same comparison.
     let other = box_man_frame(
         ctx,
@@ -690,13 +736,79 @@ fn golden(ctx: &mut Ctx, may_update: bool) -> CaseResult {
         BG,
         Some("HELLO 123"),
     )?;
-    let (off_other, _) = diff(&other, &want);
-    if off_other as f64 <= GOLDEN_MAX_OFF * total as f64 {
-        return Err(format!(
-            "a different pose also passes ({off_other} pixels off)"
-        ));
+    let want = read_golden(NAME, SIZE, SIZE)?;
+    if passes(&other, &want, SIZE * SIZE) {
+        return Err("a pose 0.1 rad later also passes".into());
     }
-    Ok(format!("{detail}; a pose 0.1 rad later: {off_other} off"))
+    Ok(format!(
+        "{off} of {} pixels differ by > {GOLDEN_CHANNEL_TOL}, max Δ {max}; a pose 0.1 rad later fails",
+        SIZE * SIZE
+    ))
+}
+
+/// The real avatar's golden images: (name, message, fraction of the plan's duration) of the
+/// default dictionary, each in the front and the three-quarter view. Chosen to hold a sign at
+/// the mouth (你好), a spelled letter (张 → ZH) and a sign with a face (高兴 smiles).
+const AVATAR_POSES: [(&str, &str, f32); 3] = [
+    ("nihao", "你好", 0.45),
+    ("zhang", "张", 0.2),
+    ("gaoxing", "高兴", 0.5),
+];
+const AVATAR_GOLDEN_SIZE: (u32, u32) = (144, 240);
+/// The avatar's own clock (blinks, breathing) is set, so the pictures do not depend on timing.
+const AVATAR_GOLDEN_CLOCK_S: f32 = 1.0;
+
+/// The default dictionary's avatar at each of [`AVATAR_POSES`], front and three-quarter.
+fn avatar_goldens(ctx: &mut Ctx, may_update: bool) -> CaseResult {
+    let (w, h) = AVATAR_GOLDEN_SIZE;
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
+    let mut signer = signrt::signer::Signer::new(&archive).map_err(|e| e.to_string())?;
+    let mut r = Renderer::new(ctx, &signer.avatar.mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, w, h, 1);
+    let mut pictures: Vec<(String, Vec<u8>)> = Vec::new();
+    for (name, text, at) in AVATAR_POSES {
+        let tp = signer.plan_glossed(text, 1.0)?;
+        signer.set_clock(AVATAR_GOLDEN_CLOCK_S);
+        let (palette, face) = signer.frame(&tp.plan, tp.plan.duration * at)?;
+        r.set_face(face);
+        let palette = palette.to_vec();
+        for (view, cam) in [("front", View::Front), ("3q", View::ThreeQuarter)] {
+            let img = target
+                .render(ctx, &mut r, &palette, &Camera::preset(cam), BG, None)
+                .to_vec();
+            pictures.push((format!("avatar_{name}_{view}_{w}x{h}"), img));
+        }
+    }
+    target.delete(ctx);
+    r.delete(ctx);
+    let mut worst = (0usize, 0u8);
+    let mut updated = 0;
+    for (name, img) in &pictures {
+        match check_golden(name, w, h, img, may_update)? {
+            Golden::Updated(_) => updated += 1,
+            Golden::Matches(off, max) => worst = (worst.0.max(off), worst.1.max(max)),
+        }
+    }
+    if updated > 0 {
+        return Ok(format!("rewrote {updated} avatar golden images"));
+    }
+    // Negative control: no picture passes for another pose's or view's golden, so the
+    // tolerance tells these apart.
+    for (name, img) in &pictures {
+        for (other, _) in pictures.iter().filter(|(o, _)| o != name) {
+            if passes(img, &read_golden(other, w, h)?, w * h) {
+                return Err(format!("{name} also passes as {other}"));
+            }
+        }
+    }
+    Ok(format!(
+        "{} pictures; at most {} of {} pixels differ by > {GOLDEN_CHANNEL_TOL}, max Δ {}; none passes as another",
+        pictures.len(),
+        worst.0,
+        w * h,
+        worst.1
+    ))
 }
 
 fn mirror(ctx: &mut Ctx) -> CaseResult {
