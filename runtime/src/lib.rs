@@ -16,12 +16,15 @@ pub mod export;
 pub mod face;
 pub mod face_shapes;
 pub mod format;
+#[cfg(feature = "write")]
+pub mod fuzz;
 pub mod kiosk;
 pub mod life;
 pub mod mesh;
 pub mod nonmanual;
 pub mod output;
 pub mod plan;
+pub mod playback;
 pub mod player;
 pub mod render;
 pub mod retarget;
