@@ -35,6 +35,35 @@ pub const VERSION: u16 = 4;
 /// version 3, the clip streams with face tracks.
 pub const OLDEST_VERSION: u16 = 3;
 
+/// Reading one entry of an archive (inflating it, then decoding it: the index's records, a clip
+/// stream, the avatar) allocates at most this many times the bytes the entry occupies in the file,
+/// plus [`ENTRY_SLACK_BYTES`], whatever the bytes say: a deflated entry inflates to at most
+/// [`MAX_INFLATION`] times its size, an index record of at least 12 bytes becomes one
+/// [`ClipInfo`] (72 bytes and its strings), a clip stream decodes into at most
+/// [`crate::codec::MAX_DECODE_EXPANSION`] times its bytes, an avatar into about twice its
+/// inflated bytes. Held with a counting allocator by `runtime/tests/entry_bounds.rs`.
+pub const MAX_ENTRY_EXPANSION: usize = 128;
+/// See [`MAX_ENTRY_EXPANSION`]: what reading an entry may allocate whatever its size (the
+/// skeleton's at most 64 joints, the lexicon's lookup tables, a clip's fixed costs).
+pub const ENTRY_SLACK_BYTES: usize = 64 * 1024;
+
+/// A deflated entry may inflate to at most this many times its compressed size, plus
+/// [`INFLATION_SLACK_BYTES`]: deflate can reach about 1000 : 1, so without this bound a few
+/// kilobytes could claim (and make the reader allocate) megabytes. The default archive's entries
+/// inflate by at most 6.4 (`notes`, descriptive text; the binary entries 2.5); the writer stores
+/// an entry that would deflate better than this instead.
+pub const MAX_INFLATION: u64 = 16;
+/// See [`MAX_INFLATION`]: the allowance for short entries, whose deflate headers dominate.
+pub const INFLATION_SLACK_BYTES: u64 = 4096;
+/// The largest entry the reader inflates, whatever its compressed size.
+pub const MAX_INFLATED_BYTES: u64 = 64 << 20;
+
+/// Whether a deflated entry of `compressed` bytes may claim `uncompressed` bytes (FORMAT.md §1.2).
+pub fn inflation_allowed(compressed: u64, uncompressed: u64) -> bool {
+    uncompressed <= MAX_INFLATED_BYTES
+        && uncompressed <= compressed.saturating_mul(MAX_INFLATION) + INFLATION_SLACK_BYTES
+}
+
 pub(crate) const ENTRY_HEADER: &str = "header";
 pub(crate) const ENTRY_SKELETON: &str = "skeleton";
 pub(crate) const ENTRY_INDEX: &str = "index";
@@ -369,16 +398,24 @@ fn entry<'a>(
         }
         Ok(Some(Cow::Borrowed(data)))
     } else {
-        // Cap the size so a corrupt header cannot make us allocate gigabytes.
-        if file.size() > 64 << 20 {
+        // Bound the size by the compressed bytes, so a corrupt header cannot make us allocate
+        // more than MAX_INFLATION times what the entry occupies.
+        let size = file.size();
+        if size > MAX_INFLATED_BYTES {
             return Err(malformed("entry larger than 64 MiB"));
         }
-        let mut out = Vec::with_capacity(file.size() as usize);
-        let read = file.read_to_end(&mut out);
+        if !inflation_allowed(file.compressed_size(), size) {
+            return Err(malformed(
+                "entry claims to inflate to more than 16 times its compressed size",
+            ));
+        }
+        let mut out = Vec::with_capacity(size as usize);
+        // Never inflate past the claimed size: one byte more shows the claim is false.
+        let read = (&mut file).take(size + 1).read_to_end(&mut out);
         // zip checks the CRC only when it reaches the size the header claims; a corrupt size
         // would slip past it, so check the inflated bytes ourselves.
         let found = crc32fast::hash(&out);
-        if read.is_err() || found != expected {
+        if read.is_err() || out.len() as u64 != size || found != expected {
             return Err(ArchiveError::Checksum {
                 entry: name,
                 expected,
@@ -568,6 +605,115 @@ mod tests {
             a.span_anchor(n, false, joints).is_none(),
             "past the last clip"
         );
+    }
+
+    /// Every stored byte of every entry is covered by the entry's CRC-32 (FORMAT.md §1.2), and
+    /// CRC-32 detects every single-bit error: each flip is a checksum error naming that entry.
+    /// In a deflated entry a flip may instead land in the padding bits after the deflate stream's
+    /// last block, which inflate never reads: then the entry's bytes come out unchanged. Clip
+    /// streams, the lexicon and the avatar have no checksum of their own; this is theirs.
+    #[test]
+    fn every_flip_in_an_entry_is_caught() {
+        let (s, clips) = crate::testkit::demo_clips();
+        let mut w = crate::testkit::archive_writer(&s, &clips);
+        w.lexicon = Some(crate::testkit::demo_lexicon().build().unwrap());
+        w.avatar = Some((0..600u32).map(|i| (i * i % 251) as u8).collect());
+        let bytes = w.to_bytes().unwrap();
+        let clean = Archive::open(&bytes).unwrap();
+        assert!(clean.has_anchors() && clean.lexicon_bytes().is_some());
+        let mut zip = zip::ZipArchive::new(Cursor::new(&bytes[..])).unwrap();
+        let mut entries = Vec::new();
+        for i in 0..zip.len() {
+            let f = zip.by_index(i).unwrap();
+            let stored = f.compression() == zip::CompressionMethod::Stored;
+            let (start, len) = (
+                f.data_start().unwrap() as usize,
+                f.compressed_size() as usize,
+            );
+            entries.push((f.name().unwrap().to_string(), stored, start..start + len));
+        }
+        assert_eq!(entries.len(), 7, "{entries:?}");
+        let (mut flips, mut unread) = (0, 0);
+        for (name, stored, range) in &entries {
+            for at in range.clone() {
+                for bit in 0..8 {
+                    let mut b = bytes.clone();
+                    b[at] ^= 1 << bit;
+                    flips += 1;
+                    let result = Archive::open(&b).and_then(|a| {
+                        a.avatar_bytes()?;
+                        Ok(a)
+                    });
+                    match result {
+                        Err(ArchiveError::Checksum { entry, .. }) if entry == name => {}
+                        Ok(a) if !stored => {
+                            // Unread padding: everything reads as before.
+                            unread += 1;
+                            assert_eq!(a.skeleton(), clean.skeleton(), "{name}");
+                            assert_eq!(a.clips(), clean.clips(), "{name}");
+                            assert_eq!(a.lexicon_bytes(), clean.lexicon_bytes(), "{name}");
+                            assert_eq!(a.avatar_bytes().unwrap(), clean.avatar_bytes().unwrap());
+                            let o = a.anchors.as_ref().map(|x| x.data.to_vec());
+                            assert_eq!(o, clean.anchors.as_ref().map(|x| x.data.to_vec()));
+                        }
+                        other => panic!(
+                            "{name} (stored: {stored}) byte {} bit {bit}: {:?}",
+                            at - range.start,
+                            other.err()
+                        ),
+                    }
+                }
+            }
+        }
+        // Padding is at most 7 bits at the end of each deflate stream.
+        assert!(
+            unread <= 7 * entries.len(),
+            "{unread} of {flips} flips unread"
+        );
+    }
+
+    /// A deflated entry may not claim more than MAX_INFLATION times its compressed size: 64 MiB
+    /// of zeros deflate to 64 KB; the reader refuses them before allocating, and the writer
+    /// stores such an entry instead of deflating it.
+    #[test]
+    fn deflate_bombs_are_refused_and_never_written() {
+        use std::io::Write;
+        let (_, good) = archive();
+        let zeros = vec![0u8; MAX_INFLATED_BYTES as usize];
+        // Rebuild `good` with a lexicon entry of zeros, deflated whatever the ratio.
+        let mut src = zip::ZipArchive::new(Cursor::new(&good[..])).unwrap();
+        let mut out = zip::ZipWriter::new(Cursor::new(Vec::new()));
+        for i in 0..src.len() {
+            let f = src.by_index(i).unwrap();
+            let name = f.name().unwrap().to_string();
+            if name == ENTRY_LEXICON {
+                let o = zip::write::SimpleFileOptions::default()
+                    .compression_method(zip::CompressionMethod::Deflated);
+                out.start_file(name, o).unwrap();
+                out.write_all(&zeros).unwrap();
+            } else {
+                out.raw_copy_file(f).unwrap();
+            }
+        }
+        let bomb = out.finish().unwrap().into_inner();
+        assert!(bomb.len() < 200_000, "{} bytes", bomb.len());
+        match Archive::open(&bomb) {
+            Err(ArchiveError::Malformed { entry, what, .. }) => {
+                assert_eq!(entry, ENTRY_LEXICON);
+                assert!(what.contains("inflate"), "{what}");
+            }
+            other => panic!("{:?}", other.err()),
+        }
+        // The writer keeps such an entry readable by storing it.
+        let (s, _) = archive();
+        let mut w = ArchiveWriter::new(s);
+        w.lexicon = Some(vec![0u8; 1 << 20]);
+        let bytes = w.to_bytes().unwrap();
+        let a = Archive::open(&bytes).unwrap();
+        assert_eq!(a.lexicon_bytes().map(<[u8]>::len), Some(1 << 20));
+        let mut z = zip::ZipArchive::new(Cursor::new(&bytes[..])).unwrap();
+        let f = z.by_name(ENTRY_LEXICON).unwrap();
+        assert_eq!(f.compression(), zip::CompressionMethod::Stored);
     }
 
     #[test]
