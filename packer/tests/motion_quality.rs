@@ -26,23 +26,18 @@ fn shared(rel: &str) -> Option<PathBuf> {
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
 /// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 8] = [
-    (
-        "letters and digits: median elbow rise (issue's figure",
-        -0.60,
-        "a hanging elbow measures -0.68 on this avatar (upper arm 0.68 shoulder widths, real \
-         signers' 0.99); held in upper-arm lengths instead",
-    ),
+const NOT_REACHED: [(&str, f64, &str); 7] = [
     (
         "words: share of entries lifting",
         0.045,
-        "at the forehead, ear, eyes and head-top the wrist is 20-30 cm above the shoulder joint \
-         and the avatar's 0.228 m upper arm cannot keep the elbow below it",
+        "at the forehead, ear, eyes and head-top the wrist is 10-30 cm above the shoulder joint; \
+         with the 0.31 m upper arm (0.228 m before) the elbow cannot stay below the shoulder \
+         there: 5.9 % since the longer arm (worse than this bound; see the README)",
     ),
     (
         "tatoeba-cmn-en.tsv: share of frames",
         0.017,
-        "the same signs in sentences",
+        "the same signs in sentences: 1.90 % since the longer arm (worse than this bound)",
     ),
     (
         "entries with the contact point",
@@ -51,12 +46,12 @@ const NOT_REACHED: [(&str, f64, &str); 8] = [
     ),
     (
         "orientation error at the start hold, p90",
-        40.5,
+        39.5,
         "orientation gives way to a low elbow",
     ),
     (
         "orientation error at the end hold, p90",
-        42.5,
+        41.4,
         "orientation gives way to a low elbow",
     ),
     (
@@ -67,7 +62,7 @@ const NOT_REACHED: [(&str, f64, &str); 8] = [
     (
         "entries covering the mouth",
         5.0,
-        "hands at the chin and the nose",
+        "hands at the chin and the nose: 8 since the longer arm (worse than this bound)",
     ),
 ];
 
@@ -108,8 +103,9 @@ fn the_default_archive_meets_the_motion_targets() {
         .count();
     assert_eq!(letters, 30 + 11, "the manual alphabet and 0–10");
     assert!(c.holds.as_ref().unwrap().entries_measured >= 570);
-    // A hanging elbow on this skeleton: minus the upper arm's length in shoulder widths.
-    assert!((c.upper_arm_per_shoulder_width - 0.68).abs() < 0.01);
+    // A hanging elbow on this skeleton: minus the upper arm's length in shoulder widths (the
+    // avatar's upper arm is 0.31 m, 0.186 of its stature, against shoulders 0.335 m apart).
+    assert!((c.upper_arm_per_shoulder_width - 0.92).abs() < 0.01);
     for s in &c.sentences {
         assert_eq!(s.messages, 2000);
     }

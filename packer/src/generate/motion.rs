@@ -174,8 +174,11 @@ impl Body {
             ),
             "chest" => (self.chest + v(0.0, 0.154, 0.105), DVec3::Z),
             "belly" => (self.belly + v(0.0, 0.07, 0.148), DVec3::Z),
-            "neutral" => (self.chest + v(0.10 * sx, 0.17, 0.25), DVec3::Z),
-            "neutral-high" => (self.chest + v(0.10 * sx, 0.26, 0.28), DVec3::Z),
+            // In front of the chest and the chin, farther out than the hanging elbow (the upper arm is
+            // 0.31 m): with the hand closer the forearm rises steeply and the wrist, at its
+            // range, cannot turn the hand palm down or fingers forward.
+            "neutral" => (self.chest + v(0.10 * sx, 0.10, 0.32), DVec3::Z),
+            "neutral-high" => (self.chest + v(0.10 * sx, 0.20, 0.36), DVec3::Z),
             "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.27), DVec3::Z),
             "side" => (
                 self.shoulders[side as usize] + v(0.12 * sx, -0.22, 0.18),
@@ -183,10 +186,11 @@ impl Body {
             ),
             "other-hand" => (self.chest + v(0.0, 0.03, 0.32), DVec3::Z),
             // Where fingerspelling is held: in front of the shoulder, a little toward the
-            // midline, at its height (the fingers of an upright hand reach the chin), close
-            // enough that the upper arm hangs and the forearm rises at about 60°.
+            // midline, 8 cm below it (the fingers of an upright hand reach the chin), close
+            // enough that the 0.31 m upper arm hangs about 25° forward, as real signers' does
+            // (upper-arm rise −0.92 against their −0.88), and the forearm rises steeply.
             "spelling" => (
-                self.shoulders[side as usize] + v(-0.048 * sx, -0.02, 0.225),
+                self.shoulders[side as usize] + v(-0.048 * sx, -0.08, 0.21),
                 DVec3::Z,
             ),
             _ => return None,
