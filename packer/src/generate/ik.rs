@@ -23,6 +23,11 @@ pub struct IkResult {
     pub residual: f64,
     /// Elbow flexion in radians (0 = straight).
     pub flexion: f64,
+    /// The shoulder girdle's turn (world frame, about the clavicle's joint) the chain was solved
+    /// on: the shoulder joint is where this turn takes the rest one. Identity from
+    /// [`fabrik_arm`]; the generator sets it ([`crate::generate::motion`]'s scapulohumeral
+    /// rhythm) and [`pose_arm_swivelled`] poses the arm on it.
+    pub girdle: DQuat,
 }
 
 /// Solves the wrist onto `target` for a chain rooted at `shoulder` with bone lengths
@@ -67,6 +72,7 @@ pub fn fabrik_arm(
             reached: dist <= max_reach + TOLERANCE_M,
             residual: wrist.distance(target),
             flexion: 0.0,
+            girdle: DQuat::IDENTITY,
         };
     }
     // FABRIK sweeps toward the (clamped) goal.
@@ -99,6 +105,7 @@ pub fn fabrik_arm(
         reached: reachable && wrist.distance(target) < 1e-3,
         residual: wrist.distance(target),
         flexion,
+        girdle: DQuat::IDENTITY,
     }
 }
 
@@ -165,9 +172,13 @@ pub fn pose_arm_swivelled(
     local: &mut [DQuat],
 ) {
     let arm = rig.arm(side);
-    let s0 = world_rest[arm.upperarm].1;
-    let e0 = world_rest[arm.lowerarm].1;
-    let w0 = world_rest[arm.hand].1;
+    // The arm's rest on the turned girdle.
+    let g = ik.girdle;
+    let pivot = world_rest[arm.clavicle].1;
+    let on_girdle = |p: DVec3| pivot + g * (p - pivot);
+    let s0 = on_girdle(world_rest[arm.upperarm].1);
+    let e0 = on_girdle(world_rest[arm.lowerarm].1);
+    let w0 = on_girdle(world_rest[arm.hand].1);
     let du0 = (e0 - s0).normalize();
     let df0 = (w0 - e0).normalize();
     let n0 = du0.cross(df0).normalize();
@@ -193,15 +204,19 @@ pub fn pose_arm_swivelled(
     };
     let m = frame(du, n) * frame(du0, n0).transpose();
     let swing = DQuat::from_mat3(&m).normalize();
-    let parent = world_rest[arm.clavicle].0;
-    let upper_world = swing * world_rest[arm.upperarm].0;
+    let parent = g * world_rest[arm.clavicle].0;
+    let upper_world = swing * g * world_rest[arm.upperarm].0;
     local[arm.upperarm] = (parent.conjugate() * upper_world).normalize();
     // Lower arm: the rest bend changed about the hinge.
     let bend0 = du0.angle_between(df0);
     let bend = du.angle_between(df);
     let hinge = DQuat::from_axis_angle(n, bend - bend0);
-    let lower_world = hinge * swing * world_rest[arm.lowerarm].0;
+    let lower_world = hinge * swing * g * world_rest[arm.lowerarm].0;
     local[arm.lowerarm] = (upper_world.conjugate() * lower_world).normalize();
+    if g != DQuat::IDENTITY {
+        let above = rig.parents[arm.clavicle].map_or(DQuat::IDENTITY, |p| world_rest[p].0);
+        local[arm.clavicle] = (above.conjugate() * parent).normalize();
+    }
 }
 
 #[cfg(test)]

@@ -451,6 +451,8 @@ struct HandPlan {
     out: DVec3,
     /// The upper arm's and the lower arm's joints.
     arm_joints: (usize, usize),
+    /// The clavicle (the shoulder girdle the arm hangs from).
+    clavicle: usize,
     /// The arm's and hand's joint limits.
     limits: Vec<LimitedJoint>,
     /// The hand's local rotation (under the forearm) at the movement's start and end.
@@ -590,6 +592,7 @@ fn plan_hand(
         points,
         out,
         arm_joints: (arm.upperarm, arm.lowerarm),
+        clavicle: arm.clavicle,
         part: DVec3::ZERO,
         limits: limited_joints(rig, side),
         hand_local: (DQuat::IDENTITY, DQuat::IDENTITY),
@@ -678,7 +681,7 @@ const ELBOW_CLEARANCE_M: f64 = 0.05;
 /// The arm's posture on `ik` in degrees of hand orientation: RULA's upper-arm score
 /// ([`crate::posture::upper_arm_score`]) at [`crate::posture::ORIENTATION_DEG_PER_POINT`].
 fn posture_cost(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) -> f64 {
-    let shoulder = world_rest[plan.arm_joints.0].1;
+    let shoulder = ik_shoulder(plan, world_rest, ik);
     crate::posture::ORIENTATION_DEG_PER_POINT
         * crate::posture::upper_arm_score(shoulder, ik.elbow, plan.side.sign())
 }
@@ -703,7 +706,7 @@ fn forearm_world(
     let arm = rig.arm(plan.side);
     let mut local = rig.rest_rotation.clone();
     pose_arm_swivelled(rig, plan.side, world_rest, ik, swivel, &mut local);
-    world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm]
+    ik.girdle * world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm]
 }
 
 /// The hand orientation nearest `desired` that the wrist's range allows on the forearm of the
@@ -958,7 +961,7 @@ fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f
         let (ia, ib) = (solve(a), solve(b));
         for ((x, ix), (y, iy)) in [((a, ia), (b, ib)), ((b, ib), (a, ia))] {
             // y's arm against x's hand (where the IK put x's wrist).
-            let shoulder = world_rest[y.arm_joints.0].1;
+            let shoulder = ik_shoulder(y, world_rest, &iy);
             for &p in &x.points {
                 let q = ix.wrist + x.orientation * p;
                 let d = segment(q, shoulder, iy.elbow).min(segment(q, iy.elbow, iy.wrist));
@@ -1127,9 +1130,39 @@ impl Timeline {
     }
 }
 
-/// The arm's IK for a wrist target: out of the torso, into the arm's comfortable range, then
-/// (again) out of the torso (easing the reach moves the wrist along the line from the shoulder,
-/// which may lead back into the capsule).
+/// Scapulohumeral rhythm (Inman, Saunders & Abbott, "Observations on the function of the
+/// shoulder joint", J. Bone Joint Surg. 26, 1944): past the first ~30° of arm elevation the
+/// shoulder girdle turns with the arm, about 1° for every 2° at the shoulder joint, the clavicle
+/// rising about 4° per 10° of elevation up to ~90°. The rig's clavicle carries it: it rises by up
+/// to [`GIRDLE_ELEVATION_DEG`] as the wrist goes from [`GIRDLE_FROM_M`] to [`GIRDLE_FULL_M`]
+/// above the rest shoulder joint (the arm from about 60° to about 100° of elevation there),
+/// smoothly, so the shoulder joint is lifted under a hand at the face, ear or forehead (as a
+/// signer's is, and MediaPipe's shoulder point with it) and stays where it is for a hand below
+/// the shoulder. Bringing the shoulder forward as well (10° of protraction) was measured: more
+/// inverted skin triangles at the armpit and a worse orientation p90, no fewer raised elbows.
+const GIRDLE_ELEVATION_DEG: f64 = 20.0;
+const GIRDLE_FROM_M: f64 = 0.0;
+const GIRDLE_FULL_M: f64 = 0.20;
+
+/// The shoulder girdle's turn (world frame, about the clavicle's joint) for a wrist at `wrist`.
+fn girdle(plan: &HandPlan, world_rest: &World, wrist: DVec3) -> DQuat {
+    let shoulder = world_rest[plan.arm_joints.0].1;
+    let u =
+        ((wrist.y - shoulder.y - GIRDLE_FROM_M) / (GIRDLE_FULL_M - GIRDLE_FROM_M)).clamp(0.0, 1.0);
+    let s = u * u * (3.0 - 2.0 * u);
+    if s == 0.0 {
+        return DQuat::IDENTITY;
+    }
+    // Elevation turns the lateral end (+X for the left arm) up about the body's forward axis.
+    DQuat::from_axis_angle(
+        DVec3::Z * plan.side.sign(),
+        s * GIRDLE_ELEVATION_DEG.to_radians(),
+    )
+}
+
+/// The arm's IK for a wrist target: the shoulder girdle turned for it ([`girdle`]), out of the
+/// torso, into the arm's comfortable range, then (again) out of the torso (easing the reach
+/// moves the wrist along the line from the shoulder, which may lead back into the capsule).
 fn solve_arm(
     plan: &HandPlan,
     world_rest: &World,
@@ -1138,18 +1171,27 @@ fn solve_arm(
     wrist: DVec3,
     swivel: f64,
 ) -> super::ik::IkResult {
-    let shoulder = world_rest[plan.arm_joints.0].1;
+    let g = girdle(plan, world_rest, wrist);
+    let pivot = world_rest[plan.clavicle].1;
+    let shoulder = pivot + g * (world_rest[plan.arm_joints.0].1 - pivot);
     let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
     let wrist = within_comfortable_reach(shoulder, wrist, plan.lengths);
     let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
-    fabrik_arm(
+    let ik = fabrik_arm(
         shoulder,
         plan.lengths.0,
         plan.lengths.1,
         elbow,
         wrist,
         swivelled_pole(plan.side, wrist - shoulder, swivel),
-    )
+    );
+    super::ik::IkResult { girdle: g, ..ik }
+}
+
+/// The shoulder joint of the arm solved as `ik`.
+fn ik_shoulder(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) -> DVec3 {
+    let pivot = world_rest[plan.clavicle].1;
+    pivot + ik.girdle * (world_rest[plan.arm_joints.0].1 - pivot)
 }
 
 /// How far the wrist may be moved off the path over the movement so that the contact point
@@ -1252,7 +1294,7 @@ fn pose_hand(
         let ik = solve_arm(plan, world_rest, body, elbow_guess, wrist, swivel);
         pose_arm_swivelled(rig, plan.side, world_rest, &ik, swivel, local);
         // The hand's world rotation → local under the posed lower arm.
-        let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
+        let upper_world = ik.girdle * world_rest[arm.clavicle].0 * local[arm.upperarm];
         let lower_world = upper_world * local[arm.lowerarm];
         local[arm.hand] = match phase {
             // On the way in and out the wrist turns from its rest angle to the sign's (relative
