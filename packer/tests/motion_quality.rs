@@ -32,12 +32,12 @@ const NOT_REACHED: [(&str, f64, &str); 7] = [
         0.045,
         "at the forehead, ear, eyes and head-top the wrist is 10-30 cm above the shoulder joint; \
          with the 0.31 m upper arm (0.228 m before) the elbow cannot stay below the shoulder \
-         there: 5.9 % since the longer arm (worse than this bound; see the README)",
+         there: 5.2 % since the longer arm with the rising shoulder girdle (worse than this bound; see the README)",
     ),
     (
         "tatoeba-cmn-en.tsv: share of frames",
         0.017,
-        "the same signs in sentences: 1.90 % since the longer arm (worse than this bound)",
+        "the same signs in sentences: 1.46 % with the rising shoulder girdle",
     ),
     (
         "entries with the contact point",
@@ -62,7 +62,7 @@ const NOT_REACHED: [(&str, f64, &str); 7] = [
     (
         "entries covering the mouth",
         5.0,
-        "hands at the chin and the nose: 8 since the longer arm (worse than this bound)",
+        "hands at the chin and the nose: 7 since the longer arm (worse than this bound)",
     ),
 ];
 
