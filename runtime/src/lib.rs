@@ -1,10 +1,16 @@
 //! signrt: the on-device half of the sign-language synthesis system.
 //!
-//! Data flows one way: archive bytes → [`format`] → [`clip`] (decoded by [`codec`]) → sampled
-//! poses → forward kinematics on the [`skeleton`] → skinning palette.
-//! Sentences: segmented text → [`plan`] (timeline with transitions) → [`player`] (pose and
-//! palette per frame, bounded clip cache) → optionally [`export`] (BVH). [`text`] joins the
-//! lexicon's segmentation to the planner; the `signrt` binary (feature `cli`) drives it all.
+//! The pipeline, one module a step (each takes its input and writes into caller-owned buffers):
+//! text → segment ([`lexicon`], [`text`]) → plan ([`plan`], with [`grammar`] for the face and head
+//! markers) → sample ([`player`]: local pose and face per frame, bounded clip cache; clips are
+//! [`clip`], decoded by [`codec`] from the archive read by [`format`]) → retarget ([`retarget`],
+//! onto the [`avatar`]'s rig) → local-to-model ([`skeleton`]) and skin → draw ([`render`]).
+//! [`signer`] runs it all for one message; [`export`] writes the sampled motion as BVH. The
+//! `signrt` binary (feature `cli`) is the only place where errors become text.
+//!
+//! No module depends on a module that depends on it: [`joints`] (hand joints by name) is the leaf
+//! that both the archive writer and the planner use, and `testkit` (feature `testkit`) is for
+//! tests only.
 
 pub mod alloc_stats;
 pub mod avatar;
@@ -18,6 +24,8 @@ pub mod face_shapes;
 pub mod format;
 #[cfg(feature = "write")]
 pub mod fuzz;
+pub mod grammar;
+pub mod joints;
 pub mod kiosk;
 pub mod life;
 pub mod mesh;
@@ -33,7 +41,7 @@ pub mod review;
 pub mod signer;
 pub mod skeleton;
 pub mod subtitle;
-#[cfg(feature = "write")]
+#[cfg(feature = "testkit")]
 #[doc(hidden)]
 pub mod testkit;
 pub mod text;

@@ -119,7 +119,7 @@ impl Life {
     }
 
     /// Advances to `clock` seconds. `may_blink`: a blink starting now would not cover a spelled
-    /// letter ([`may_blink`]); `signing`: a sign is playing ([`crate::nonmanual::is_signing`]).
+    /// letter ([`may_blink`]); `signing`: a sign is playing ([`crate::plan::Plan::is_signing`]).
     /// A clock that goes back restarts the schedule.
     pub fn step(&mut self, clock: f32, may_blink: bool, signing: bool) -> LifeFrame {
         let clock = if clock.is_finite() { clock } else { 0.0 };

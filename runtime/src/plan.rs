@@ -54,6 +54,7 @@ use std::ops::Range;
 use glam::Vec3;
 
 use crate::format::ArchiveError;
+pub use crate::joints::{HandJoints, MissingJoint};
 use crate::skeleton::{Skeleton, Transform, MAX_JOINTS};
 
 /// Weight of the elbow distances in D (paper).
@@ -213,7 +214,7 @@ pub struct Plan {
     pub truncated: bool,
     /// Face and head markers over spans of the timeline, sorted by start
     /// ([`crate::nonmanual`]). [`plan`] leaves it empty; [`crate::text::plan_text`] fills it
-    /// from the words of the message.
+    /// from the words of the message ([`crate::grammar`]).
     pub nonmanual: Vec<crate::nonmanual::NonManualSpan>,
 }
 
@@ -234,6 +235,17 @@ impl Plan {
     pub fn item_at(&self, t: f32) -> Option<usize> {
         let i = self.items.partition_point(|it| it.end() <= t);
         (i < self.items.len() && self.items[i].start <= t && t >= 0.0).then_some(i)
+    }
+
+    /// Whether the plan is manually signing at `t` (a sign, a letter or a transition between
+    /// them), as opposed to resting (pauses, the rest pose before and after).
+    pub fn is_signing(&self, t: f32) -> bool {
+        self.item_at(t).is_some_and(|i| {
+            matches!(
+                self.items[i].kind,
+                ItemKind::Sign | ItemKind::Synonym | ItemKind::Spell | ItemKind::Transition
+            )
+        })
     }
 
     /// Clip indices the plan samples, in order of first use, without repeats.
@@ -289,101 +301,12 @@ pub enum PlanError {
         clip: usize,
         count: usize,
     },
-    #[error("skeleton has no {0} joint (tried the usual names)")]
-    MissingJoint(&'static str),
+    #[error(transparent)]
+    MissingJoint(#[from] MissingJoint),
     #[error("hand joint {0} is not in the skeleton")]
     BadJoint(usize),
     #[error(transparent)]
     Archive(#[from] ArchiveError),
-}
-
-/// The elbow and wrist joints whose positions measure a transition.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct HandJoints {
-    pub elbow_l: usize,
-    pub wrist_l: usize,
-    pub elbow_r: usize,
-    pub wrist_r: usize,
-}
-
-const ELBOW_L: &[&str] = &[
-    "lowerarm_l",
-    "forearm_l",
-    "leftforearm",
-    "leftlowerarm",
-    "lowerarm.l",
-    "forearm.l",
-    "elbow_l",
-    "leftelbow",
-    "l_elbow",
-];
-const WRIST_L: &[&str] = &[
-    "hand_l",
-    "lefthand",
-    "hand.l",
-    "wrist_l",
-    "leftwrist",
-    "l_wrist",
-    "l_hand",
-];
-const ELBOW_R: &[&str] = &[
-    "lowerarm_r",
-    "forearm_r",
-    "rightforearm",
-    "rightlowerarm",
-    "lowerarm.r",
-    "forearm.r",
-    "elbow_r",
-    "rightelbow",
-    "r_elbow",
-];
-const WRIST_R: &[&str] = &[
-    "hand_r",
-    "righthand",
-    "hand.r",
-    "wrist_r",
-    "rightwrist",
-    "r_wrist",
-    "r_hand",
-];
-
-impl HandJoints {
-    /// Finds the joints by the common names (`LowerArm_L`/`Hand_L` in the BVH data,
-    /// `lowerarm_l`/`hand_l` in the MakeHuman rig, `LeftForeArm`/`LeftHand` in Mixamo-style
-    /// rigs, whose `prefix:` is ignored), case-insensitively.
-    pub fn resolve(skeleton: &Skeleton) -> Result<HandJoints, PlanError> {
-        let find = |names: &[&str], what: &'static str| {
-            names
-                .iter()
-                .find_map(|want| {
-                    skeleton.names().iter().position(|n| {
-                        let n = n.rsplit(':').next().unwrap_or(n);
-                        n.eq_ignore_ascii_case(want)
-                    })
-                })
-                .ok_or(PlanError::MissingJoint(what))
-        };
-        Ok(HandJoints {
-            elbow_l: find(ELBOW_L, "left elbow")?,
-            wrist_l: find(WRIST_L, "left wrist")?,
-            elbow_r: find(ELBOW_R, "right elbow")?,
-            wrist_r: find(WRIST_R, "right wrist")?,
-        })
-    }
-
-    fn check(&self, skeleton: &Skeleton) -> Result<(), PlanError> {
-        for j in [self.elbow_l, self.wrist_l, self.elbow_r, self.wrist_r] {
-            if j >= skeleton.len() {
-                return Err(PlanError::BadJoint(j));
-            }
-        }
-        Ok(())
-    }
-
-    /// World positions (metres) of elbow l, wrist l, elbow r, wrist r.
-    pub fn positions(&self, world: &[Transform]) -> [Vec3; 4] {
-        [self.elbow_l, self.wrist_l, self.elbow_r, self.wrist_r].map(|j| world[j].translation)
-    }
 }
 
 /// The paper's distance between two hand configurations ([`HandJoints::positions`] order), in
@@ -557,7 +480,9 @@ pub fn plan<S: ClipSource>(
         Some(h) => h,
         None => HandJoints::resolve(source.skeleton())?,
     };
-    hands.check(source.skeleton())?;
+    if let Some(j) = hands.outside(source.skeleton()) {
+        return Err(PlanError::BadJoint(j));
+    }
     let count = source.clip_count();
     for (i, inp) in input.iter().enumerate() {
         let bad = |clip: usize| PlanError::UnknownClip {
@@ -698,51 +623,6 @@ mod tests {
         assert!((transition_distance_cm(&a, &b) - 0.67).abs() < 1e-5);
         b[3].y = 0.02; // right wrist 2 cm
         assert!((transition_distance_cm(&a, &b) - (0.67 + 0.66)).abs() < 1e-5);
-    }
-
-    #[test]
-    fn resolves_hand_joints_by_common_names() {
-        let t = Transform::IDENTITY;
-        let mk = |names: &[&str]| {
-            let parents = (0..names.len()).map(|i| i.checked_sub(1)).collect();
-            Skeleton::new(
-                names.iter().map(|s| s.to_string()).collect(),
-                parents,
-                vec![t; names.len()],
-            )
-            .unwrap()
-        };
-        let mh = mk(&[
-            "root",
-            "upperarm_l",
-            "lowerarm_l",
-            "hand_l",
-            "lowerarm_r",
-            "hand_r",
-        ]);
-        assert_eq!(
-            HandJoints::resolve(&mh).unwrap(),
-            HandJoints {
-                elbow_l: 2,
-                wrist_l: 3,
-                elbow_r: 4,
-                wrist_r: 5
-            }
-        );
-        let bvh = mk(&["Hips", "LOWERARM_L", "Hand_L", "LowerArm_R", "Hand_R"]);
-        assert_eq!(HandJoints::resolve(&bvh).unwrap().wrist_r, 4);
-        let mixamo = mk(&[
-            "mixamorig:Hips",
-            "mixamorig:LeftForeArm",
-            "mixamorig:LeftHand",
-            "mixamorig:RightForeArm",
-            "mixamorig:RightHand",
-        ]);
-        assert_eq!(HandJoints::resolve(&mixamo).unwrap().elbow_r, 3);
-        assert!(matches!(
-            HandJoints::resolve(&mk(&["Hips", "Hand_L"])),
-            Err(PlanError::MissingJoint(_))
-        ));
     }
 }
 

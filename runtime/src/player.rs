@@ -261,7 +261,7 @@ impl<'a> Player<'a> {
             self.life.apply(
                 clock,
                 crate::life::may_blink(plan, t),
-                crate::nonmanual::is_signing(plan, t),
+                plan.is_signing(t),
                 &self.body,
                 &mut self.local[..n],
                 &mut self.face,

@@ -1,6 +1,7 @@
-//! Synthetic skeletons and archives for tests and benchmarks (feature `write`): a 53-joint
-//! upper-body rig named like the BVH data (`LowerArm_L`, `Hand_L`, …) and clips built from
-//! per-frame arm rotations. Not part of the device API.
+//! Synthetic skeletons and archives for tests and benchmarks (feature `testkit`, which only
+//! dev-dependencies enable): a 53-joint upper-body rig named like the BVH data (`LowerArm_L`,
+//! `Hand_L`, …), clips built from per-frame arm rotations, and the CI helpers the tests share.
+//! Not part of the device API; no library module imports it.
 
 use glam::{Quat, Vec3};
 

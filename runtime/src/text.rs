@@ -28,7 +28,7 @@
 //!
 //! # Non-manual markers
 //! The plan's `nonmanual` spans come from the words of the text and the planned times
-//! ([`crate::nonmanual::grammar_spans`]): questions, negation, affirmation.
+//! ([`crate::grammar::grammar_spans`]): questions, negation, affirmation.
 
 use std::ops::Range;
 
@@ -278,7 +278,7 @@ pub fn plan_text_with<S: ClipSource>(
     inputs_with_meta(lexicon, archive, text, text_options, &mut inputs, &mut meta)?;
     let mut plan = plan(source, &inputs, options)?;
     let (glosses, letters, item_input) = glosses(archive, text, &inputs, &meta, &plan);
-    plan.nonmanual = crate::nonmanual::grammar_spans(text, &inputs, &plan, &item_input);
+    plan.nonmanual = crate::grammar::grammar_spans(text, &inputs, &plan, &item_input);
     Ok(TextPlan {
         plan,
         glosses,

@@ -597,8 +597,8 @@ mod tests {
         b[10..12].copy_from_slice(&(skeleton.len() as u16).to_le_bytes());
         assert!(read(b).is_err(), "joint out of range");
         // Another joint set than the planner's: not used.
-        let h = crate::plan::HandJoints::resolve(&skeleton).unwrap();
-        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        let h = crate::joints::HandJoints::resolve(&skeleton).unwrap();
+        let joints = h.indices();
         assert!(a.span_anchor(0, false, joints).is_some());
         assert!(a.span_anchor(0, false, [0, 1, 2, 3]).is_none());
         assert!(

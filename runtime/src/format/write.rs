@@ -167,10 +167,10 @@ impl ArchiveWriter {
     /// its span as the planner samples it, and the hand joints' world positions quantised to i16 with one step for
     /// the whole archive. `None` when the skeleton has no joints the planner recognises as elbows and wrists.
     fn anchors(&self) -> Result<Option<Vec<u8>>, WriteError> {
-        let Ok(h) = crate::plan::HandJoints::resolve(&self.skeleton) else {
+        let Ok(h) = crate::joints::HandJoints::resolve(&self.skeleton) else {
             return Ok(None);
         };
-        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        let joints = h.indices();
         if joints.iter().any(|&j| j > u16::MAX as usize) {
             return Ok(None);
         }
