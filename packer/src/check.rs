@@ -616,7 +616,7 @@ fn check_sentences(
                 letter_s.push((items[t].dur + it.dur) as f64);
                 let at = |player: &mut Player, time: f32| -> Result<[DVec3; 2], CheckError> {
                     player.pose_at(plan, time)?;
-                    let j = arms.joints(player.world());
+                    let j = arms.joints(player.local_to_model());
                     Ok([j[0].1, j[1].1])
                 };
                 let a = at(&mut player, items[t].start)?;
@@ -633,7 +633,8 @@ fn check_sentences(
         for k in 0..n {
             let t = (k as f64 * dt) as f32;
             player.pose_at(plan, t)?;
-            world[..player.world().len()].copy_from_slice(player.world());
+            let model = player.local_to_model();
+            world[..model.len()].copy_from_slice(model);
             let j = arms.joints(&world);
             frames += 1;
             if j.iter().any(|&(s, e, _)| e.y > s.y) {

@@ -1,10 +1,12 @@
-//! Pose sampling with forward kinematics and palette on the 53-joint test rig (µs per frame), and
-//! planning time for a 20-item input; then the same sampling on the built-in dictionary's avatar
-//! (53 joints) for a real sentence, in µs and, when valgrind is installed, in instructions per frame
-//! counted by callgrind (the stable figure: the bench runs itself under `valgrind --tool=callgrind`
-//! with collection switched on inside `Player::pose_at` only), and the same for `Player::pose_live`
-//! (with the life layer: blinks and breathing, as playback runs). The sentence is a question, so
-//! the non-manual layer is at work too. Prints figures; asserts nothing about time.
+//! Pose sampling (`Player::pose_at`: the local pose, as playback and export use it) on the 53-joint
+//! test rig (µs per frame), and planning time for a 20-item input; then the same sampling on the
+//! built-in dictionary (53 joints) for a real sentence, in µs and, when valgrind is installed, in
+//! instructions per frame counted by callgrind (the stable figure: the bench runs itself under
+//! `valgrind --tool=callgrind` with collection switched on inside the function measured only), for
+//! `Player::pose_at`, `Player::pose_live` (with the life layer: blinks and breathing, as playback
+//! runs) and, apart, the archive rig's model-space step `Player::skin` (forward kinematics and
+//! palette) that only callers wanting it pay for. The sentence is a question, so the non-manual
+//! layer is at work too. Prints figures; asserts nothing about time.
 //!
 //! `cargo bench -p signrt --features write --bench pose`
 
@@ -21,9 +23,41 @@ const SENTENCE: &str = "你好，我明天去北京看朋友。我们一起吃�
 const COUNTED_FRAMES: usize = 2000;
 const CHILD_ENV: &str = "SIGNRT_POSE_CALLGRIND_CHILD";
 
+/// What a frame of the callgrind child runs.
+#[derive(Clone, Copy, PartialEq)]
+enum Step {
+    /// `pose_at`: sampling and the non-manual layer.
+    PoseAt,
+    /// `pose_live`: that and the life layer.
+    PoseLive,
+    /// `pose_at`, then `skin` (counted alone): the archive rig's FK and palette.
+    Skin,
+}
+
+impl Step {
+    const ALL: [Step; 3] = [Step::PoseAt, Step::PoseLive, Step::Skin];
+
+    /// The function callgrind counts.
+    fn function(self) -> &'static str {
+        match self {
+            Step::PoseAt => "pose_at",
+            Step::PoseLive => "pose_live",
+            Step::Skin => "skin",
+        }
+    }
+
+    fn what(self) -> &'static str {
+        match self {
+            Step::PoseAt => "pose_at (sample + non-manual)",
+            Step::PoseLive => "pose_live (sample + non-manual + life)",
+            Step::Skin => "skin (FK + palette of the archive rig, after pose_at)",
+        }
+    }
+}
+
 /// The built-in dictionary, a planned sentence, every clip decoded: what the frame loop sees;
-/// sampled by `pose_live` (life layer on) or `pose_at`.
-fn sample_default(frames: usize, live: bool) -> (usize, f32, f64) {
+/// each frame runs `step`.
+fn sample_default(frames: usize, step: Step) -> (usize, f32, f64) {
     let archive = Archive::open(DICT).expect("built-in dictionary");
     let lexicon = signrt::lexicon::Lexicon::parse(archive.lexicon_bytes().expect("lexicon"))
         .expect("lexicon parses");
@@ -40,26 +74,33 @@ fn sample_default(frames: usize, live: bool) -> (usize, f32, f64) {
     let t0 = Instant::now();
     for f in 0..frames {
         let t = (f % 6000) as f32 / 6000.0 * tp.plan.duration;
-        if live {
-            let clock = f as f32 / 60.0;
-            black_box(
-                player
-                    .pose_live(&tp.plan, black_box(t), clock)
-                    .expect("pose"),
-            );
-        } else {
-            black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+        match step {
+            Step::PoseLive => {
+                let clock = f as f32 / 60.0;
+                black_box(
+                    player
+                        .pose_live(&tp.plan, black_box(t), clock)
+                        .expect("pose"),
+                );
+            }
+            Step::PoseAt => {
+                black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+            }
+            Step::Skin => {
+                black_box(player.pose_at(&tp.plan, black_box(t)).expect("pose"));
+                black_box(player.skin());
+            }
         }
     }
     let us = t0.elapsed().as_secs_f64() * 1e6 / frames as f64;
     (archive.skeleton().len(), tp.plan.duration, us)
 }
 
-/// Instructions per `pose_at` (or `pose_live`) from a callgrind run of this binary, or why there
+/// Instructions per frame in `step`'s function from a callgrind run of this binary, or why there
 /// is none.
-fn callgrind_per_frame(live: bool) -> Result<f64, String> {
+fn callgrind_per_frame(step: Step) -> Result<f64, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let function = if live { "pose_live" } else { "pose_at" };
+    let function = step.function();
     let out = std::process::Command::new("valgrind")
         .args([
             "--tool=callgrind",
@@ -81,7 +122,11 @@ fn callgrind_per_frame(live: bool) -> Result<f64, String> {
 
 fn main() {
     if let Some(function) = std::env::var_os(CHILD_ENV) {
-        sample_default(COUNTED_FRAMES, function == "pose_live");
+        let step = Step::ALL
+            .into_iter()
+            .find(|s| function == s.function())
+            .expect("a step's function name");
+        sample_default(COUNTED_FRAMES, step);
         return;
     }
     let (skeleton, bytes) = signrt::testkit::demo_archive();
@@ -148,23 +193,20 @@ fn main() {
         cold.as_secs_f64() * 1e6
     );
     println!("plan, warm cache: {:.1} µs", warm.as_secs_f64() * 1e6);
-    println!("pose_at (sample + FK + palette): {per_frame:.3} µs per frame");
+    println!("pose_at (sample): {per_frame:.3} µs per frame");
     println!("cached clip bytes: {}", player.cached_bytes());
 
-    let (joints, duration, us) = sample_default(200_000, false);
-    let (_, _, live_us) = sample_default(200_000, true);
+    let (joints, duration, us) = sample_default(200_000, Step::PoseAt);
+    let (_, _, live_us) = sample_default(200_000, Step::PoseLive);
+    let (_, _, skin_us) = sample_default(200_000, Step::Skin);
     println!(
         "built-in dictionary ({joints} joints), {:?} ({duration:.1} s): pose_at {us:.3} µs, \
-         pose_live {live_us:.3} µs per frame",
+         pose_live {live_us:.3} µs, pose_at + skin {skin_us:.3} µs per frame",
         SENTENCE
     );
-    for live in [false, true] {
-        let what = if live {
-            "pose_live (sample + non-manual + life + FK + palette)"
-        } else {
-            "pose_at (sample + non-manual + FK + palette)"
-        };
-        match callgrind_per_frame(live) {
+    for step in Step::ALL {
+        let what = step.what();
+        match callgrind_per_frame(step) {
             Ok(n) => println!("callgrind: {n:.0} instructions per {what}, {COUNTED_FRAMES} frames"),
             Err(e) => println!("callgrind: skipped: {e}"),
         }

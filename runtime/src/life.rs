@@ -421,18 +421,19 @@ mod plan_tests {
         let mut blinked = false;
         let mut still = Vec::new();
         player.pose_at(&empty, 0.0).unwrap();
-        let rest_hand = player.world()[hand].translation;
+        let rest_hand = player.local_to_model()[hand].translation;
         for k in 0..600 {
             let clock = k as f32 / 30.0;
             player.pose_live(&empty, 0.0, clock).unwrap();
-            let p = player.world()[head].translation;
+            let world = player.local_to_model();
+            let p = world[head].translation;
             lo = lo.min(p);
             hi = hi.max(p);
-            hand_travel = hand_travel.max((player.world()[hand].translation - rest_hand).length());
+            hand_travel = hand_travel.max((world[hand].translation - rest_hand).length());
             blinked |= player.face()[lid] > 0.9;
             if k % 100 == 0 {
                 player.pose_at(&empty, 0.0).unwrap();
-                still.push(player.world()[head]);
+                still.push(player.local_to_model()[head]);
             }
         }
         let range_mm = (hi - lo).length() * 1000.0;

@@ -733,7 +733,7 @@ mod archive_tests {
         let mut worst = 0.0f32;
         for k in 0..=steps {
             player.pose_at(p, k as f32 / 240.0).unwrap();
-            let h = hands.positions(player.world());
+            let h = hands.positions(player.local_to_model());
             if let Some(q) = prev {
                 worst = worst
                     .max((h[1] - q[1]).length() * 100.0)
@@ -972,12 +972,12 @@ mod archive_tests {
             let before = p.items[k - 1].clone();
             assert_eq!(before.kind, ItemKind::Synonym);
             player.pose_at(&p, before.end() - 1e-4).unwrap();
-            let end: Vec<_> = player.world().to_vec();
+            let end: Vec<_> = player.local_to_model().to_vec();
             for u in [0.1, 0.5, 0.9] {
                 player
                     .pose_at(&p, p.items[k].start + u * p.items[k].dur)
                     .unwrap();
-                for (x, y) in end.iter().zip(player.world()) {
+                for (x, y) in end.iter().zip(player.local_to_model()) {
                     assert!((x.translation - y.translation).length() < 1e-3);
                 }
             }

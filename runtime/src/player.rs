@@ -1,10 +1,13 @@
-//! Time → pose and face → skinning palette, over a bounded cache of decoded clips.
+//! Time → local pose and face, over a bounded cache of decoded clips: the sampling step.
 //!
 //! One frame is: the manual motion sampled from the plan's clips (joints by SLERP, face weights
 //! linearly, transitions blending both), then the plan's non-manual layer
 //! ([`crate::nonmanual::apply`]), then — with [`Player::pose_live`] — the life layer
-//! ([`crate::life`]), then forward kinematics and the palette. The face comes out in
-//! [`Player::face`], clamped to 0 … 1.
+//! ([`crate::life`]). That local pose is the output; the face comes out in [`Player::face`],
+//! clamped to 0 … 1. Playback retargets the local pose onto the avatar's rig and runs forward
+//! kinematics and skinning there ([`crate::signer`]), so the player does neither by itself:
+//! callers that want model-space matrices of the archive's own rig ask for them, as a step of its
+//! own ([`Player::local_to_model`], [`Player::skin`]).
 //!
 //! The per-frame path ([`Player::pose_at`]) writes into fixed `[Transform; MAX_JOINTS]` buffers
 //! made when the player is built and allocates nothing as long as the clips it needs are cached:
@@ -212,9 +215,9 @@ impl<'a> Player<'a> {
     }
 
     /// Samples `plan` at `t` seconds (clamped to the plan: before 0 the first pose, after the
-    /// end the last) into the local pose and the face, with the plan's non-manual layer; forward
-    /// kinematics into the world pose, and the skinning palette, which it returns. Allocates
-    /// nothing when the clips are cached. No life layer: the message's motion only.
+    /// end the last) into the local pose, which it returns, and the face, with the plan's
+    /// non-manual layer. Allocates nothing when the clips are cached. No life layer: the
+    /// message's motion only. Model space is a further step: [`Player::local_to_model`].
     pub fn pose_at(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], ArchiveError> {
         self.pose(plan, t, None)
     }
@@ -270,15 +273,30 @@ impl<'a> Player<'a> {
         for w in &mut self.face {
             *w = w.clamp(0.0, 1.0);
         }
+        Ok(&self.local[..n])
+    }
+
+    /// Forward kinematics of the last sampled local pose on the archive's rig: the model-space
+    /// (world) pose, which it returns. Allocates nothing.
+    pub fn local_to_model(&mut self) -> &[Transform] {
+        let n = self.joints;
         self.archive
             .skeleton()
             .local_to_world(&self.local[..n], &mut self.world[..n]);
+        &self.world[..n]
+    }
+
+    /// [`Player::local_to_model`], then the skinning palette of the archive's rig with the
+    /// inverse bind pose the player was made with, which it returns. Allocates nothing.
+    pub fn skin(&mut self) -> &[Transform] {
+        let n = self.joints;
+        self.local_to_model();
         skinning_palette(
             &self.world[..n],
             &self.inverse_bind[..n],
             &mut self.palette[..n],
         );
-        Ok(&self.palette[..n])
+        &self.palette[..n]
     }
 
     /// The manual motion at `t`: the local pose and the face from the plan's clips.
@@ -352,19 +370,9 @@ impl<'a> Player<'a> {
         &self.body
     }
 
-    /// The local pose of the last [`Player::pose_at`].
+    /// The local pose of the last [`Player::pose_at`] or [`Player::pose_live`].
     pub fn local(&self) -> &[Transform] {
         &self.local[..self.joints]
-    }
-
-    /// The world (model-space) pose of the last [`Player::pose_at`].
-    pub fn world(&self) -> &[Transform] {
-        &self.world[..self.joints]
-    }
-
-    /// The skinning palette of the last [`Player::pose_at`].
-    pub fn palette(&self) -> &[Transform] {
-        &self.palette[..self.joints]
     }
 }
 
@@ -430,7 +438,9 @@ mod tests {
         let a = Archive::open(&bytes).unwrap();
         let mut p = Player::new(&a, None).unwrap();
         let empty = plan(&mut p, &[], &PlanOptions::default()).unwrap();
-        let pal = p.pose_at(&empty, 0.0).unwrap();
+        let local = p.pose_at(&empty, 0.0).unwrap();
+        assert_eq!(local, s.rest(), "an empty plan samples the rest pose");
+        let pal = p.skin();
         assert_eq!(pal.len(), s.len());
         for m in pal {
             assert!(m.translation.length() < 1e-6);
@@ -446,9 +456,10 @@ mod tests {
         let ident = vec![Transform::IDENTITY; s.len()];
         let mut q = Player::new(&a, Some(&ident)).unwrap();
         q.pose_at(&empty, 0.0).unwrap();
+        let world = q.local_to_model().to_vec();
         assert_eq!(
-            q.palette(),
-            q.world(),
+            q.skin(),
+            &world[..],
             "identity inverse bind: palette = world"
         );
     }
@@ -470,16 +481,11 @@ mod tests {
         assert_eq!(prep.decoded, 4);
         assert!(prep.all_cached);
         let decodes = p.decode_count();
-        p.pose_at(&pl, -1.0).unwrap();
-        let first = p.world().to_vec();
-        p.pose_at(&pl, 0.0).unwrap();
-        assert_eq!(p.world(), &first[..]);
-        p.pose_at(&pl, pl.duration).unwrap();
-        let last = p.world().to_vec();
-        p.pose_at(&pl, pl.duration + 5.0).unwrap();
-        assert_eq!(p.world(), &last[..]);
-        p.pose_at(&pl, f32::NAN).unwrap();
-        assert_eq!(p.world(), &first[..]);
+        let first = p.pose_at(&pl, -1.0).unwrap().to_vec();
+        assert_eq!(p.pose_at(&pl, 0.0).unwrap(), &first[..]);
+        let last = p.pose_at(&pl, pl.duration).unwrap().to_vec();
+        assert_eq!(p.pose_at(&pl, pl.duration + 5.0).unwrap(), &last[..]);
+        assert_eq!(p.pose_at(&pl, f32::NAN).unwrap(), &first[..]);
         assert_eq!(p.decode_count(), decodes);
     }
 

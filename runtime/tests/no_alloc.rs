@@ -62,12 +62,14 @@ fn pose_at_allocates_nothing_per_frame() {
     let mut checksum = 0.0f32;
     for f in 0..frames {
         let t = f as f32 / 60.0;
-        let palette = player.pose_at(&p, t).unwrap();
-        checksum += palette[10].translation.x;
-        checksum += player.world()[12].translation.y;
+        let local = player.pose_at(&p, t).unwrap();
+        checksum += local[10].translation.x;
+        // The archive rig's model pose and skinning palette, the explicit steps after sampling.
+        checksum += player.local_to_model()[12].translation.y;
+        checksum += player.skin()[10].translation.x;
         // With the life layer (blinks, breathing) on the player's clock, and the face read out.
-        let palette = player.pose_live(&p, t, t + 100.0).unwrap();
-        checksum += palette[4].rotation.x;
+        let local = player.pose_live(&p, t, t + 100.0).unwrap();
+        checksum += local[4].rotation.x;
         checksum += player.face().iter().sum::<f32>();
     }
     let in_loop = signrt::alloc_stats::allocations() - before;
