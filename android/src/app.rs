@@ -75,12 +75,12 @@ impl Signer {
     }
 
     pub fn plan(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
-        self.inner.plan_glossed(text, speed)
+        Ok(self.inner.plan_glossed(text, speed)?)
     }
 
     /// Skinning palette of the avatar at `t` seconds into `plan`.
     pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
-        self.inner.pose(plan, t)
+        Ok(self.inner.pose(plan, t)?)
     }
 
     /// Palette and face weights at `t` seconds into `plan` (what the stage draws).
@@ -89,7 +89,7 @@ impl Signer {
         plan: &Plan,
         t: f32,
     ) -> Result<(&[Transform], &signrt::face::FaceWeights), String> {
-        self.inner.frame(plan, t)
+        Ok(self.inner.frame(plan, t)?)
     }
 
     /// Moves the avatar's clock (blinks, breathing) on by `dt` seconds.

@@ -9,18 +9,18 @@ use std::ops::Range;
 use crate::face::FaceWeights;
 use crate::kiosk::Kiosk;
 use crate::plan::Plan;
-use crate::signer::Signer;
+use crate::signer::{Signer, SignerError};
 use crate::skeleton::Transform;
 use crate::subtitle::subtitle_line_marked;
 use crate::text::TextPlan;
 
 /// What a frame's update started.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug)]
 pub enum Started {
     /// A message, planned: `duration` seconds at the kiosk's speed.
     Message { text: String, duration: f32 },
     /// A message that cannot be signed: skipped (the kiosk stays up), with why.
-    Failed { text: String, error: String },
+    Failed { text: String, error: SignerError },
 }
 
 /// The kiosk's queue and state, the signer, and the plan of the message playing.
@@ -75,7 +75,7 @@ impl<'a> KioskPlayback<'a> {
     pub fn frame(
         &mut self,
         line: Option<&mut String>,
-    ) -> Result<(&[Transform], &FaceWeights, Range<usize>), String> {
+    ) -> Result<(&[Transform], &FaceWeights, Range<usize>), SignerError> {
         let t = self.kiosk.time();
         let mut mark = 0..0;
         let (plan, t) = match &self.plan {

@@ -40,10 +40,34 @@ pub struct ReviewFile {
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ReviewError {
-    #[error("not a review file: {0}")]
-    Toml(String),
+    #[error("not a review file: {}", one_line(.0))]
+    Toml(#[source] toml::de::Error),
     #[error("review of {gloss:?}: {what}")]
-    Entry { gloss: String, what: String },
+    Entry {
+        gloss: String,
+        #[source]
+        what: ReviewFieldError,
+    },
+}
+
+/// Which field of one review is wrong, and how.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ReviewFieldError {
+    #[error("the gloss is empty")]
+    EmptyGloss,
+    #[error("verdict {0:?} is not right, wrong or unsure")]
+    Verdict(String),
+    #[error("comment is {0} bytes, more than {MAX_COMMENT_BYTES}")]
+    CommentTooLong(usize),
+    #[error("reviewer must be one line of at most {MAX_REVIEWER_BYTES} bytes")]
+    Reviewer,
+    #[error("date {0:?} is not YYYY-MM-DD")]
+    Date(String),
+}
+
+/// TOML's message (which may quote the line at fault over several lines) on one line.
+fn one_line(e: &toml::de::Error) -> String {
+    e.to_string().trim_end().replace('\n', " ")
 }
 
 /// The file as TOML has it.
@@ -113,20 +137,15 @@ const HEADER: &str = "\
 
 impl Review {
     /// Checks the fields a reader relies on; the message names the field.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), ReviewFieldError> {
         if self.comment.len() > MAX_COMMENT_BYTES {
-            return Err(format!(
-                "comment is {} bytes, more than {MAX_COMMENT_BYTES}",
-                self.comment.len()
-            ));
+            return Err(ReviewFieldError::CommentTooLong(self.comment.len()));
         }
         if self.reviewer.len() > MAX_REVIEWER_BYTES || self.reviewer.contains(['\n', '\r']) {
-            return Err(format!(
-                "reviewer must be one line of at most {MAX_REVIEWER_BYTES} bytes"
-            ));
+            return Err(ReviewFieldError::Reviewer);
         }
         if !self.date.is_empty() && !is_date(&self.date) {
-            return Err(format!("date {:?} is not YYYY-MM-DD", self.date));
+            return Err(ReviewFieldError::Date(self.date.clone()));
         }
         Ok(())
     }
@@ -135,23 +154,18 @@ impl Review {
 impl ReviewFile {
     /// Reads a review file's text; errors name the gloss and the field at fault.
     pub fn parse(text: &str) -> Result<ReviewFile, ReviewError> {
-        let raw: RawFile = toml::from_str(text)
-            .map_err(|e| ReviewError::Toml(e.to_string().trim_end().replace('\n', " ")))?;
+        let raw: RawFile = toml::from_str(text).map_err(ReviewError::Toml)?;
         let mut reviews = BTreeMap::new();
         for (gloss, r) in raw.review {
-            let bad = |what: String| ReviewError::Entry {
+            let bad = |what: ReviewFieldError| ReviewError::Entry {
                 gloss: gloss.clone(),
                 what,
             };
             if gloss.trim().is_empty() {
-                return Err(bad("the gloss is empty".into()));
+                return Err(bad(ReviewFieldError::EmptyGloss));
             }
-            let verdict = Verdict::from_name(r.verdict.trim()).ok_or_else(|| {
-                bad(format!(
-                    "verdict {:?} is not right, wrong or unsure",
-                    r.verdict
-                ))
-            })?;
+            let verdict = Verdict::from_name(r.verdict.trim())
+                .ok_or_else(|| bad(ReviewFieldError::Verdict(r.verdict.clone())))?;
             let review = Review {
                 verdict,
                 comment: r.comment,

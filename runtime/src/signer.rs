@@ -7,14 +7,15 @@
 //! seconds the avatar has been on screen, which drive blinking and breathing (see
 //! [`crate::life`]) while the plan's time stands still between messages.
 
+use crate::avatar::AvatarError;
 use crate::face::FaceWeights;
 use crate::format::{Archive, ArchiveError};
-use crate::lexicon::Lexicon;
+use crate::lexicon::{Lexicon, LexiconError};
 use crate::plan::{Plan, PlanOptions};
-use crate::player::Player;
+use crate::player::{Player, PlayerError};
 use crate::retarget::Retarget;
 use crate::skeleton::{skinning_palette, Transform, MAX_JOINTS};
-use crate::text::{self, TextOptions, TextPlan};
+use crate::text::{self, TextError, TextOptions, TextPlan};
 use crate::Avatar;
 
 #[derive(Debug, thiserror::Error)]
@@ -24,15 +25,27 @@ pub enum SignerError {
     #[error("the dictionary archive holds no lexicon")]
     NoLexicon,
     #[error("avatar: {0}")]
-    Avatar(String),
+    Avatar(#[source] AvatarError),
     #[error("lexicon: {0}")]
-    Lexicon(String),
+    Lexicon(#[source] LexiconError),
+    /// Reading the archive: its entries, or a clip decoded while planning or sampling.
     #[error(transparent)]
     Archive(#[from] ArchiveError),
-    #[error("{0}")]
-    Player(String),
+    #[error(transparent)]
+    Player(#[from] PlayerError),
     #[error("no joint of the dictionary's skeleton matches the avatar's")]
     NoJointMatches,
+    /// Text → plan: segmentation or planning.
+    #[error(transparent)]
+    Text(#[from] TextError),
+}
+
+/// For callers whose own errors are still text (the benchmark's frame loop): the message, at
+/// their edge. Library code keeps the typed error.
+impl From<SignerError> for String {
+    fn from(e: SignerError) -> String {
+        e.to_string()
+    }
 }
 
 /// The archive's motion on the avatar: player (archive rig) → retarget → avatar palette.
@@ -54,10 +67,10 @@ impl<'a> Signer<'a> {
     /// Reads the avatar and the lexicon of `archive` (the avatar's bytes are dropped once decoded).
     pub fn new(archive: &'a Archive<'a>) -> Result<Signer<'a>, SignerError> {
         let bytes = archive.avatar_bytes()?.ok_or(SignerError::NoAvatar)?;
-        let avatar = Avatar::decode(&bytes).map_err(|e| SignerError::Avatar(e.to_string()))?;
+        let avatar = Avatar::decode(&bytes).map_err(SignerError::Avatar)?;
         let lexicon = archive.lexicon_bytes().ok_or(SignerError::NoLexicon)?;
-        let lexicon = Lexicon::parse(lexicon).map_err(|e| SignerError::Lexicon(e.to_string()))?;
-        let player = Player::new(archive, None).map_err(|e| SignerError::Player(e.to_string()))?;
+        let lexicon = Lexicon::parse(lexicon).map_err(SignerError::Lexicon)?;
+        let player = Player::new(archive, None)?;
         let retarget = Retarget::new(archive.skeleton(), &avatar.skeleton);
         if retarget.matched() == 0 {
             return Err(SignerError::NoJointMatches);
@@ -78,7 +91,7 @@ impl<'a> Signer<'a> {
 
     /// Text → plan, through the archive's lexicon (segmentation, synonyms, fingerspelling), with
     /// its display glosses (for the subtitle); the plan's clips are decoded into the cache.
-    pub fn plan_glossed(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
+    pub fn plan_glossed(&mut self, text: &str, speed: f32) -> Result<TextPlan, SignerError> {
         let options = PlanOptions {
             speed,
             ..PlanOptions::default()
@@ -90,19 +103,16 @@ impl<'a> Signer<'a> {
             text,
             &options,
             &self.text_options,
-        )
-        .map_err(|e| e.to_string())?;
-        self.player.prepare(&p.plan).map_err(|e| e.to_string())?;
+        )?;
+        self.player.prepare(&p.plan)?;
         Ok(p)
     }
 
     /// Sample the plan on the archive's rig (local pose and face in the player), with the
     /// non-manual layer and the life layer at the signer's clock.
-    pub fn sample(&mut self, plan: &Plan, t: f32) -> Result<(), String> {
-        self.player
-            .pose_live(plan, t, self.clock)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+    pub fn sample(&mut self, plan: &Plan, t: f32) -> Result<(), SignerError> {
+        self.player.pose_live(plan, t, self.clock)?;
+        Ok(())
     }
 
     /// Moves the signer's clock on by `dt` seconds (negative and non-finite values count as 0).
@@ -140,7 +150,7 @@ impl<'a> Signer<'a> {
     }
 
     /// The avatar's skinning palette at `t` seconds into `plan`.
-    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
+    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], SignerError> {
         self.sample(plan, t)?;
         Ok(self.skin())
     }
@@ -152,7 +162,11 @@ impl<'a> Signer<'a> {
 
     /// The palette and the face at `t` seconds into `plan`: what a renderer draws each frame
     /// (`Renderer::set_face` takes the face, `Renderer::draw` the palette).
-    pub fn frame(&mut self, plan: &Plan, t: f32) -> Result<(&[Transform], &FaceWeights), String> {
+    pub fn frame(
+        &mut self,
+        plan: &Plan,
+        t: f32,
+    ) -> Result<(&[Transform], &FaceWeights), SignerError> {
         self.sample(plan, t)?;
         let n = self.skin().len();
         Ok((&self.palette[..n], self.player.face()))

@@ -227,7 +227,10 @@ impl WebPlayer {
         if let Some(req) = self.kiosk.plan_request() {
             let planned = match self.sign {
                 Some(clip) => self.plan_sign(clip, req.speed),
-                None => self.signer.plan_glossed(&req.text, req.speed),
+                None => self
+                    .signer
+                    .plan_glossed(&req.text, req.speed)
+                    .map_err(String::from),
             };
             match planned {
                 Ok(p) => {

@@ -98,7 +98,7 @@ impl ReviewSession {
             reviewer: field(v, "reviewer")?.trim().to_string(),
             date: field(v, "date")?.trim().to_string(),
         };
-        review.check()?;
+        review.check().map_err(|e| e.to_string())?;
         self.file.reviews.insert(gloss.to_string(), review);
         Ok(())
     }

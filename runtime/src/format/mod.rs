@@ -77,6 +77,15 @@ pub(crate) const ENTRY_NOTES: &str = "notes";
 pub enum ArchiveError {
     #[error("not a signrt archive: {0}")]
     NotAnArchive(String),
+    /// The zip container itself cannot be read.
+    #[error("not a signrt archive: {0}")]
+    Zip(#[source] zip::result::ZipError),
+    #[error("not a signrt archive: entry `{name}`: {source}")]
+    ZipEntry {
+        name: &'static str,
+        #[source]
+        source: zip::result::ZipError,
+    },
     #[error("archive entry `{0}` is missing")]
     MissingEntry(&'static str),
     #[error("archive entry `{entry}` is corrupt: checksum {found:08x}, expected {expected:08x}")]
@@ -193,8 +202,7 @@ impl<'a> Anchors<'a> {
 
 impl<'a> Archive<'a> {
     pub fn open(bytes: &'a [u8]) -> Result<Archive<'a>, ArchiveError> {
-        let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(bytes)).map_err(ArchiveError::Zip)?;
         let header = entry(&mut zip, bytes, ENTRY_HEADER)?
             .ok_or(ArchiveError::MissingEntry(ENTRY_HEADER))?;
         read_header(&header)?;
@@ -309,8 +317,7 @@ impl<'a> Archive<'a> {
         if !self.has_avatar {
             return Ok(None);
         }
-        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes)).map_err(ArchiveError::Zip)?;
         entry(&mut zip, self.bytes, ENTRY_AVATAR)
     }
 
@@ -321,8 +328,7 @@ impl<'a> Archive<'a> {
         if !self.has_notes {
             return Ok(None);
         }
-        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes)).map_err(ArchiveError::Zip)?;
         match entry(&mut zip, self.bytes, ENTRY_NOTES)? {
             Some(data) => Ok(Some(SignNotes::read(data, self.clips.len())?)),
             None => Ok(None),
@@ -378,7 +384,7 @@ fn entry<'a>(
     let mut file = match zip.by_name(name) {
         Ok(f) => f,
         Err(zip::result::ZipError::FileNotFound) => return Ok(None),
-        Err(e) => return Err(ArchiveError::NotAnArchive(format!("entry `{name}`: {e}"))),
+        Err(source) => return Err(ArchiveError::ZipEntry { name, source }),
     };
     let expected = file.crc32();
     if file.compression() == zip::CompressionMethod::Stored {

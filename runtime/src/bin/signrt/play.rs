@@ -633,7 +633,7 @@ impl EventHandler for Interactive {
                     .set_face(&with_face_override(face, &self.face_override));
                 self.renderer.draw(&mut *self.ctx, palette, &camera, vp)
             }
-            Err(e) => fail(e),
+            Err(e) => fail(e.to_string()),
         }
         if self.subtitles {
             use std::fmt::Write;
