@@ -135,28 +135,28 @@ fn unzigzag(z: u16) -> i16 {
 // Encoder.
 
 #[cfg(feature = "write")]
-struct Writer(Vec<u8>);
+struct Writer(crate::bytes::Writer);
 
 #[cfg(feature = "write")]
 impl Writer {
     fn u8(&mut self, v: u8) {
-        self.0.push(v);
+        self.0.u8(v);
     }
     fn u16(&mut self, v: u16) {
-        self.0.extend_from_slice(&v.to_le_bytes());
+        self.0.u16(v);
     }
     fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
+        self.0.u32(v);
     }
     fn f32(&mut self, v: f32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
+        self.0.f32(v);
     }
     fn transform(&mut self, t: &Transform) {
         for v in t.rotation.to_array() {
-            self.f32(v);
+            self.0.f32(v);
         }
         for v in t.translation.to_array() {
-            self.f32(v);
+            self.0.f32(v);
         }
     }
     /// Delta + zigzag coded u16 stream (wrapping arithmetic, so every input round-trips).
@@ -191,8 +191,10 @@ impl Avatar {
             s.len(),
             "one inverse bind per joint"
         );
-        let mut w = Writer(Vec::with_capacity(32 + nv * 20 + m.indices.len() * 2));
-        w.0.extend_from_slice(&MAGIC);
+        let mut w = Writer(crate::bytes::Writer::with_capacity(
+            32 + nv * 20 + m.indices.len() * 2,
+        ));
+        w.0.bytes(&MAGIC);
         w.u16(VERSION);
         w.u8(s.len() as u8);
         w.u16(nv as u16);
@@ -201,7 +203,7 @@ impl Avatar {
             let name = s.name(j).as_bytes();
             assert!(name.len() <= 255, "joint name too long");
             w.u8(name.len() as u8);
-            w.0.extend_from_slice(name);
+            w.0.bytes(name);
             w.u8(s.parent(j).map_or(0xFF, |p| p as u8));
             w.transform(&s.rest()[j]);
             w.transform(&self.inverse_bind[j]);
@@ -219,16 +221,16 @@ impl Avatar {
         }
         let oct: Vec<[i8; 2]> = m.normals.iter().map(|n| oct_encode(*n)).collect();
         for c in 0..2 {
-            w.0.extend(oct.iter().map(|o| o[c] as u8));
+            w.0.out.extend(oct.iter().map(|o| o[c] as u8));
         }
         for c in 0..4 {
-            w.0.extend(m.colors.iter().map(|v| v[c]));
+            w.0.out.extend(m.colors.iter().map(|v| v[c]));
         }
         for c in 0..MAX_INFLUENCES {
-            w.0.extend(m.joints.iter().map(|v| v[c]));
+            w.0.out.extend(m.joints.iter().map(|v| v[c]));
         }
         for c in 0..MAX_INFLUENCES {
-            w.0.extend(m.weights.iter().map(|v| v[c]));
+            w.0.out.extend(m.weights.iter().map(|v| v[c]));
         }
         w.delta_u16(m.indices.iter().copied());
         m.face.validate(nv).expect("valid face shapes");
@@ -245,7 +247,7 @@ impl Avatar {
             w.f32(step);
             w.delta_u16(s.vertices.iter().copied());
             for axis in 0..3 {
-                w.0.extend(s.offsets.iter().map(|o| {
+                w.0.out.extend(s.offsets.iter().map(|o| {
                     let q = if step > 0.0 {
                         (o[axis] / step).round()
                     } else {
@@ -255,7 +257,7 @@ impl Avatar {
                 }));
             }
         }
-        w.0
+        w.0.out
     }
 }
 
@@ -290,36 +292,30 @@ pub fn position_error_bound(extent: f32) -> f32 {
 // ---------------------------------------------------------------------------------------------
 // Decoder.
 
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
-}
+/// [`crate::bytes::Reader`] with the avatar's errors: what was being read, and where.
+struct Reader<'a>(crate::bytes::Reader<'a>);
 
 impl<'a> Reader<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        Reader(crate::bytes::Reader::new(bytes))
+    }
+    fn remaining(&self) -> usize {
+        self.0.remaining()
+    }
     fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], AvatarError> {
-        let end = self
-            .at
-            .checked_add(n)
-            .filter(|&e| e <= self.bytes.len())
-            .ok_or(AvatarError::Truncated { at: self.at, what })?;
-        let s = &self.bytes[self.at..end];
-        self.at = end;
-        Ok(s)
+        self.0.take(n).map_err(|s| short(s, what))
     }
     fn u8(&mut self, what: &'static str) -> Result<u8, AvatarError> {
-        Ok(self.take(1, what)?[0])
+        self.0.u8().map_err(|s| short(s, what))
     }
     fn u16(&mut self, what: &'static str) -> Result<u16, AvatarError> {
-        let b = self.take(2, what)?;
-        Ok(u16::from_le_bytes([b[0], b[1]]))
+        self.0.u16().map_err(|s| short(s, what))
     }
     fn u32(&mut self, what: &'static str) -> Result<u32, AvatarError> {
-        let b = self.take(4, what)?;
-        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        self.0.u32().map_err(|s| short(s, what))
     }
     fn f32(&mut self, what: &'static str) -> Result<f32, AvatarError> {
-        let b = self.take(4, what)?;
-        Ok(f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        self.0.f32().map_err(|s| short(s, what))
     }
     fn transform(&mut self, what: &'static str) -> Result<Transform, AvatarError> {
         let mut r = [0f32; 4];
@@ -347,6 +343,10 @@ impl<'a> Reader<'a> {
     }
 }
 
+fn short(s: crate::bytes::Short, what: &'static str) -> AvatarError {
+    AvatarError::Truncated { at: s.at, what }
+}
+
 fn read_face_shapes(r: &mut Reader<'_>, nv: usize) -> Result<FaceShapes, AvatarError> {
     let count = r.u8("face shape count")? as usize;
     let mut shapes = Vec::with_capacity(count);
@@ -360,9 +360,9 @@ fn read_face_shapes(r: &mut Reader<'_>, nv: usize) -> Result<FaceShapes, AvatarE
                 what: "step is not finite and ≥ 0",
             });
         }
-        if r.bytes.len() - r.at < k * 5 {
+        if r.remaining() < k * 5 {
             return Err(AvatarError::Truncated {
-                at: r.bytes.len(),
+                at: r.0.pos() + r.remaining(),
                 what: "face shape data",
             });
         }
@@ -394,7 +394,7 @@ fn transform_ok(t: &Transform) -> bool {
 impl Avatar {
     /// Decodes [`Avatar::encode`]'s bytes, checking every count, index, weight and float.
     pub fn decode(bytes: &[u8]) -> Result<Avatar, AvatarError> {
-        let mut r = Reader { bytes, at: 0 };
+        let mut r = Reader::new(bytes);
         if r.take(4, "magic")? != MAGIC {
             return Err(AvatarError::BadMagic);
         }
@@ -454,7 +454,7 @@ impl Avatar {
         }
         // Check the whole size up front so a corrupt count cannot make us allocate much.
         let need = nv * (6 + 2 + 4 + 2 * MAX_INFLUENCES) + ni * 2;
-        if bytes.len() - r.at < need {
+        if r.remaining() < need {
             return Err(AvatarError::Truncated {
                 at: bytes.len(),
                 what: "vertex and index data",
@@ -520,8 +520,8 @@ impl Avatar {
         } else {
             FaceShapes::default()
         };
-        if r.at != bytes.len() {
-            return Err(AvatarError::TrailingBytes(bytes.len() - r.at));
+        if r.remaining() != 0 {
+            return Err(AvatarError::TrailingBytes(r.remaining()));
         }
         Ok(Avatar {
             skeleton,

@@ -172,13 +172,15 @@ impl<'a> Anchors<'a> {
         if data.len() != ANCHOR_HEADER_LEN + clips * ANCHOR_CLIP_LEN {
             return Err(bad(0, "length is not 12 + 48 bytes per clip"));
         }
-        let step = f32::from_le_bytes([data[0], data[1], data[2], data[3]]);
+        // The length is checked: the header's reads cannot run short.
+        let mut r = crate::bytes::Reader::new(&data);
+        let step = r.f32().unwrap_or(f32::NAN);
         if !(step.is_finite() && step > 0.0) {
             return Err(bad(0, "step is not a positive number"));
         }
         let mut js = [0usize; 4];
         for (k, j) in js.iter_mut().enumerate() {
-            *j = u16::from_le_bytes([data[4 + 2 * k], data[5 + 2 * k]]) as usize;
+            *j = r.u16().map_or(usize::MAX, usize::from);
             if *j >= joints {
                 return Err(bad(4 + 2 * k, "joint index out of range"));
             }
@@ -193,7 +195,7 @@ impl<'a> Anchors<'a> {
     fn get(&self, clip: usize, end: bool) -> Option<[glam::Vec3; 4]> {
         let o = ANCHOR_HEADER_LEN + clip * ANCHOR_CLIP_LEN + end as usize * (ANCHOR_CLIP_LEN / 2);
         let b = self.data.get(o..o + ANCHOR_CLIP_LEN / 2)?;
-        let v = |k: usize| i16::from_le_bytes([b[2 * k], b[2 * k + 1]]) as f32 * self.step;
+        let v = |k: usize| crate::bytes::i16_at(b, 2 * k).unwrap_or(0) as f32 * self.step;
         Some(core::array::from_fn(|j| {
             glam::Vec3::new(v(3 * j), v(3 * j + 1), v(3 * j + 2))
         }))

@@ -74,8 +74,8 @@ impl<'a> SignNotes<'a> {
         let field = |k: usize| {
             let o = 4 + index * NOTE_RECORD_LEN + 6 * k;
             let b = &self.data[o..o + 6];
-            let off = u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize;
-            let len = u16::from_le_bytes([b[4], b[5]]) as usize;
+            let off = crate::bytes::u32_at(b, 0).unwrap_or(0) as usize;
+            let len = crate::bytes::u16_at(b, 4).unwrap_or(0) as usize;
             // Checked in `read`.
             std::str::from_utf8(&text[off..off + len]).unwrap_or("")
         };

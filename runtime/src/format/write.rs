@@ -200,14 +200,14 @@ impl ArchiveWriter {
         }
         let step = if max > 0.0 { max / 32767.0 } else { 1.0 };
         let mut out = Writer::default();
-        out.out.extend_from_slice(&step.to_le_bytes());
+        out.f32(step);
         for j in joints {
             out.u16(j as u16);
         }
         for v in positions.iter().flatten() {
             for x in v.to_array() {
                 let q = (x / step).round().clamp(-32767.0, 32767.0) as i16;
-                out.out.extend_from_slice(&q.to_le_bytes());
+                out.i16(q);
             }
         }
         Ok(Some(out.out))

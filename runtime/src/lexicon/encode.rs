@@ -10,6 +10,7 @@ use super::{
     is_han, Letter, Verdict, COST_SCALE, HEADER_LEN, LETTER_COUNT, MAGIC, MAX_FORM_CHARS, NONE16,
     NONE32, NO_POS, SECTION_COUNT, VERSION,
 };
+use crate::bytes::{put_u16, put_u32};
 
 /// Most sign ids the `signs` section may cover: a verdict on sign `n` makes a table of `n + 1` statuses.
 pub const MAX_REVIEWED_SIGNS: u32 = 1 << 20;
@@ -76,14 +77,6 @@ struct Entry {
     pos: u8,
     cost: u16,
     value: u32,
-}
-
-fn put_u16(b: &mut Vec<u8>, v: u16) {
-    b.extend_from_slice(&v.to_le_bytes());
-}
-
-fn put_u32(b: &mut Vec<u8>, v: u32) {
-    b.extend_from_slice(&v.to_le_bytes());
 }
 
 impl LexiconBuilder {

@@ -195,20 +195,16 @@ impl core::fmt::Debug for Lexicon<'_> {
     }
 }
 
+/// The `u32` at `off`, 0 past the end (the tables are validated at parse; a lookup never panics).
 #[inline]
 pub(crate) fn rd_u32(s: &[u8], off: usize) -> u32 {
-    match s.get(off..off.wrapping_add(4)) {
-        Some(&[a, b, c, d]) => u32::from_le_bytes([a, b, c, d]),
-        _ => 0,
-    }
+    crate::bytes::u32_at(s, off).unwrap_or(0)
 }
 
+/// The `u16` at `off`, 0 past the end.
 #[inline]
 pub(crate) fn rd_u16(s: &[u8], off: usize) -> u16 {
-    match s.get(off..off.wrapping_add(2)) {
-        Some(&[a, b]) => u16::from_le_bytes([a, b]),
-        _ => 0,
-    }
+    crate::bytes::u16_at(s, off).unwrap_or(0)
 }
 
 fn str_at(strings: &[u8], off: u32, len: usize) -> Option<&str> {
@@ -537,7 +533,7 @@ impl<'a> Lexicon<'a> {
     #[inline]
     fn node_field(&self, i: u32, f: usize) -> u32 {
         match self.trie.get(i as usize) {
-            Some(n) => u32::from_le_bytes([n[f * 4], n[f * 4 + 1], n[f * 4 + 2], n[f * 4 + 3]]),
+            Some(n) => crate::bytes::u32_at(n, f * 4).unwrap_or(NONE32),
             None => NONE32,
         }
     }
