@@ -1,5 +1,5 @@
 //! The avatar: skeleton, inverse bind pose and skinned mesh, with its compact binary encoding
-//! (`avatar-FORMAT.md` beside this file documents every byte) and a CPU reference skinner.
+//! (`runtime/FORMAT.md` §8, the one archive specification, documents every byte) and a CPU reference skinner.
 //!
 //! Decoding validates everything it reads and never panics on corrupt or truncated input.
 
@@ -171,7 +171,7 @@ impl Writer {
 
 #[cfg(feature = "write")]
 impl Avatar {
-    /// The compact encoding (see `avatar-FORMAT.md`). Deterministic: equal avatars give equal
+    /// The compact encoding (`runtime/FORMAT.md` §8). Deterministic: equal avatars give equal
     /// bytes. Panics only on an avatar that breaks the format's limits (more than
     /// [`MAX_VERTICES`] vertices, a joint name over 255 bytes): those are bugs of the caller.
     pub fn encode(&self) -> Vec<u8> {

@@ -5,7 +5,7 @@
 //! the vertices any shape moves (the face, teeth and tongue: GLES 2 has too few attributes and
 //! uniforms to blend 52 shapes on the GPU); the renderer uploads the result into a dynamic vertex
 //! buffer and skins it on the GPU like every other vertex. Stored in the avatar entry
-//! (`avatar-FORMAT.md`, "Face shapes").
+//! (`runtime/FORMAT.md` §8.9).
 
 use crate::face::{FaceWeights, FACE_CHANNELS};
 

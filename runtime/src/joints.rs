@@ -1,11 +1,64 @@
-//! Joints found by name: the hand joints whose positions measure a transition (the planner) and
-//! whose end-of-span positions the archive's `anchors` entry stores (the writer). A leaf module
-//! over [`crate::skeleton`], so that the archive writer and the planner share it without
-//! depending on each other.
+//! Joints found by name, with one matcher ([`normalize`]) for every place that looks a joint up:
+//! the retargeter's joint map, the non-manual layer's trunk and head, and the hand joints whose
+//! positions measure a transition (the planner) and whose end-of-span positions the archive's
+//! `anchors` entry stores (the writer). A leaf module over [`crate::skeleton`], so that the archive
+//! writer and the planner share it without depending on each other.
 
 use glam::Vec3;
 
 use crate::skeleton::{Skeleton, Transform};
+
+/// Aliases applied to normalised names (source and target) before matching.
+const ALIASES: [(&str, &str); 8] = [
+    ("hips", "pelvis"),
+    ("spine", "spine1"),
+    ("chest", "spine3"),
+    ("neck", "neck1"),
+    ("shoulderl", "claviclel"),
+    ("shoulderr", "clavicler"),
+    ("leftshoulder", "claviclel"),
+    ("rightshoulder", "clavicler"),
+];
+
+/// The one joint-name matcher's key: two names are the same joint when their keys are equal.
+/// A `prefix:` namespace (Mixamo's `mixamorig:`) is dropped; then lowercase, alphanumerics only,
+/// leading zeros of digit runs removed, then [`ALIASES`].
+pub fn normalize(name: &str) -> String {
+    let name = name.rsplit(':').next().unwrap_or(name);
+    let mut out = String::with_capacity(name.len());
+    let mut in_digits = false;
+    let mut digits_started = false;
+    for c in name.chars().flat_map(char::to_lowercase) {
+        if c.is_ascii_digit() {
+            if !in_digits {
+                in_digits = true;
+                digits_started = false;
+            }
+            if c == '0' && !digits_started {
+                continue;
+            }
+            digits_started = true;
+            out.push(c);
+        } else {
+            if in_digits && !digits_started {
+                out.push('0');
+            }
+            in_digits = false;
+            if c.is_alphanumeric() {
+                out.push(c);
+            }
+        }
+    }
+    if in_digits && !digits_started {
+        out.push('0');
+    }
+    for (a, b) in ALIASES {
+        if out == a {
+            return b.to_string();
+        }
+    }
+    out
+}
 
 /// A skeleton lacks a joint that is needed, under every name tried.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
@@ -21,61 +74,53 @@ pub struct HandJoints {
     pub wrist_r: usize,
 }
 
+// Names already in `normalize` form (`LowerArm_L`, `lowerarm.l` and `lowerarm_l` are one entry),
+// in order of preference.
 const ELBOW_L: &[&str] = &[
-    "lowerarm_l",
-    "forearm_l",
+    "lowerarml",
+    "forearml",
     "leftforearm",
     "leftlowerarm",
-    "lowerarm.l",
-    "forearm.l",
-    "elbow_l",
+    "elbowl",
     "leftelbow",
-    "l_elbow",
+    "lelbow",
 ];
 const WRIST_L: &[&str] = &[
-    "hand_l",
+    "handl",
     "lefthand",
-    "hand.l",
-    "wrist_l",
+    "wristl",
     "leftwrist",
-    "l_wrist",
-    "l_hand",
+    "lwrist",
+    "lhand",
 ];
 const ELBOW_R: &[&str] = &[
-    "lowerarm_r",
-    "forearm_r",
+    "lowerarmr",
+    "forearmr",
     "rightforearm",
     "rightlowerarm",
-    "lowerarm.r",
-    "forearm.r",
-    "elbow_r",
+    "elbowr",
     "rightelbow",
-    "r_elbow",
+    "relbow",
 ];
 const WRIST_R: &[&str] = &[
-    "hand_r",
+    "handr",
     "righthand",
-    "hand.r",
-    "wrist_r",
+    "wristr",
     "rightwrist",
-    "r_wrist",
-    "r_hand",
+    "rwrist",
+    "rhand",
 ];
 
 impl HandJoints {
     /// Finds the joints by the common names (`LowerArm_L`/`Hand_L` in the BVH data,
     /// `lowerarm_l`/`hand_l` in the MakeHuman rig, `LeftForeArm`/`LeftHand` in Mixamo-style
-    /// rigs, whose `prefix:` is ignored), case-insensitively.
+    /// rigs, whose `prefix:` is ignored), through [`normalize`].
     pub fn resolve(skeleton: &Skeleton) -> Result<HandJoints, MissingJoint> {
+        let keys: Vec<String> = skeleton.names().iter().map(|n| normalize(n)).collect();
         let find = |names: &[&str], what: &'static str| {
             names
                 .iter()
-                .find_map(|want| {
-                    skeleton.names().iter().position(|n| {
-                        let n = n.rsplit(':').next().unwrap_or(n);
-                        n.eq_ignore_ascii_case(want)
-                    })
-                })
+                .find_map(|want| keys.iter().position(|k| k == want))
                 .ok_or(MissingJoint(what))
         };
         Ok(HandJoints {
@@ -106,6 +151,17 @@ impl HandJoints {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn names_match_loosely() {
+        assert_eq!(normalize("Index1_L"), normalize("index_01_l"));
+        assert_eq!(normalize("Hips"), "pelvis");
+        assert_eq!(normalize("Shoulder_L"), normalize("clavicle_l"));
+        assert_eq!(normalize("spine_10"), "spine10");
+        assert_ne!(normalize("Spine"), normalize("spine_02"));
+        assert_eq!(normalize("mixamorig:LeftForeArm"), "leftforearm");
+        assert_eq!(normalize("LowerArm.L"), normalize("lowerarm_l"));
+    }
 
     #[test]
     fn resolves_hand_joints_by_common_names() {

@@ -299,7 +299,7 @@ impl LayerJoint {
 
 /// The trunk, neck and head joints of a skeleton, found by name (`spine_01`…`spine_03`, `neck_01`,
 /// `head` on the MakeHuman rig; `Spine`, `Chest`, `Neck`, `Head` on BVH rigs), through the
-/// retargeter's name matching. Missing joints are `None`: their layers do nothing.
+/// one joint-name matcher ([`crate::joints::normalize`]). Missing joints are `None`: their layers do nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BodyJoints {
     /// Lower to upper spine.
@@ -317,7 +317,7 @@ impl BodyJoints {
             skeleton
                 .names()
                 .iter()
-                .position(|name| crate::retarget::normalize(name) == want)
+                .position(|name| crate::joints::normalize(name) == want)
                 .map(|j| LayerJoint::new(skeleton, &rest_world[..n], j))
         };
         BodyJoints {

@@ -1,8 +1,8 @@
 //! Motion from one skeleton on another: dictionaries captured on a BVH rig drive the avatar's rig.
 //!
-//! Joints are matched by name, case-insensitively, after a light normalisation (separators
-//! dropped, leading zeros of numbers dropped: `Index1_L` = `index_01_l`) and a few common
-//! aliases (`Hips` = `pelvis`, `Shoulder` = `clavicle`, …). Rotations are transferred relative
+//! Joints are matched by name, case-insensitively, after [`crate::joints::normalize`]'s light
+//! normalisation (separators dropped, leading zeros of numbers dropped: `Index1_L` = `index_01_l`)
+//! and a few common aliases (`Hips` = `pelvis`, `Shoulder` = `clavicle`, …). Rotations are transferred relative
 //! to the rest poses in model space: a matched target joint turns, in model space, by the same
 //! rotation its source joint turned away from the source rest pose. Unmatched target joints keep
 //! their rest local transform (they follow their parent). Translations stay at the target's rest
@@ -10,56 +10,8 @@
 
 use glam::Quat;
 
+use crate::joints::normalize;
 use crate::skeleton::{Skeleton, Transform, MAX_JOINTS};
-
-/// Aliases applied to normalised names (source and target) before matching.
-const ALIASES: [(&str, &str); 8] = [
-    ("hips", "pelvis"),
-    ("spine", "spine1"),
-    ("chest", "spine3"),
-    ("neck", "neck1"),
-    ("shoulderl", "claviclel"),
-    ("shoulderr", "clavicler"),
-    ("leftshoulder", "claviclel"),
-    ("rightshoulder", "clavicler"),
-];
-
-/// Lowercase, alphanumerics only, leading zeros of digit runs removed, then [`ALIASES`].
-pub fn normalize(name: &str) -> String {
-    let mut out = String::with_capacity(name.len());
-    let mut in_digits = false;
-    let mut digits_started = false;
-    for c in name.chars().flat_map(char::to_lowercase) {
-        if c.is_ascii_digit() {
-            if !in_digits {
-                in_digits = true;
-                digits_started = false;
-            }
-            if c == '0' && !digits_started {
-                continue;
-            }
-            digits_started = true;
-            out.push(c);
-        } else {
-            if in_digits && !digits_started {
-                out.push('0');
-            }
-            in_digits = false;
-            if c.is_alphanumeric() {
-                out.push(c);
-            }
-        }
-    }
-    if in_digits && !digits_started {
-        out.push('0');
-    }
-    for (a, b) in ALIASES {
-        if out == a {
-            return b.to_string();
-        }
-    }
-    out
-}
 
 /// A joint map from a source skeleton to a target skeleton, with both rest poses.
 #[derive(Clone, Debug)]
@@ -179,15 +131,6 @@ mod tests {
             rest,
         )
         .unwrap()
-    }
-
-    #[test]
-    fn names_match_loosely() {
-        assert_eq!(normalize("Index1_L"), normalize("index_01_l"));
-        assert_eq!(normalize("Hips"), "pelvis");
-        assert_eq!(normalize("Shoulder_L"), normalize("clavicle_l"));
-        assert_eq!(normalize("spine_10"), "spine10");
-        assert_ne!(normalize("Spine"), normalize("spine_02"));
     }
 
     #[test]

@@ -1,4 +1,6 @@
-//! The archive: the only code that knows its bytes (see `runtime/FORMAT.md`).
+//! The archive: the zip container and its own entries (`runtime/FORMAT.md`, the one specification
+//! of every byte; the `lexicon` and `avatar` entries are read by [`crate::lexicon`] and
+//! [`crate::avatar`], all through [`crate::bytes`]).
 //!
 //! An archive is a zip file. Its entries, each with the zip CRC-32 that [`Archive::open`] checks:
 //! `header` (magic and version), `skeleton`, `index` (one record per clip), `clips` (the clip

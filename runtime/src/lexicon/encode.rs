@@ -1,5 +1,5 @@
 //! The lexicon encoder (feature `write`): collects words, synonyms, function words, pinyin, the t2s table and
-//! letter signs, and lays them out as FORMAT-lexicon.md says. Same input, same bytes: everything is sorted.
+//! letter signs, and lays them out as `runtime/FORMAT.md` §7 says. Same input, same bytes: everything is sorted.
 
 use std::collections::BTreeMap;
 

@@ -3,7 +3,7 @@
 use core::fmt;
 
 /// One sign of the manual alphabet: the 26 Latin letters, the Chinese manual alphabet's ZH CH SH NG, and the
-/// number signs 0..9 and 10. Its `u8` value is its index in the lexicon's letter table (see FORMAT-lexicon.md).
+/// number signs 0..9 and 10. Its `u8` value is its index in the lexicon's letter table (`runtime/FORMAT.md` §7.7).
 #[repr(u8)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[rustfmt::skip]

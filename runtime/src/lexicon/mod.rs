@@ -4,7 +4,7 @@
 //!
 //! A [`Lexicon`] reads its archive entry in place: [`Lexicon::parse`] checks every offset, index and string once,
 //! then lookups read the bytes directly (no allocation; the only index built at open is a 512-byte filter of the
-//! traditional characters). The byte layout is in `FORMAT-lexicon.md` beside this file; the encoder,
+//! traditional characters). The byte layout is in `runtime/FORMAT.md` §7 (the one archive specification); the encoder,
 //! [`LexiconBuilder`], is behind the `write` feature.
 
 mod fingerspell;

@@ -1,5 +1,5 @@
 //! The verdict of the Deaf signers who reviewed a sign, as the lexicon stores it for each sign id (`signs`
-//! section, FORMAT-lexicon.md): `signrt --spell-rejected` spells words whose sign was judged wrong, the review page
+//! section, `runtime/FORMAT.md` §7.9): `signrt --spell-rejected` spells words whose sign was judged wrong, the review page
 //! shows it. (The sign's description summary and source are in the archive's `notes` entry, which only the review
 //! page reads.)
 

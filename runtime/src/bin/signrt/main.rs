@@ -319,76 +319,72 @@ fn pad(s: &str, width: usize) -> String {
     format!("{s}{}", " ".repeat(width.saturating_sub(cols)))
 }
 
-/// One message as a line of JSON.
-fn json_line(text: &str, tp: &TextPlan) -> String {
-    let mut s = String::from("{\"text\":");
-    s += &json_string(text);
-    s += ",\"items\":[";
-    for (i, it) in tp.plan.items.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        s += &format!(
-            "{{\"kind\":\"{}\",\"gloss\":{},",
-            kind_name(it.kind),
-            json_string(&tp.glosses[i])
-        );
-        if let Some(l) = tp.letters[i] {
-            s += &format!("\"letter\":{},", json_string(l.name()));
-        }
-        s += &format!(
-            "\"src\":{},\"start_s\":{},\"dur_s\":{}}}",
-            json_string(text.get(it.src.clone()).unwrap_or("")),
-            json_number(it.start),
-            json_number(it.dur)
-        );
-    }
-    s += "],\"nonmanual\":[";
-    for (i, nm) in tp.plan.nonmanual.iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        s += &format!(
-            "{{\"kind\":\"{}\",\"start_s\":{},\"dur_s\":{}}}",
-            nm.kind.name(),
-            json_number(nm.start),
-            json_number(nm.dur)
-        );
-    }
-    s += &format!("],\"duration_s\":{}", json_number(tp.plan.duration));
-    if tp.plan.truncated {
-        s += ",\"truncated\":true";
-    }
-    s += "}\n";
-    s
+/// One message as `--json` writes it (field names are an interface: add, don't rename).
+#[derive(serde::Serialize)]
+struct MessageJson<'a> {
+    text: &'a str,
+    items: Vec<ItemJson<'a>>,
+    nonmanual: Vec<NonManualJson>,
+    duration_s: f32,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    truncated: bool,
 }
 
-fn json_number(x: f32) -> String {
-    if x.is_finite() {
-        // Display of a float is the shortest round-trip decimal, never with an exponent.
-        format!("{x}")
-    } else {
-        "null".into()
-    }
+#[derive(serde::Serialize)]
+struct ItemJson<'a> {
+    kind: &'static str,
+    gloss: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    letter: Option<&'static str>,
+    src: &'a str,
+    start_s: f32,
+    dur_s: f32,
+}
+
+#[derive(serde::Serialize)]
+struct NonManualJson {
+    kind: &'static str,
+    start_s: f32,
+    dur_s: f32,
+}
+
+/// One message as a line of JSON (serde_json: non-finite numbers are `null`).
+fn json_line(text: &str, tp: &TextPlan) -> String {
+    let message = MessageJson {
+        text,
+        items: tp
+            .plan
+            .items
+            .iter()
+            .enumerate()
+            .map(|(i, it)| ItemJson {
+                kind: kind_name(it.kind),
+                gloss: &tp.glosses[i],
+                letter: tp.letters[i].map(|l| l.name()),
+                src: text.get(it.src.clone()).unwrap_or(""),
+                start_s: it.start,
+                dur_s: it.dur,
+            })
+            .collect(),
+        nonmanual: tp
+            .plan
+            .nonmanual
+            .iter()
+            .map(|nm| NonManualJson {
+                kind: nm.kind.name(),
+                start_s: nm.start,
+                dur_s: nm.dur,
+            })
+            .collect(),
+        duration_s: tp.plan.duration,
+        truncated: tp.plan.truncated,
+    };
+    let mut s = serde_json::to_string(&message).expect("plain structs serialise");
+    s.push('\n');
+    s
 }
 
 /// `s` as a JSON string literal.
 pub(crate) fn json_string(s: &str) -> String {
-    let mut o = String::with_capacity(s.len() + 2);
-    o.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            '\n' => o.push_str("\\n"),
-            '\r' => o.push_str("\\r"),
-            '\t' => o.push_str("\\t"),
-            c if (c as u32) < 0x20 || c == '\u{2028}' || c == '\u{2029}' => {
-                o.push_str(&format!("\\u{:04x}", c as u32))
-            }
-            c => o.push(c),
-        }
-    }
-    o.push('"');
-    o
+    serde_json::Value::from(s).to_string()
 }
