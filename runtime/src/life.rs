@@ -119,7 +119,7 @@ impl Life {
     }
 
     /// Advances to `clock` seconds. `may_blink`: a blink starting now would not cover a spelled
-    /// letter ([`may_blink`]); `signing`: a sign is playing ([`crate::nonmanual::is_signing`]).
+    /// letter ([`may_blink`]); `signing`: a sign is playing ([`crate::plan::Plan::is_signing`]).
     /// A clock that goes back restarts the schedule.
     pub fn step(&mut self, clock: f32, may_blink: bool, signing: bool) -> LifeFrame {
         let clock = if clock.is_finite() { clock } else { 0.0 };
@@ -421,18 +421,19 @@ mod plan_tests {
         let mut blinked = false;
         let mut still = Vec::new();
         player.pose_at(&empty, 0.0).unwrap();
-        let rest_hand = player.world()[hand].translation;
+        let rest_hand = player.local_to_model()[hand].translation;
         for k in 0..600 {
             let clock = k as f32 / 30.0;
             player.pose_live(&empty, 0.0, clock).unwrap();
-            let p = player.world()[head].translation;
+            let world = player.local_to_model();
+            let p = world[head].translation;
             lo = lo.min(p);
             hi = hi.max(p);
-            hand_travel = hand_travel.max((player.world()[hand].translation - rest_hand).length());
+            hand_travel = hand_travel.max((world[hand].translation - rest_hand).length());
             blinked |= player.face()[lid] > 0.9;
             if k % 100 == 0 {
                 player.pose_at(&empty, 0.0).unwrap();
-                still.push(player.world()[head]);
+                still.push(player.local_to_model()[head]);
             }
         }
         let range_mm = (hi - lo).length() * 1000.0;

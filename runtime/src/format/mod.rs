@@ -1,4 +1,6 @@
-//! The archive: the only code that knows its bytes (see `runtime/FORMAT.md`).
+//! The archive: the zip container and its own entries (`runtime/FORMAT.md`, the one specification
+//! of every byte; the `lexicon` and `avatar` entries are read by [`crate::lexicon`] and
+//! [`crate::avatar`], all through [`crate::bytes`]).
 //!
 //! An archive is a zip file. Its entries, each with the zip CRC-32 that [`Archive::open`] checks:
 //! `header` (magic and version), `skeleton`, `index` (one record per clip), `clips` (the clip
@@ -77,6 +79,15 @@ pub(crate) const ENTRY_NOTES: &str = "notes";
 pub enum ArchiveError {
     #[error("not a signrt archive: {0}")]
     NotAnArchive(String),
+    /// The zip container itself cannot be read.
+    #[error("not a signrt archive: {0}")]
+    Zip(#[source] zip::result::ZipError),
+    #[error("not a signrt archive: entry `{name}`: {source}")]
+    ZipEntry {
+        name: &'static str,
+        #[source]
+        source: zip::result::ZipError,
+    },
     #[error("archive entry `{0}` is missing")]
     MissingEntry(&'static str),
     #[error("archive entry `{entry}` is corrupt: checksum {found:08x}, expected {expected:08x}")]
@@ -163,13 +174,15 @@ impl<'a> Anchors<'a> {
         if data.len() != ANCHOR_HEADER_LEN + clips * ANCHOR_CLIP_LEN {
             return Err(bad(0, "length is not 12 + 48 bytes per clip"));
         }
-        let step = f32::from_le_bytes([data[0], data[1], data[2], data[3]]);
+        // The length is checked: the header's reads cannot run short.
+        let mut r = crate::bytes::Reader::new(&data);
+        let step = r.f32().unwrap_or(f32::NAN);
         if !(step.is_finite() && step > 0.0) {
             return Err(bad(0, "step is not a positive number"));
         }
         let mut js = [0usize; 4];
         for (k, j) in js.iter_mut().enumerate() {
-            *j = u16::from_le_bytes([data[4 + 2 * k], data[5 + 2 * k]]) as usize;
+            *j = r.u16().map_or(usize::MAX, usize::from);
             if *j >= joints {
                 return Err(bad(4 + 2 * k, "joint index out of range"));
             }
@@ -184,7 +197,7 @@ impl<'a> Anchors<'a> {
     fn get(&self, clip: usize, end: bool) -> Option<[glam::Vec3; 4]> {
         let o = ANCHOR_HEADER_LEN + clip * ANCHOR_CLIP_LEN + end as usize * (ANCHOR_CLIP_LEN / 2);
         let b = self.data.get(o..o + ANCHOR_CLIP_LEN / 2)?;
-        let v = |k: usize| i16::from_le_bytes([b[2 * k], b[2 * k + 1]]) as f32 * self.step;
+        let v = |k: usize| crate::bytes::i16_at(b, 2 * k).unwrap_or(0) as f32 * self.step;
         Some(core::array::from_fn(|j| {
             glam::Vec3::new(v(3 * j), v(3 * j + 1), v(3 * j + 2))
         }))
@@ -193,8 +206,7 @@ impl<'a> Anchors<'a> {
 
 impl<'a> Archive<'a> {
     pub fn open(bytes: &'a [u8]) -> Result<Archive<'a>, ArchiveError> {
-        let mut zip = zip::ZipArchive::new(Cursor::new(bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(bytes)).map_err(ArchiveError::Zip)?;
         let header = entry(&mut zip, bytes, ENTRY_HEADER)?
             .ok_or(ArchiveError::MissingEntry(ENTRY_HEADER))?;
         read_header(&header)?;
@@ -309,8 +321,7 @@ impl<'a> Archive<'a> {
         if !self.has_avatar {
             return Ok(None);
         }
-        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes)).map_err(ArchiveError::Zip)?;
         entry(&mut zip, self.bytes, ENTRY_AVATAR)
     }
 
@@ -321,8 +332,7 @@ impl<'a> Archive<'a> {
         if !self.has_notes {
             return Ok(None);
         }
-        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes))
-            .map_err(|e| ArchiveError::NotAnArchive(e.to_string()))?;
+        let mut zip = zip::ZipArchive::new(Cursor::new(self.bytes)).map_err(ArchiveError::Zip)?;
         match entry(&mut zip, self.bytes, ENTRY_NOTES)? {
             Some(data) => Ok(Some(SignNotes::read(data, self.clips.len())?)),
             None => Ok(None),
@@ -378,7 +388,7 @@ fn entry<'a>(
     let mut file = match zip.by_name(name) {
         Ok(f) => f,
         Err(zip::result::ZipError::FileNotFound) => return Ok(None),
-        Err(e) => return Err(ArchiveError::NotAnArchive(format!("entry `{name}`: {e}"))),
+        Err(source) => return Err(ArchiveError::ZipEntry { name, source }),
     };
     let expected = file.crc32();
     if file.compression() == zip::CompressionMethod::Stored {
@@ -597,8 +607,8 @@ mod tests {
         b[10..12].copy_from_slice(&(skeleton.len() as u16).to_le_bytes());
         assert!(read(b).is_err(), "joint out of range");
         // Another joint set than the planner's: not used.
-        let h = crate::plan::HandJoints::resolve(&skeleton).unwrap();
-        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        let h = crate::joints::HandJoints::resolve(&skeleton).unwrap();
+        let joints = h.indices();
         assert!(a.span_anchor(0, false, joints).is_some());
         assert!(a.span_anchor(0, false, [0, 1, 2, 3]).is_none());
         assert!(

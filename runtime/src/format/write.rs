@@ -167,10 +167,10 @@ impl ArchiveWriter {
     /// its span as the planner samples it, and the hand joints' world positions quantised to i16 with one step for
     /// the whole archive. `None` when the skeleton has no joints the planner recognises as elbows and wrists.
     fn anchors(&self) -> Result<Option<Vec<u8>>, WriteError> {
-        let Ok(h) = crate::plan::HandJoints::resolve(&self.skeleton) else {
+        let Ok(h) = crate::joints::HandJoints::resolve(&self.skeleton) else {
             return Ok(None);
         };
-        let joints = [h.elbow_l, h.wrist_l, h.elbow_r, h.wrist_r];
+        let joints = h.indices();
         if joints.iter().any(|&j| j > u16::MAX as usize) {
             return Ok(None);
         }
@@ -200,14 +200,14 @@ impl ArchiveWriter {
         }
         let step = if max > 0.0 { max / 32767.0 } else { 1.0 };
         let mut out = Writer::default();
-        out.out.extend_from_slice(&step.to_le_bytes());
+        out.f32(step);
         for j in joints {
             out.u16(j as u16);
         }
         for v in positions.iter().flatten() {
             for x in v.to_array() {
                 let q = (x / step).round().clamp(-32767.0, 32767.0) as i16;
-                out.out.extend_from_slice(&q.to_le_bytes());
+                out.i16(q);
             }
         }
         Ok(Some(out.out))
