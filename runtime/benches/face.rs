@@ -50,16 +50,32 @@ fn face_at(t: f32) -> FaceWeights {
     w
 }
 
-fn run(frames: usize) -> f64 {
+/// Bytes written between two frames in the cold-cache figure: more than this machine's L2, as
+/// the rasteriser's colour and depth buffers at 480x800 (3 MB) are between two frames of
+/// `signrt bench`.
+const EVICT_BYTES: usize = 8 << 20;
+
+/// µs per frame of the blend alone, the median over `frames` (a shared machine preempts some
+/// frames: the mean would be its load's); `cold`: with the caches flushed between frames by
+/// writing [`EVICT_BYTES`] (not timed), as drawing a frame does in `signrt bench`.
+fn run(frames: usize, cold: bool) -> f64 {
     let mut b = blends();
-    let t0 = Instant::now();
+    let mut evict = vec![0u8; if cold { EVICT_BYTES } else { 0 }];
+    let mut us = Vec::with_capacity(frames);
     for f in 0..frames {
         let w = face_at(f as f32 / 60.0);
+        for (k, x) in evict.iter_mut().enumerate().step_by(64) {
+            *x = x.wrapping_add(k as u8 | 1);
+        }
+        black_box(&mut evict);
+        let t0 = Instant::now();
         for x in &mut b {
             black_box(x.update(black_box(&w)));
         }
+        us.push(t0.elapsed().as_secs_f64() * 1e6);
     }
-    t0.elapsed().as_secs_f64() * 1e6 / frames as f64
+    us.sort_by(f64::total_cmp);
+    us.get(frames / 2).copied().unwrap_or(0.0)
 }
 
 fn callgrind_per_frame() -> Result<f64, String> {
@@ -85,13 +101,17 @@ fn callgrind_per_frame() -> Result<f64, String> {
 
 fn main() {
     if std::env::var_os(CHILD_ENV).is_some() {
-        run(COUNTED_FRAMES);
+        run(COUNTED_FRAMES, false);
         return;
     }
     let vertices: usize = blends().iter().map(FaceBlend::count).sum();
-    run(200);
-    let us = run(3000);
-    println!("face blend: {vertices} vertices moved by 52 shapes; {us:.2} us per changed frame");
+    run(200, false);
+    let us = run(3000, false);
+    let cold = run(1000, true);
+    println!(
+        "face blend: {vertices} vertices moved by 52 shapes; {us:.2} us per changed frame (median), \
+         {cold:.2} us with cold caches"
+    );
     match callgrind_per_frame() {
         Ok(ir) => println!("face blend (callgrind): {ir:.0} instructions per changed frame"),
         Err(e) => println!("face blend (callgrind): skipped: {e}"),

@@ -1,5 +1,6 @@
 //! A counting global allocator for tests, benchmarks and `signrt bench`: the system allocator plus
-//! live bytes, their peak and the number of allocations. Nothing uses it unless a binary installs it:
+//! live bytes, their peak and the number of allocations, in all and on the calling thread. Nothing
+//! uses it unless a binary installs it:
 //!
 //! ```ignore
 //! #[global_allocator]
@@ -7,6 +8,7 @@
 //! ```
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 /// The system allocator, counting (install with `#[global_allocator]`).
@@ -15,6 +17,18 @@ pub struct Counting;
 static LIVE: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Const-initialised and without a destructor: reading it from inside the allocator neither
+    // allocates nor registers anything.
+    static THREAD_ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn counted() {
+    ALLOCATIONS.fetch_add(1, Relaxed);
+    // `try_with`: a thread being torn down has no counter left; its allocations count in all.
+    let _ = THREAD_ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 fn grew(n: usize) {
     let live = LIVE.fetch_add(n, Relaxed) + n;
@@ -26,7 +40,7 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
         let p = unsafe { System.alloc(l) };
         if !p.is_null() {
-            ALLOCATIONS.fetch_add(1, Relaxed);
+            counted();
             grew(l.size());
         }
         p
@@ -38,7 +52,7 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
         let p = unsafe { System.alloc_zeroed(l) };
         if !p.is_null() {
-            ALLOCATIONS.fetch_add(1, Relaxed);
+            counted();
             grew(l.size());
         }
         p
@@ -46,7 +60,7 @@ unsafe impl GlobalAlloc for Counting {
     unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
         let q = unsafe { System.realloc(p, l, new) };
         if !q.is_null() {
-            ALLOCATIONS.fetch_add(1, Relaxed);
+            counted();
             LIVE.fetch_sub(l.size(), Relaxed);
             grew(new);
         }
@@ -69,7 +83,15 @@ pub fn reset_peak() {
     PEAK.store(LIVE.load(Relaxed), Relaxed);
 }
 
-/// Allocations and reallocations so far.
+/// Allocations and reallocations so far, by every thread.
 pub fn allocations() -> usize {
     ALLOCATIONS.load(Relaxed)
+}
+
+/// Allocations and reallocations so far by the calling thread: what a test of one code path
+/// counts, since other threads of the process (the test harness's, a driver's) allocate when they
+/// like. The test harness's main thread, for one, allocates when it starts waiting on the
+/// finished-test channel, which on a loaded machine can fall inside a test's counted loop.
+pub fn thread_allocations() -> usize {
+    THREAD_ALLOCATIONS.try_with(Cell::get).unwrap_or(0)
 }

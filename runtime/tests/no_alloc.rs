@@ -1,6 +1,12 @@
 //! The per-frame path allocates nothing: a counting global allocator (per test binary, hence its
 //! own file) sees zero allocations while a prepared plan is sampled at 60 fps, with its
 //! non-manual layer, the life layer and the face.
+//!
+//! It counts this thread's allocations only (`alloc_stats::thread_allocations`): the process
+//! has other threads that allocate when they like, and the test harness's main thread does so
+//! when it starts waiting for the test to finish. Counting every thread, that fell inside the
+//! frame loop whenever the main thread was scheduled late (a loaded machine), and the test failed
+//! now and then with an allocation the frame loop never made.
 
 use signrt::format::Archive;
 use signrt::nonmanual::{NonManualKind, NonManualSpan};
@@ -58,7 +64,7 @@ fn pose_at_allocates_nothing_per_frame() {
     let frames = (p.duration * 60.0).ceil() as usize + 30;
     assert!(frames > 60);
 
-    let before = signrt::alloc_stats::allocations();
+    let before = signrt::alloc_stats::thread_allocations();
     let mut checksum = 0.0f32;
     for f in 0..frames {
         let t = f as f32 / 60.0;
@@ -70,15 +76,80 @@ fn pose_at_allocates_nothing_per_frame() {
         checksum += palette[4].rotation.x;
         checksum += player.face().iter().sum::<f32>();
     }
-    let in_loop = signrt::alloc_stats::allocations() - before;
+    let in_loop = signrt::alloc_stats::thread_allocations() - before;
 
     assert!(checksum.is_finite());
     assert_eq!(in_loop, 0, "allocations in the frame loop");
 
     // The counter is live: one boxed value is one allocation.
-    let before = signrt::alloc_stats::allocations();
+    let before = signrt::alloc_stats::thread_allocations();
     let b = std::hint::black_box(Box::new(checksum));
-    let boxed = signrt::alloc_stats::allocations() - before;
+    let boxed = signrt::alloc_stats::thread_allocations() - before;
     drop(b);
     assert_eq!(boxed, 1);
+}
+
+/// The renderer's CPU half of the face (`Renderer::set_face` runs it per frame, GL-free): the
+/// default avatar's face blended incrementally over a face that changes every frame, rebases
+/// and neutral frames included.
+#[test]
+fn face_blend_allocates_nothing_per_frame() {
+    use signrt::face::{face_channel, NEUTRAL_FACE};
+    use signrt::render::{batch, face_blend::FaceBlend, MAX_GPU_JOINTS};
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = Archive::open(bytes).unwrap();
+    let avatar = signrt::Avatar::decode(&archive.avatar_bytes().unwrap().unwrap()).unwrap();
+    let mut batches = batch::split(&avatar.mesh, MAX_GPU_JOINTS).unwrap();
+    let mut blends: Vec<FaceBlend> = batches
+        .iter_mut()
+        .filter_map(|b| {
+            let n = batch::face_first(b, &avatar.mesh.face);
+            FaceBlend::new(&b.mesh, n)
+        })
+        .collect();
+    assert!(!blends.is_empty(), "the default avatar has a face");
+    let ch = |n: &str| face_channel(n).unwrap();
+    let frames = 3 * signrt::render::face_blend::REBASE_EVERY as usize;
+    let before = signrt::alloc_stats::thread_allocations();
+    let mut changed = 0;
+    for f in 0..frames {
+        let t = f as f32 / 60.0;
+        let mut w = NEUTRAL_FACE;
+        if f % 100 != 0 {
+            w[ch("jawOpen")] = 0.5 + 0.5 * (3.0 * t).sin();
+            w[ch("browInnerUp")] = 0.5 + 0.5 * (2.0 * t).cos();
+            w[ch("eyeBlinkLeft")] = (f % 180 < 9) as u8 as f32;
+        }
+        for b in &mut blends {
+            changed += b.update(&w) as usize;
+        }
+    }
+    let in_loop = signrt::alloc_stats::thread_allocations() - before;
+    assert!(changed > frames / 2, "the face moved: {changed} updates");
+    assert_eq!(in_loop, 0, "allocations in the face blend");
+}
+
+/// What made the count deterministic: allocations of another thread, made while this one
+/// counts, are in the process's count and not in this thread's.
+#[test]
+fn another_threads_allocations_are_not_counted_on_this_one() {
+    let (before, all_before) = (
+        signrt::alloc_stats::thread_allocations(),
+        signrt::alloc_stats::allocations(),
+    );
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            for k in 0..1000u32 {
+                std::hint::black_box(Box::new(k));
+            }
+        });
+    });
+    let mine = signrt::alloc_stats::thread_allocations() - before;
+    let all = signrt::alloc_stats::allocations() - all_before;
+    // Spawning the thread allocates here (its handle and stack bookkeeping), a handful at most.
+    assert!(mine < 20, "{mine} allocations counted on this thread");
+    assert!(
+        all >= 1000,
+        "the process's count sees the other thread's {all}"
+    );
 }

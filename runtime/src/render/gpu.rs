@@ -367,8 +367,8 @@ impl Renderer {
     fn upload_face(&mut self, ctx: &mut dyn RenderingBackend) {
         for b in &mut self.batches {
             if let (true, Some(f)) = (b.face_dirty, &b.face) {
-                ctx.buffer_update(b.buffers[0], BufferSource::slice(&f.positions));
-                ctx.buffer_update(b.buffers[1], BufferSource::slice(&f.normals));
+                ctx.buffer_update(b.buffers[0], BufferSource::slice(f.positions()));
+                ctx.buffer_update(b.buffers[1], BufferSource::slice(f.normals()));
                 b.face_dirty = false;
             }
         }
