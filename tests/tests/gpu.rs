@@ -324,6 +324,10 @@ impl Tests {
             "face shapes blended then GPU-skinned = CPU blend + dual quaternions",
             || face_skinning(ctx),
         );
+        self.case(
+            "non-manuals on screen: 你去吗？ moves head and brows against 你去。, nothing else",
+            || question_face(ctx),
+        );
         if let Some(dir) = std::env::var_os("SIGNRT_GPU_PREVIEW") {
             // Not a test: larger pictures to look at.
             for (name, cam) in [
@@ -619,6 +623,258 @@ fn face_skinning(ctx: &mut Ctx) -> CaseResult {
         return Err(detail);
     }
     Ok(detail)
+}
+
+/// Pixel coordinates (`w`×`h`, y down) of model-space `p` under `vp`.
+fn to_pixel(vp: glam::Mat4, p: glam::Vec3, w: u32, h: u32) -> (f32, f32) {
+    let c = vp * p.extend(1.0);
+    let (x, y) = (c.x / c.w, c.y / c.w);
+    ((x * 0.5 + 0.5) * w as f32, (0.5 - y * 0.5) * h as f32)
+}
+
+/// A box of pixels: x0, y0, x1, y1 (inclusive).
+type PixelBox = (i32, i32, i32, i32);
+
+/// The box round the pixels of `vertices` skinned by `palette`, `margin` px wider each side.
+fn skinned_box(
+    mesh: &signrt::mesh::SkinnedMesh,
+    palette: &[Transform],
+    vertices: impl Iterator<Item = usize>,
+    vp: glam::Mat4,
+    (w, h): (u32, u32),
+    margin: i32,
+) -> PixelBox {
+    let mut skinned = vec![[0.0f32; 3]; mesh.vertex_count()];
+    skin_cpu_dq(mesh, palette, &mut Vec::new(), &mut skinned, &mut []);
+    let mut b = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
+    for v in vertices {
+        let (x, y) = to_pixel(vp, glam::Vec3::from(skinned[v]), w, h);
+        b = (
+            b.0.min(x.floor() as i32),
+            b.1.min(y.floor() as i32),
+            b.2.max(x.ceil() as i32),
+            b.3.max(y.ceil() as i32),
+        );
+    }
+    (b.0 - margin, b.1 - margin, b.2 + margin, b.3 + margin)
+}
+
+/// `vertices` and every vertex of a triangle that has one of them: what a change of `vertices`
+/// can repaint (a triangle's pixels interpolate all three of its corners).
+fn with_triangles(mesh: &signrt::mesh::SkinnedMesh, vertices: &[usize]) -> Vec<usize> {
+    let mut touched = vec![false; mesh.vertex_count()];
+    for &v in vertices {
+        touched[v] = true;
+    }
+    let mut out = touched.clone();
+    for t in mesh.indices.chunks_exact(3) {
+        if t.iter().any(|&v| touched[v as usize]) {
+            for &v in t {
+                out[v as usize] = true;
+            }
+        }
+    }
+    (0..out.len()).filter(|&v| out[v]).collect()
+}
+
+fn union(a: PixelBox, b: PixelBox) -> PixelBox {
+    (a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))
+}
+
+/// Pixels of `a` and `b` (`w` wide, RGBA) that differ (any channel), inside and outside `area`.
+fn changed_in_and_out(a: &[u8], b: &[u8], w: u32, area: PixelBox) -> (usize, usize) {
+    let (mut inside, mut outside) = (0, 0);
+    for (i, (p, q)) in a.chunks_exact(4).zip(b.chunks_exact(4)).enumerate() {
+        if p[..3] == q[..3] {
+            continue;
+        }
+        let (x, y) = ((i as u32 % w) as i32, (i as u32 / w) as i32);
+        if (area.0..=area.2).contains(&x) && (area.1..=area.3).contains(&y) {
+            inside += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    (inside, outside)
+}
+
+/// Issue 13 on screen. "你去吗？" (a yes/no question: brows up, head forward over the clause)
+/// against "你去。" (the same signs, no non-manual), the real avatar, full body, front view, the
+/// avatar's own clock fixed, at moments inside both signs once the onset ramp is over:
+///
+/// 1. question vs statement: pixels change inside the box round the head and neck (the vertices
+///    skinned to them and the triangles they are in, under either pose: the neck's skin reaches
+///    the collar), many of them, and not one pixel outside it: arms, hands and body are drawn
+///    the same;
+/// 2. the question's pose with the statement's face vs the question: the face alone changes,
+///    only inside the box round the vertices of the face shapes whose weight differs (the brows,
+///    and the eyes kept on the viewer) and their triangles, and enough pixels to see;
+/// 3. the statement drawn twice is the same picture (what "no pixel outside" rests on).
+///
+/// The pictures are in `target/tmp/gpu/question_*.png`.
+fn question_face(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: (u32, u32) = (360, 600);
+    const CLOCK_S: f32 = 1.0;
+    /// Box margin, px: antialiasing-free edges move by at most a pixel beyond a vertex.
+    const MARGIN: i32 = 2;
+    let (w, h) = SIZE;
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
+    let mut signer = signrt::signer::Signer::new(&archive).map_err(|e| e.to_string())?;
+    let question = signer.plan_glossed("你去吗？", 1.0)?;
+    let statement = signer.plan_glossed("你去。", 1.0)?;
+    use signrt::nonmanual::NonManualKind;
+    let kinds: Vec<NonManualKind> = question.plan.nonmanual.iter().map(|s| s.kind).collect();
+    if !kinds.contains(&NonManualKind::BrowsUp) || !kinds.contains(&NonManualKind::HeadForward) {
+        return Err(format!("the question's plan marks {kinds:?}"));
+    }
+    if !statement.plan.nonmanual.is_empty() {
+        return Err(format!(
+            "the statement's plan marks {:?}",
+            statement.plan.nonmanual
+        ));
+    }
+    if (question.plan.duration - statement.plan.duration).abs() > 1e-6 {
+        return Err("the two plans' timings differ".into());
+    }
+    let mesh = signer.avatar.mesh.clone();
+    let skel = &signer.avatar.skeleton;
+    let head_joints: Vec<usize> = (0..skel.len())
+        .filter(|&j| {
+            let n = skel.name(j).to_ascii_lowercase();
+            n.contains("head") || n.contains("neck")
+        })
+        .collect();
+    if head_joints.is_empty() {
+        return Err("no head or neck joint".into());
+    }
+    let on_head: Vec<usize> = (0..mesh.vertex_count())
+        .filter(|&v| {
+            (0..mesh.joints[v].len()).any(|k| {
+                mesh.weights[v][k] > 0 && head_joints.contains(&(mesh.joints[v][k] as usize))
+            })
+        })
+        .collect();
+    let on_head_only = on_head.clone();
+    let on_head = with_triangles(&mesh, &on_head);
+    let cam = Camera::preset(View::Front);
+    let vp = cam.view_proj(w as f32 / h as f32);
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, w, h, 1);
+    let mut draw = |ctx: &mut Ctx, pal: &[Transform], face: &signrt::face::FaceWeights| {
+        r.set_face(face);
+        target.render(ctx, &mut r, pal, &cam, BG, None).to_vec()
+    };
+    let mut details = Vec::new();
+    let mut failures = Vec::new();
+    // Inside 你 (0–0.7 s) and 去 (0.73–1.43 s), after the 0.1–0.2 s onset.
+    for t in [0.4f32, 1.1] {
+        signer.set_clock(CLOCK_S);
+        let (pal, face) = signer.frame(&statement.plan, t)?;
+        let (pal_s, face_s) = (pal.to_vec(), *face);
+        signer.set_clock(CLOCK_S);
+        let (pal, face) = signer.frame(&question.plan, t)?;
+        let (pal_q, face_q) = (pal.to_vec(), *face);
+        let moved_channels: Vec<usize> = (0..face_q.len())
+            .filter(|&c| face_q[c] != face_s[c])
+            .collect();
+        let names: Vec<&str> = moved_channels
+            .iter()
+            .map(|&c| signrt::face::FACE_CHANNEL_NAMES[c])
+            .collect();
+        if !names.iter().any(|n| n.starts_with("brow")) {
+            failures.push(format!(
+                "t {t}: the question's face moves no brow: {names:?}"
+            ));
+            continue;
+        }
+        let img_s = draw(ctx, &pal_s, &face_s);
+        let img_s2 = draw(ctx, &pal_s, &face_s);
+        let img_q = draw(ctx, &pal_q, &face_q);
+        let img_pose_only = draw(ctx, &pal_q, &face_s);
+        for (name, img) in [
+            ("statement", &img_s),
+            ("question", &img_q),
+            ("question_pose_statement_face", &img_pose_only),
+        ] {
+            let path = out_dir().join(format!("question_{name}_{t}s.png"));
+            if let Ok(f) = std::fs::File::create(path) {
+                let _ = output::write_png(std::io::BufWriter::new(f), w, h, img);
+            }
+        }
+        if img_s != img_s2 {
+            failures.push(format!("t {t}: the statement drawn twice differs"));
+            continue;
+        }
+        // 1. Head and neck only: off them, every vertex is skinned to the same place (so the
+        //    arms and hands inside the head box are the same too), and every pixel is the same.
+        let skin = |pal: &[Transform]| {
+            let mut p = vec![[0.0f32; 3]; mesh.vertex_count()];
+            skin_cpu_dq(&mesh, pal, &mut Vec::new(), &mut p, &mut []);
+            p
+        };
+        let (ps, pq) = (skin(&pal_s), skin(&pal_q));
+        let mut is_head = vec![false; mesh.vertex_count()];
+        for &v in &on_head_only {
+            is_head[v] = true;
+        }
+        let body_moved = (0..mesh.vertex_count())
+            .filter(|&v| !is_head[v])
+            .map(|v| (glam::Vec3::from(ps[v]) - glam::Vec3::from(pq[v])).length())
+            .fold(0.0f32, f32::max);
+        if body_moved > 1e-6 {
+            failures.push(format!(
+                "t {t}: off the head and neck a vertex moved {body_moved} m"
+            ));
+        }
+        let head_box = union(
+            skinned_box(&mesh, &pal_s, on_head.iter().copied(), vp, SIZE, MARGIN),
+            skinned_box(&mesh, &pal_q, on_head.iter().copied(), vp, SIZE, MARGIN),
+        );
+        let area = ((head_box.2 - head_box.0 + 1) * (head_box.3 - head_box.1 + 1)) as usize;
+        let (inside, outside) = changed_in_and_out(&img_s, &img_q, w, head_box);
+        // 2. The face alone, within the shapes that moved.
+        let face_vertices: Vec<usize> = mesh
+            .face
+            .shapes
+            .iter()
+            .filter(|s| moved_channels.contains(&(s.channel as usize)))
+            .flat_map(|s| s.vertices.iter().map(|&v| v as usize))
+            .collect();
+        let face_vertices = with_triangles(&mesh, &face_vertices);
+        let face_box = skinned_box(&mesh, &pal_q, face_vertices.into_iter(), vp, SIZE, MARGIN);
+        let (face_in, face_out) = changed_in_and_out(&img_pose_only, &img_q, w, face_box);
+        details.push(format!(
+            "t {t}: {inside} px changed in the head box {head_box:?} ({area} px), {outside} outside; \
+             face alone ({}): {face_in} px in {face_box:?}, {face_out} outside",
+            names.join(" ")
+        ));
+        if outside > 0 {
+            failures.push(format!(
+                "t {t}: {outside} px changed outside the head and neck"
+            ));
+        }
+        if inside * 10 < area {
+            failures.push(format!(
+                "t {t}: only {inside} of {area} px of the head changed"
+            ));
+        }
+        if face_out > 0 {
+            failures.push(format!(
+                "t {t}: the face shapes changed {face_out} px outside their box"
+            ));
+        }
+        if face_in < 20 {
+            failures.push(format!("t {t}: the brows changed only {face_in} px"));
+        }
+    }
+    target.delete(ctx);
+    r.delete(ctx);
+    if failures.is_empty() {
+        Ok(details.join("; "))
+    } else {
+        Err(format!("{}; {}", failures.join("; "), details.join("; ")))
+    }
 }
 
 fn golden_dir() -> PathBuf {
