@@ -37,7 +37,7 @@
 use glam::Vec3;
 
 use crate::face::{FaceWeights, NEUTRAL_FACE};
-use crate::face_shapes::MIN_WEIGHT;
+use crate::face_shapes::{FaceShape, MIN_WEIGHT};
 use crate::mesh::SkinnedMesh;
 
 /// Incremental steps between two fresh blends from the rest mesh (4 s at 60 frames per second
@@ -154,19 +154,21 @@ impl FaceBlend {
         if count == 0 || mesh.face.is_empty() || mesh.face.validate(count).is_err() {
             return None;
         }
-        let deltas = normal_deltas(mesh, count);
+        let mut deltas = NormalDeltas::new(mesh, count);
         let mut shapes = Vec::with_capacity(mesh.face.len());
-        let mut entries = Vec::new();
+        let mut entries =
+            Vec::with_capacity(mesh.face.shapes.iter().map(|s| s.vertices.len()).sum());
         let mut per_vertex = vec![0usize; count];
         let mut reach: Vec<f32> = mesh.positions[..count].iter().map(max_abs).collect();
         // Per vertex, the sum over its shapes of half their steps (the quantisation bounds).
         let mut half_steps = vec![(0.0f32, 0.0f32); count];
         let mut max_offset = 0.0f32;
-        for (s, deltas) in mesh.face.shapes.iter().zip(&deltas) {
+        for s in &mesh.face.shapes {
+            let deltas = deltas.of(s);
             let position_step = quant_step(s.offsets.iter().map(max_abs).fold(0.0, f32::max));
             let normal_step = quant_step(deltas.iter().map(max_abs).fold(0.0, f32::max));
             let start = entries.len();
-            for ((&v, o), n) in s.vertices.iter().zip(&s.offsets).zip(deltas) {
+            for ((&v, o), n) in s.vertices.iter().zip(&s.offsets).zip(&deltas) {
                 let v = v as usize;
                 per_vertex[v] += 1;
                 reach[v] += max_abs(o);
@@ -319,35 +321,51 @@ impl FaceBlend {
     }
 }
 
-/// Per shape of `mesh.face`, the normal change `Δn` (module docs) at each of its vertices, for a
-/// batch whose first `count` vertices are the moved ones.
-fn normal_deltas(mesh: &SkinnedMesh, count: usize) -> Vec<Vec<[f32; 3]>> {
-    let triangles: Vec<[u16; 3]> = mesh
-        .indices
-        .chunks_exact(3)
-        .filter(|t| t.iter().any(|&v| (v as usize) < count))
-        .map(|t| [t[0], t[1], t[2]])
-        .collect();
-    let mut moved = mesh.positions.clone();
-    let rest = face_normals(&triangles, &moved, count);
-    mesh.face
-        .shapes
-        .iter()
-        .map(|s| {
-            for (&v, o) in s.vertices.iter().zip(&s.offsets) {
-                let p = &mut moved[v as usize];
-                *p = (Vec3::from(*p) + Vec3::from(*o)).to_array();
-            }
-            let shaped = face_normals(&triangles, &moved, count);
-            for &v in &s.vertices {
-                moved[v as usize] = mesh.positions[v as usize];
-            }
-            s.vertices
-                .iter()
-                .map(|&v| (shaped[v as usize] - rest[v as usize]).to_array())
-                .collect()
-        })
-        .collect()
+/// The normal changes `Δn` (module docs) of the shapes of one batch whose first `count` vertices
+/// are the moved ones, one shape at a time (so building the blend holds one shape's at once).
+struct NormalDeltas<'a> {
+    mesh: &'a SkinnedMesh,
+    count: usize,
+    triangles: Vec<[u16; 3]>,
+    moved: Vec<[f32; 3]>,
+    rest: Vec<Vec3>,
+}
+
+impl<'a> NormalDeltas<'a> {
+    fn new(mesh: &'a SkinnedMesh, count: usize) -> NormalDeltas<'a> {
+        let triangles: Vec<[u16; 3]> = mesh
+            .indices
+            .chunks_exact(3)
+            .filter(|t| t.iter().any(|&v| (v as usize) < count))
+            .map(|t| [t[0], t[1], t[2]])
+            .collect();
+        let moved = mesh.positions.clone();
+        let rest = face_normals(&triangles, &moved, count);
+        NormalDeltas {
+            mesh,
+            count,
+            triangles,
+            moved,
+            rest,
+        }
+    }
+
+    /// `Δn` at each vertex of `shape`, in its order.
+    fn of(&mut self, shape: &FaceShape) -> Vec<[f32; 3]> {
+        for (&v, o) in shape.vertices.iter().zip(&shape.offsets) {
+            let p = &mut self.moved[v as usize];
+            *p = (Vec3::from(*p) + Vec3::from(*o)).to_array();
+        }
+        let shaped = face_normals(&self.triangles, &self.moved, self.count);
+        for &v in &shape.vertices {
+            self.moved[v as usize] = self.mesh.positions[v as usize];
+        }
+        shape
+            .vertices
+            .iter()
+            .map(|&v| (shaped[v as usize] - self.rest[v as usize]).to_array())
+            .collect()
+    }
 }
 
 /// `N` of the module docs for the first `count` vertices (all of them are in `positions`).
@@ -369,7 +387,7 @@ fn face_normals(triangles: &[[u16; 3]], positions: &[[f32; 3]], count: usize) ->
 mod tests {
     use super::*;
     use crate::face::{face_channel, FACE_CHANNELS};
-    use crate::face_shapes::{FaceShape, FaceShapes};
+    use crate::face_shapes::FaceShapes;
 
     fn quad() -> SkinnedMesh {
         // Two triangles in the z = 0 plane facing +Z; vertex 0 moves.
@@ -453,7 +471,9 @@ mod tests {
             v[..count].iter().map(|p| p.map(f64::from)).collect()
         };
         let (mut p, mut n) = (start(&mesh.positions), start(&mesh.normals));
-        for (s, deltas) in mesh.face.shapes.iter().zip(normal_deltas(mesh, count)) {
+        let mut normal_deltas = NormalDeltas::new(mesh, count);
+        for s in &mesh.face.shapes {
+            let deltas = normal_deltas.of(s);
             let w = effective(w[s.channel as usize]) as f64;
             for ((&v, o), d) in s.vertices.iter().zip(&s.offsets).zip(&deltas) {
                 for k in 0..3 {
