@@ -161,6 +161,10 @@ pub struct Timed {
     run: &'static Run,
     /// Each frame's work, ms: from its preparation to its finish (no pacing sleep).
     frame_ms: Vec<f32>,
+    /// Each frame's CPU time outside GL and its face blend, µs (what `cpu_us` and `face_us`
+    /// average): their median is the figure a preemption on a shared machine does not move.
+    cpu_frame_us: Vec<f32>,
+    face_frame_us: Vec<f32>,
     /// Vsync ticks that passed with no new frame (paced loops; 0 unpaced).
     missed: u64,
 }
@@ -182,6 +186,8 @@ impl Timed {
             finish_us: mean(self.finish_us, o.finish_us),
             run: self.run,
             frame_ms: [&self.frame_ms[..], &o.frame_ms[..]].concat(),
+            cpu_frame_us: [&self.cpu_frame_us[..], &o.cpu_frame_us[..]].concat(),
+            face_frame_us: [&self.face_frame_us[..], &o.face_frame_us[..]].concat(),
             missed: self.missed + o.missed,
         }
     }
@@ -264,8 +270,8 @@ fn timed(
     };
     let mut line = String::with_capacity(256);
     let mut face = crate::face::NEUTRAL_FACE;
-    // Returns the frame's work, seconds.
-    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<f64, String> {
+    // Returns the frame's work, its CPU time outside GL and its face blend, seconds.
+    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<(f64, f64, f64), String> {
         // 60 frames per second of the sentence, looping.
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;
@@ -280,13 +286,15 @@ fn timed(
         let b = Instant::now();
         signer.skin();
         let c = Instant::now();
+        let mut face_s = 0.0;
         if run.scene != Scene::ClearOnly {
             // The face always moves here (the motion's face, or else a test face), so its blend
             // is part of every frame's cost.
             bench_face(signer.face(), time, &mut face);
             let f0 = Instant::now();
             renderer.set_face(&face);
-            t[5] += f0.elapsed().as_secs_f64();
+            face_s = f0.elapsed().as_secs_f64();
+            t[5] += face_s;
             let palette = signer.palette();
             renderer.prepare(palette, &camera, vp);
             renderer.prepare_subtitle_marked(&line, mark, vp, &style);
@@ -314,7 +322,7 @@ fn timed(
         }
         // The subtitle line is part of the preparation.
         t[2] += (a - s0).as_secs_f64();
-        Ok((f - s0).as_secs_f64())
+        Ok(((f - s0).as_secs_f64(), (d - s0).as_secs_f64(), face_s))
     };
     // Warm up: shader variants compiled, buffers resident.
     let mut t = [0.0; 6];
@@ -323,11 +331,15 @@ fn timed(
     }
     let mut t = [0.0; 6];
     let mut frame_ms = Vec::with_capacity(frames);
+    let mut cpu_frame_us = Vec::with_capacity(frames);
+    let mut face_frame_us = Vec::with_capacity(frames);
     let start = Instant::now();
     let mut pacer = pacing.hz().map(|hz| Pacer::new(hz, 0.0));
     for k in 0..frames {
-        let work = frame(k, &mut t)?;
+        let (work, cpu, face) = frame(k, &mut t)?;
         frame_ms.push((work * 1e3) as f32);
+        cpu_frame_us.push((cpu * 1e6) as f32);
+        face_frame_us.push((face * 1e6) as f32);
         if let Some(p) = pacer.as_mut() {
             let wait = p.after_frame(start.elapsed().as_secs_f64());
             std::thread::sleep(Duration::from_secs_f64(wait));
@@ -348,6 +360,8 @@ fn timed(
         finish_us: us(t[4]),
         run,
         frame_ms,
+        cpu_frame_us,
+        face_frame_us,
         missed: pacer.map_or(0, |p| p.missed()),
     })
 }
@@ -452,6 +466,7 @@ pub fn report(f: &Figures, json: bool) -> String {
              pose               {:.2} us (sample + FK + palette, archive rig)\n\
              sentence           {} words, {:.2} s; avatar {} vertices, {} triangles\n\
              frame CPU          {:.2} us outside GL = sampling {:.2} + palette {:.2} (retarget, FK) + prepare {:.2} (face blend {:.2} over {} vertices, uniforms, subtitle)\n\
+             frame CPU, median  {:.2} us outside GL (p95 {:.2}), face blend {:.2} (the mean counts the frames another job preempted)\n\
              GL calls           {:.2} us (draw submission; llvmpipe shades vertices here)\n\
              GL                 {}; {} ({})\n\
              device             {} {}, {}; CPU {}\n\
@@ -475,6 +490,9 @@ pub fn report(f: &Figures, json: bool) -> String {
             r.prepare_us,
             r.face_us,
             f.face_vertices,
+            r.cpu_us_quantile(0.5),
+            r.cpu_us_quantile(0.95),
+            r.face_us_quantile(0.5),
             r.submit_us,
             f.renderer,
             or_q(&f.gl_renderer),

@@ -30,6 +30,8 @@ impl Figures {
                         submit_us: 12345.678,
                         finish_us: 12345.678,
                         frame_ms: vec![12.5, 16.25, 33.125],
+                        cpu_frame_us: vec![20.0, 25.0, 900.0],
+                        face_frame_us: vec![5.0, 6.0, 700.0],
                         missed: 12,
                     })
                     .collect(),

@@ -53,6 +53,16 @@ impl Timed {
         self.sample_us + self.palette_us + self.prepare_us
     }
 
+    /// The `q`-quantile of the CPU time per frame outside GL, µs (0.5: the median).
+    pub fn cpu_us_quantile(&self, q: f64) -> f64 {
+        quantile(&self.cpu_frame_us, q)
+    }
+
+    /// The `q`-quantile of the face blend per frame, µs.
+    pub fn face_us_quantile(&self, q: f64) -> f64 {
+        quantile(&self.face_frame_us, q)
+    }
+
     /// Milliseconds per frame from the frame rate (paced loops: the vsync interval or more).
     pub fn ms_per_frame(&self) -> f64 {
         1e3 / self.fps.max(1e-9)
@@ -66,14 +76,19 @@ impl Timed {
 
     /// The `q`-quantile of the work per frame, ms (`q` = 0.95: the 95th percentile).
     pub fn frame_ms_quantile(&self, q: f64) -> f64 {
-        let mut v = self.frame_ms.clone();
-        if v.is_empty() {
-            return 0.0;
-        }
-        v.sort_by(f32::total_cmp);
-        let i = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
-        v[i] as f64
+        quantile(&self.frame_ms, q)
     }
+}
+
+/// The `q`-quantile of `values` (nearest rank; 0 for none).
+fn quantile(values: &[f32], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f32::total_cmp);
+    let i = ((v.len() - 1) as f64 * q.clamp(0.0, 1.0)).round() as usize;
+    v[i] as f64
 }
 
 /// The loops at one picture size.

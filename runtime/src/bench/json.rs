@@ -74,6 +74,10 @@ struct FrameCpu {
     face_blend: f64,
     total: f64,
     draw_submission: f64,
+    // Added: per-frame medians and the 95th percentile (the means above count preempted frames).
+    total_median: f64,
+    total_p95: f64,
+    face_blend_median: f64,
 }
 
 #[derive(serde::Serialize)]
@@ -96,6 +100,8 @@ struct RunJson {
     cpu_us: f64,
     gl_calls_us: f64,
     finish_us: f64,
+    // Added: the median CPU time per frame outside GL.
+    cpu_us_median: f64,
     // Added: work per frame whatever the pacing, and missed vsync ticks.
     frame_ms: f64,
     frame_ms_p95: f64,
@@ -117,6 +123,7 @@ impl Serialize for Runs<'_> {
                     cpu_us: round(t.cpu_us(), 2),
                     gl_calls_us: round(t.submit_us, 2),
                     finish_us: round(t.finish_us, 2),
+                    cpu_us_median: round(t.cpu_us_quantile(0.5), 2),
                     frame_ms: round(t.frame_ms_mean(), 3),
                     frame_ms_p95: round(t.frame_ms_quantile(0.95), 3),
                     frame_ms_max: round(t.frame_ms_quantile(1.0), 3),
@@ -154,6 +161,9 @@ pub fn to_json(f: &Figures) -> String {
             face_blend: round(r.face_us, 2),
             total: round(r.cpu_us(), 2),
             draw_submission: round(r.submit_us, 2),
+            total_median: round(r.cpu_us_quantile(0.5), 2),
+            total_p95: round(r.cpu_us_quantile(0.95), 2),
+            face_blend_median: round(r.face_us_quantile(0.5), 2),
         },
         headless_fps: round(r.fps, 1),
         fps_frames: f.frames,
