@@ -1,8 +1,9 @@
 //! The face blend on the CPU (`render::face_blend`, what `Renderer::set_face` runs): the
 //! default avatar's 52 shapes, a face that changes every frame (jaw, smile, brows, a blink: four
-//! to six shapes at once), in µs per frame and, when valgrind is installed, in instructions per
-//! frame counted by callgrind inside `FaceBlend::update` only (the stable figure). Prints
-//! figures; asserts nothing about time.
+//! to six shapes at once), in µs per frame (the median, with warm caches and with the caches
+//! flushed between frames as drawing a frame does) and, when valgrind is installed, in
+//! instructions per frame counted by callgrind inside `FaceBlend::update` only (the stable
+//! figure). Prints figures; asserts nothing about time.
 //!
 //! `cargo bench -p signrt --bench face`
 
