@@ -100,8 +100,6 @@ struct RunJson {
     cpu_us: f64,
     gl_calls_us: f64,
     finish_us: f64,
-    // Added: the median CPU time per frame outside GL.
-    cpu_us_median: f64,
     // Added: work per frame whatever the pacing, and missed vsync ticks.
     frame_ms: f64,
     frame_ms_p95: f64,
@@ -123,7 +121,6 @@ impl Serialize for Runs<'_> {
                     cpu_us: round(t.cpu_us(), 2),
                     gl_calls_us: round(t.submit_us, 2),
                     finish_us: round(t.finish_us, 2),
-                    cpu_us_median: round(t.cpu_us_quantile(0.5), 2),
                     frame_ms: round(t.frame_ms_mean(), 3),
                     frame_ms_p95: round(t.frame_ms_quantile(0.95), 3),
                     frame_ms_max: round(t.frame_ms_quantile(1.0), 3),

@@ -180,7 +180,8 @@ fn quantiles_of_the_work_per_frame() {
     assert_eq!(merged.missed, 2 * t.missed);
 }
 
-/// The per-frame medians (added): the example's frames take 20, 25 and 900 µs outside GL (one
+/// The per-frame medians (added, for the headline loop only: per loop they would not fit the
+/// phone's one logcat line): the example's frames take 20, 25 and 900 µs outside GL (one
 /// preempted), so the mean is 315 and the median 25; its face blends 5, 6 and 700.
 #[test]
 fn json_gives_per_frame_medians_that_a_preempted_frame_does_not_move() {
@@ -189,9 +190,6 @@ fn json_gives_per_frame_medians_that_a_preempted_frame_does_not_move() {
     assert_eq!(cpu["total_median"].as_f64(), Some(25.0));
     assert_eq!(cpu["total_p95"].as_f64(), Some(900.0));
     assert_eq!(cpu["face_blend_median"].as_f64(), Some(6.0));
-    for (key, run) in v["runs"].as_object().expect("runs") {
-        assert_eq!(run["cpu_us_median"].as_f64(), Some(25.0), "{key}");
-    }
     let text = report(&Figures::example(Profile::desktop(300)), false);
     assert!(
         text.contains("frame CPU, median  25.00 us outside GL (p95 900.00), face blend 6.00"),

@@ -28,8 +28,8 @@
 //! drawing has evicted it from the caches) and is two 4-wide widen–multiply–adds per entry; the
 //! output arrays are flat `f32`s, 3 per vertex and one spare at the end for the 4th lane of the
 //! last vertex (adding 0 to the next vertex's x changes nothing). The steps are the tolerance
-//! against the shapes as decoded: each offset is within half a step (the archive's offsets are
-//! `i8` steps of `max / 127`, which fall on the `i16` grid up to float rounding), see
+//! against the shapes as decoded: each offset is within half a step, 1/65534 of its shape's
+//! largest (the archive stores them as `i8` steps of `max / 127`, 258 times coarser), see
 //! [`FaceBlend::quantisation_bound`]. Cost: `cargo bench -p signrt --bench face` (µs per frame
 //! with warm and cold caches, instructions per frame by callgrind) and `signrt bench`
 //! ("face blend").
