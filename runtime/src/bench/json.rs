@@ -74,6 +74,10 @@ struct FrameCpu {
     face_blend: f64,
     total: f64,
     draw_submission: f64,
+    // Added: per-frame medians and the 95th percentile (the means above count preempted frames).
+    total_median: f64,
+    total_p95: f64,
+    face_blend_median: f64,
 }
 
 #[derive(serde::Serialize)]
@@ -154,6 +158,9 @@ pub fn to_json(f: &Figures) -> String {
             face_blend: round(r.face_us, 2),
             total: round(r.cpu_us(), 2),
             draw_submission: round(r.submit_us, 2),
+            total_median: round(r.cpu_us_quantile(0.5), 2),
+            total_p95: round(r.cpu_us_quantile(0.95), 2),
+            face_blend_median: round(r.face_us_quantile(0.5), 2),
         },
         headless_fps: round(r.fps, 1),
         fps_frames: f.frames,
