@@ -22,42 +22,78 @@ const ALIASES: [(&str, &str); 8] = [
 
 /// The one joint-name matcher's key: two names are the same joint when their keys are equal.
 /// A `prefix:` namespace (Mixamo's `mixamorig:`) is dropped; then lowercase, alphanumerics only,
-/// leading zeros of digit runs removed, then [`ALIASES`].
+/// leading zeros of digit runs removed ([`key_chars`]), then [`ALIASES`].
 pub fn normalize(name: &str) -> String {
-    let name = name.rsplit(':').next().unwrap_or(name);
-    let mut out = String::with_capacity(name.len());
-    let mut in_digits = false;
-    let mut digits_started = false;
-    for c in name.chars().flat_map(char::to_lowercase) {
-        if c.is_ascii_digit() {
-            if !in_digits {
-                in_digits = true;
-                digits_started = false;
-            }
-            if c == '0' && !digits_started {
-                continue;
-            }
-            digits_started = true;
-            out.push(c);
-        } else {
-            if in_digits && !digits_started {
-                out.push('0');
-            }
-            in_digits = false;
-            if c.is_alphanumeric() {
-                out.push(c);
-            }
-        }
-    }
-    if in_digits && !digits_started {
-        out.push('0');
-    }
+    let out: String = key_chars(name).collect();
     for (a, b) in ALIASES {
         if out == a {
             return b.to_string();
         }
     }
     out
+}
+
+/// The characters of `name`'s key before [`ALIASES`], without allocating: what [`normalize`]
+/// collects, and what [`HandJoints::resolve`] compares (planning resolves the hand joints on
+/// every call, so it must not build a string per joint).
+pub fn key_chars(name: &str) -> impl Iterator<Item = char> + '_ {
+    let name = name.rsplit(':').next().unwrap_or(name);
+    KeyChars {
+        chars: name.chars().flat_map(char::to_lowercase),
+        in_digits: false,
+        digits_started: false,
+        pending: None,
+    }
+}
+
+struct KeyChars<I> {
+    chars: I,
+    /// Inside a run of digits, and whether a non-zero digit of it has been kept.
+    in_digits: bool,
+    digits_started: bool,
+    /// A character to give after the `0` that ended an all-zero run.
+    pending: Option<char>,
+}
+
+impl<I: Iterator<Item = char>> Iterator for KeyChars<I> {
+    type Item = char;
+
+    fn next(&mut self) -> Option<char> {
+        loop {
+            if let Some(c) = self.pending.take() {
+                return Some(c);
+            }
+            let Some(c) = self.chars.next() else {
+                // An all-zero run at the end is one `0`.
+                let zero = self.in_digits && !self.digits_started;
+                self.in_digits = false;
+                return zero.then_some('0');
+            };
+            if c.is_ascii_digit() {
+                if !self.in_digits {
+                    self.in_digits = true;
+                    self.digits_started = false;
+                }
+                if c == '0' && !self.digits_started {
+                    continue;
+                }
+                self.digits_started = true;
+                return Some(c);
+            }
+            let zero = self.in_digits && !self.digits_started;
+            self.in_digits = false;
+            let keep = c.is_alphanumeric();
+            if zero {
+                if keep {
+                    self.pending = Some(c);
+                }
+                return Some('0');
+            }
+            if keep {
+                return Some(c);
+            }
+        }
+    }
 }
 
 /// A skeleton lacks a joint that is needed, under every name tried.
@@ -116,11 +152,17 @@ impl HandJoints {
     /// `lowerarm_l`/`hand_l` in the MakeHuman rig, `LeftForeArm`/`LeftHand` in Mixamo-style
     /// rigs, whose `prefix:` is ignored), through [`normalize`].
     pub fn resolve(skeleton: &Skeleton) -> Result<HandJoints, MissingJoint> {
-        let keys: Vec<String> = skeleton.names().iter().map(|n| normalize(n)).collect();
+        // The candidates are keys already, and no alias maps to or from one of them (a test
+        // holds both), so comparing the names' key characters is `normalize` without its string.
         let find = |names: &[&str], what: &'static str| {
             names
                 .iter()
-                .find_map(|want| keys.iter().position(|k| k == want))
+                .find_map(|want| {
+                    skeleton
+                        .names()
+                        .iter()
+                        .position(|n| key_chars(n).eq(want.chars()))
+                })
                 .ok_or(MissingJoint(what))
         };
         Ok(HandJoints {
@@ -161,6 +203,17 @@ mod tests {
         assert_ne!(normalize("Spine"), normalize("spine_02"));
         assert_eq!(normalize("mixamorig:LeftForeArm"), "leftforearm");
         assert_eq!(normalize("LowerArm.L"), normalize("lowerarm_l"));
+        assert_eq!(normalize("a00_b"), "a0b");
+        assert_eq!(normalize("x_000"), "x0");
+        assert_eq!(normalize("Finger_007x"), "finger7x");
+    }
+
+    #[test]
+    fn hand_candidates_are_keys_untouched_by_aliases() {
+        for c in [ELBOW_L, WRIST_L, ELBOW_R, WRIST_R].concat() {
+            assert_eq!(normalize(c), c);
+            assert!(ALIASES.iter().all(|(a, b)| *a != c && *b != c), "{c}");
+        }
     }
 
     #[test]
