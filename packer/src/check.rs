@@ -42,7 +42,7 @@ use crate::generate::description::{Contact, HandSpec, SignDescription};
 use crate::generate::limits::limited_joints;
 use crate::generate::motion::{orientation_error, palm_points, path_offset, Body, FaceFeature};
 use crate::generate::{Rig, Side};
-use crate::import::pose::PoseFile;
+use crate::import::pose::{mediapipe, PoseFile};
 use crate::posture::{elbow_rise, quantile, shoulder_width, upper_arm_rise};
 
 /// Frames per second at which sentences are played for the sentence figures.
@@ -738,17 +738,7 @@ struct RealSigner {
 /// `None` for a file without MediaPipe's body points.
 fn real_signer(path: &Path) -> Result<Option<RealSigner>, CheckError> {
     let pose = PoseFile::read(path)?;
-    let c = "POSE_LANDMARKS";
-    let idx = |n: &str| pose.point_index(c, n);
-    let names = [
-        "LEFT_SHOULDER",
-        "RIGHT_SHOULDER",
-        "LEFT_ELBOW",
-        "RIGHT_ELBOW",
-        "LEFT_WRIST",
-        "RIGHT_WRIST",
-    ];
-    let Some(ix) = names.iter().map(|n| idx(n)).collect::<Option<Vec<usize>>>() else {
+    let Some(ix) = pose.point_indices(mediapipe::BODY, mediapipe::ARM_POINTS) else {
         return Ok(None);
     };
     // Pixels, y down → y up.

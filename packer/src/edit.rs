@@ -262,16 +262,7 @@ mod tests {
     use super::*;
     use crate::generate::generate_spanned;
     use crate::generate::parse_signs;
-
-    fn avatar() -> Skeleton {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../assets/avatar/mpfb2-body.srav"
-        );
-        signrt::Avatar::decode(&std::fs::read(path).unwrap())
-            .unwrap()
-            .skeleton
-    }
+    use crate::generate::test_rig::avatar_skeleton as avatar;
 
     /// A generated sign's useful span, as the packer stores it.
     fn base_clip(skeleton: &Skeleton) -> SourceClip {

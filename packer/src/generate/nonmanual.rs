@@ -121,17 +121,8 @@ pub fn apply_nonmanual(gestures: &SignNonManual, skeleton: &Skeleton, clip: &mut
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::generate::test_rig::avatar_skeleton as avatar;
     use crate::generate::{generate_spanned, parse_signs, HandshapeLibrary, Rig};
-
-    fn avatar() -> Skeleton {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../assets/avatar/mpfb2-body.srav"
-        );
-        signrt::Avatar::decode(&std::fs::read(path).unwrap())
-            .unwrap()
-            .skeleton
-    }
 
     #[test]
     fn gestures_become_face_tracks_and_head_turns_only() {

@@ -278,35 +278,20 @@ mod tests {
             }],
         };
         let mut b = split(&mesh, MAX_GPU_JOINTS).unwrap().remove(0);
-        let before: Vec<[[f32; 3]; 3]> = b
-            .mesh
-            .indices
-            .chunks_exact(3)
-            .map(|t| {
-                t.iter()
-                    .map(|&i| b.mesh.positions[i as usize])
-                    .collect::<Vec<_>>()
-                    .try_into()
-                    .unwrap()
-            })
-            .collect();
+        let triangles = |b: &Batch| -> Vec<[[f32; 3]; 3]> {
+            b.mesh
+                .indices
+                .chunks_exact(3)
+                .map(|t| [t[0], t[1], t[2]].map(|i| b.mesh.positions[i as usize]))
+                .collect()
+        };
+        let before = triangles(&b);
         let k = face_first(&mut b, &mesh.face);
         assert_eq!(k, 2);
         let mut lead: Vec<u16> = b.source_vertex[..2].to_vec();
         lead.sort();
         assert_eq!(lead, moved);
-        let after: Vec<[[f32; 3]; 3]> = b
-            .mesh
-            .indices
-            .chunks_exact(3)
-            .map(|t| {
-                t.iter()
-                    .map(|&i| b.mesh.positions[i as usize])
-                    .collect::<Vec<_>>()
-                    .try_into()
-                    .unwrap()
-            })
-            .collect();
+        let after = triangles(&b);
         assert_eq!(before, after, "same triangles after the reorder");
         let s = &b.mesh.face.shapes[0];
         for (&l, o) in s.vertices.iter().zip(&s.offsets) {
