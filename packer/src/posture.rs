@@ -48,6 +48,9 @@ const STEP_HALF_WIDTH_DEG: f64 = 10.0;
 const ABDUCTION_EDGE_DEG: f64 = 35.0;
 /// Within a band, one more point per this many degrees of elevation.
 const SLOPE_DEG_PER_POINT: f64 = 90.0;
+/// The elbow's distance lateral of its own sternoclavicular joint over which
+/// [`across_midline_score`]'s point ramps in, metres.
+const MIDLINE_RAMP_M: f64 = 0.06;
 /// Degrees of hand orientation error one point of [`upper_arm_score`] is worth to the generator.
 pub const ORIENTATION_DEG_PER_POINT: f64 = 40.0;
 
@@ -101,6 +104,17 @@ pub fn upper_arm_score(shoulder: DVec3, elbow: DVec3, side: f64) -> f64 {
         ABDUCTION_EDGE_DEG,
     );
     1.0 + bands + abducted + elevation / SLOPE_DEG_PER_POINT
+}
+
+/// RULA's "+1 if the arm works across the midline of the body" (its lower-arm adjustment), for
+/// the elbow: a point when the elbow has crossed in front of its own sternoclavicular joint
+/// (`pivot`) toward the other side, ramped in over the [`MIDLINE_RAMP_M`] before. An elbow
+/// there lays the arm across the chest and, raised, across the face, which a signer keeps in
+/// view. `side` is +1 for the left arm (+X), −1 for the right.
+pub fn across_midline_score(pivot: DVec3, elbow: DVec3, side: f64) -> f64 {
+    let lateral = (elbow.x - pivot.x) * side;
+    let u = (1.0 - lateral / MIDLINE_RAMP_M).clamp(0.0, 1.0);
+    u * u * (3.0 - 2.0 * u)
 }
 
 /// Values' `q` quantile by nearest rank (`q` in 0..=1); NaN for none.
@@ -171,6 +185,22 @@ mod tests {
         let forward = DVec3::new(0.0, -a.cos(), a.sin()) * 0.25;
         let d = upper_arm_score(s, side_out, -1.0) - upper_arm_score(s, forward, -1.0);
         assert!((d - 1.0).abs() < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn an_elbow_across_the_midline_costs_a_point() {
+        let pivot = DVec3::new(-0.02, 1.45, 0.0);
+        let at = |x: f64| across_midline_score(pivot, DVec3::new(x, 1.3, 0.15), -1.0);
+        // The right elbow out at its side costs nothing; in front of the sternum, a point.
+        assert_eq!(at(-0.2), 0.0);
+        assert_eq!(at(pivot.x - MIDLINE_RAMP_M), 0.0);
+        assert_eq!(at(pivot.x), 1.0);
+        assert_eq!(at(0.1), 1.0);
+        assert!((at(pivot.x - MIDLINE_RAMP_M / 2.0) - 0.5).abs() < 1e-12);
+        // Mirrored for the left arm.
+        let left = DVec3::new(0.02, 1.45, 0.0);
+        assert_eq!(across_midline_score(left, DVec3::new(0.2, 1.3, 0.1), 1.0), 0.0);
+        assert_eq!(across_midline_score(left, DVec3::new(-0.1, 1.3, 0.1), 1.0), 1.0);
     }
 
     #[test]

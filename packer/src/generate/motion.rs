@@ -679,11 +679,15 @@ const SWIVEL_CHANGE_PER_S: f64 = 1.0;
 const ELBOW_CLEARANCE_M: f64 = 0.05;
 
 /// The arm's posture on `ik` in degrees of hand orientation: RULA's upper-arm score
-/// ([`crate::posture::upper_arm_score`]) at [`crate::posture::ORIENTATION_DEG_PER_POINT`].
+/// ([`crate::posture::upper_arm_score`]) and its point for working across the midline
+/// ([`crate::posture::across_midline_score`]) at [`crate::posture::ORIENTATION_DEG_PER_POINT`].
 fn posture_cost(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) -> f64 {
     let shoulder = ik_shoulder(plan, world_rest, ik);
+    let side = plan.side.sign();
+    let pivot = world_rest[plan.clavicle].1;
     crate::posture::ORIENTATION_DEG_PER_POINT
-        * crate::posture::upper_arm_score(shoulder, ik.elbow, plan.side.sign())
+        * (crate::posture::upper_arm_score(shoulder, ik.elbow, side)
+            + crate::posture::across_midline_score(pivot, ik.elbow, side))
 }
 
 fn wrist_joint(rig: &Rig, plan: &HandPlan) -> LimitedJoint {
