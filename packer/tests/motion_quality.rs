@@ -26,7 +26,7 @@ fn shared(rel: &str) -> Option<PathBuf> {
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
 /// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 8] = [
+const NOT_REACHED: [(&str, f64, &str); 5] = [
     (
         "letters and digits: median elbow rise (issue's figure",
         -0.60,
@@ -34,40 +34,26 @@ const NOT_REACHED: [(&str, f64, &str); 8] = [
          signers' 0.99); held in upper-arm lengths instead",
     ),
     (
-        "words: share of entries lifting",
-        0.045,
-        "at the forehead, ear, eyes and head-top the wrist is 20-30 cm above the shoulder joint \
-         and the avatar's 0.228 m upper arm cannot keep the elbow below it",
-    ),
-    (
-        "tatoeba-cmn-en.tsv: share of frames",
-        0.017,
-        "the same signs in sentences",
-    ),
-    (
         "entries with the contact point",
-        0.91,
-        "the own shoulder and hands whose description puts them into the head or the chest",
+        0.92,
+        "the own shoulder, circles at the forehead and hands whose description puts them into \
+         the head or the chest",
     ),
     (
         "orientation error at the start hold, p90",
-        40.5,
+        40.0,
         "orientation gives way to a low elbow",
     ),
     (
         "orientation error at the end hold, p90",
-        42.5,
+        40.5,
         "orientation gives way to a low elbow",
     ),
     (
-        "entries covering the eyes",
-        4.0,
-        "flat hands and claws at the forehead, a thumb at the cheek, a flat hand at the chin",
-    ),
-    (
         "entries covering the mouth",
-        5.0,
-        "hands at the chin and the nose",
+        2.0,
+        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is); \
+         抱怨's claw under the chin is counted though the mouth stays in view",
     ),
 ];
 
