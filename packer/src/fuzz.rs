@@ -21,7 +21,8 @@ use std::sync::OnceLock;
 use signrt::{Skeleton, Transform};
 
 use crate::dictionary::{Dictionary, Entry};
-use crate::import::bvh::Bvh;
+use crate::import::bvh;
+use signrt::bvh::Numbers;
 use crate::import::pose::PoseFile;
 
 /// The default avatar, whose skeleton described signs are generated on.
@@ -31,7 +32,7 @@ pub static DEFAULT_AVATAR: &[u8] = include_bytes!("../../assets/avatar/mpfb2-bod
 pub const MAX_GENERATED: usize = 2;
 
 pub fn bvh(data: &[u8]) {
-    let Ok(b) = Bvh::parse(data, Path::new("fuzz.bvh")) else {
+    let Ok(b) = bvh::parse(data, Path::new("fuzz.bvh")) else {
         return;
     };
     let channels = b.channel_count();
@@ -42,8 +43,8 @@ pub fn bvh(data: &[u8]) {
         .iter()
         .enumerate()
         .all(|(i, j)| j.parent.is_none_or(|p| p < i)));
-    let text = b.to_text();
-    let back = Bvh::parse(text.as_bytes(), Path::new("fuzz.bvh"))
+    let text = b.to_text(Numbers::Exact);
+    let back = bvh::parse(text.as_bytes(), Path::new("fuzz.bvh"))
         .unwrap_or_else(|e| panic!("written BVH does not parse: {e}\n{text}"));
     assert_eq!(back, b, "BVH write / parse round trip");
     let path = Path::new("fuzz.bvh");

@@ -8,7 +8,6 @@ pub mod check;
 pub mod compress;
 pub mod dictionary;
 pub mod edit;
-pub mod export;
 pub mod face;
 pub mod fuzz;
 pub mod generate;

@@ -266,10 +266,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 .find_clip(&word)
                 .ok_or_else(|| format!("{}: no word {word:?}", archive.display()))?;
             let clip = a.decode_clip(i)?;
-            let bvh = signpack::export::clip_to_bvh(a.skeleton(), &clip);
-            signpack::build::write_atomic(&output, bvh.to_text().as_bytes())?;
+            let bvh = signrt::export::clip_bvh(a.skeleton(), &clip);
+            let text = bvh.to_text(signrt::bvh::Numbers::Exact);
+            signpack::build::write_atomic(&output, text.as_bytes())?;
             if clip.has_face() {
-                let csv = signpack::export::clip_face_csv(&clip);
+                let csv = signrt::export::clip_face_csv(&clip);
                 let path = signrt::export::face_csv_path(&output);
                 signpack::build::write_atomic(&path, csv.as_bytes())?;
             }

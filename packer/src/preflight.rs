@@ -16,7 +16,7 @@ use signrt::Skeleton;
 
 use crate::build::BuildError;
 use crate::dictionary::{Dictionary, Entry};
-use crate::import::bvh::Bvh;
+use crate::import::bvh;
 use crate::source::{bvh_skeleton, check_same_skeleton};
 
 /// What the checks read and the build uses: the avatar (bytes and decoded) and the lexicon.
@@ -116,7 +116,7 @@ pub fn check(dict: &Dictionary) -> Result<Checked, Vec<BuildError>> {
             }
             continue;
         }
-        let bvh = match Bvh::read(&entry.bvh) {
+        let bvh = match bvh::read(&entry.bvh) {
             Ok(b) => b,
             Err(e) => {
                 problems.push(crate::source::SourceError::from(e).into());

@@ -7,7 +7,8 @@ use glam::{DQuat, DVec3, Quat, Vec3};
 use signrt::face::FaceWeights;
 use signrt::{Skeleton, Transform};
 
-use crate::import::bvh::{euler_to_quat, Bvh, BvhError, Channel};
+use crate::import::bvh::{self, Bvh, BvhError, Channel};
+use signrt::bvh::euler_to_quat;
 
 /// BVH files are in centimetres; the runtime works in metres.
 const BVH_UNIT_M: f64 = 0.01;
@@ -190,8 +191,7 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
                     t[c.axis()] = v;
                 }
             }
-            let [w, x, y, z] = euler_to_quat(&order);
-            let mut q = DQuat::from_xyzw(x, y, z, w).normalize();
+            let mut q = euler_to_quat(&order).normalize();
             // Keep each track on one hemisphere so interpolation never takes the long way.
             if let Some(p) = previous.get(j) {
                 if p.dot(q) < 0.0 {
@@ -243,7 +243,7 @@ pub fn bvh_clip(bvh: &Bvh, path: &Path) -> Result<SourceClip, SourceError> {
 
 /// Reads a BVH file into its skeleton and clip.
 pub fn read_bvh(path: &Path) -> Result<(Skeleton, SourceClip), SourceError> {
-    let bvh = Bvh::read(path)?;
+    let bvh = bvh::read(path)?;
     Ok((bvh_skeleton(&bvh, path)?, bvh_clip(&bvh, path)?))
 }
 
@@ -256,7 +256,7 @@ mod tests {
             "HIERARCHY\nROOT a\n{{\n  OFFSET {offset}\n  CHANNELS 3 Xposition Yposition Zposition\n}}\n\
              MOTION\nFrames: 1\nFrame Time: 0.033\n0 0 {value}\n"
         );
-        Bvh::parse(text.as_bytes(), Path::new("far.bvh")).unwrap()
+        bvh::parse(text.as_bytes(), Path::new("far.bvh")).unwrap()
     }
 
     /// Finite in the file's f64, but past f32 in metres: refused, not turned into infinity.

@@ -192,7 +192,7 @@ fn a_folder_of_pose_files_builds_and_exports_frame_for_frame() {
             "{}",
             String::from_utf8_lossy(&run.stderr)
         );
-        let back = signpack::import::bvh::Bvh::read(&bvh).unwrap();
+        let back = signpack::import::bvh::read(&bvh).unwrap();
         assert_eq!(back.frames.len(), pose.frame_count(), "{word}");
         assert!(
             (back.frame_time - 1.0 / pose.fps as f64).abs() < 1e-6,

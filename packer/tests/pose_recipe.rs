@@ -75,7 +75,7 @@ fn a_recorded_video_becomes_a_sign_in_an_archive() {
         .output()
         .unwrap();
     assert!(run.status.success());
-    let back = signpack::import::bvh::Bvh::read(&bvh).unwrap();
+    let back = signpack::import::bvh::read(&bvh).unwrap();
     assert_eq!(back.frames.len(), landmarks.frame_count());
 
     // The solve against the landmarks, as the data test measures the shared samples. Most of

@@ -1,11 +1,11 @@
-//! BVH export of a composed sentence, for inspection in BVH tools.
+//! BVH export of a composed sentence or of one decoded clip, for inspection in BVH tools.
 //!
-//! Every joint gets the channels `Xposition Yposition Zposition Zrotation Xrotation Yrotation`.
-//! Positions are the joint's full local translation in centimetres (they replace `OFFSET`, which
-//! holds the rest translation, as 6-channel BVH files do). Rotations are intrinsic Z, X, Y Euler
-//! angles in degrees: `R = Rz(z) · Rx(x) · Ry(y)`. BVH has no rest rotation, so the angles are of
-//! the full local rotation. A joint without children gets a zero-length `End Site`. Several roots
-//! are written as several `ROOT` blocks.
+//! The motion is written by the one BVH writer, [`crate::bvh`]: every joint with the channels
+//! `Xposition Yposition Zposition Zrotation Xrotation Yrotation` ([`crate::bvh::POSE_CHANNELS`]),
+//! positions the joint's full local translation in centimetres, rotations intrinsic Z, X, Y Euler
+//! angles in degrees of the full local rotation, a zero-length `End Site` on each leaf. A planned
+//! message is written with six decimals ([`Numbers::Fixed`]); a clip exactly ([`Numbers::Exact`]),
+//! frame for frame with its source.
 //!
 //! BVH has no face, so the face goes to a side file: [`write_face_csv`], one row per BVH frame at
 //! the same times (`time_s` then the 52 channel weights in [`crate::face`] order, each 0 … 1).
@@ -15,140 +15,41 @@
 
 use std::fmt::Write;
 
-use glam::{DMat3, DQuat};
-
-use crate::face::{FaceWeights, FACE_CHANNEL_NAMES};
+use crate::bvh::{Bvh, Numbers};
+use crate::clip::Clip;
+use crate::face::{FaceWeights, FACE_CHANNEL_NAMES, NEUTRAL_FACE};
 use crate::format::ArchiveError;
 use crate::plan::Plan;
 use crate::player::Player;
 use crate::skeleton::{Skeleton, Transform};
 
-/// Metres → BVH centimetres.
-const CM: f64 = 100.0;
+/// Decimals of a planned message's BVH: 1e-6° and 1e-6 cm, far below what any viewer shows.
+pub const PLAN_BVH_DECIMALS: usize = 6;
 
-/// Intrinsic ZXY Euler angles (radians) of `q`: `q = Rz(z)·Rx(x)·Ry(y)`, returned as `[z, x, y]`.
-/// In f64, so the written angles round-trip to well below 1e-4 rad.
-pub fn quat_to_zxy(q: glam::Quat) -> [f64; 3] {
-    let q = DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64).normalize();
-    let m = DMat3::from_quat(q);
-    // m.col(c)[r] is row r, column c.
-    let (m00, m01, m10, m11) = (m.x_axis.x, m.y_axis.x, m.x_axis.y, m.y_axis.y);
-    let (m20, m21, m22) = (m.x_axis.z, m.y_axis.z, m.z_axis.z);
-    let x = m21.clamp(-1.0, 1.0).asin();
-    if m21.abs() < 1.0 - 1e-12 {
-        [(-m01).atan2(m11), x, (-m20).atan2(m22)]
-    } else {
-        // Gimbal lock (x = ±90°): only z ± y is defined; put it all in z.
-        [m10.atan2(m00), x, 0.0]
-    }
+/// The clip's local poses on the archive's `skeleton`, one per source frame (dropped frames
+/// rebuilt by SLERP, as at run time), as a BVH document; write it with [`Numbers::Exact`].
+pub fn clip_bvh(skeleton: &Skeleton, clip: &Clip) -> Bvh {
+    let mut pose = vec![Transform::IDENTITY; skeleton.len()];
+    let frames: Vec<Vec<Transform>> = (0..clip.frame_count())
+        .map(|f| {
+            clip.sample_frame(f as f32, &mut pose);
+            pose.clone()
+        })
+        .collect();
+    Bvh::from_poses(skeleton, frames, clip.frame_time() as f64)
 }
 
-/// The rotation of intrinsic ZXY angles `[z, x, y]` (radians).
-pub fn zxy_to_quat(a: [f64; 3]) -> DQuat {
-    DQuat::from_rotation_z(a[0]) * DQuat::from_rotation_x(a[1]) * DQuat::from_rotation_y(a[2])
-}
-
-fn children(skeleton: &Skeleton, j: usize) -> impl Iterator<Item = usize> + '_ {
-    (j + 1..skeleton.len()).filter(move |&c| skeleton.parent(c) == Some(j))
-}
-
-fn write_joint(out: &mut String, skeleton: &Skeleton, j: usize, depth: usize) {
-    let pad = "\t".repeat(depth);
-    let kw = if skeleton.parent(j).is_none() {
-        "ROOT"
-    } else {
-        "JOINT"
-    };
-    let o = skeleton.rest()[j].translation;
-    let _ = writeln!(out, "{pad}{kw} {}", skeleton.name(j).replace(' ', "_"));
-    let _ = writeln!(out, "{pad}{{");
-    let _ = writeln!(
-        out,
-        "{pad}\tOFFSET {:.6} {:.6} {:.6}",
-        o.x as f64 * CM,
-        o.y as f64 * CM,
-        o.z as f64 * CM
-    );
-    let _ = writeln!(
-        out,
-        "{pad}\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
-    );
-    let mut any = false;
-    for c in children(skeleton, j) {
-        any = true;
-        write_joint(out, skeleton, c, depth + 1);
-    }
-    if !any {
-        let _ = writeln!(
-            out,
-            "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 0 0\n{pad}\t}}"
-        );
-    }
-    let _ = writeln!(out, "{pad}}}");
-}
-
-/// The hierarchy in BVH joint order (depth first from each root), which differs from the
-/// skeleton's order when siblings' subtrees interleave.
-fn bvh_order(skeleton: &Skeleton) -> Vec<usize> {
-    fn visit(s: &Skeleton, j: usize, out: &mut Vec<usize>) {
-        out.push(j);
-        for c in children(s, j) {
-            visit(s, c, out);
-        }
-    }
-    let mut out = Vec::with_capacity(skeleton.len());
-    for r in (0..skeleton.len()).filter(|&j| skeleton.parent(j).is_none()) {
-        visit(skeleton, r, &mut out);
-    }
-    out
-}
-
-fn write_frame(out: &mut String, order: &[usize], pose: &[Transform]) {
-    let mut first = true;
-    for &j in order {
-        let t = pose[j].translation;
-        let [z, x, y] = quat_to_zxy(pose[j].rotation);
-        for v in [
-            t.x as f64 * CM,
-            t.y as f64 * CM,
-            t.z as f64 * CM,
-            z.to_degrees(),
-            x.to_degrees(),
-            y.to_degrees(),
-        ] {
-            if !first {
-                out.push(' ');
-            }
-            first = false;
-            // Six decimals: 1e-6° and 1e-6 cm, far below what any viewer shows.
-            let _ = write!(out, "{:.6}", if v == 0.0 { 0.0 } else { v });
-        }
-    }
-    out.push('\n');
-}
-
-/// BVH text of `frames` (local poses on `skeleton`, each at least `skeleton.len()` long) at
-/// `fps` frames per second.
-pub fn write_bvh<P: AsRef<[Transform]>>(
-    skeleton: &Skeleton,
-    frames: impl IntoIterator<Item = P>,
-    fps: f32,
-) -> String {
-    let order = bvh_order(skeleton);
-    let mut motion = String::new();
-    let mut count = 0usize;
-    for f in frames {
-        write_frame(&mut motion, &order, f.as_ref());
-        count += 1;
-    }
-    let mut out = String::from("HIERARCHY\n");
-    for r in (0..skeleton.len()).filter(|&j| skeleton.parent(j).is_none()) {
-        write_joint(&mut out, skeleton, r, 0);
-    }
-    let _ = writeln!(out, "MOTION\nFrames: {count}");
-    let _ = writeln!(out, "Frame Time: {:.8}", 1.0 / fps.max(1e-3) as f64);
-    out.push_str(&motion);
-    out
+/// The clip's face weights, one row per source frame (as [`clip_bvh`]'s), as face CSV
+/// ([`write_face_csv`]).
+pub fn clip_face_csv(clip: &Clip) -> String {
+    let mut face = NEUTRAL_FACE;
+    let frames: Vec<FaceWeights> = (0..clip.frame_count())
+        .map(|f| {
+            clip.sample_face_frame(f as f32, &mut face);
+            face
+        })
+        .collect();
+    write_face_csv(&frames, 1.0 / clip.frame_time().max(1e-6))
 }
 
 /// The number of frames [`export_plan_bvh`] writes: `floor(duration · fps) + 1` (frame 0 at
@@ -232,7 +133,8 @@ pub fn export_plan(
         faces.push(*player.face());
     }
     Ok(ExportedPlan {
-        bvh: write_bvh(player.skeleton(), frames, fps),
+        bvh: Bvh::from_poses(player.skeleton(), frames, 1.0 / fps as f64)
+            .to_text(Numbers::Fixed(PLAN_BVH_DECIMALS)),
         face_csv: write_face_csv(&faces, fps),
         frames: n,
     })
@@ -243,50 +145,39 @@ pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<Str
     export_plan(player, plan, fps, true).map(|e| e.bvh)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Quat;
-
-    #[test]
-    fn zxy_angles_round_trip() {
-        let mut seed = 0x9e3779b97f4a7c15u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f32 / (1u64 << 53) as f32 * 2.0 - 1.0
-        };
-        let mut qs: Vec<Quat> = (0..500)
-            .map(|_| Quat::from_xyzw(rnd(), rnd(), rnd(), rnd()).normalize())
-            .collect();
-        // Gimbal lock, both signs, and the identity.
-        qs.push(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2) * Quat::from_rotation_y(0.3));
-        qs.push(Quat::from_rotation_z(0.7) * Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2));
-        qs.push(Quat::IDENTITY);
-        for q in qs {
-            let a = quat_to_zxy(q);
-            let r = zxy_to_quat(a).as_quat();
-            assert!(crate::clip::rotation_angle(q, r) < 1e-5, "{q:?} {a:?}");
-        }
-        // The order is intrinsic Z, X, Y.
-        let a = [0.3, -0.4, 0.5];
-        let q =
-            Quat::from_rotation_z(0.3) * Quat::from_rotation_x(-0.4) * Quat::from_rotation_y(0.5);
-        let b = quat_to_zxy(q);
-        for k in 0..3 {
-            assert!((a[k] - b[k]).abs() < 1e-6);
-        }
-    }
-}
-
 #[cfg(all(test, feature = "write"))]
 mod archive_tests {
     use super::*;
     use crate::format::Archive;
     use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
+    use crate::bvh;
     use crate::testkit;
     use glam::Vec3;
+
+    /// The rotation of a row's Z, X, Y angles (degrees) as the BVH reader reads them.
+    fn zxy(c: &[f64]) -> glam::Quat {
+        bvh::euler_to_quat(&[
+            (bvh::Channel::Zrotation, c[0]),
+            (bvh::Channel::Xrotation, c[1]),
+            (bvh::Channel::Yrotation, c[2]),
+        ])
+        .as_quat()
+    }
+
+    /// Joints in BVH order: depth first from each root, children in skeleton order.
+    fn bvh_order(s: &Skeleton) -> Vec<usize> {
+        fn visit(s: &Skeleton, j: usize, out: &mut Vec<usize>) {
+            out.push(j);
+            for c in (j + 1..s.len()).filter(|&c| s.parent(c) == Some(j)) {
+                visit(s, c, out);
+            }
+        }
+        let mut out = Vec::new();
+        for r in (0..s.len()).filter(|&j| s.parent(j).is_none()) {
+            visit(s, r, &mut out);
+        }
+        out
+    }
 
     /// A check parser: joint names in order, channels per joint, frame count, frame time, rows.
     fn parse(text: &str) -> (Vec<String>, usize, usize, f64, Vec<Vec<f64>>) {
@@ -407,8 +298,7 @@ mod archive_tests {
                 let want = player.local()[j];
                 let pos = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 100.0;
                 assert!((pos - want.translation).length() < 1e-6);
-                let q = zxy_to_quat([c[3].to_radians(), c[4].to_radians(), c[5].to_radians()]);
-                worst = worst.max(crate::clip::rotation_angle(q.as_quat(), want.rotation));
+                worst = worst.max(crate::clip::rotation_angle(zxy(&c[3..]), want.rotation));
             }
         }
         assert!(worst < 1e-4, "rotation error {worst} rad");
@@ -422,23 +312,54 @@ mod archive_tests {
             player.pose_at(&pl, f as f32 / fps).unwrap();
             for (k, &j) in order.iter().enumerate() {
                 let c = &row[6 * k..6 * k + 6];
-                let q = zxy_to_quat([c[3].to_radians(), c[4].to_radians(), c[5].to_radians()]);
-                let e = crate::clip::rotation_angle(q.as_quat(), player.local()[j].rotation);
+                let e = crate::clip::rotation_angle(zxy(&c[3..]), player.local()[j].rotation);
                 assert!(e < 1e-4, "frame {f} joint {j}: {e}");
             }
         }
     }
 
     #[test]
-    fn write_bvh_counts_any_frames() {
+    fn poses_write_any_frame_count() {
         let s = testkit::skeleton();
-        let text = write_bvh(&s, std::iter::repeat_n(s.rest().to_vec(), 7), 60.0);
-        let (_, _, frames, ft, rows) = parse(&text);
+        let text = Bvh::from_poses(&s, std::iter::repeat_n(s.rest().to_vec(), 7), 1.0 / 60.0)
+            .to_text(Numbers::Fixed(PLAN_BVH_DECIMALS));
+        let (names, _, frames, ft, rows) = parse(&text);
+        assert_eq!(names.len(), s.len());
         assert_eq!((frames, rows.len()), (7, 7));
-        assert!((ft - 1.0 / 60.0).abs() < 1e-7);
+        assert!((ft - 1.0 / 60.0).abs() < 1e-12);
         // Rest pose: positions are the offsets in centimetres.
         assert!((rows[0][1] - 100.0).abs() < 1e-6, "hips 1 m up");
-        let none = write_bvh(&s, std::iter::empty::<Vec<Transform>>(), 30.0);
+        let none = Bvh::from_poses(&s, std::iter::empty::<Vec<Transform>>(), 1.0 / 30.0)
+            .to_text(Numbers::Fixed(PLAN_BVH_DECIMALS));
         assert!(none.contains("Frames: 0\n"));
+    }
+
+    /// `signpack export`'s path: a decoded clip frame for frame, written exactly.
+    #[test]
+    fn clip_bvh_is_the_clip_frame_for_frame() {
+        let (s, bytes) = testkit::demo_archive();
+        let a = Archive::open(&bytes).unwrap();
+        let clip = a.decode_clip(a.find_clip("学习").unwrap()).unwrap();
+        let doc = clip_bvh(a.skeleton(), &clip);
+        let (_, channels, frames, ft, rows) = parse(&doc.to_text(Numbers::Exact));
+        assert_eq!(frames, clip.frame_count() as usize);
+        assert_eq!(ft, clip.frame_time() as f64);
+        assert_eq!(channels, 6 * s.len());
+        let order = bvh_order(&s);
+        let mut pose = vec![Transform::IDENTITY; s.len()];
+        for (f, row) in rows.iter().enumerate() {
+            clip.sample_frame(f as f32, &mut pose);
+            for (k, &j) in order.iter().enumerate() {
+                let c = &row[6 * k..6 * k + 6];
+                let pos = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32) / 100.0;
+                assert!((pos - pose[j].translation).length() < 1e-6);
+                let e = crate::clip::rotation_angle(zxy(&c[3..]), pose[j].rotation);
+                assert!(e < 1e-5, "frame {f} joint {j}: {e}");
+            }
+        }
+        assert_eq!(
+            clip_face_csv(&clip).lines().count(),
+            clip.frame_count() as usize + 1
+        );
     }
 }

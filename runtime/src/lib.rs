@@ -16,6 +16,7 @@ pub mod alloc_stats;
 pub mod avatar;
 #[cfg(feature = "bench")]
 pub mod bench;
+pub mod bvh;
 pub mod bytes;
 pub mod clip;
 pub mod codec;

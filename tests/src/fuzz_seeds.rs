@@ -283,7 +283,7 @@ fn texts(s: &mut Seeds) {
 }
 
 fn bvh(s: &mut Seeds) {
-    use signpack::import::bvh::Bvh;
+    use signrt::bvh::Numbers;
     if let Some(dir) = shared("bvh/bandai-ds1") {
         let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
             .expect("bandai")
@@ -292,11 +292,11 @@ fn bvh(s: &mut Seeds) {
             .collect();
         files.sort();
         for (k, f) in files.iter().enumerate() {
-            let mut b = Bvh::read(f).expect("bandai BVH");
+            let mut b = signpack::import::bvh::read(f).expect("bandai BVH");
             // The whole hierarchy and a few frames: the same structure in a few kilobytes.
             b.frames.truncate(if k % 5 == 0 { 12 } else { 3 });
             let name = f.file_stem().unwrap().to_string_lossy();
-            s.put("bvh", &format!("{name}.bvh"), b.to_text().as_bytes());
+            s.put("bvh", &format!("{name}.bvh"), b.to_text(Numbers::Exact).as_bytes());
         }
     }
     // The default archive's skeleton (53 joints, fingers) with some of its signs.
@@ -304,9 +304,9 @@ fn bvh(s: &mut Seeds) {
     for g in ["你好", "A", "高兴"] {
         if let Some(i) = a.find_clip(g) {
             let clip = a.decode_clip(i).expect("default clip");
-            let mut b = signpack::export::clip_to_bvh(a.skeleton(), &clip);
+            let mut b = signrt::export::clip_bvh(a.skeleton(), &clip);
             b.frames.truncate(4);
-            s.put("bvh", &format!("default-{g}.bvh"), b.to_text().as_bytes());
+            s.put("bvh", &format!("default-{g}.bvh"), b.to_text(Numbers::Exact).as_bytes());
         }
     }
 }

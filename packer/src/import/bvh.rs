@@ -1,4 +1,6 @@
-//! BVH (Biovision Hierarchy) reader and writer.
+//! BVH (Biovision Hierarchy) reader: file text → [`Bvh`], the document type of the runtime's
+//! [`signrt::bvh`], which also holds the one writer ([`Bvh::to_text`]) and the Euler angle
+//! conversions.
 //!
 //! The parser never panics on malformed input: every problem becomes a [`BvhError`] that
 //! names the file and the 1-based line (and, inside the motion data, the 1-based frame and
@@ -18,92 +20,7 @@ pub const MAX_BVH_FRAMES: usize = 1 << 20;
 /// at the `Frames:` line, before any row is read.
 pub const MAX_BVH_VALUES: usize = 1 << 25;
 
-/// One channel of a joint, as named in a `CHANNELS` line.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum Channel {
-    Xposition,
-    Yposition,
-    Zposition,
-    Xrotation,
-    Yrotation,
-    Zrotation,
-}
-
-impl Channel {
-    const ALL: [Channel; 6] = [
-        Channel::Xposition,
-        Channel::Yposition,
-        Channel::Zposition,
-        Channel::Xrotation,
-        Channel::Yrotation,
-        Channel::Zrotation,
-    ];
-
-    /// The name as written in BVH files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Channel::Xposition => "Xposition",
-            Channel::Yposition => "Yposition",
-            Channel::Zposition => "Zposition",
-            Channel::Xrotation => "Xrotation",
-            Channel::Yrotation => "Yrotation",
-            Channel::Zrotation => "Zrotation",
-        }
-    }
-
-    /// Parses a channel name; case-insensitive because some exporters write `XROTATION`.
-    pub fn from_name(name: &str) -> Option<Channel> {
-        Channel::ALL
-            .into_iter()
-            .find(|c| c.name().eq_ignore_ascii_case(name))
-    }
-
-    pub fn is_rotation(self) -> bool {
-        matches!(
-            self,
-            Channel::Xrotation | Channel::Yrotation | Channel::Zrotation
-        )
-    }
-
-    /// Axis index: 0 = X, 1 = Y, 2 = Z.
-    pub fn axis(self) -> usize {
-        match self {
-            Channel::Xposition | Channel::Xrotation => 0,
-            Channel::Yposition | Channel::Yrotation => 1,
-            Channel::Zposition | Channel::Zrotation => 2,
-        }
-    }
-}
-
-impl fmt::Display for Channel {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// One `ROOT` or `JOINT` of the hierarchy.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BvhJoint {
-    pub name: String,
-    /// Index into [`Bvh::joints`]; always smaller than the joint's own index.
-    pub parent: Option<usize>,
-    pub offset: [f64; 3],
-    pub channels: Vec<Channel>,
-    /// Offset of the `End Site` block inside this joint, if it has one.
-    pub end_site: Option<[f64; 3]>,
-}
-
-/// A parsed BVH file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Bvh {
-    /// Depth-first order as in the file: parents before children.
-    pub joints: Vec<BvhJoint>,
-    /// Seconds per frame; always finite and > 0 after parsing.
-    pub frame_time: f64,
-    /// One row per frame, all channels of all joints in file order
-    /// (see [`Bvh::channel_offset`]).
-    pub frames: Vec<Vec<f64>>,
-}
+pub use signrt::bvh::{Bvh, BvhJoint, Channel};
 
 /// A place in a BVH file: `path:line` (1-based line).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -352,145 +269,38 @@ fn parse_number(word: &str, path: &Path, line: usize, cell: Option<Cell>) -> Res
     }
 }
 
-impl Bvh {
-    /// Reads and parses a BVH file.
-    pub fn read(path: &Path) -> Result<Bvh, BvhError> {
-        let bytes = std::fs::read(path).map_err(|source| BvhError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Bvh::parse(&bytes, path)
-    }
-
-    /// Parses BVH text; `path` is used only in error messages.
-    pub fn parse(text: &[u8], path: &Path) -> Result<Bvh, BvhError> {
-        let text = std::str::from_utf8(text).map_err(|e| {
-            let good = &text[..e.valid_up_to()];
-            let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            BvhError::NotUtf8 {
-                at: Location {
-                    path: path.to_path_buf(),
-                    line: good.iter().filter(|&&b| b == b'\n').count() + 1,
-                },
-                column: good.len() - line_start + 1,
-            }
-        })?;
-        let mut t = Tokens::new(text, path);
-        let joints = parse_hierarchy(&mut t)?;
-        let channel_count = joints.iter().map(|j| j.channels.len()).sum();
-        let (frame_count, frame_time) = parse_motion_header(&mut t, channel_count)?;
-        let frames = parse_frames(&t, frame_count, channel_count)?;
-        Ok(Bvh {
-            joints,
-            frame_time,
-            frames,
-        })
-    }
-
-    /// Values per frame row.
-    pub fn channel_count(&self) -> usize {
-        self.joints.iter().map(|j| j.channels.len()).sum()
-    }
-
-    /// Index of `joint`'s first channel in a frame row.
-    pub fn channel_offset(&self, joint: usize) -> usize {
-        self.joints[..joint].iter().map(|j| j.channels.len()).sum()
-    }
-
-    /// Writes the clip as BVH text that parses back to the same structure and values.
-    ///
-    /// Joints are written depth-first from the roots; if `joints` is not already in that
-    /// order the frame columns are permuted to match, so the output is always consistent.
-    /// Joints whose `parent` is not an earlier index are treated as roots. Values must be
-    /// finite (as after [`Bvh::parse`]).
-    ///
-    /// # Panics
-    /// If a frame row is shorter than [`Bvh::channel_count`].
-    pub fn to_text(&self) -> String {
-        use std::fmt::Write;
-
-        let n = self.joints.len();
-        let mut children = vec![Vec::new(); n];
-        let mut roots = Vec::new();
-        for (i, j) in self.joints.iter().enumerate() {
-            match j.parent {
-                Some(p) if p < i => children[p].push(i),
-                _ => roots.push(i),
-            }
-        }
-
-        enum Step {
-            Open(usize, usize),
-            Close(usize, usize),
-        }
-        let mut out = String::from("HIERARCHY\n");
-        let mut order = Vec::with_capacity(n);
-        let mut stack: Vec<Step> = roots.iter().rev().map(|&r| Step::Open(r, 0)).collect();
-        while let Some(step) = stack.pop() {
-            match step {
-                Step::Open(i, depth) => {
-                    let j = &self.joints[i];
-                    let pad = "\t".repeat(depth);
-                    let kind = if depth == 0 { "ROOT" } else { "JOINT" };
-                    let _ = writeln!(out, "{pad}{kind} {}\n{pad}{{", j.name);
-                    let _ = writeln!(out, "{pad}\tOFFSET {}", fmt_vec3(j.offset));
-                    let _ = write!(out, "{pad}\tCHANNELS {}", j.channels.len());
-                    for c in &j.channels {
-                        let _ = write!(out, " {c}");
-                    }
-                    out.push('\n');
-                    order.push(i);
-                    stack.push(Step::Close(i, depth));
-                    stack.extend(children[i].iter().rev().map(|&c| Step::Open(c, depth + 1)));
-                }
-                Step::Close(i, depth) => {
-                    let pad = "\t".repeat(depth);
-                    if let Some(e) = self.joints[i].end_site {
-                        let _ = writeln!(out, "{pad}\tEnd Site\n{pad}\t{{");
-                        let _ = writeln!(out, "{pad}\t\tOFFSET {}\n{pad}\t}}", fmt_vec3(e));
-                    }
-                    let _ = writeln!(out, "{pad}}}");
-                }
-            }
-        }
-
-        let _ = writeln!(out, "MOTION\nFrames: {}", self.frames.len());
-        let _ = writeln!(out, "Frame Time: {}", fmt_num(self.frame_time));
-        let ranges: Vec<_> = order
-            .iter()
-            .map(|&i| {
-                let start = self.channel_offset(i);
-                start..start + self.joints[i].channels.len()
-            })
-            .collect();
-        for row in &self.frames {
-            let mut first = true;
-            for v in ranges.iter().flat_map(|r| &row[r.clone()]) {
-                if !first {
-                    out.push(' ');
-                }
-                first = false;
-                out.push_str(&fmt_num(*v));
-            }
-            out.push('\n');
-        }
-        out
-    }
+/// Reads and parses a BVH file.
+pub fn read(path: &Path) -> Result<Bvh, BvhError> {
+    let bytes = std::fs::read(path).map_err(|source| BvhError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&bytes, path)
 }
 
-/// Shortest text that parses back to exactly `v`; exponent form only for very large or
-/// small magnitudes, where plain `{}` would write hundreds of digits.
-fn fmt_num(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-5..1e16).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
-fn fmt_vec3(v: [f64; 3]) -> String {
-    format!("{} {} {}", fmt_num(v[0]), fmt_num(v[1]), fmt_num(v[2]))
+/// Parses BVH text; `path` is used only in error messages.
+pub fn parse(text: &[u8], path: &Path) -> Result<Bvh, BvhError> {
+    let text = std::str::from_utf8(text).map_err(|e| {
+        let good = &text[..e.valid_up_to()];
+        let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+        BvhError::NotUtf8 {
+            at: Location {
+                path: path.to_path_buf(),
+                line: good.iter().filter(|&&b| b == b'\n').count() + 1,
+            },
+            column: good.len() - line_start + 1,
+        }
+    })?;
+    let mut t = Tokens::new(text, path);
+    let joints = parse_hierarchy(&mut t)?;
+    let channel_count = joints.iter().map(|j| j.channels.len()).sum();
+    let (frame_count, frame_time) = parse_motion_header(&mut t, channel_count)?;
+    let frames = parse_frames(&t, frame_count, channel_count)?;
+    Ok(Bvh {
+        joints,
+        frame_time,
+        frames,
+    })
 }
 
 fn parse_hierarchy(t: &mut Tokens) -> Result<Vec<BvhJoint>, BvhError> {
@@ -739,112 +549,15 @@ fn parse_frames(t: &Tokens, declared: usize, channels: usize) -> Result<Vec<Vec<
     Ok(frames)
 }
 
-type Quat = [f64; 4];
-type Mat3 = [[f64; 3]; 3];
-
-fn quat_mul(a: Quat, b: Quat) -> Quat {
-    let [aw, ax, ay, az] = a;
-    let [bw, bx, by, bz] = b;
-    [
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    ]
-}
-
-/// Local rotation of a joint from its rotation channels in file order: R = R_c1 * R_c2 *
-/// R_c3 (column vectors, v_parent = R v_local), angles in degrees. Position channels in
-/// `order` are ignored, so a joint's whole channel list can be passed. Returns (w, x, y, z).
-pub fn euler_to_quat(order: &[(Channel, f64)]) -> [f64; 4] {
-    let mut q = [1.0, 0.0, 0.0, 0.0];
-    for &(c, deg) in order.iter().filter(|(c, _)| c.is_rotation()) {
-        let (s, w) = (deg.to_radians() * 0.5).sin_cos();
-        let mut r = [w, 0.0, 0.0, 0.0];
-        r[1 + c.axis()] = s;
-        q = quat_mul(q, r);
-    }
-    q
-}
-
-/// Rotation matrix of a (not necessarily unit, but non-zero) quaternion.
-fn quat_to_mat(q: Quat) -> Mat3 {
-    let [w, x, y, z] = q;
-    let s = 2.0 / (w * w + x * x + y * y + z * z);
-    [
-        [
-            1.0 - s * (y * y + z * z),
-            s * (x * y - w * z),
-            s * (x * z + w * y),
-        ],
-        [
-            s * (x * y + w * z),
-            1.0 - s * (x * x + z * z),
-            s * (y * z - w * x),
-        ],
-        [
-            s * (x * z - w * y),
-            s * (y * z + w * x),
-            1.0 - s * (x * x + y * y),
-        ],
-    ]
-}
-
-fn axis_mat(axis: usize, rad: f64) -> Mat3 {
-    let (s, c) = rad.sin_cos();
-    let (j, k) = ((axis + 1) % 3, (axis + 2) % 3);
-    let mut m = [[0.0; 3]; 3];
-    m[axis][axis] = 1.0;
-    m[j][j] = c;
-    m[k][k] = c;
-    m[j][k] = -s;
-    m[k][j] = s;
-    m
-}
-
-fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    let mut m = [[0.0; 3]; 3];
-    for (r, row) in m.iter_mut().enumerate() {
-        for (c, v) in row.iter_mut().enumerate() {
-            *v = (0..3).map(|k| a[r][k] * b[k][c]).sum();
-        }
-    }
-    m
-}
-
-/// Euler angles in degrees for `order` (three distinct rotation channels) such that
-/// `euler_to_quat` of them gives the rotation `q` (w, x, y, z; need not be unit, must be
-/// non-zero). The middle angle is in [-90, 90], the others in (-180, 180].
-///
-/// Panics if `order` is not three distinct rotation channels.
-pub fn quat_to_euler(q: [f64; 4], order: [Channel; 3]) -> [f64; 3] {
-    let [i, j, k] = order.map(Channel::axis);
-    assert!(
-        order.iter().all(|c| c.is_rotation()) && i != j && j != k && i != k,
-        "quat_to_euler needs three distinct rotation channels, got {order:?}"
-    );
-    // s = +1 for cyclic orders (XYZ, YZX, ZXY); it flips the sign of the off-diagonal terms.
-    let s = if j == (i + 1) % 3 { 1.0 } else { -1.0 };
-    let r = quat_to_mat(q);
-    // Column k of R = Ri(a) Rj(b) e_k gives a (well defined unless cos b ~ 0).
-    let a = (-s * r[j][k]).atan2(r[k][k]);
-    // Peel a off and read b and c from M = Ri(-a) R = Rj(b) Rk(c). Near gimbal lock `a`
-    // is noisy, but M then still has this form to rounding error, so b and c absorb the
-    // noise and the rotation stays exact even though the angles are not unique.
-    let m = mat_mul(&axis_mat(i, -a), &r);
-    let b = (s * m[i][k]).atan2(m[k][k]);
-    let c = (s * m[j][i]).atan2(m[j][j]);
-    [a.to_degrees(), b.to_degrees(), c.to_degrees()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use signrt::bvh::Numbers;
 
     const P: &str = "test.bvh";
 
     fn parse(text: &str) -> Result<Bvh, BvhError> {
-        Bvh::parse(text.as_bytes(), Path::new(P))
+        super::parse(text.as_bytes(), Path::new(P))
     }
 
     /// A two-joint clip exercising mixed channel orders, counts and an End Site.
@@ -986,13 +699,13 @@ Frame Time: 0.5
         let b = parse(text).unwrap();
         assert_eq!(b.joints[1].parent, None);
         assert_eq!(b.channel_offset(1), 3);
-        assert_eq!(parse(&b.to_text()).unwrap(), b);
+        assert_eq!(parse(&b.to_text(Numbers::Exact)).unwrap(), b);
     }
 
     #[test]
     fn to_text_round_trips() {
         let b = parse(SMALL).unwrap();
-        let text = b.to_text();
+        let text = b.to_text(Numbers::Exact);
         assert_eq!(parse(&text).unwrap(), b, "{text}");
         // f32 values and extreme magnitudes survive exactly.
         let mut b2 = b.clone();
@@ -1006,7 +719,7 @@ Frame Time: 0.5
         b2.frames[0][1] = -3.5e200;
         b2.frames[0][2] = -0.0;
         b2.frame_time = 1.0 / 30.0;
-        let back = parse(&b2.to_text()).unwrap();
+        let back = parse(&b2.to_text(Numbers::Exact)).unwrap();
         assert_eq!(back, b2);
         assert!(back.frames[0][2].is_sign_negative());
     }
@@ -1031,7 +744,7 @@ Frame Time: 0.5
             frame_time: 0.5,
             frames: vec![vec![1.0, 2.0, 3.0, 4.0]],
         };
-        let back = parse(&b.to_text()).unwrap();
+        let back = parse(&b.to_text(Numbers::Exact)).unwrap();
         let names: Vec<_> = back.joints.iter().map(|j| j.name.as_str()).collect();
         assert_eq!(names, ["A", "B", "D", "C"]);
         assert_eq!(back.joints[2].parent, Some(1));
@@ -1250,7 +963,7 @@ Frame Time: 0.5
         let mut bytes = SMALL.as_bytes().to_vec();
         let at = SMALL.find("Spine").unwrap() + 2;
         bytes[at] = 0xFF;
-        let e = Bvh::parse(&bytes, Path::new(P)).unwrap_err();
+        let e = super::parse(&bytes, Path::new(P)).unwrap_err();
         assert!(matches!(e, BvhError::NotUtf8 { column: 11, .. }), "{e}");
         assert_eq!(e.line(), Some(6));
         assert_eq!(
@@ -1262,7 +975,7 @@ Frame Time: 0.5
         let at = SMALL.rfind("-5").unwrap();
         bytes[at] = 0xC3;
         assert_eq!(
-            Bvh::parse(&bytes, Path::new(P)).unwrap_err().line(),
+            super::parse(&bytes, Path::new(P)).unwrap_err().line(),
             Some(30)
         );
     }
@@ -1283,7 +996,7 @@ Frame Time: 0.5
             b.joints[MAX_BVH_JOINTS - 1].parent,
             Some(MAX_BVH_JOINTS - 2)
         );
-        assert_eq!(parse(&b.to_text()).unwrap(), b);
+        assert_eq!(parse(&b.to_text(Numbers::Exact)).unwrap(), b);
         // Deeper than any skeleton: refused at the joint past the limit, with its line.
         let e = parse(&deep(100_000)).unwrap_err();
         assert!(matches!(e, BvhError::TooLarge { .. }), "{e}");
@@ -1321,7 +1034,7 @@ Frame Time: 0.5
 
     #[test]
     fn io_error_names_the_path() {
-        let e = Bvh::read(Path::new("/nonexistent/dir/x.bvh")).unwrap_err();
+        let e = read(Path::new("/nonexistent/dir/x.bvh")).unwrap_err();
         assert!(matches!(e, BvhError::Io { .. }));
         assert!(e.to_string().starts_with("/nonexistent/dir/x.bvh: "), "{e}");
         assert_eq!(e.line(), None);
@@ -1361,12 +1074,12 @@ Frame Time: 0.5
                     _ => {}
                 }
             }
-            let result = std::panic::catch_unwind(|| Bvh::parse(&bytes, Path::new(P)));
+            let result = std::panic::catch_unwind(|| super::parse(&bytes, Path::new(P)));
             match result {
                 Ok(Ok(b)) => {
                     oks += 1;
                     // Whatever parses must also survive a write/parse round trip.
-                    assert_eq!(parse(&b.to_text()).unwrap(), b, "round {round}");
+                    assert_eq!(parse(&b.to_text(Numbers::Exact)).unwrap(), b, "round {round}");
                 }
                 Ok(Err(e)) => assert!(e.line().is_some(), "round {round}: {e}"),
                 Err(_) => panic!(
@@ -1377,137 +1090,6 @@ Frame Time: 0.5
         }
         // Sanity: the mutations are not all fatal, so both paths are exercised.
         assert!(oks > 0 && oks < 4000, "{oks} of 4000 parsed");
-    }
-
-    /// Applies the quaternion to a vector: q v q*.
-    fn rotate(q: Quat, v: [f64; 3]) -> [f64; 3] {
-        let p = quat_mul(
-            quat_mul(q, [0.0, v[0], v[1], v[2]]),
-            [q[0], -q[1], -q[2], -q[3]],
-        );
-        [p[1], p[2], p[3]]
-    }
-
-    /// Angle in radians between two rotations, insensitive to quaternion sign.
-    fn rotation_distance(a: Quat, b: Quat) -> f64 {
-        let d = quat_mul([a[0], -a[1], -a[2], -a[3]], b);
-        2.0 * (d[1] * d[1] + d[2] * d[2] + d[3] * d[3])
-            .sqrt()
-            .atan2(d[0].abs())
-    }
-
-    const ORDERS: [[Channel; 3]; 6] = {
-        use Channel::*;
-        [
-            [Xrotation, Yrotation, Zrotation],
-            [Xrotation, Zrotation, Yrotation],
-            [Yrotation, Xrotation, Zrotation],
-            [Yrotation, Zrotation, Xrotation],
-            [Zrotation, Xrotation, Yrotation],
-            [Zrotation, Yrotation, Xrotation],
-        ]
-    };
-
-    fn uniform(rng: &mut u64, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (xorshift(rng) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    #[test]
-    fn euler_to_quat_matches_matrix_product() {
-        // Explicit textbook matrices, independent of axis_mat.
-        fn m(c: Channel, deg: f64) -> Mat3 {
-            let (s, co) = deg.to_radians().sin_cos();
-            match c.axis() {
-                0 => [[1.0, 0.0, 0.0], [0.0, co, -s], [0.0, s, co]],
-                1 => [[co, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, co]],
-                _ => [[co, -s, 0.0], [s, co, 0.0], [0.0, 0.0, 1.0]],
-            }
-        }
-        let mut rng = 7u64;
-        for order in ORDERS {
-            for _ in 0..200 {
-                let angles = [(); 3].map(|_| uniform(&mut rng, -180.0, 180.0));
-                let q = euler_to_quat(&[
-                    (order[0], angles[0]),
-                    (order[1], angles[1]),
-                    (order[2], angles[2]),
-                ]);
-                let r = mat_mul(
-                    &mat_mul(&m(order[0], angles[0]), &m(order[1], angles[1])),
-                    &m(order[2], angles[2]),
-                );
-                for v in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
-                    let a = rotate(q, v);
-                    let b = [0, 1, 2].map(|row| (0..3).map(|c| r[row][c] * v[c]).sum::<f64>());
-                    for d in 0..3 {
-                        assert!((a[d] - b[d]).abs() < 1e-12, "{order:?} {angles:?}");
-                    }
-                }
-            }
-        }
-        // Position channels are ignored; no rotation channels is the identity.
-        use Channel::*;
-        let with_pos = euler_to_quat(&[(Xposition, 5.0), (Zrotation, 30.0), (Yposition, 1.0)]);
-        assert_eq!(with_pos, euler_to_quat(&[(Zrotation, 30.0)]));
-        assert_eq!(euler_to_quat(&[]), [1.0, 0.0, 0.0, 0.0]);
-    }
-
-    #[test]
-    fn quat_to_euler_round_trips() {
-        let mut rng = 0xDEAD_BEEF_u64;
-        for order in ORDERS {
-            for n in 0..1000 {
-                let q = if n % 2 == 0 {
-                    // Random rotation (not unit: quat_to_euler must not care).
-                    let q = [(); 4].map(|_| uniform(&mut rng, -1.0, 1.0));
-                    if q.iter().map(|v| v * v).sum::<f64>() < 1e-3 {
-                        continue;
-                    }
-                    q
-                } else {
-                    // Middle angle at or near ±90°: gimbal lock and its neighbourhood.
-                    let near = [0.0, 1e-12, 1e-9, 1e-6, 1e-3, 0.1, 1.0][n / 2 % 7];
-                    let sign = if n % 4 == 1 { 1.0 } else { -1.0 };
-                    let mid = sign * (90.0 - near * uniform(&mut rng, -1.0, 1.0));
-                    euler_to_quat(&[
-                        (order[0], uniform(&mut rng, -180.0, 180.0)),
-                        (order[1], mid),
-                        (order[2], uniform(&mut rng, -180.0, 180.0)),
-                    ])
-                };
-                let e = quat_to_euler(q, order);
-                assert!(e[1].abs() <= 90.0 && e[0].abs() <= 180.0 && e[2].abs() <= 180.0);
-                let back = euler_to_quat(&[(order[0], e[0]), (order[1], e[1]), (order[2], e[2])]);
-                let d = rotation_distance(q, back);
-                assert!(d < 1e-9, "{order:?} q={q:?} e={e:?} off by {d} rad");
-            }
-        }
-    }
-
-    #[test]
-    fn quat_to_euler_recovers_angles_away_from_gimbal_lock() {
-        let mut rng = 99u64;
-        for order in ORDERS {
-            for _ in 0..200 {
-                let a = [
-                    uniform(&mut rng, -179.0, 179.0),
-                    uniform(&mut rng, -89.0, 89.0),
-                    uniform(&mut rng, -179.0, 179.0),
-                ];
-                let q = euler_to_quat(&[(order[0], a[0]), (order[1], a[1]), (order[2], a[2])]);
-                let e = quat_to_euler(q, order);
-                for d in 0..3 {
-                    assert!((e[d] - a[d]).abs() < 1e-9, "{order:?} {a:?} -> {e:?}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    #[should_panic(expected = "three distinct rotation channels")]
-    fn quat_to_euler_rejects_repeated_axes() {
-        use Channel::*;
-        quat_to_euler([1.0, 0.0, 0.0, 0.0], [Xrotation, Yrotation, Xrotation]);
     }
 
     #[test]
@@ -1532,7 +1114,7 @@ Frame Time: 0.5
         ];
         let mut total = 0;
         for f in &files {
-            let b = Bvh::read(f).unwrap_or_else(|e| panic!("{e}"));
+            let b = read(f).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(b.joints.len(), 22, "{}", f.display());
             assert!(
                 b.joints.iter().all(|j| j.channels == zxy),
@@ -1545,8 +1127,8 @@ Frame Time: 0.5
         }
         assert_eq!(total, 9018);
 
-        let b = Bvh::read(&files[0]).unwrap();
-        let back = parse(&b.to_text()).unwrap();
+        let b = read(&files[0]).unwrap();
+        let back = parse(&b.to_text(Numbers::Exact)).unwrap();
         assert_eq!(back.joints, b.joints);
         assert_eq!(back.frame_time, b.frame_time);
         assert_eq!(back.frames.len(), b.frames.len());
