@@ -135,7 +135,7 @@ fn main() {
         s.local_to_world(&local, &mut world);
         let mut pal = world.clone();
         signrt::skeleton::skinning_palette(&world, &avatar.inverse_bind, &mut pal);
-        signrt::avatar::skin_cpu(&avatar.mesh, &pal, &mut positions);
+        signrt::render::skin_cpu(&avatar.mesh, &pal, &mut positions);
     }
     let (vw, h) = (420, 900);
     let mut img = Image::new(vw * 4, h);

@@ -20,6 +20,7 @@ pub mod camera;
 pub mod face_blend;
 pub mod font;
 pub mod layout;
+pub mod linear_skin;
 pub mod reference;
 pub mod synth;
 
@@ -30,6 +31,7 @@ pub mod shader;
 
 pub use camera::{Camera, View};
 pub use layout::{Lighting, MAX_GPU_JOINTS};
+pub use linear_skin::skin_cpu;
 pub use reference::{skin_cpu_dq, DualQuat};
 
 #[cfg(feature = "render")]

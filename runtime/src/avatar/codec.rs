@@ -1,10 +1,13 @@
-//! The avatar: skeleton, inverse bind pose and skinned mesh, with its compact binary encoding
-//! (`runtime/FORMAT.md` §8, the one archive specification, documents every byte) and a CPU reference skinner.
+//! The avatar's compact binary encoding (`runtime/FORMAT.md` §8, the one archive specification,
+//! documents every byte): [`Avatar::encode`] (feature `write`) and [`Avatar::decode`], with the
+//! quantisation they share (positions to 16 bits within the bounds, octahedral normals in 2 × i8,
+//! face-shape offsets in i8 steps).
 //!
 //! Decoding validates everything it reads and never panics on corrupt or truncated input.
 
 use glam::{Quat, Vec3};
 
+use super::Avatar;
 use crate::face_shapes::{FaceShape, FaceShapes};
 use crate::mesh::{SkinnedMesh, MAX_INFLUENCES};
 use crate::skeleton::{Skeleton, SkeletonError, Transform, MAX_JOINTS};
@@ -22,15 +25,6 @@ pub const MAX_VERTICES: usize = u16::MAX as usize;
 /// Unit normals come back within this angle (radians) of the encoded ones (octahedral, 2 × i8;
 /// measured worst case about 1.1°, see `normal_error_bound_holds`).
 pub const NORMAL_MAX_ERROR_RAD: f32 = 1.5 * std::f32::consts::PI / 180.0;
-
-/// Skeleton + inverse bind pose + skinned mesh, everything the renderer needs to draw the signer.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Avatar {
-    pub skeleton: Skeleton,
-    /// Per joint: the inverse of its bind (rest) world transform.
-    pub inverse_bind: Vec<Transform>,
-    pub mesh: SkinnedMesh,
-}
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum AvatarError {
@@ -390,7 +384,6 @@ fn read_face_shapes(r: &mut Reader<'_>, nv: usize) -> Result<FaceShapes, AvatarE
 fn transform_ok(t: &Transform) -> bool {
     t.translation.is_finite() && t.rotation.is_finite() && (t.rotation.length() - 1.0).abs() < 1e-3
 }
-
 impl Avatar {
     /// Decodes [`Avatar::encode`]'s bytes, checking every count, index, weight and float.
     pub fn decode(bytes: &[u8]) -> Result<Avatar, AvatarError> {
@@ -537,48 +530,6 @@ impl Avatar {
             },
         })
     }
-
-    /// The skinning palette of the rest pose (identity transforms up to rounding).
-    pub fn rest_palette(&self) -> Vec<Transform> {
-        let mut world = vec![Transform::IDENTITY; self.skeleton.len()];
-        self.skeleton.rest_world(&mut world);
-        let mut pal = vec![Transform::IDENTITY; self.skeleton.len()];
-        crate::skeleton::skinning_palette(&world, &self.inverse_bind, &mut pal);
-        pal
-    }
-}
-
-/// CPU linear blend skinning, the reference the GPU path is tested against:
-/// `out[v] = Σ_k weight[v][k] / 255 · palette[joint[v][k]] · position[v]`.
-/// Influences with weight 0 are skipped; a joint index past the palette's end counts as identity
-/// (decoded meshes never have one). `out_positions` must hold `mesh.vertex_count()` entries.
-pub fn skin_cpu(mesh: &SkinnedMesh, palette: &[Transform], out_positions: &mut [[f32; 3]]) {
-    for (((out, p), j), w) in out_positions
-        .iter_mut()
-        .zip(&mesh.positions)
-        .zip(&mesh.joints)
-        .zip(&mesh.weights)
-    {
-        let p = Vec3::from(*p);
-        let mut acc = Vec3::ZERO;
-        let mut total = 0.0;
-        for k in 0..MAX_INFLUENCES {
-            if w[k] == 0 {
-                continue;
-            }
-            let wk = w[k] as f32 / 255.0;
-            let q = palette
-                .get(j[k] as usize)
-                .map_or(p, |t| t.transform_point(p));
-            acc += q * wk;
-            total += wk;
-        }
-        *out = if total > 0.0 {
-            (acc / total).into()
-        } else {
-            p.into()
-        };
-    }
 }
 
 #[cfg(test)]
@@ -586,7 +537,7 @@ mod tests {
     use super::*;
 
     /// The committed avatar asset (built by `signpack`'s `convert_avatar` example).
-    const ASSET: &[u8] = include_bytes!("../../assets/avatar/mpfb2-body.srav");
+    const ASSET: &[u8] = include_bytes!("../../../assets/avatar/mpfb2-body.srav");
 
     /// A small deterministic generator, so the tests need no dependency.
     struct Lcg(u64);
@@ -633,57 +584,6 @@ mod tests {
         assert_eq!(a.inverse_bind.len(), 53);
         assert!(a.mesh.triangle_count() <= 12_000);
         assert!(a.mesh.vertex_count() > 1000);
-    }
-
-    #[test]
-    fn committed_asset_rest_pose_skins_to_itself() {
-        let a = load();
-        let pal = a.rest_palette();
-        for p in &pal {
-            assert!(p.translation.length() < 1e-5, "{p:?}");
-            assert!(p.rotation.angle_between(Quat::IDENTITY) < 1e-3, "{p:?}");
-        }
-        let mut out = vec![[0.0; 3]; a.mesh.vertex_count()];
-        skin_cpu(&a.mesh, &pal, &mut out);
-        for (o, p) in out.iter().zip(&a.mesh.positions) {
-            assert!((Vec3::from(*o) - Vec3::from(*p)).length() < 1e-5);
-        }
-    }
-
-    #[test]
-    fn rotating_the_left_forearm_moves_the_left_hand_only() {
-        let a = load();
-        let s = &a.skeleton;
-        let lower = s.find("lowerarm_l").unwrap();
-        let hand_l = s.find("hand_l").unwrap();
-        let hand_r = s.find("hand_r").unwrap();
-        let mut local = s.rest().to_vec();
-        local[lower].rotation *= Quat::from_rotation_x(1.2);
-        let mut world = vec![Transform::IDENTITY; s.len()];
-        s.local_to_world(&local, &mut world);
-        let mut pal = vec![Transform::IDENTITY; s.len()];
-        crate::skeleton::skinning_palette(&world, &a.inverse_bind, &mut pal);
-        let mut out = vec![[0.0; 3]; a.mesh.vertex_count()];
-        skin_cpu(&a.mesh, &pal, &mut out);
-        let dominant = |v: usize| {
-            let w = a.mesh.weights[v];
-            let k = (0..4).max_by_key(|&k| w[k]).unwrap();
-            a.mesh.joints[v][k] as usize
-        };
-        let (mut left, mut right) = (0, 0);
-        for (v, o) in out.iter().enumerate() {
-            let moved = (Vec3::from(*o) - Vec3::from(a.mesh.positions[v])).length();
-            let j = dominant(v);
-            if s.is_descendant(j, hand_l) {
-                assert!(moved > 0.02, "left hand vertex {v} moved only {moved} m");
-                left += 1;
-            }
-            if s.is_descendant(j, hand_r) {
-                assert!(moved < 1e-5, "right hand vertex {v} moved {moved} m");
-                right += 1;
-            }
-        }
-        assert!(left > 100 && right > 100, "{left} {right}");
     }
 
     /// The avatar has no checksum of its own (the archive's CRC-32 covers it: see
