@@ -22,8 +22,8 @@ use signrt::{Skeleton, Transform};
 
 use crate::dictionary::{Dictionary, Entry};
 use crate::import::bvh;
-use signrt::bvh::Numbers;
 use crate::import::pose::PoseFile;
+use signrt::bvh::Numbers;
 
 /// The default avatar, whose skeleton described signs are generated on.
 pub static DEFAULT_AVATAR: &[u8] = include_bytes!("../../assets/avatar/mpfb2-body.srav");

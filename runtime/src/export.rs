@@ -148,9 +148,9 @@ pub fn export_plan_bvh(player: &mut Player, plan: &Plan, fps: f32) -> Result<Str
 #[cfg(all(test, feature = "write"))]
 mod archive_tests {
     use super::*;
+    use crate::bvh;
     use crate::format::Archive;
     use crate::plan::{plan, PlanInput, PlanOptions, SignKind};
-    use crate::bvh;
     use crate::testkit;
     use glam::Vec3;
 

@@ -296,7 +296,11 @@ fn bvh(s: &mut Seeds) {
             // The whole hierarchy and a few frames: the same structure in a few kilobytes.
             b.frames.truncate(if k % 5 == 0 { 12 } else { 3 });
             let name = f.file_stem().unwrap().to_string_lossy();
-            s.put("bvh", &format!("{name}.bvh"), b.to_text(Numbers::Exact).as_bytes());
+            s.put(
+                "bvh",
+                &format!("{name}.bvh"),
+                b.to_text(Numbers::Exact).as_bytes(),
+            );
         }
     }
     // The default archive's skeleton (53 joints, fingers) with some of its signs.
@@ -306,7 +310,11 @@ fn bvh(s: &mut Seeds) {
             let clip = a.decode_clip(i).expect("default clip");
             let mut b = signrt::export::clip_bvh(a.skeleton(), &clip);
             b.frames.truncate(4);
-            s.put("bvh", &format!("default-{g}.bvh"), b.to_text(Numbers::Exact).as_bytes());
+            s.put(
+                "bvh",
+                &format!("default-{g}.bvh"),
+                b.to_text(Numbers::Exact).as_bytes(),
+            );
         }
     }
 }

@@ -1079,7 +1079,11 @@ Frame Time: 0.5
                 Ok(Ok(b)) => {
                     oks += 1;
                     // Whatever parses must also survive a write/parse round trip.
-                    assert_eq!(parse(&b.to_text(Numbers::Exact)).unwrap(), b, "round {round}");
+                    assert_eq!(
+                        parse(&b.to_text(Numbers::Exact)).unwrap(),
+                        b,
+                        "round {round}"
+                    );
                 }
                 Ok(Err(e)) => assert!(e.line().is_some(), "round {round}: {e}"),
                 Err(_) => panic!(

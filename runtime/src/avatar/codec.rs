@@ -1,5 +1,5 @@
 //! The avatar's compact binary encoding (`runtime/FORMAT.md` §8, the one archive specification,
-//! documents every byte): [`Avatar::encode`] (feature `write`) and [`Avatar::decode`], with the
+//! documents every byte): `Avatar::encode` (feature `write`) and [`Avatar::decode`], with the
 //! quantisation they share (positions to 16 bits within the bounds, octahedral normals in 2 × i8,
 //! face-shape offsets in i8 steps).
 //!

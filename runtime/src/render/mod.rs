@@ -1,10 +1,12 @@
 //! Drawing the avatar.
 //!
 //! Always compiled (no GL needed): [`reference`] (CPU dual-quaternion skinning, the oracle for
-//! the GPU), [`camera`], [`layout`] (the uniform budget), [`batch`] (joint-count splitting),
-//! [`font`] and [`synth`] (procedural test meshes).
+//! the GPU), [`linear_skin`] (CPU linear blend skinning, for tools), [`camera`], [`layout`] (the
+//! uniform budget), [`batch`] (joint-count splitting), [`face_blend`] (the face shapes blended on
+//! the CPU), [`font`] and [`synth`] (procedural test meshes).
 //!
-//! With the `render` feature (default): the miniquad renderer in `gpu` and its shaders.
+//! With the `render` feature (default): the miniquad renderer in `gpu` (the renderer itself, and
+//! beside it the subtitle strip, vertex capture and offscreen targets) and its shaders.
 //!
 //! Typical frame:
 //! ```ignore
