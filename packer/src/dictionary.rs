@@ -303,7 +303,7 @@ impl Dictionary {
                 (Some(base), None) => {
                     match crate::edit::Edit::parse(base, &edit_fields) {
                         Ok(edit) => pending.push((gloss.clone(), base.clone(), edit, raw)),
-                        Err(e) => problems.push(bad(&e)),
+                        Err(e) => problems.push(bad(&e.to_string())),
                     }
                     continue;
                 }

@@ -52,6 +52,30 @@ pub enum EditError {
     Bad { base: String, what: String },
 }
 
+/// Why an edit's fields do not make an edit; the message names the field. The reasons the
+/// description parsers give (`generate::description`) are still text there.
+#[derive(Debug, thiserror::Error)]
+pub enum EditFieldError {
+    #[error("hand {0:?}: expected dominant or nondominant")]
+    Hand(String),
+    #[error("handshape: {0}")]
+    Handshape(#[source] GenerateError),
+    #[error("give palm or rotate, not both")]
+    PalmAndRotate,
+    #[error("palm: {0}")]
+    Palm(String),
+    #[error("rotate {0:?}: expected \"<direction> <degrees>\", e.g. \"out 30\"")]
+    RotateForm(String),
+    #[error("rotate: {0}")]
+    RotateAxis(String),
+    #[error("rotate {0:?}: degrees must be a number in -180..=180")]
+    RotateDegrees(String),
+    #[error("location: {0}")]
+    Location(String),
+    #[error("an edit needs at least one of handshape, palm, rotate, location")]
+    Empty,
+}
+
 /// The raw fields of an edit, as a dictionary entry writes them.
 #[derive(Clone, Debug, Default)]
 pub struct RawEdit<'a> {
@@ -63,38 +87,34 @@ pub struct RawEdit<'a> {
 }
 
 impl Edit {
-    /// Parses and checks an edit's fields; the message names the field.
-    pub fn parse(base: &str, raw: &RawEdit) -> Result<Edit, String> {
+    /// Parses and checks an edit's fields.
+    pub fn parse(base: &str, raw: &RawEdit) -> Result<Edit, EditFieldError> {
         let side = match raw.hand {
             None | Some("dominant") => Side::Right,
             Some("nondominant") => Side::Left,
-            Some(h) => return Err(format!("hand {h:?}: expected dominant or nondominant")),
+            Some(h) => return Err(EditFieldError::Hand(h.to_string())),
         };
         if let Some(h) = raw.handshape {
             HandshapeLibrary::builtin()
                 .get(h)
-                .map_err(|e| format!("handshape: {e}"))?;
+                .map_err(EditFieldError::Handshape)?;
         }
         let orientation = match (raw.palm, raw.rotate) {
-            (Some(_), Some(_)) => return Err("give palm or rotate, not both".into()),
+            (Some(_), Some(_)) => return Err(EditFieldError::PalmAndRotate),
             (Some(p), None) => Some(Orientation::Palm(
-                parse_direction(p).map_err(|e| format!("palm: {e}"))?,
+                parse_direction(p).map_err(EditFieldError::Palm)?,
             )),
             (None, Some(r)) => {
                 let mut w = r.split_whitespace();
                 let (Some(dir), Some(deg), None) = (w.next(), w.next(), w.next()) else {
-                    return Err(format!(
-                        "rotate {r:?}: expected \"<direction> <degrees>\", e.g. \"out 30\""
-                    ));
+                    return Err(EditFieldError::RotateForm(r.to_string()));
                 };
-                let axis = parse_direction(dir).map_err(|e| format!("rotate: {e}"))?;
+                let axis = parse_direction(dir).map_err(EditFieldError::RotateAxis)?;
                 let deg: f64 = deg
                     .parse()
                     .ok()
                     .filter(|d: &f64| d.is_finite() && d.abs() <= 180.0)
-                    .ok_or(format!(
-                        "rotate {r:?}: degrees must be a number in -180..=180"
-                    ))?;
+                    .ok_or_else(|| EditFieldError::RotateDegrees(r.to_string()))?;
                 Some(Orientation::Rotate(axis, deg.to_radians()))
             }
             (None, None) => None,
@@ -103,9 +123,9 @@ impl Edit {
             .location
             .map(parse_location)
             .transpose()
-            .map_err(|e| format!("location: {e}"))?;
+            .map_err(EditFieldError::Location)?;
         if raw.handshape.is_none() && orientation.is_none() && location.is_none() {
-            return Err("an edit needs at least one of handshape, palm, rotate, location".into());
+            return Err(EditFieldError::Empty);
         }
         Ok(Edit {
             base: base.to_string(),
@@ -419,7 +439,7 @@ movement = "circle out small"
 
     #[test]
     fn bad_edits_say_what_is_wrong() {
-        let e = |raw: RawEdit| Edit::parse("w", &raw).unwrap_err();
+        let e = |raw: RawEdit| Edit::parse("w", &raw).unwrap_err().to_string();
         assert!(e(RawEdit::default()).contains("at least one"));
         assert!(e(RawEdit {
             handshape: Some("nope"),

@@ -259,7 +259,7 @@ fn timed(
     size: (u32, u32),
     frames: usize,
     pacing: Pacing,
-) -> Result<Timed, String> {
+) -> Result<Timed, BenchError> {
     let plan = &tp.plan;
     let mut off = Offscreen::new(ctx, size.0, size.1, run.samples);
     let camera = Camera::preset(View::Front);
@@ -271,7 +271,7 @@ fn timed(
     let mut line = String::with_capacity(256);
     let mut face = crate::face::NEUTRAL_FACE;
     // Returns the frame's work, its CPU time outside GL and its face blend, seconds.
-    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<(f64, f64, f64), String> {
+    let mut frame = |k: usize, t: &mut [f64; 6]| -> Result<(f64, f64, f64), BenchError> {
         // 60 frames per second of the sentence, looping.
         let steps = ((plan.duration * 60.0) as usize).max(1);
         let time = (k % steps) as f32 / 60.0;

@@ -40,14 +40,6 @@ pub enum SignerError {
     Text(#[from] TextError),
 }
 
-/// For callers whose own errors are still text (the benchmark's frame loop): the message, at
-/// their edge. Library code keeps the typed error.
-impl From<SignerError> for String {
-    fn from(e: SignerError) -> String {
-        e.to_string()
-    }
-}
-
 /// The archive's motion on the avatar: player (archive rig) → retarget → avatar palette.
 pub struct Signer<'a> {
     pub archive: &'a Archive<'a>,

@@ -323,18 +323,21 @@ pub fn ci_value(v: Option<&str>) -> bool {
     v.is_some_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
 }
 
+/// Asking to rewrite golden images on CI.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("UPDATE_GOLDEN=1 on CI: golden images are rewritten only on purpose, by hand")]
+pub struct GoldenUpdateOnCi;
+
 /// Whether golden images are to be rewritten: only with `UPDATE_GOLDEN=1` exactly (any other
 /// value, `0` included, compares as usual), and never on CI, where asking for it is an error.
-pub fn update_golden() -> Result<bool, String> {
+pub fn update_golden() -> Result<bool, GoldenUpdateOnCi> {
     update_golden_value(std::env::var("UPDATE_GOLDEN").ok().as_deref(), on_ci())
 }
 
 /// [`update_golden`] for a value of `UPDATE_GOLDEN` (`None`: unset) and whether CI is set.
-pub fn update_golden_value(v: Option<&str>, ci: bool) -> Result<bool, String> {
+pub fn update_golden_value(v: Option<&str>, ci: bool) -> Result<bool, GoldenUpdateOnCi> {
     match v {
-        Some("1") if ci => Err(
-            "UPDATE_GOLDEN=1 on CI: golden images are rewritten only on purpose, by hand".into(),
-        ),
+        Some("1") if ci => Err(GoldenUpdateOnCi),
         v => Ok(v == Some("1")),
     }
 }
@@ -381,6 +384,6 @@ mod tests {
                 "{other:?}"
             );
         }
-        assert!(update_golden_value(Some("1"), true).is_err());
+        assert_eq!(update_golden_value(Some("1"), true), Err(GoldenUpdateOnCi));
     }
 }

@@ -925,7 +925,7 @@ fn check_golden(
     may_update: bool,
 ) -> Result<Golden, String> {
     let path = golden_dir().join(format!("{name}.png"));
-    if signrt::testkit::update_golden()? && may_update {
+    if signrt::testkit::update_golden().map_err(|e| e.to_string())? && may_update {
         let f = std::fs::File::create(&path).map_err(|e| e.to_string())?;
         output::write_png(std::io::BufWriter::new(f), w, h, img).map_err(|e| e.to_string())?;
         return Ok(Golden::Updated(path));

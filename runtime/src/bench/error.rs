@@ -15,17 +15,8 @@ pub enum BenchError {
     },
     #[error(transparent)]
     Signer(#[from] SignerError),
-    /// Planning or sampling the benchmark sentence.
-    #[error("{0}")]
-    Motion(String),
     #[error("renderer: {0}")]
     Renderer(#[from] crate::render::RenderError),
     #[error("the bench has {0} loops still to run")]
     Unfinished(usize),
-}
-
-impl From<String> for BenchError {
-    fn from(e: String) -> BenchError {
-        BenchError::Motion(e)
-    }
 }

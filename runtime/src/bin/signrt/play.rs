@@ -250,7 +250,9 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
                 for t in &texts {
-                    let p = signer.plan_glossed(t, args.speed)?;
+                    let p = signer
+                        .plan_glossed(t, args.speed)
+                        .map_err(|e| e.to_string())?;
                     eprintln!("plan duration: {} s", p.plan.duration);
                     plans.push((t.clone(), p));
                 }
@@ -417,7 +419,7 @@ fn simulate(args: &PlayArgs, archive: &'static Archive<'static>) -> Result<(), S
             .map_err(write_err)?;
         }
         let subtitle = (!args.no_subtitle).then_some(&mut line);
-        playback.frame(subtitle)?;
+        playback.frame(subtitle).map_err(|e| e.to_string())?;
         frames += 1;
         heap_max = heap_max.max(signrt::alloc_stats::live());
         if ended && playback.kiosk.idle() {
@@ -508,7 +510,7 @@ impl Headless {
             mark = subtitle_line_marked(&mut self.line, text, tp, &self.signer.lexicon, t)
                 .unwrap_or(0..0);
         }
-        let (palette, face) = self.signer.frame(plan, t)?;
+        let (palette, face) = self.signer.frame(plan, t).map_err(|e| e.to_string())?;
         self.renderer
             .set_face(&with_face_override(face, &self.face_override));
         let style = SubtitleStyle::default();
