@@ -8,9 +8,10 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use signrt::format::Archive;
+use signrt::format::{Archive, ArchiveError};
 use signrt::kiosk::Kiosk;
 use signrt::plan::{ItemKind, Plan};
+use signrt::signer::SignerError;
 use signrt::skeleton::Transform;
 use signrt::text::TextPlan;
 use signrt::Avatar;
@@ -29,18 +30,28 @@ pub fn dictionary_opens() -> usize {
     OPENS.load(Ordering::SeqCst)
 }
 
-/// Why the app cannot start; shown on screen and in the log, never a panic.
+/// Why the app cannot start: the dictionary does not open, or holds no usable avatar or
+/// lexicon. Shown on screen and in the log, never a panic.
 #[derive(Debug)]
 pub enum AppError {
-    Dictionary(String),
+    Archive(ArchiveError),
+    Signer(SignerError),
 }
 
-impl std::error::Error for AppError {}
+impl std::error::Error for AppError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            AppError::Archive(e) => Some(e),
+            AppError::Signer(e) => Some(e),
+        }
+    }
+}
 
 impl std::fmt::Display for AppError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            AppError::Dictionary(e) => write!(f, "dictionary: {e}"),
+            AppError::Archive(e) => write!(f, "dictionary: {e}"),
+            AppError::Signer(e) => write!(f, "dictionary: {e}"),
         }
     }
 }
@@ -55,11 +66,10 @@ impl Signer {
     /// `bytes` must stay valid for the process: on the phone they are the APK asset's mapped
     /// buffer (see `android.rs`), in tests the embedded default dictionary.
     pub fn open(bytes: &'static [u8]) -> Result<Signer, AppError> {
-        let err = |e: String| AppError::Dictionary(e);
-        let archive = Archive::open(bytes).map_err(|e| err(e.to_string()))?;
+        let archive = Archive::open(bytes).map_err(AppError::Archive)?;
         // One archive per process, reached from the player for the rest of it.
         let archive: &'static Archive<'static> = Box::leak(Box::new(archive));
-        let inner = signrt::signer::Signer::new(archive).map_err(|e| err(e.to_string()))?;
+        let inner = signrt::signer::Signer::new(archive).map_err(AppError::Signer)?;
         OPENS.fetch_add(1, Ordering::SeqCst);
         Ok(Signer { inner })
     }
@@ -74,13 +84,13 @@ impl Signer {
         &self.inner.avatar
     }
 
-    pub fn plan(&mut self, text: &str, speed: f32) -> Result<TextPlan, String> {
-        Ok(self.inner.plan_glossed(text, speed)?)
+    pub fn plan(&mut self, text: &str, speed: f32) -> Result<TextPlan, SignerError> {
+        self.inner.plan_glossed(text, speed)
     }
 
     /// Skinning palette of the avatar at `t` seconds into `plan`.
-    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], String> {
-        Ok(self.inner.pose(plan, t)?)
+    pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], SignerError> {
+        self.inner.pose(plan, t)
     }
 
     /// Palette and face weights at `t` seconds into `plan` (what the stage draws).
@@ -88,8 +98,8 @@ impl Signer {
         &mut self,
         plan: &Plan,
         t: f32,
-    ) -> Result<(&[Transform], &signrt::face::FaceWeights), String> {
-        Ok(self.inner.frame(plan, t)?)
+    ) -> Result<(&[Transform], &signrt::face::FaceWeights), SignerError> {
+        self.inner.frame(plan, t)
     }
 
     /// Moves the avatar's clock (blinks, breathing) on by `dt` seconds.
@@ -291,7 +301,7 @@ impl App {
                 }
                 Err(e) => {
                     // Shown on screen; the message is skipped, not the app.
-                    self.error = Some(e);
+                    self.error = Some(e.to_string());
                     self.plan = None;
                     self.kiosk.planned(0.0);
                 }
@@ -318,7 +328,7 @@ impl App {
     }
 
     /// Avatar palette for this frame (the rest pose before the first message).
-    pub fn pose(&mut self) -> Result<&[Transform], String> {
+    pub fn pose(&mut self) -> Result<&[Transform], SignerError> {
         let t = self.kiosk.time();
         match &self.plan {
             Some(p) => self.signer.pose(&p.plan, t),
@@ -328,7 +338,7 @@ impl App {
 
     /// Avatar palette and face for this frame (rest pose, neutral face before the first
     /// message).
-    pub fn frame(&mut self) -> Result<(&[Transform], &signrt::face::FaceWeights), String> {
+    pub fn frame(&mut self) -> Result<(&[Transform], &signrt::face::FaceWeights), SignerError> {
         let t = self.kiosk.time();
         match &self.plan {
             Some(p) => self.signer.frame(&p.plan, t),

@@ -287,7 +287,7 @@ impl EventHandler for Stage {
                     renderer.draw(ctx, palette, &camera, Viewport::full(wi, hi));
                     Ok(())
                 }
-                Err(e) => Err(e),
+                Err(e) => Err(e.to_string()),
             };
             let mark = app.subtitle(subtitle).unwrap_or(0..0);
             with_inbox(|inbox| app.status(inbox, status));

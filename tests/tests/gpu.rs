@@ -721,8 +721,12 @@ fn question_face(ctx: &mut Ctx) -> CaseResult {
     let bytes = include_bytes!("../../assets/default.sign");
     let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
     let mut signer = signrt::signer::Signer::new(&archive).map_err(|e| e.to_string())?;
-    let question = signer.plan_glossed("你去吗？", 1.0)?;
-    let statement = signer.plan_glossed("你去。", 1.0)?;
+    let question = signer
+        .plan_glossed("你去吗？", 1.0)
+        .map_err(|e| e.to_string())?;
+    let statement = signer
+        .plan_glossed("你去。", 1.0)
+        .map_err(|e| e.to_string())?;
     use signrt::nonmanual::NonManualKind;
     let kinds: Vec<NonManualKind> = question.plan.nonmanual.iter().map(|s| s.kind).collect();
     if !kinds.contains(&NonManualKind::BrowsUp) || !kinds.contains(&NonManualKind::HeadForward) {
@@ -770,10 +774,12 @@ fn question_face(ctx: &mut Ctx) -> CaseResult {
     // Inside 你 (0–0.7 s) and 去 (0.73–1.43 s), after the 0.1–0.2 s onset.
     for t in [0.4f32, 1.1] {
         signer.set_clock(CLOCK_S);
-        let (pal, face) = signer.frame(&statement.plan, t)?;
+        let (pal, face) = signer
+            .frame(&statement.plan, t)
+            .map_err(|e| e.to_string())?;
         let (pal_s, face_s) = (pal.to_vec(), *face);
         signer.set_clock(CLOCK_S);
-        let (pal, face) = signer.frame(&question.plan, t)?;
+        let (pal, face) = signer.frame(&question.plan, t).map_err(|e| e.to_string())?;
         let (pal_q, face_q) = (pal.to_vec(), *face);
         let moved_channels: Vec<usize> = (0..face_q.len())
             .filter(|&c| face_q[c] != face_s[c])
@@ -1024,9 +1030,11 @@ fn avatar_goldens(ctx: &mut Ctx, may_update: bool) -> CaseResult {
     let mut target = Offscreen::new(ctx, w, h, 1);
     let mut pictures: Vec<(String, Vec<u8>)> = Vec::new();
     for (name, text, at) in AVATAR_POSES {
-        let tp = signer.plan_glossed(text, 1.0)?;
+        let tp = signer.plan_glossed(text, 1.0).map_err(|e| e.to_string())?;
         signer.set_clock(AVATAR_GOLDEN_CLOCK_S);
-        let (palette, face) = signer.frame(&tp.plan, tp.plan.duration * at)?;
+        let (palette, face) = signer
+            .frame(&tp.plan, tp.plan.duration * at)
+            .map_err(|e| e.to_string())?;
         r.set_face(face);
         let palette = palette.to_vec();
         for (view, cam) in [("front", View::Front), ("3q", View::ThreeQuarter)] {

@@ -230,7 +230,7 @@ impl WebPlayer {
                 None => self
                     .signer
                     .plan_glossed(&req.text, req.speed)
-                    .map_err(String::from),
+                    .map_err(|e| e.to_string()),
             };
             match planned {
                 Ok(p) => {
@@ -306,7 +306,7 @@ impl WebPlayer {
         if self.subtitles && self.kiosk.paused && !self.line.is_empty() {
             self.line.push_str("  [PAUSED]");
         }
-        let palette = self.signer.pose(plan, t)?;
+        let palette = self.signer.pose(plan, t).map_err(|e| e.to_string())?;
         Ok((palette, &self.line))
     }
 

@@ -3,14 +3,14 @@
 //! a vertex). For tests (the GPU against the CPU oracle, [`crate::render::reference`]) and
 //! start-up self checks, not per frame: its resources are made on the first capture.
 
-use super::{new_program, vbuf, RenderError, Renderer};
+use super::{new_program, separate_buffers, vbuf, RenderError, Renderer};
 use crate::render::layout::{fill_palette, identity_palette, CaptureUniforms};
 use crate::render::shader;
 use crate::skeleton::Transform;
 use miniquad::{
-    BufferLayout, BufferSource, BufferType, BufferUsage, FilterMode, PassAction, Pipeline,
-    PipelineParams, PrimitiveType, RenderPass, RenderingBackend, TextureFormat, TextureId,
-    TextureParams, UniformsSource, VertexAttribute, VertexFormat,
+    BufferSource, BufferType, BufferUsage, FilterMode, PassAction, Pipeline, PipelineParams,
+    PrimitiveType, RenderPass, RenderingBackend, TextureFormat, TextureId, TextureParams,
+    UniformsSource, VertexAttribute, VertexFormat,
 };
 
 /// Range (± metres) of the 16-bit fixed point used by [`Renderer::capture_skinned`]:
@@ -142,15 +142,8 @@ impl Capture {
             VertexAttribute::with_buffer("in_weights", VertexFormat::Byte4, 3),
             VertexAttribute::with_buffer("in_idx", VertexFormat::Float1, 4),
         ];
-        let layouts = [
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-        ];
         let pipeline = ctx.new_pipeline(
-            &layouts,
+            &separate_buffers::<5>(),
             &attrs,
             shader,
             PipelineParams {

@@ -125,6 +125,11 @@ fn new_program(
         })
 }
 
+/// Buffer layouts for `N` attributes, each in a buffer of its own (tightly packed, per vertex).
+fn separate_buffers<const N: usize>() -> [BufferLayout; N] {
+    std::array::from_fn(|_| BufferLayout::default())
+}
+
 fn vbuf<T>(ctx: &mut dyn RenderingBackend, data: &[T]) -> BufferId {
     ctx.new_buffer(
         BufferType::VertexBuffer,
@@ -163,13 +168,7 @@ impl Renderer {
             shader::AVATAR_FS,
             shader::avatar_meta(),
         )?;
-        let layouts = [
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-            BufferLayout::default(),
-        ];
+        let layouts = separate_buffers::<5>();
         let params = |cull_face, front_face_order| PipelineParams {
             cull_face,
             front_face_order,
