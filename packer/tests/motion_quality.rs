@@ -26,7 +26,7 @@ fn shared(rel: &str) -> Option<PathBuf> {
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
 /// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 5] = [
+const NOT_REACHED: [(&str, f64, &str); 4] = [
     (
         "letters and digits: median elbow rise (issue's figure",
         -0.60,
@@ -34,20 +34,15 @@ const NOT_REACHED: [(&str, f64, &str); 5] = [
          signers' 0.99); held in upper-arm lengths instead",
     ),
     (
-        "entries with the contact point",
-        0.92,
-        "the own shoulder, circles at the forehead and hands whose description puts them into \
-         the head or the chest",
-    ),
-    (
         "orientation error at the start hold, p90",
-        40.0,
-        "orientation gives way to a low elbow",
+        36.0,
+        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
+         flat against the chest with the fingers up, two-handed signs against the other hand",
     ),
     (
         "orientation error at the end hold, p90",
-        40.5,
-        "orientation gives way to a low elbow",
+        38.5,
+        "the same, and movements that carry the hand where the wrist cannot hold its turn",
     ),
     (
         "entries covering the mouth",
