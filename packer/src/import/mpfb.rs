@@ -325,37 +325,176 @@ pub fn convert(dir: &Path, options: &AvatarOptions) -> Result<Avatar, AvatarErro
     convert_with_report(dir, options).map(|(a, _)| a)
 }
 
-/// [`convert`], also telling what it did.
+/// [`convert`], also telling what it did. The stages run in order, each a function below: read
+/// the sources, fix the frame, build the skeleton, build the full-resolution working mesh with
+/// its normals, bind and smooth the skin weights, mark the body parts and cut the seams, paint,
+/// quantise the weights, decimate, and put the vertices in fetch order with their face shapes.
 pub fn convert_with_report(
     dir: &Path,
     options: &AvatarOptions,
 ) -> Result<(Avatar, ConvertReport), AvatarError> {
-    let obj = parse_obj(&dir.join("base.obj"))?;
-    let rig: BTreeMap<String, RigBone> = read_json(&dir.join("rig.game_engine.json"))?;
-    let weights: WeightsFile = read_json(&dir.join("weights.game_engine.json"))?;
-    let groups: BTreeMap<String, Vec<[usize; 2]>> =
-        read_json(&dir.join("basemesh_vertex_groups.json"))?;
+    let sources = Sources::read(dir)?;
     let mut report = ConvertReport::default();
+    let frame = Frame::of(&sources.obj);
+    let joints = build_skeleton(&sources, &frame)?;
 
-    // --- Frame: decimetres → metres, soles at y = 0.
-    // `used[v]`: the kept group (index into KEPT_GROUPS) of the faces using vertex v.
-    let mut used: Vec<Option<usize>> = vec![None; obj.vertices.len()];
-    for (g, f) in &obj.faces {
-        for &i in f {
-            used[i as usize] = Some(*g);
-        }
+    let (mut w, remap) = working_mesh(&sources.obj, &frame);
+    report.source_vertices = w.positions.len();
+    report.source_triangles = w.indices.len() / 3;
+    smooth_normals(&mut w);
+    bind_skin_weights(
+        &mut w,
+        &sources.weights,
+        &joints.index_of,
+        &remap,
+        &joints.heads,
+        &mut report,
+    )?;
+    smooth_skin_weights(&mut w, &joints.skeleton);
+
+    assign_parts(&mut w, &joints.skeleton);
+    let eyes = cut_seams(&mut w, &sources, &frame, &joints)?;
+    let nv = w.positions.len();
+
+    let units = read_face_units(&face_units_dir(dir, options))?;
+    let offset_of = |channel: usize, v: usize| face_offset(&units, &w.source[v], channel);
+    let (lips, brows) = face_masks(nv, &offset_of);
+    let (colors, is_face_detail) = paint(&w, &eyes, &lips, &brows, options);
+
+    let (skin_joints, skin_weights) = quantise_skin_weights(&mut w.influences, &mut report);
+    let positions: Vec<[f32; 3]> = w.positions.iter().map(|p| p.to_array()).collect();
+    let normals: Vec<[f32; 3]> = w.normals.iter().map(|n| n.to_array()).collect();
+    let detail: Vec<bool> = (0..nv)
+        .map(|v| {
+            is_face_detail[v] || matches!(w.part[v], Part::Hand | Part::EyeWhite | Part::Tongue)
+        })
+        .collect();
+    let indices = decimate(
+        w.indices.clone(),
+        &positions,
+        &colors,
+        &detail,
+        options,
+        &mut report,
+    )?;
+
+    // --- Vertex cache then fetch order: also drops the vertices no triangle uses.
+    let indices = meshopt::optimize_vertex_cache(&indices, nv);
+    let (order, slot) = fetch_order(&indices, nv)?;
+    let pick = |v: &[[u8; 4]]| slot.iter().map(|&o| v[o]).collect::<Vec<_>>();
+    let face = face_shapes(&slot, &offset_of);
+    report.face_shapes = face.len();
+    report.face_offsets = face.shapes.iter().map(|s| s.vertices.len()).sum();
+    let mesh = SkinnedMesh {
+        positions: slot.iter().map(|&o| positions[o]).collect(),
+        normals: slot.iter().map(|&o| normals[o]).collect(),
+        colors: pick(&colors),
+        joints: pick(&skin_joints),
+        weights: pick(&skin_weights),
+        indices: indices.iter().map(|&i| order[i as usize] as u16).collect(),
+        face,
+    };
+    report.vertices = mesh.vertex_count();
+    report.triangles = mesh.triangle_count();
+    Ok((
+        Avatar {
+            skeleton: joints.skeleton,
+            inverse_bind: joints.inverse_bind,
+            mesh,
+        },
+        report,
+    ))
+}
+
+/// The four MPFB2 source files, parsed.
+struct Sources {
+    obj: Obj,
+    rig: BTreeMap<String, RigBone>,
+    weights: WeightsFile,
+    /// The base mesh's vertex groups (`joint-*` cubes, `helper-*`), as inclusive index ranges.
+    groups: BTreeMap<String, Vec<[usize; 2]>>,
+}
+
+impl Sources {
+    /// Reads `base.obj`, `rig.game_engine.json`, `weights.game_engine.json` and
+    /// `basemesh_vertex_groups.json` from `dir`.
+    fn read(dir: &Path) -> Result<Sources, AvatarError> {
+        let obj = parse_obj(&dir.join("base.obj"))?;
+        let rig: BTreeMap<String, RigBone> = read_json(&dir.join("rig.game_engine.json"))?;
+        let weights: WeightsFile = read_json(&dir.join("weights.game_engine.json"))?;
+        let groups: BTreeMap<String, Vec<[usize; 2]>> =
+            read_json(&dir.join("basemesh_vertex_groups.json"))?;
+        Ok(Sources {
+            obj,
+            rig,
+            weights,
+            groups,
+        })
     }
-    let floor = obj
-        .vertices
-        .iter()
-        .zip(&used)
-        .filter(|(_, u)| **u == Some(0))
-        .map(|(v, _)| v.y)
-        .fold(f32::MAX, f32::min);
-    let to_metres = |v: Vec3| Vec3::new(v.x, v.y - floor, v.z) * 0.1;
-    let b2r = blender_to_runtime();
+}
 
-    // --- Joints: parents first (depth first from the roots, children by name).
+/// The runtime frame from the OBJ's: which OBJ vertices the kept groups use, and the floor the
+/// soles stand on (OBJ decimetres).
+struct Frame {
+    /// `used[v]`: the kept group (index into KEPT_GROUPS) of the faces using vertex v.
+    used: Vec<Option<usize>>,
+    floor: f32,
+}
+
+impl Frame {
+    /// Frame: decimetres → metres, soles at y = 0 (the lowest vertex of the body group).
+    fn of(obj: &Obj) -> Frame {
+        let mut used: Vec<Option<usize>> = vec![None; obj.vertices.len()];
+        for (g, f) in &obj.faces {
+            for &i in f {
+                used[i as usize] = Some(*g);
+            }
+        }
+        let floor = obj
+            .vertices
+            .iter()
+            .zip(&used)
+            .filter(|(_, u)| **u == Some(0))
+            .map(|(v, _)| v.y)
+            .fold(f32::MAX, f32::min);
+        Frame { used, floor }
+    }
+
+    /// An OBJ point in the runtime frame (metres, soles at y = 0).
+    fn to_metres(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.x, v.y - self.floor, v.z) * 0.1
+    }
+}
+
+/// The skeleton and what the later stages need of it.
+struct Joints<'r> {
+    skeleton: Skeleton,
+    inverse_bind: Vec<Transform>,
+    /// Each joint's head (its rest position), in skeleton order.
+    heads: Vec<Vec3>,
+    /// Bone name → joint index.
+    index_of: BTreeMap<&'r str, usize>,
+}
+
+impl Joints<'_> {
+    /// A joint by name, or a typed error naming it.
+    fn joint(&self, n: &str) -> Result<usize, AvatarError> {
+        self.index_of
+            .get(n)
+            .copied()
+            .ok_or_else(|| AvatarError::Rig {
+                bone: n.into(),
+                what: "missing".into(),
+            })
+    }
+}
+
+/// Joints: parents first (depth first from the roots, children by name), each placed from the
+/// OBJ's vertices ([`joint_position`]) and oriented as Blender builds its bones; the local rest
+/// transforms, the skeleton and its inverse bind pose.
+fn build_skeleton<'r>(sources: &'r Sources, frame: &Frame) -> Result<Joints<'r>, AvatarError> {
+    let rig = &sources.rig;
+    let b2r = blender_to_runtime();
     let mut order: Vec<&str> = Vec::new();
     let mut stack: Vec<&str> = rig
         .iter()
@@ -381,41 +520,7 @@ pub fn convert_with_report(
     }
     let index_of: BTreeMap<&str, usize> = order.iter().enumerate().map(|(i, n)| (*n, i)).collect();
 
-    let point = |bone: &str, p: &RigPoint| -> Result<Vec3, AvatarError> {
-        let mean = |ix: &[usize]| -> Option<Vec3> {
-            if ix.is_empty() || ix.iter().any(|&i| i >= obj.vertices.len()) {
-                return None;
-            }
-            Some(ix.iter().map(|&i| obj.vertices[i]).sum::<Vec3>() / ix.len() as f32)
-        };
-        let found = match p.strategy.as_str() {
-            "MEAN" => mean(&p.vertex_indices),
-            "CUBE" => p
-                .cube_name
-                .as_ref()
-                .and_then(|c| groups.get(c))
-                .and_then(|r| {
-                    let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
-                    mean(&ix)
-                }),
-            _ => None,
-        };
-        let v = match found {
-            Some(v) => to_metres(v),
-            None => {
-                let d = Vec3::from(p.default_position);
-                let r = Vec3::new(d.x, d.z, -d.y) - Vec3::new(0.0, floor * 0.1, 0.0);
-                if !r.is_finite() {
-                    return Err(AvatarError::Rig {
-                        bone: bone.into(),
-                        what: "no usable position".into(),
-                    });
-                }
-                r
-            }
-        };
-        Ok(v)
-    };
+    let point = |bone: &str, p: &RigPoint| joint_position(bone, p, sources, frame);
     let mut names = Vec::new();
     let mut parents = Vec::new();
     let mut world = Vec::new();
@@ -460,9 +565,66 @@ pub fn convert_with_report(
     let mut fk = vec![Transform::IDENTITY; skeleton.len()];
     skeleton.rest_world(&mut fk);
     let inverse_bind: Vec<Transform> = fk.iter().map(Transform::inverse).collect();
+    Ok(Joints {
+        skeleton,
+        inverse_bind,
+        heads,
+        index_of,
+    })
+}
 
-    // --- Vertices of the kept groups, compacted in OBJ order; triangles (quads split a-b-c,
-    // a-c-d). Each vertex remembers the OBJ vertices it stands for (one, or two after a cut).
+/// A bone's head or tail in the runtime frame: the mean of the OBJ vertices the rig lists
+/// (MEAN) or of a `joint-*` cube's (CUBE); failing that, the rig's Blender-frame default
+/// position carried over.
+fn joint_position(
+    bone: &str,
+    p: &RigPoint,
+    sources: &Sources,
+    frame: &Frame,
+) -> Result<Vec3, AvatarError> {
+    let (obj, groups, floor) = (&sources.obj, &sources.groups, frame.floor);
+    let to_metres = |v: Vec3| frame.to_metres(v);
+    let mean = |ix: &[usize]| -> Option<Vec3> {
+        if ix.is_empty() || ix.iter().any(|&i| i >= obj.vertices.len()) {
+            return None;
+        }
+        Some(ix.iter().map(|&i| obj.vertices[i]).sum::<Vec3>() / ix.len() as f32)
+    };
+    let found = match p.strategy.as_str() {
+        "MEAN" => mean(&p.vertex_indices),
+        "CUBE" => p
+            .cube_name
+            .as_ref()
+            .and_then(|c| groups.get(c))
+            .and_then(|r| {
+                let ix: Vec<usize> = r.iter().flat_map(|&[a, b]| a..=b).collect();
+                mean(&ix)
+            }),
+        _ => None,
+    };
+    let v = match found {
+        Some(v) => to_metres(v),
+        None => {
+            let d = Vec3::from(p.default_position);
+            let r = Vec3::new(d.x, d.z, -d.y) - Vec3::new(0.0, floor * 0.1, 0.0);
+            if !r.is_finite() {
+                return Err(AvatarError::Rig {
+                    bone: bone.into(),
+                    what: "no usable position".into(),
+                });
+            }
+            r
+        }
+    };
+    Ok(v)
+}
+
+/// Vertices of the kept groups, compacted in OBJ order; triangles (quads split a-b-c, a-c-d).
+/// Each vertex remembers the OBJ vertices it stands for (one, or two after a cut). Returns the
+/// working mesh (positions, groups, sources and indices set) and the OBJ → working vertex map
+/// (`u32::MAX` for dropped vertices).
+fn working_mesh(obj: &Obj, frame: &Frame) -> (Work, Vec<u32>) {
+    let (used, to_metres) = (&frame.used, |v: Vec3| frame.to_metres(v));
     let mut remap = vec![u32::MAX; obj.vertices.len()];
     let mut w = Work::default();
     for (i, v) in obj.vertices.iter().enumerate() {
@@ -479,11 +641,13 @@ pub fn convert_with_report(
                 .extend([f[0], f[k], f[k + 1]].map(|i| remap[i as usize]));
         }
     }
-    let nv0 = w.positions.len();
-    report.source_vertices = nv0;
-    report.source_triangles = w.indices.len() / 3;
+    (w, remap)
+}
 
-    // --- Smooth normals on the full-resolution mesh (area weighted, seams ignored).
+/// Smooth normals on the full-resolution mesh (area weighted, seams ignored): computed before
+/// the decimation so the simplified mesh keeps the full mesh's shading.
+fn smooth_normals(w: &mut Work) {
+    let nv0 = w.positions.len();
     let mut normals = vec![Vec3::ZERO; nv0];
     for t in w.indices.chunks_exact(3) {
         let [a, b, c] = [t[0], t[1], t[2]].map(|i| w.positions[i as usize]);
@@ -493,8 +657,20 @@ pub fn convert_with_report(
         }
     }
     w.normals = normals.iter().map(|n| n.normalize_or(Vec3::Y)).collect();
+}
 
-    // --- Skin weights (all influences, as floats, until quantisation).
+/// Skin weights (all influences, as floats, until quantisation) from the weights file, each
+/// vertex's normalised to sum 1; a vertex with none is bound to the nearest joint head (counted
+/// in the report).
+fn bind_skin_weights(
+    w: &mut Work,
+    weights: &WeightsFile,
+    index_of: &BTreeMap<&str, usize>,
+    remap: &[u32],
+    heads: &[Vec3],
+    report: &mut ConvertReport,
+) -> Result<(), AvatarError> {
+    let nv0 = w.positions.len();
     w.influences = vec![Vec::new(); nv0];
     for (bone, list) in &weights.weights {
         let j = *index_of
@@ -523,6 +699,13 @@ pub fn convert_with_report(
             x.1 /= sum;
         }
     }
+    Ok(())
+}
+
+/// Smooths the painted weights where they change from one bone to the next within millimetres:
+/// the shoulders and elbows ([`WEIGHT_SMOOTHING_PASSES`]) and the thumb's web
+/// ([`THUMB_SMOOTHING_PASSES`]).
+fn smooth_skin_weights(w: &mut Work, skeleton: &Skeleton) {
     // Shoulders and elbows: the painted weights change from one bone to the next within a few
     // millimetres at the armpit and the elbow crease, so a raised arm stretched those edges up
     // to 6× (see `skin_quality.rs`). Smoothing the weights there spreads the change out.
@@ -577,13 +760,20 @@ pub fn convert_with_report(
         skeleton.len(),
         THUMB_SMOOTHING_PASSES,
     );
+}
 
-    // --- Body parts by dominant bone; the three named regions' planes.
-    let dominant = |inf: &[(usize, f32)]| {
-        inf.iter()
-            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
-            .map_or(0, |x| x.0)
-    };
+/// The joint of the largest influence (the lower index among equals).
+fn dominant(inf: &[(usize, f32)]) -> usize {
+    inf.iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map_or(0, |x| x.0)
+}
+
+/// Body parts by dominant bone (the eyeballs and the tongue by their group), and no vertex on
+/// any side of a cut yet.
+fn assign_parts(w: &mut Work, skeleton: &Skeleton) {
+    let nv0 = w.positions.len();
+    let joint_name = |j: usize| skeleton.name(j);
     w.part = (0..nv0)
         .map(|v| match KEPT_GROUPS[w.group[v]] {
             "body" => bone_part(joint_name(dominant(&w.influences[v]))),
@@ -592,6 +782,25 @@ pub fn convert_with_report(
         })
         .collect();
     w.sides = vec![[None; CUTS]; nv0];
+}
+
+/// The eyeballs' centres (left, right) and their midpoint, runtime frame.
+struct Eyes {
+    centres: Vec<Vec3>,
+    mid: Vec3,
+}
+
+/// The three named regions' planes: cuts the neckline, a cuff across each forearm and the
+/// hairline into the working mesh ([`Work::cut`]) so each colour boundary is a straight seam.
+/// Returns the eyes, which place the hairline and paint the eyeballs.
+fn cut_seams(
+    w: &mut Work,
+    sources: &Sources,
+    frame: &Frame,
+    joints: &Joints,
+) -> Result<Eyes, AvatarError> {
+    let (obj, groups, heads) = (&sources.obj, &sources.groups, &joints.heads);
+    let to_metres = |v: Vec3| frame.to_metres(v);
     let eye_centres: Vec<Vec3> = ["helper-l-eye", "helper-r-eye"]
         .iter()
         .filter_map(|g| groups.get(*g))
@@ -608,12 +817,7 @@ pub fn convert_with_report(
         return Err(AvatarError::Mesh("eye helper groups missing".into()));
     }
     let eye_mid = (eye_centres[0] + eye_centres[1]) * 0.5;
-    let joint = |n: &str| {
-        index_of.get(n).copied().ok_or_else(|| AvatarError::Rig {
-            bone: n.into(),
-            what: "missing".into(),
-        })
-    };
+    let joint = |n: &str| joints.joint(n);
     let in_body = |w: &Work, v: usize| w.group[v] == 0;
     let dominant_in =
         |w: &Work, v: usize, bones: &[usize]| bones.contains(&dominant(&w.influences[v]));
@@ -660,16 +864,25 @@ pub fn convert_with_report(
         Vec3::new(0.0, 1.0, -HAIRLINE_SLOPE).normalize(),
         eye_mid + Vec3::new(0.0, HAIRLINE_FRONT, 0.0),
     );
-    let nv = w.positions.len();
+    Ok(Eyes {
+        centres: eye_centres,
+        mid: eye_mid,
+    })
+}
 
-    // --- Face units: per channel, each vertex's offset at weight 1 (metres).
-    let units = read_face_units(&face_units_dir(dir, options))?;
-    let offset_of = |channel: usize, v: usize| -> Vec3 {
-        w.source[v]
-            .iter()
-            .filter_map(|&(o, t)| units[channel].get(&o).map(|d| *d * t))
-            .sum()
-    };
+/// A working vertex's face-unit offset at weight 1 on `channel` (metres): the weighted sum of
+/// the offsets of the OBJ vertices it stands for (`source`).
+fn face_offset(units: &[BTreeMap<u32, Vec3>], source: &[(u32, f32)], channel: usize) -> Vec3 {
+    source
+        .iter()
+        .filter_map(|&(o, t)| units[channel].get(&o).map(|d| *d * t))
+        .sum()
+}
+
+/// The lip and brow masks (0 to 1 per vertex): how far `mouthRollUpper/Lower` and
+/// `browDownLeft/Right` move each vertex, relative to the most they move any, which paint the
+/// lips and brows over the skin.
+fn face_masks(nv: usize, offset_of: &impl Fn(usize, usize) -> Vec3) -> (Vec<f32>, Vec<f32>) {
     let channel = |n: &str| signrt::face::face_channel(n).expect("a face channel name");
     let magnitude = |names: &[&str], v: usize| -> f32 {
         names
@@ -684,8 +897,21 @@ pub fn convert_with_report(
     };
     let lips = region(&["mouthRollUpper", "mouthRollLower"]);
     let brows = region(&["browDownLeft", "browDownRight"]);
+    (lips, brows)
+}
 
-    // --- Colours.
+/// Colours: each vertex's by its part and its sides of the cuts (skin, suit, hair, iris, eye
+/// white, tongue), lips and brows mixed over the skin by their masks; and which vertices are
+/// the face's detail for the decimation (skin of the head in front of [`FACE_DEPTH`]).
+fn paint(
+    w: &Work,
+    eyes: &Eyes,
+    lips: &[f32],
+    brows: &[f32],
+    options: &AvatarOptions,
+) -> (Vec<[u8; 4]>, Vec<bool>) {
+    let nv = w.positions.len();
+    let (eye_centres, eye_mid) = (&eyes.centres, eyes.mid);
     let skin = |v: usize| match w.part[v] {
         Part::Hand | Part::Face | Part::Neck => true,
         Part::Torso | Part::Legs | Part::Feet => false,
@@ -739,11 +965,19 @@ pub fn convert_with_report(
             mix(mix(options.skin, options.lips, lip), options.brows, brow)
         })
         .collect();
+    (colors, is_face_detail)
+}
 
-    // --- Skin weights: ≤ 4 largest, renormalised, u8 summing to 255.
+/// Skin weights: ≤ 4 largest, renormalised, u8 summing to 255 ([`quantize_weights`]); the
+/// joints and weights per vertex. Vertices that lost influences are counted in the report.
+fn quantise_skin_weights(
+    influences: &mut [Vec<(usize, f32)>],
+    report: &mut ConvertReport,
+) -> (Vec<[u8; 4]>, Vec<[u8; 4]>) {
+    let nv = influences.len();
     let mut joints = Vec::with_capacity(nv);
     let mut skin_weights = Vec::with_capacity(nv);
-    for inf in w.influences.iter_mut() {
+    for inf in influences.iter_mut() {
         inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
         inf.retain(|x| x.1 > 1e-4);
         if inf.len() > MAX_INFLUENCES {
@@ -754,16 +988,20 @@ pub fn convert_with_report(
         joints.push(j);
         skin_weights.push(q);
     }
-    let positions: Vec<[f32; 3]> = w.positions.iter().map(|p| p.to_array()).collect();
-    let normals: Vec<[f32; 3]> = w.normals.iter().map(|n| n.to_array()).collect();
-    let indices = w.indices.clone();
+    (joints, skin_weights)
+}
 
-    // --- Decimation (see the module docs).
-    let detail: Vec<bool> = (0..nv)
-        .map(|v| {
-            is_face_detail[v] || matches!(w.part[v], Part::Hand | Part::EyeWhite | Part::Tongue)
-        })
-        .collect();
+/// Decimation (see the module docs): the body without the `detail` vertices down to
+/// [`BODY_SHARE`], then the whole mesh with them as priority down to the budget. Returns the
+/// triangles; fills the report's detail counts and meshopt's error.
+fn decimate(
+    indices: Vec<u32>,
+    positions: &[[f32; 3]],
+    colors: &[[u8; 4]],
+    detail: &[bool],
+    options: &AvatarOptions,
+    report: &mut ConvertReport,
+) -> Result<Vec<u32>, AvatarError> {
     let count_detail = |ix: &[u32]| {
         ix.chunks_exact(3)
             .filter(|t| t.iter().any(|&i| detail[i as usize]))
@@ -791,7 +1029,7 @@ pub fn convert_with_report(
     let mut indices = if pass1_target < report.source_triangles {
         meshopt::simplify_with_attributes_and_locks_decoder(
             &indices,
-            &positions,
+            positions,
             &color_attr,
             &[COLOR_WEIGHT; 3],
             12,
@@ -818,7 +1056,7 @@ pub fn convert_with_report(
     if indices.len() / 3 > options.max_triangles {
         indices = meshopt::simplify_with_attributes_and_locks_decoder(
             &indices,
-            &positions,
+            positions,
             &color_attr,
             &[COLOR_WEIGHT; 3],
             12,
@@ -838,14 +1076,16 @@ pub fn convert_with_report(
     }
     report.simplify_error = error;
     report.detail_triangles_after = count_detail(&indices);
+    Ok(indices)
+}
 
-    // --- Vertex cache then fetch order: also drops the vertices no triangle uses.
-    let indices = meshopt::optimize_vertex_cache(&indices, nv);
-    // Vertices in order of first use (what meshopt_optimizeVertexFetch does; the crate's remap
-    // wrapper truncates its table, so it is done here).
+/// Vertices in order of first use (what meshopt_optimizeVertexFetch does; the crate's remap
+/// wrapper truncates its table, so it is done here): `order[old]` is the new index (`u32::MAX`
+/// for a vertex no triangle uses), `slot[new]` the old one.
+fn fetch_order(indices: &[u32], nv: usize) -> Result<(Vec<u32>, Vec<usize>), AvatarError> {
     let mut order = vec![u32::MAX; nv];
     let mut kept = 0usize;
-    for &i in &indices {
+    for &i in indices {
         if order[i as usize] == u32::MAX {
             order[i as usize] = kept as u32;
             kept += 1;
@@ -862,10 +1102,14 @@ pub fn convert_with_report(
             slot[new as usize] = old;
         }
     }
-    let pick = |v: &[[u8; 4]]| slot.iter().map(|&o| v[o]).collect::<Vec<_>>();
-    // Face shapes over the kept vertices, each vertex's offset from the OBJ vertices it stands
-    // for; offsets under FACE_MIN_OFFSET are dropped (invisible, and they cost bytes).
-    let face = FaceShapes {
+    Ok((order, slot))
+}
+
+/// Face shapes over the kept vertices (`slot[new]` = working vertex), each vertex's offset from
+/// the OBJ vertices it stands for; offsets under FACE_MIN_OFFSET are dropped (invisible, and
+/// they cost bytes).
+fn face_shapes(slot: &[usize], offset_of: &impl Fn(usize, usize) -> Vec3) -> FaceShapes {
+    FaceShapes {
         shapes: (0..FACE_CHANNELS)
             .filter_map(|c| {
                 let (mut vertices, mut offsets) = (Vec::new(), Vec::new());
@@ -883,28 +1127,7 @@ pub fn convert_with_report(
                 })
             })
             .collect(),
-    };
-    report.face_shapes = face.len();
-    report.face_offsets = face.shapes.iter().map(|s| s.vertices.len()).sum();
-    let mesh = SkinnedMesh {
-        positions: slot.iter().map(|&o| positions[o]).collect(),
-        normals: slot.iter().map(|&o| normals[o]).collect(),
-        colors: pick(&colors),
-        joints: pick(&joints),
-        weights: pick(&skin_weights),
-        indices: indices.iter().map(|&i| order[i as usize] as u16).collect(),
-        face,
-    };
-    report.vertices = mesh.vertex_count();
-    report.triangles = mesh.triangle_count();
-    Ok((
-        Avatar {
-            skeleton,
-            inverse_bind,
-            mesh,
-        },
-        report,
-    ))
+    }
 }
 
 /// The working mesh of the conversion, before decimation: full resolution, one entry per vertex
