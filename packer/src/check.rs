@@ -38,9 +38,11 @@ use signrt::text::plan_text;
 use signrt::{Skeleton, Transform, MAX_JOINTS};
 
 use crate::dictionary::Dictionary;
+use crate::generate::body::{palm_points, Body, FaceFeature};
 use crate::generate::description::{Contact, HandSpec, SignDescription};
+use crate::generate::hand_plan::path_offset;
 use crate::generate::limits::limited_joints;
-use crate::generate::motion::{orientation_error, palm_points, path_offset, Body, FaceFeature};
+use crate::generate::motion::orientation_error;
 use crate::generate::{Rig, Side};
 use crate::import::pose::{mediapipe, PoseFile};
 use crate::posture::{elbow_rise, quantile, shoulder_width, upper_arm_rise};

@@ -17,10 +17,10 @@
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;
 
+use crate::generate::body::Body;
 use crate::generate::description::{parse_direction, parse_location, Location};
 use crate::generate::handshape::{HandAxes, HandshapeLibrary};
 use crate::generate::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
-use crate::generate::motion::Body;
 use crate::generate::{GenerateError, Rig, Side, World};
 use crate::source::SourceClip;
 

@@ -21,7 +21,7 @@ use serde::Deserialize;
 
 use super::GenerateError;
 
-/// Places a hand can be put, resolved on the skeleton by [`super::motion`].
+/// Places a hand can be put, resolved on the rest pose by [`super::body::Body::place`].
 pub const PLACES: [&str; 18] = [
     "head-top",
     "forehead",

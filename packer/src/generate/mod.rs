@@ -2,15 +2,23 @@
 //!
 //! [`description`] parses a sign (handshape, location, palm, finger direction, movement, timing);
 //! [`handshape`] bends the fingers from a data table; [`ik`] places the wrist by FABRIK with a
-//! pole vector and an elbow limit; [`motion`] strings rest → transition → hold → movement → hold →
-//! rest into a [`crate::source::SourceClip`] the packer compresses like any captured clip.
+//! pole vector and an elbow limit; [`limits`] holds each joint's anatomical range; [`body`] is
+//! where the places, the body's volumes and the face's features lie; [`hand_plan`] plans each
+//! hand (target, orientation, elbow swivel, clearance of the body and the other hand);
+//! [`timeline`] and [`solve`] pose each frame of rest → transition → hold → movement → hold →
+//! rest; [`motion`] strings these into a [`crate::source::SourceClip`] the packer compresses like
+//! any captured clip; [`nonmanual`] adds a sign's own face, mouth and head gestures to it.
 
+pub mod body;
 pub mod description;
+pub mod hand_plan;
 pub mod handshape;
 pub mod ik;
 pub mod limits;
 pub mod motion;
 pub mod nonmanual;
+pub mod solve;
+pub mod timeline;
 
 use glam::{DQuat, DVec3};
 use signrt::Skeleton;
@@ -349,7 +357,8 @@ pub(crate) mod test_rig {
 
 #[cfg(test)]
 mod dictionary_tests {
-    use super::motion::{generate_on, orientation_error, Body};
+    use super::body::Body;
+    use super::motion::{generate_on, orientation_error};
     use super::test_rig::{avatar_skeleton, rig};
     use super::*;
 

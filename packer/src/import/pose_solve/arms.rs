@@ -19,10 +19,10 @@ use glam::{DQuat, DVec3};
 
 use super::avatar::{AvatarBody, FACE_LANDMARKS};
 use super::normalise::{elbow, face_point, wrist, Signer};
+use crate::generate::body::TORSO_RADIUS_M;
 use crate::generate::ik::{
     arm_lengths, fabrik_arm, pose_arm_swivelled, swivelled_pole, ELBOW_MAX_FLEXION_DEG,
 };
-use crate::generate::motion::TORSO_RADIUS_M;
 use crate::generate::{Rig, Side};
 /// Within this distance (shoulder widths, front view) of a face point the hand keeps its place
 /// relative to the face; beyond [`FACE_FAR`], relative to the shoulders; smooth between.

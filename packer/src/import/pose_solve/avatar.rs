@@ -14,7 +14,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::generate::motion::{Body, Volume};
+use crate::generate::body::{Body, Volume};
 use crate::generate::{Rig, Side, World};
 
 /// MediaPipe's shoulder points on the avatar: this share of the shoulder joints' distance from

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DQuat;
 
-use crate::generate::motion::CONTACT_ALLOWANCE_M;
+use crate::generate::body::CONTACT_ALLOWANCE_M;
 use crate::generate::{Rig, Side};
 use crate::import::pose::PoseFile;
 use crate::source::SourceClip;

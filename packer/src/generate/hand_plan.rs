@@ -1,0 +1,786 @@
+//! Each hand's plan for a sign ([`HandPlan`], [`plan_hands`]): the handshapes, the contact point
+//! in the hand's frame, the place's target, the hand's orientation as the wrist can hold it and
+//! the elbow's swivel at the movement's start and end (a signer's natural elbow, turned only
+//! where the orientation that buys outweighs the posture it costs), the hand kept out of the body
+//! and off the face ([`keep_clear`]) and, for hands that meet, against the other hand
+//! ([`place_on_other_hand`]). Also the arm's IK for a wrist target that the plan and the
+//! per-frame solve share ([`solve_arm`]), and the movement's path ([`path_offset`]).
+
+use glam::{DMat3, DQuat, DVec3};
+
+use super::body::{Body, CONTACT_ALLOWANCE_M, TORSO_RADIUS_M};
+use super::description::{Contact, HandSpec, Hands, Path3, SignDescription};
+use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
+use super::ik::{arm_lengths, fabrik_arm, pose_arm_swivelled, swivelled_pole};
+use super::limits::{limited_joints, LimitedJoint};
+use super::timeline::{min_jerk, Phase};
+use super::{GenerateError, Rig, Side, World};
+
+/// The orthonormal frame whose first axis is `a` and whose second is `b` made perpendicular to it.
+fn frame(a: DVec3, b: DVec3) -> DMat3 {
+    let a = a.normalize();
+    let c = a.cross(b).normalize();
+    DMat3::from_cols(a, c.cross(a), c)
+}
+
+/// Half the thickness of the hand and fingers, from the bone line to the skin (coarse), metres.
+pub const HAND_HALF_THICKNESS_M: f64 = 0.012;
+/// The steepest tilt [`keep_clear`] gives a hand about its contact point before it moves the
+/// hand away from the body instead.
+const MAX_TILT_DEG: f64 = 60.0;
+
+/// Share of the arm's length (shoulder to wrist, straight) from which wrist targets are eased in
+/// toward [`REACH_LIMIT`], and the limit itself: at 0.985 the elbow stays bent by about 20°. Near
+/// full extension the elbow's flexion changes ever faster for the same hand travel (its derivative
+/// grows without bound at the straight arm), so a target moving past the reach would snap the
+/// elbow straight within a frame or two; the soft limit keeps that rate bounded.
+const REACH_KNEE: f64 = 0.90;
+const REACH_LIMIT: f64 = 0.985;
+/// The same at the near end: from the elbow limit's shortest reach up to this multiple of it.
+const NEAR_KNEE: f64 = 1.15;
+
+/// A smooth (C¹) saturation of `x` above `knee` toward `limit`.
+fn soft_above(x: f64, knee: f64, limit: f64) -> f64 {
+    if x <= knee {
+        x
+    } else {
+        knee + (limit - knee) * ((x - knee) / (limit - knee)).tanh()
+    }
+}
+
+/// `wrist` moved along the line from the shoulder into the arm's comfortable range: targets the
+/// arm could only reach straight (or not at all), or only folded to its elbow limit, are eased to
+/// a distance it reaches with the elbow neither straight nor fully folded. Targets well inside
+/// the range are unchanged.
+pub fn within_comfortable_reach(shoulder: DVec3, wrist: DVec3, (upper, fore): (f64, f64)) -> DVec3 {
+    let to = wrist - shoulder;
+    let d = to.length();
+    if d < 1e-9 {
+        return wrist;
+    }
+    let max = upper + fore;
+    let interior = (180.0 - super::ik::ELBOW_MAX_FLEXION_DEG).to_radians();
+    let min = (upper * upper + fore * fore - 2.0 * upper * fore * interior.cos()).sqrt();
+    let far = soft_above(d, REACH_KNEE * max, REACH_LIMIT * max);
+    // Mirror image for the near end: saturate the distance below NEAR_KNEE·min toward min.
+    let near_knee = NEAR_KNEE * min;
+    let r = if far < near_knee {
+        2.0 * near_knee
+            - soft_above(
+                2.0 * near_knee - far,
+                near_knee,
+                2.0 * near_knee - min * 1.02,
+            )
+    } else {
+        far
+    };
+    shoulder + to * (r / d)
+}
+
+/// One hand's resolved plan.
+#[derive(Clone)]
+pub(super) struct HandPlan {
+    pub(super) side: Side,
+    pub(super) axes: HandAxes,
+    pub(super) start: HandAngles,
+    pub(super) end: HandAngles,
+    /// Hand world rotation while signing.
+    pub(super) orientation: DQuat,
+    /// The hand world rotation the description asks for (palm and finger direction).
+    pub(super) described: DQuat,
+    /// The elbow's swivel (radians about the shoulder–wrist line, from the natural elbow of
+    /// [`super::ik::pole`]) at the movement's start and end, chosen so the wrist can give the
+    /// hand its orientation; the transitions turn it in from and back out to 0.
+    pub(super) swivel: (f64, f64),
+    /// The largest swivel the plan may choose, radians.
+    pub(super) max_swivel: f64,
+    /// Whether a hand in the body or over the face is tilted ([`keep_clear`]).
+    pub(super) tilt: bool,
+    /// Wrist target at the start of the movement.
+    pub(super) wrist_start: DVec3,
+    /// The wrist where the movement ends (the contact point at its place moved by the path, the
+    /// hand as the wrist holds it there).
+    pub(super) wrist_end: DVec3,
+    /// The hand world rotation the arm is fitted for: the described one, or the tilt of it that
+    /// keeps the hand out of the body ([`keep_clear`]); `orientation` is what the wrist reaches
+    /// of it at the start, and what it aims for through the movement (the hand's clearance of
+    /// the body is checked for that).
+    pub(super) aim: DQuat,
+    /// The contact point's target (for tests and the hold check).
+    pub(super) target: DVec3,
+    pub(super) spec: HandSpec,
+    pub(super) lengths: (f64, f64),
+    /// In the hand's frame, from the wrist: the contact point.
+    pub(super) offset: DVec3,
+    /// In the hand's frame, from the wrist: the finger joints, fingertips and palm centre with
+    /// the start handshape, then the same with the end handshape.
+    pub(super) points: Vec<DVec3>,
+    /// Away from the body at the place.
+    pub(super) out: DVec3,
+    /// The upper arm's and the lower arm's joints.
+    pub(super) arm_joints: (usize, usize),
+    /// The arm's and hand's joint limits.
+    pub(super) limits: Vec<LimitedJoint>,
+    /// The hand's local rotation (under the forearm) at the movement's start and end.
+    pub(super) hand_local: (DQuat, DQuat),
+    /// Hands that meet (both at `other-hand`) part sideways by this offset on the way in and out:
+    /// the wrist's path bulges by it at the transition's middle. Zero otherwise.
+    pub(super) part: DVec3,
+}
+
+/// The movement's offset at `u` ∈ [0, 1] of the movement phase (world, metres).
+pub fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
+    let m = &spec.movement;
+    let r = m.repeat.max(1) as f64;
+    match &m.path {
+        Path3::None => DVec3::ZERO,
+        Path3::Straight(d, s) | Path3::Arc(d, s) => {
+            // Strokes out and back: 2r−1 segments, each eased, ending out.
+            let segs = 2.0 * r - 1.0;
+            let x = u.clamp(0.0, 1.0) * segs;
+            let k = x.floor().min(segs - 1.0);
+            let e = min_jerk(x - k);
+            let along = if (k as u32).is_multiple_of(2) {
+                e
+            } else {
+                1.0 - e
+            };
+            let len = s.metres();
+            let mut off = *d * (along * len);
+            if matches!(m.path, Path3::Arc(..)) {
+                let up = if d.y.abs() > 0.7 { DVec3::Z } else { DVec3::Y };
+                let up = (up - *d * up.dot(*d)).normalize();
+                off += up * (0.35 * len * (std::f64::consts::PI * along).sin());
+            }
+            off
+        }
+        Path3::Circle(axis, s) => {
+            let radius = 0.5 * s.metres();
+            let e1 = if axis.y.abs() > 0.7 {
+                DVec3::Z
+            } else {
+                DVec3::Y
+            };
+            let e1 = (e1 - *axis * e1.dot(*axis)).normalize();
+            let e2 = axis.cross(e1);
+            let phi = std::f64::consts::TAU * r * min_jerk(u);
+            // Starts at the location: the centre is one radius along −e1.
+            e1 * (radius * (phi.cos() - 1.0)) + e2 * (radius * phi.sin())
+        }
+    }
+}
+
+fn angles_for(
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    axes: &HandAxes,
+    side: Side,
+    name: &str,
+) -> Result<HandAngles, GenerateError> {
+    Ok(axes.resolve(rig, side, lib.get(name)?))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn plan_hand(
+    sign: &SignDescription,
+    spec: &HandSpec,
+    side: Side,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    world_rest: &World,
+    body: &Body,
+    max_swivel: f64,
+) -> Result<HandPlan, GenerateError> {
+    let err = |what: String| GenerateError::Sign {
+        sign: sign.name.clone(),
+        what,
+    };
+    let axes = HandAxes::new(rig, side);
+    let start = angles_for(rig, lib, &axes, side, &spec.handshape)?;
+    let end = match &spec.end_handshape {
+        Some(n) => angles_for(rig, lib, &axes, side, n)?,
+        None => start,
+    };
+    let arm = rig.arm(side);
+    let orientation = {
+        let m = frame(spec.direction, spec.palm)
+            * frame(arm.finger_dir_local, arm.palm_normal_local).transpose();
+        DQuat::from_mat3(&m).normalize()
+    };
+    // The contact point in the hand's frame, with the handshape applied.
+    let mut local = rig.rest_rotation.clone();
+    axes.apply(rig, side, &start, &mut local);
+    let w = rig.fk(&local);
+    let (hr, hp) = w[arm.hand];
+    let point = match spec.contact {
+        Contact::Palm => rig.palm_centre(&w, side),
+        Contact::Tip(f) => rig.tip_in(&w, side, f),
+        Contact::Wrist => hp,
+    };
+    let offset = hr.conjugate() * (point - hp);
+    let mut points = Vec::new();
+    for shape in [&start, &end] {
+        let mut local = rig.rest_rotation.clone();
+        axes.apply(rig, side, shape, &mut local);
+        let w = rig.fk(&local);
+        let (hr, hp) = w[arm.hand];
+        let joints = arm.fingers.iter().flatten().map(|&j| w[j].1);
+        let tips = (0..5).map(|f| rig.tip_in(&w, side, f));
+        for p in joints
+            .chain(tips)
+            .chain(std::iter::once(rig.palm_centre(&w, side)))
+        {
+            points.push(hr.conjugate() * (p - hp));
+        }
+    }
+    let (base, out) = body
+        .place(&spec.location.place, side)
+        .ok_or_else(|| err(format!("unknown place {:?}", spec.location.place)))?;
+    let target = base + out * spec.location.distance.offset();
+    let wrist_start = target - orientation * offset;
+    Ok(HandPlan {
+        side,
+        axes,
+        start,
+        end,
+        orientation,
+        described: orientation,
+        swivel: (0.0, 0.0),
+        max_swivel,
+        tilt: true,
+        wrist_start,
+        wrist_end: wrist_start,
+        aim: orientation,
+        target,
+        spec: spec.clone(),
+        lengths: arm_lengths(rig, world_rest, side),
+        offset,
+        points,
+        out,
+        arm_joints: (arm.upperarm, arm.lowerarm),
+        part: DVec3::ZERO,
+        limits: limited_joints(rig, side),
+        hand_local: (DQuat::IDENTITY, DQuat::IDENTITY),
+    })
+}
+
+/// Both hands' plans: each hand on its place, then the dominant hand put against the
+/// non-dominant one when both are at `other-hand`, then each kept clear of the body.
+pub(super) fn plan_hands(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    world_rest: &World,
+    body: &Body,
+    attempt: Attempt,
+) -> Result<Vec<HandPlan>, GenerateError> {
+    let max_swivel = attempt.max_swivel_deg.to_radians();
+    let mut plans = vec![plan_hand(
+        sign,
+        &sign.dominant,
+        Side::Right,
+        rig,
+        lib,
+        world_rest,
+        body,
+        max_swivel,
+    )?];
+    if let Some(nd) = &sign.nondominant {
+        plans.push(plan_hand(
+            sign,
+            nd,
+            Side::Left,
+            rig,
+            lib,
+            world_rest,
+            body,
+            max_swivel,
+        )?);
+    }
+    for p in &mut plans {
+        p.tilt = attempt.tilt;
+        fit_wrist(rig, p, world_rest, body);
+    }
+    if sign.hands == Hands::Both
+        && plans.len() == 2
+        && plans.iter().all(|p| p.spec.location.place == "other-hand")
+    {
+        let (d, nd) = plans.split_at_mut(1);
+        place_on_other_hand(rig, &mut d[0], &mut nd[0], world_rest, body);
+    }
+    for p in &mut plans {
+        keep_clear(rig, p, world_rest, body);
+        if p.max_swivel == 0.0 && !p.tilt {
+            // The last resort holds the start's orientation through the movement.
+            p.aim = p.orientation;
+        }
+        fit_end_swivel(rig, p, world_rest, body, sign.duration);
+        // Where the wrist ends: the contact point on its place moved along the path, with the
+        // hand as the wrist holds it on the end's arm.
+        let contact = p.target + path_offset(&p.spec, 1.0);
+        let (held, _) = held_orientation(rig, p, world_rest, body, p.aim, contact, p.swivel.1);
+        let path_end = p.wrist_start + path_offset(&p.spec, 1.0);
+        let correction = contact - held * p.offset - path_end;
+        // A hand the end's arm turns far from the start's would have the wrist cross the
+        // body's clearance, which is checked along the path: a few centimetres at most.
+        p.wrist_end = path_end + correction.clamp_length_max(MAX_END_CORRECTION_M);
+    }
+    Ok(plans)
+}
+
+/// The elbow's swivel (about the shoulder–wrist line) is searched over ±[`SWIVEL_RANGE_DEG`] of
+/// the hint field's elbow ([`super::ik::pole`]) in [`SWIVEL_STEP_DEG`] steps for the natural
+/// elbow, and turned from that by at most [`SWIVEL_COMFORT_DEG`] for the hand's orientation.
+const SWIVEL_RANGE_DEG: f64 = 120.0;
+pub(super) const SWIVEL_COMFORT_DEG: f64 = 90.0;
+const SWIVEL_STEP_DEG: f64 = 5.0;
+/// What a degree of swivel change between the movement's start and end costs, likewise.
+const SWIVEL_CHANGE_COST: f64 = 0.03;
+/// The most the swivel may change over the movement, radians per second of its duration (at
+/// minimum-jerk's peak, 1.875 rad/s per rad/s: 0.0625 rad a frame at 30 frames a second).
+const SWIVEL_CHANGE_PER_S: f64 = 1.0;
+/// A swivelled elbow must stay this far outside the body volumes (its centre, metres): an
+/// elbow turned in toward the torso would put the upper arm into it.
+const ELBOW_CLEARANCE_M: f64 = 0.05;
+
+/// The arm's posture on `ik` in degrees of hand orientation: RULA's upper-arm score
+/// ([`crate::posture::upper_arm_score`]) at [`crate::posture::ORIENTATION_DEG_PER_POINT`].
+fn posture_cost(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) -> f64 {
+    let shoulder = world_rest[plan.arm_joints.0].1;
+    crate::posture::ORIENTATION_DEG_PER_POINT
+        * crate::posture::upper_arm_score(shoulder, ik.elbow, plan.side.sign())
+}
+
+/// The wrist's limits among the plan's limited joints.
+pub(super) fn wrist_joint(rig: &Rig, plan: &HandPlan) -> LimitedJoint {
+    let hand = rig.arm(plan.side).hand;
+    plan.limits
+        .iter()
+        .find(|j| j.joint == hand)
+        .copied()
+        .expect("the wrist is limited")
+}
+
+/// The lower arm's world rotation for the arm posed on `ik` with `swivel`.
+fn forearm_world(
+    rig: &Rig,
+    plan: &HandPlan,
+    world_rest: &World,
+    ik: &super::ik::IkResult,
+    swivel: f64,
+) -> DQuat {
+    let arm = rig.arm(plan.side);
+    let mut local = rig.rest_rotation.clone();
+    pose_arm_swivelled(rig, plan.side, world_rest, ik, swivel, &mut local);
+    world_rest[arm.clavicle].0 * local[arm.upperarm] * local[arm.lowerarm]
+}
+
+/// The hand orientation nearest `desired` that the wrist's range allows on the forearm of the
+/// arm solved with `swivel`, the contact point on `target` (the forearm moves with the wrist,
+/// hence a few rounds), and that arm.
+fn held_orientation(
+    rig: &Rig,
+    plan: &HandPlan,
+    world_rest: &World,
+    body: &Body,
+    desired: DQuat,
+    target: DVec3,
+    swivel: f64,
+) -> (DQuat, super::ik::IkResult) {
+    let wrist_limits = wrist_joint(rig, plan);
+    let elbow = world_rest[rig.arm(plan.side).lowerarm].1;
+    let mut orientation = desired;
+    let mut ik = solve_arm(
+        plan,
+        world_rest,
+        body,
+        elbow,
+        target - orientation * plan.offset,
+        swivel,
+    );
+    for _ in 0..4 {
+        let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
+        let hand = (lower_world.conjugate() * desired).normalize();
+        let held = (lower_world * wrist_limits.nearest(rig, hand)).normalize();
+        let moved = held.angle_between(orientation);
+        orientation = held;
+        if moved < 1e-6 {
+            break;
+        }
+        ik = solve_arm(
+            plan,
+            world_rest,
+            body,
+            elbow,
+            target - orientation * plan.offset,
+            swivel,
+        );
+    }
+    (orientation, ik)
+}
+
+/// The swivel candidates up to `max` radians either way of `centre`, `centre` first, and within
+/// ±[`SWIVEL_RANGE_DEG`] of the hint field's elbow.
+fn swivels_around(centre: f64, max: f64) -> impl Iterator<Item = f64> {
+    let n = (max.to_degrees().min(2.0 * SWIVEL_RANGE_DEG) / SWIVEL_STEP_DEG + 1e-9) as i32;
+    let range = SWIVEL_RANGE_DEG.to_radians() + 1e-9;
+    (0..=2 * n)
+        .map(move |k| {
+            let k = if k % 2 == 1 { (k + 1) / 2 } else { -(k / 2) };
+            centre + (k as f64 * SWIVEL_STEP_DEG).to_radians()
+        })
+        .filter(move |s| s.abs() <= range)
+}
+
+/// The natural elbow for a wrist at `wrist`: of the swivels within ±[`SWIVEL_RANGE_DEG`] of the
+/// hint field's, the one of the least posture cost (RULA: the elbow as low as the place allows,
+/// and not out to the side), an elbow clear of the body.
+fn natural_swivel(plan: &HandPlan, world_rest: &World, body: &Body, wrist: DVec3) -> f64 {
+    if plan.max_swivel == 0.0 && !plan.tilt {
+        // The last resort: the hint field's own elbow, which turns smoothly wherever the hand
+        // goes.
+        return 0.0;
+    }
+    let elbow = world_rest[plan.arm_joints.1].1;
+    let mut best = (f64::MAX, 0.0);
+    for swivel in swivels_around(0.0, SWIVEL_RANGE_DEG.to_radians()) {
+        let ik = solve_arm(plan, world_rest, body, elbow, wrist, swivel);
+        if body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let cost = posture_cost(plan, world_rest, &ik);
+        if cost < best.0 {
+            best = (cost, swivel);
+        }
+    }
+    best.1
+}
+
+/// Gives the hand the planned orientation (`plan.orientation` on entry) as nearly as the wrist's
+/// range allows at the movement's start, choosing the elbow's swivel for it as a signer does:
+/// the arm takes its natural posture ([`natural_swivel`]), the wrist (with the forearm's twist,
+/// which the rig carries in the hand joint) turns the hand, and the elbow is turned up to
+/// `plan.max_swivel` away from its natural place only where the orientation that buys outweighs
+/// the posture it costs ([`posture_cost`]). The contact point stays on its target.
+fn fit_wrist(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
+    let desired = plan.orientation;
+    let natural = natural_swivel(plan, world_rest, body, plan.target - desired * plan.offset);
+    let mut best: Option<(f64, DQuat, f64)> = None;
+    for swivel in swivels_around(natural, plan.max_swivel) {
+        let (held, ik) =
+            held_orientation(rig, plan, world_rest, body, desired, plan.target, swivel);
+        if swivel != natural && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let cost = held.angle_between(desired).to_degrees() + posture_cost(plan, world_rest, &ik);
+        if best.is_none_or(|b| cost < b.0) {
+            best = Some((cost, held, swivel));
+        }
+    }
+    let (_, held, swivel) = best.expect("the natural swivel is a candidate");
+    plan.aim = desired;
+    plan.orientation = held;
+    plan.swivel = (swivel, swivel);
+    plan.wrist_start = plan.target - plan.orientation * plan.offset;
+}
+
+/// The swivel at the movement's end: where the movement takes the wrist, the elbow that lets
+/// the wrist hold the hand's orientation best, weighed against its posture and its change from
+/// the start (which is bounded by the movement's duration), within `plan.max_swivel` of the
+/// natural elbow there.
+fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body, duration: f64) {
+    let wrist_limits = wrist_joint(rig, plan);
+    let wrist = plan.wrist_start + path_offset(&plan.spec, 1.0);
+    let elbow = world_rest[rig.arm(plan.side).lowerarm].1;
+    let start = plan.swivel.0;
+    let natural = natural_swivel(plan, world_rest, body, wrist);
+    let max_change = SWIVEL_CHANGE_PER_S * duration;
+    let mut best: Option<(f64, f64)> = None;
+    for swivel in swivels_around(start, max_change) {
+        let offset = swivel - start;
+        if (swivel - natural).abs() > plan.max_swivel + 1e-9 && offset != 0.0 {
+            continue;
+        }
+        let ik = solve_arm(plan, world_rest, body, elbow, wrist, swivel);
+        if offset != 0.0 && body.depth(ik.elbow) > -ELBOW_CLEARANCE_M {
+            continue;
+        }
+        let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
+        let hand = (lower_world.conjugate() * plan.orientation).normalize();
+        let held = lower_world * wrist_limits.nearest(rig, hand);
+        let cost = held.angle_between(plan.orientation).to_degrees()
+            + posture_cost(plan, world_rest, &ik)
+            + SWIVEL_CHANGE_COST * offset.abs().to_degrees();
+        if best.is_none_or(|b| cost < b.0) {
+            best = Some((cost, swivel));
+        }
+    }
+    plan.swivel.1 = best.map_or(start, |b| b.1);
+}
+
+impl HandPlan {
+    /// The elbow's swivel at a phase: from the natural elbow at rest to the start's, the start's
+    /// to the end's over the movement, back to the natural one.
+    pub(super) fn swivel_at(&self, phase: Phase) -> f64 {
+        match phase {
+            Phase::In(u) => self.swivel.0 * min_jerk(u),
+            Phase::Sign(u) => self.swivel.0 + (self.swivel.1 - self.swivel.0) * min_jerk(u),
+            Phase::Out(u) => self.swivel.1 * (1.0 - min_jerk(u)),
+        }
+    }
+}
+
+/// Puts the dominant hand against the non-dominant one (both at `other-hand`, which is one
+/// point for both): on the side of the non-dominant hand the dominant palm faces when the palms
+/// face each other or the same way (stacked hands: 火车, 寄), otherwise on the non-dominant
+/// palm's side (the index pointing at a palm held up like a page: 读). The hands' surfaces are
+/// the description's distance apart along that side, whatever part of either hand sticks out
+/// toward the other (the fingers of a fist, fingers pointing at the other palm).
+fn place_on_other_hand(
+    rig: &Rig,
+    d: &mut HandPlan,
+    nd: &mut HandPlan,
+    world_rest: &World,
+    body: &Body,
+) {
+    let d_palm = d.orientation * rig.arm(d.side).palm_normal_local;
+    let nd_palm = nd.orientation * rig.arm(nd.side).palm_normal_local;
+    let out = if d_palm.dot(nd_palm).abs() > 0.5 {
+        -d_palm
+    } else {
+        nd_palm
+    };
+    let half = nd.points.len() / 2;
+    let nd_extent = nd.points[..half]
+        .iter()
+        .map(|&p| (nd.orientation * (p - nd.offset)).dot(out))
+        .fold(0.0, f64::max);
+    let d_extent = d.points[..half]
+        .iter()
+        .map(|&p| (d.orientation * (d.offset - p)).dot(out))
+        .fold(0.0, f64::max);
+    let gap = d.spec.location.distance.offset();
+    d.target = nd.target + out * (nd_extent + d_extent + 2.0 * HAND_HALF_THICKNESS_M + gap);
+    d.wrist_start = d.target - d.orientation * d.offset;
+    // Neither hand in the other arm (the fingers of a hand held across, 外面, lie where the other
+    // forearm comes in): farther apart along the same side until both clear; and the pair
+    // away from the body together where that pushes the dominant hand into it (a hand between
+    // the body and a palm held up like a page, 读).
+    // Each toward its own side: the way back to rest, without one passing the other's arm.
+    d.part = DVec3::X * (d.side.sign() * PART_M);
+    nd.part = DVec3::X * (nd.side.sign() * PART_M);
+    let mut total = 0.0;
+    for _ in 0..64 {
+        let apart = arms_excess(d, nd, world_rest, body);
+        let (into_body, _, _) = excess(d, body, d.orientation, d.target);
+        if (apart <= 0.0 || total > MAX_SEPARATION_M) && into_body <= 0.0 {
+            break;
+        }
+        if apart > 0.0 && total <= MAX_SEPARATION_M {
+            let step = apart + 2e-3;
+            total += step;
+            d.target += out * step;
+        }
+        let (into_body, _, _) = excess(d, body, d.orientation, d.target);
+        if into_body > 0.0 {
+            let shift = d.out * (into_body + 2e-3);
+            d.target += shift;
+            nd.target += shift;
+            nd.wrist_start = nd.target - nd.orientation * nd.offset;
+        }
+        d.wrist_start = d.target - d.orientation * d.offset;
+    }
+}
+
+/// How far apart hands that meet move on their way in and out (each), at most.
+const PART_M: f64 = 0.05;
+/// Radius of the arm capsules (shoulder → elbow → wrist) the other hand is kept out of.
+pub const ARM_RADIUS_M: f64 = 0.04;
+/// How much farther [`place_on_other_hand`] may move the hands apart to keep them out of the
+/// other arm.
+const MAX_SEPARATION_M: f64 = 0.15;
+
+/// How far the deepest point of either hand goes past [`CONTACT_ALLOWANCE_M`] into the other
+/// arm over the sign's movement.
+fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f64 {
+    const SAMPLES: usize = 12;
+    let segment = |p: DVec3, s: DVec3, e: DVec3| {
+        let se = e - s;
+        let t = ((p - s).dot(se) / se.length_squared()).clamp(0.0, 1.0);
+        p.distance(s + se * t)
+    };
+    let mut worst = f64::MIN;
+    for k in 0..=SAMPLES {
+        let u = k as f64 / SAMPLES as f64;
+        let solve = |plan: &HandPlan| {
+            let wrist = plan.wrist_start + path_offset(&plan.spec, u);
+            let elbow = world_rest[plan.arm_joints.1].1;
+            solve_arm(
+                plan,
+                world_rest,
+                body,
+                elbow,
+                wrist,
+                plan.swivel_at(Phase::Sign(u)),
+            )
+        };
+        let (ia, ib) = (solve(a), solve(b));
+        for ((x, ix), (y, iy)) in [((a, ia), (b, ib)), ((b, ib), (a, ia))] {
+            // y's arm against x's hand (where the IK put x's wrist).
+            let shoulder = world_rest[y.arm_joints.0].1;
+            for &p in &x.points {
+                let q = ix.wrist + x.orientation * p;
+                let d = segment(q, shoulder, iy.elbow).min(segment(q, iy.elbow, iy.wrist));
+                worst = worst.max(ARM_RADIUS_M - d - CONTACT_ALLOWANCE_M);
+            }
+        }
+    }
+    worst
+}
+
+/// How far the deepest point of the hand goes past [`CONTACT_ALLOWANCE_M`] into the body over
+/// the sign's movement, with the hand turned to `orientation` and its contact point at `target`,
+/// and where that point is from the contact point; and how far a point of the hand lies inside
+/// a face feature it must not cover ([`Body::covering`]) at the holds.
+fn excess(plan: &HandPlan, body: &Body, orientation: DQuat, target: DVec3) -> (f64, DVec3, f64) {
+    const SAMPLES: usize = 24;
+    let wrist = target - orientation * plan.offset;
+    let mut worst = (f64::MIN, DVec3::ZERO, f64::MIN);
+    for k in 0..=SAMPLES {
+        let along = path_offset(&plan.spec, k as f64 / SAMPLES as f64);
+        for &p in &plan.points {
+            let q = wrist + along + orientation * p;
+            let d = body.depth(q) - CONTACT_ALLOWANCE_M;
+            if d > worst.0 {
+                worst.0 = d;
+                worst.1 = orientation * (p - plan.offset);
+            }
+        }
+        // The wrist where the arm cannot put it (the IK pushes it out of the torso capsule,
+        // which would take the contact point off its place).
+        let d = body.torso_depth(wrist + along, TORSO_RADIUS_M);
+        if d > worst.0 {
+            worst.0 = d;
+            worst.1 = -(orientation * plan.offset);
+        }
+        if k == 0 || k == SAMPLES {
+            // The palm's points of the start handshape, and the wrist.
+            let palm = PALM_POINTS.iter().map(|&i| plan.points[i]);
+            for p in palm.chain(std::iter::once(DVec3::ZERO)) {
+                let q = wrist + along + orientation * p;
+                worst.2 = worst.2.max(body.covering(q, &plan.spec.location.place));
+            }
+        }
+    }
+    worst
+}
+
+/// Of a [`HandPlan`]'s points, the palm's: the four knuckles and the palm centre.
+const PALM_POINTS: [usize; 5] = [3, 6, 9, 12, 20];
+
+/// Keeps the hand out of the body during the sign, and off the eyes and the mouth unless its
+/// place is there. A hand that the description puts into the head or the torso (an index tip on
+/// the forehead with the finger pointing out puts the hand in the forehead) or over a face
+/// feature (the hand below an index tip on the forehead hides the eyes) is tilted about its
+/// contact point, by the smallest angle (in 3° steps, up to [`MAX_TILT_DEG`]) that clears it,
+/// so the contact stays where the description puts it: away from the body, or about the
+/// place's outward direction (the hand swings to one side, as a signer's comes to the temple
+/// from the side). Where no tilt clears the body the hand is moved away along the place's
+/// outward direction instead.
+fn keep_clear(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Body) {
+    let clear = |e: (f64, DVec3, f64)| e.0 <= 0.0 && e.2 <= 0.0;
+    let first = excess(plan, body, plan.orientation, plan.target);
+    if clear(first) {
+        return;
+    }
+    let (mut over, deepest, _) = first;
+    let original = (plan.orientation, plan.aim);
+    let described = plan.described;
+    let mut axes = vec![plan.out, -plan.out];
+    let away = deepest.cross(plan.out);
+    if over > 0.0 && away.length() > 1e-6 {
+        axes.insert(0, away.normalize());
+    }
+    let steps = if plan.tilt {
+        (MAX_TILT_DEG / 3.0) as usize
+    } else {
+        0
+    };
+    // The least tilt that clears; failing that, the least that clears the body.
+    let mut body_clear: Option<(DQuat, f64)> = None;
+    for k in 1..=steps {
+        for &axis in &axes {
+            let turn = DQuat::from_axis_angle(axis, (3.0 * k as f64).to_radians());
+            // The tilted hand as the wrist's range lets the forearm hold it.
+            plan.orientation = (turn * described).normalize();
+            fit_wrist(rig, plan, world_rest, body);
+            let e = excess(plan, body, plan.orientation, plan.target);
+            if clear(e) {
+                return;
+            }
+            if e.0 <= 0.0 && body_clear.is_none() {
+                body_clear = Some((plan.aim, 3.0 * k as f64));
+            }
+        }
+    }
+    if let Some((aim, _)) = body_clear {
+        plan.orientation = aim;
+        fit_wrist(rig, plan, world_rest, body);
+        return;
+    }
+    (plan.orientation, plan.aim) = original;
+    if over <= 0.0 {
+        // Only a face feature is covered, and no tilt uncovers it.
+        plan.orientation = described;
+        fit_wrist(rig, plan, world_rest, body);
+        return;
+    }
+    for _ in 0..32 {
+        if over <= 0.0 {
+            break;
+        }
+        plan.target += plan.out * (over + 1e-3);
+        plan.orientation = described;
+        fit_wrist(rig, plan, world_rest, body);
+        over = excess(plan, body, plan.orientation, plan.target).0;
+    }
+    plan.wrist_start = plan.target - plan.orientation * plan.offset;
+}
+
+/// The arm's IK for a wrist target: out of the torso, into the arm's comfortable range, then
+/// (again) out of the torso (easing the reach moves the wrist along the line from the shoulder,
+/// which may lead back into the capsule).
+pub(super) fn solve_arm(
+    plan: &HandPlan,
+    world_rest: &World,
+    body: &Body,
+    elbow: DVec3,
+    wrist: DVec3,
+    swivel: f64,
+) -> super::ik::IkResult {
+    let shoulder = world_rest[plan.arm_joints.0].1;
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
+    let wrist = within_comfortable_reach(shoulder, wrist, plan.lengths);
+    let wrist = body.outside_torso(wrist, TORSO_RADIUS_M);
+    fabrik_arm(
+        shoulder,
+        plan.lengths.0,
+        plan.lengths.1,
+        elbow,
+        wrist,
+        swivelled_pole(plan.side, wrist - shoulder, swivel),
+    )
+}
+
+/// How far the wrist may be moved off the path over the movement so that the contact point
+/// ends on its place where the end's arm turns the hand (metres).
+const MAX_END_CORRECTION_M: f64 = 0.03;
+
+/// One way of planning a sign's hands: how far the elbow may swivel from its natural place
+/// (degrees), and whether a hand the description puts into the body or over the face is tilted
+/// about its contact point ([`keep_clear`]) before it is moved away instead.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Attempt {
+    pub(super) max_swivel_deg: f64,
+    pub(super) tilt: bool,
+}
