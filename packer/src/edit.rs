@@ -18,7 +18,9 @@ use glam::{DQuat, DVec3};
 use signrt::Skeleton;
 
 use crate::generate::body::Body;
-use crate::generate::description::{parse_direction, parse_location, Location};
+use crate::generate::description::{
+    parse_direction, parse_location, DirectionError, Location, LocationError,
+};
 use crate::generate::handshape::{HandAxes, HandshapeLibrary};
 use crate::generate::ik::{arm_lengths, fabrik_arm, pole, pose_arm};
 use crate::generate::{GenerateError, Rig, Side, World};
@@ -52,8 +54,8 @@ pub enum EditError {
     Bad { base: String, what: String },
 }
 
-/// Why an edit's fields do not make an edit; the message names the field. The reasons the
-/// description parsers give (`generate::description`) are still text there.
+/// Why an edit's fields do not make an edit; the message names the field, and the description
+/// parsers' reasons (`generate::description`) are kept as sources.
 #[derive(Debug, thiserror::Error)]
 pub enum EditFieldError {
     #[error("hand {0:?}: expected dominant or nondominant")]
@@ -63,15 +65,15 @@ pub enum EditFieldError {
     #[error("give palm or rotate, not both")]
     PalmAndRotate,
     #[error("palm: {0}")]
-    Palm(String),
+    Palm(#[source] DirectionError),
     #[error("rotate {0:?}: expected \"<direction> <degrees>\", e.g. \"out 30\"")]
     RotateForm(String),
     #[error("rotate: {0}")]
-    RotateAxis(String),
+    RotateAxis(#[source] DirectionError),
     #[error("rotate {0:?}: degrees must be a number in -180..=180")]
     RotateDegrees(String),
     #[error("location: {0}")]
-    Location(String),
+    Location(#[source] LocationError),
     #[error("an edit needs at least one of handshape, palm, rotate, location")]
     Empty,
 }
@@ -462,5 +464,32 @@ movement = "circle out small"
             ..Default::default()
         })
         .contains("location"));
+        // The description parsers' reasons are kept typed, with their messages.
+        let err = Edit::parse(
+            "w",
+            &RawEdit {
+                palm: Some("sideways"),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(
+            &err,
+            EditFieldError::Palm(DirectionError::Unknown(w)) if w == "sideways"
+        ));
+        assert_eq!(
+            err.to_string(),
+            "palm: \"sideways\" is not a direction (up, down, left, right, out, in, joined by '-')"
+        );
+        assert!(matches!(
+            Edit::parse(
+                "w",
+                &RawEdit {
+                    location: Some("chest sideways"),
+                    ..Default::default()
+                }
+            ),
+            Err(EditFieldError::Location(LocationError::Distance(_)))
+        ));
     }
 }

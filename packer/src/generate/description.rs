@@ -19,6 +19,7 @@ use std::path::Path;
 use glam::DVec3;
 use serde::Deserialize;
 
+use super::nonmanual::NonManualError;
 use super::GenerateError;
 
 /// Places a hand can be put, resolved on the rest pose by [`super::body::Body::place`].
@@ -211,9 +212,79 @@ struct RawHand {
     contact: Option<String>,
 }
 
+/// Why a direction word is not a direction (the word is in each).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DirectionError {
+    #[error("{0:?} is not a direction (up, down, left, right, out, in, joined by '-')")]
+    Unknown(String),
+    #[error("direction {0:?} repeats or opposes an axis")]
+    Repeated(String),
+}
+
+/// Why a `movement` field is not a movement.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MovementError {
+    #[error("`repeat` needs a count 1..6")]
+    RepeatCount,
+    #[error("only one path (straight, arc, circle) per movement")]
+    TwoPaths,
+    /// A path word (`straight`, `arc`, `circle`) with no direction after it.
+    #[error("`{0}` needs a direction")]
+    NoDirection(String),
+    #[error(transparent)]
+    Direction(#[from] DirectionError),
+    #[error("{0:?} is not a size (small, medium, large)")]
+    Size(String),
+    #[error("{0:?}: movement is none | straight|arc|circle <direction> [small|medium|large] | wiggle, optionally with repeat N")]
+    Unknown(String),
+}
+
+/// Why a `location` field is not a location.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LocationError {
+    #[error("empty location")]
+    Empty,
+    #[error("{0:?} is not a place ({places})", places = PLACES.join(", "))]
+    UnknownPlace(String),
+    #[error("{0:?} is not a distance (touch, near, far)")]
+    Distance(String),
+    #[error("unexpected {0:?} after the location")]
+    Trailing(String),
+}
+
+/// Why one hand's fields (dominant or `[nondominant]`) do not describe a hand.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum HandError {
+    #[error("palm: {0}")]
+    Palm(#[source] DirectionError),
+    #[error("direction: {0}")]
+    Direction(#[source] DirectionError),
+    #[error("palm {palm:?} and finger direction {direction:?} are (nearly) parallel")]
+    Parallel { palm: String, direction: String },
+    #[error("contact {0:?} is not palm, wrist or a finger")]
+    Contact(String),
+    #[error(transparent)]
+    Location(#[from] LocationError),
+    #[error(transparent)]
+    Movement(#[from] MovementError),
+}
+
+/// Why a sign's hand or gesture fields do not parse ([`GenerateError::Description`] names the
+/// sign and the file).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SignFieldError {
+    /// The dominant hand's fields.
+    #[error(transparent)]
+    Hand(#[from] HandError),
+    #[error("nondominant: {0}")]
+    Nondominant(#[source] HandError),
+    #[error(transparent)]
+    NonManual(#[from] NonManualError),
+}
+
 /// A direction word: one to three of up/down/left/right/out/in joined by `-` (HamNoSys' 18
 /// directions and the 8 diagonals between three axes). Left is the signer's left (+X).
-pub fn parse_direction(word: &str) -> Result<DVec3, String> {
+pub fn parse_direction(word: &str) -> Result<DVec3, DirectionError> {
     let mut v = DVec3::ZERO;
     for part in word.split('-') {
         let d = match part {
@@ -223,30 +294,28 @@ pub fn parse_direction(word: &str) -> Result<DVec3, String> {
             "right" => DVec3::NEG_X,
             "out" | "forward" => DVec3::Z,
             "in" | "back" => DVec3::NEG_Z,
-            _ => {
-                return Err(format!(
-                    "{word:?} is not a direction (up, down, left, right, out, in, joined by '-')"
-                ))
-            }
+            _ => return Err(DirectionError::Unknown(word.to_string())),
         };
         if v.dot(d).abs() > 0.0 || v.dot(-d) > 0.0 {
-            return Err(format!("direction {word:?} repeats or opposes an axis"));
+            return Err(DirectionError::Repeated(word.to_string()));
         }
         v += d;
     }
     Ok(v.normalize())
 }
 
-fn parse_size(word: Option<&str>) -> Result<Size, String> {
+fn parse_size(word: Option<&str>) -> Result<Size, MovementError> {
     match word {
         None | Some("medium") => Ok(Size::Medium),
         Some("small") => Ok(Size::Small),
         Some("large") => Ok(Size::Large),
-        Some(w) => Err(format!("{w:?} is not a size (small, medium, large)")),
+        Some(w) => Err(MovementError::Size(w.to_string())),
     }
 }
 
-pub fn parse_movement(text: &str) -> Result<Movement, String> {
+/// A `movement` field: `none`, or a path (`straight`, `arc` or `circle`, a direction and an
+/// optional size), optionally `wiggle` and `repeat N`.
+pub fn parse_movement(text: &str) -> Result<Movement, MovementError> {
     let words: Vec<&str> = text.split_whitespace().collect();
     let mut m = Movement {
         path: Path3::None,
@@ -266,15 +335,19 @@ pub fn parse_movement(text: &str) -> Result<Movement, String> {
                     .get(i + 1)
                     .and_then(|w| w.parse::<u32>().ok())
                     .filter(|n| (1..=6).contains(n))
-                    .ok_or("`repeat` needs a count 1..6")?;
+                    .ok_or(MovementError::RepeatCount)?;
                 m.repeat = n;
                 i += 2;
             }
             kind @ ("straight" | "arc" | "circle") => {
                 if m.path != Path3::None {
-                    return Err("only one path (straight, arc, circle) per movement".into());
+                    return Err(MovementError::TwoPaths);
                 }
-                let dir = parse_direction(words.get(i + 1).ok_or(format!("`{kind}` needs a direction"))?)?;
+                let dir = parse_direction(
+                    words
+                        .get(i + 1)
+                        .ok_or_else(|| MovementError::NoDirection(kind.to_string()))?,
+                )?;
                 let size_word = words
                     .get(i + 2)
                     .copied()
@@ -287,17 +360,19 @@ pub fn parse_movement(text: &str) -> Result<Movement, String> {
                     _ => Path3::Circle(dir, size),
                 };
             }
-            w => return Err(format!("{w:?}: movement is none | straight|arc|circle <direction> [small|medium|large] | wiggle, optionally with repeat N")),
+            w => return Err(MovementError::Unknown(w.to_string())),
         }
     }
     Ok(m)
 }
 
-pub fn parse_location(text: &str) -> Result<Location, String> {
+/// A `location` field: a place, optionally `touch`, `near` or `far` (default: touch in the
+/// signing space and for spelling, near on the body).
+pub fn parse_location(text: &str) -> Result<Location, LocationError> {
     let mut words = text.split_whitespace();
-    let place = words.next().ok_or("empty location")?;
+    let place = words.next().ok_or(LocationError::Empty)?;
     if !PLACES.contains(&place) {
-        return Err(format!("{place:?} is not a place ({})", PLACES.join(", ")));
+        return Err(LocationError::UnknownPlace(place.to_string()));
     }
     let distance = match words.next() {
         None => {
@@ -310,10 +385,10 @@ pub fn parse_location(text: &str) -> Result<Location, String> {
         Some("touch") => Distance::Touch,
         Some("near") => Distance::Near,
         Some("far") => Distance::Far,
-        Some(w) => return Err(format!("{w:?} is not a distance (touch, near, far)")),
+        Some(w) => return Err(LocationError::Distance(w.to_string())),
     };
     if let Some(w) = words.next() {
-        return Err(format!("unexpected {w:?} after the location"));
+        return Err(LocationError::Trailing(w.to_string()));
     }
     Ok(Location {
         place: place.to_string(),
@@ -321,21 +396,20 @@ pub fn parse_location(text: &str) -> Result<Location, String> {
     })
 }
 
-fn parse_hand(raw: &RawHand) -> Result<HandSpec, String> {
-    let palm = parse_direction(&raw.palm).map_err(|e| format!("palm: {e}"))?;
-    let direction = parse_direction(&raw.direction).map_err(|e| format!("direction: {e}"))?;
+fn parse_hand(raw: &RawHand) -> Result<HandSpec, HandError> {
+    let palm = parse_direction(&raw.palm).map_err(HandError::Palm)?;
+    let direction = parse_direction(&raw.direction).map_err(HandError::Direction)?;
     if palm.dot(direction).abs() > 0.8 {
-        return Err(format!(
-            "palm {:?} and finger direction {:?} are (nearly) parallel",
-            raw.palm, raw.direction
-        ));
+        return Err(HandError::Parallel {
+            palm: raw.palm.clone(),
+            direction: raw.direction.clone(),
+        });
     }
     let contact = match raw.contact.as_deref() {
         None | Some("palm") => Contact::Palm,
         Some("wrist") => Contact::Wrist,
         Some(f) => Contact::Tip(
-            super::handshape::finger_index(f)
-                .ok_or(format!("contact {f:?} is not palm, wrist or a finger"))?,
+            super::handshape::finger_index(f).ok_or_else(|| HandError::Contact(f.to_string()))?,
         ),
     };
     Ok(HandSpec {
@@ -421,10 +495,15 @@ fn parse_sign(
                 )))
             }
         };
-        let dominant = parse_hand(&raw.hand).map_err(&err)?;
+        let field = |source: SignFieldError| GenerateError::Description {
+            sign: name.clone(),
+            path: path.to_string(),
+            source,
+        };
+        let dominant = parse_hand(&raw.hand).map_err(|e| field(e.into()))?;
         let nondominant = match (hands, &raw.nondominant) {
             (Hands::Both, Some(nd)) => {
-                Some(parse_hand(nd).map_err(|e| err(format!("nondominant: {e}")))?)
+                Some(parse_hand(nd).map_err(|e| field(SignFieldError::Nondominant(e)))?)
             }
             (Hands::Both, None) => {
                 return Err(err("hands = \"both\" needs a [nondominant] table".into()))
@@ -447,7 +526,7 @@ fn parse_sign(
             raw.mouth.as_deref(),
             raw.head.as_deref(),
         )
-        .map_err(&err)?;
+        .map_err(|e| field(e.into()))?;
         Ok((
             name.clone(),
             SignDescription {
@@ -536,6 +615,114 @@ duration = 0.8
         assert!(parse_signs(&bad, "t.toml").is_err());
         let bad = text.replace("straight out small", "zigzag");
         assert!(parse_signs(&bad, "t.toml").is_err());
+    }
+
+    /// A bad field gives a typed error that keeps the parser's reason as its source, and the
+    /// same one-line message the string errors gave (the CLI and `signpack check` print it).
+    #[test]
+    fn field_errors_are_typed_with_their_messages() {
+        let text = r#"
+[signs."你好"]
+source = "test"
+hands = "both"
+handshape = "finger2"
+location = "chest near"
+palm = "down"
+direction = "out-left"
+movement = "straight out small"
+[signs."你好".nondominant]
+handshape = "flat"
+location = "belly"
+palm = "up"
+direction = "out"
+"#;
+        assert!(parse_signs(text, "t.toml").is_ok());
+        let fail = |from: &str, to: &str| {
+            let bad = text.replacen(from, to, 1);
+            match parse_signs(&bad, "t.toml").unwrap_err() {
+                GenerateError::Description { sign, path, source } => {
+                    assert_eq!((sign.as_str(), path.as_str()), ("你好", "t.toml"));
+                    let message = GenerateError::Description {
+                        sign,
+                        path,
+                        source: source.clone(),
+                    }
+                    .to_string();
+                    (source, message)
+                }
+                e => panic!("{bad}: {e}"),
+            }
+        };
+        let (e, message) = fail("palm = \"down\"", "palm = \"sideways\"");
+        assert_eq!(
+            e,
+            SignFieldError::Hand(HandError::Palm(DirectionError::Unknown("sideways".into())))
+        );
+        assert_eq!(
+            message,
+            "sign \"你好\": t.toml: palm: \"sideways\" is not a direction (up, down, left, right, \
+             out, in, joined by '-')"
+        );
+        let (e, message) = fail("\"out-left\"", "\"down\"");
+        assert!(matches!(
+            e,
+            SignFieldError::Hand(HandError::Parallel { .. })
+        ));
+        assert!(
+            message.ends_with("palm \"down\" and finger direction \"down\" are (nearly) parallel"),
+            "{message}"
+        );
+        let (e, message) = fail("straight out small", "zigzag");
+        assert_eq!(
+            e,
+            SignFieldError::Hand(HandError::Movement(MovementError::Unknown("zigzag".into())))
+        );
+        assert!(
+            message.ends_with(
+                ": \"zigzag\": movement is none | straight|arc|circle <direction> \
+                 [small|medium|large] | wiggle, optionally with repeat N"
+            ),
+            "{message}"
+        );
+        let (e, message) = fail("straight out small", "straight up-down");
+        assert_eq!(
+            e,
+            SignFieldError::Hand(HandError::Movement(MovementError::Direction(
+                DirectionError::Repeated("up-down".into())
+            )))
+        );
+        assert!(
+            message.ends_with(": direction \"up-down\" repeats or opposes an axis"),
+            "{message}"
+        );
+        let (e, message) = fail("location = \"belly\"", "location = \"knee\"");
+        assert_eq!(
+            e,
+            SignFieldError::Nondominant(HandError::Location(LocationError::UnknownPlace(
+                "knee".into()
+            )))
+        );
+        assert!(
+            message.ends_with(&format!(
+                ": nondominant: \"knee\" is not a place ({})",
+                PLACES.join(", ")
+            )),
+            "{message}"
+        );
+        let (e, _) = fail("movement = \"straight out small\"", "face = \"grin\"");
+        assert_eq!(
+            e,
+            SignFieldError::NonManual(NonManualError::Face("grin".into()))
+        );
+        // The source chain reaches the parser's reason.
+        let err = parse_signs(&text.replacen("\"down\"", "\"sideways\"", 1), "t.toml").unwrap_err();
+        let reason = std::error::Error::source(&err)
+            .and_then(std::error::Error::source)
+            .expect("the direction's reason");
+        assert_eq!(
+            reason.to_string(),
+            DirectionError::Unknown("sideways".into()).to_string()
+        );
     }
 
     #[test]

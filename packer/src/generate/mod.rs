@@ -41,6 +41,13 @@ pub enum GenerateError {
     Toml { path: String, message: String },
     #[error("sign {sign:?}: {what}")]
     Sign { sign: String, what: String },
+    /// A sign's hand or gesture fields in the sign file at `path`.
+    #[error("sign {sign:?}: {path}: {source}")]
+    Description {
+        sign: String,
+        path: String,
+        source: description::SignFieldError,
+    },
     #[error("handshape {0:?} is not in the handshape library")]
     UnknownHandshape(String),
     /// Several at once (a sign file with several bad signs).

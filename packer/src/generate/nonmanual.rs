@@ -40,28 +40,36 @@ fn names(list: &[(&'static str, &[(usize, f32)])]) -> String {
     list.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
 }
 
+/// A `face`, `mouth` or `head` word that names no gesture (the word is in each; the message
+/// lists the ones there are).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum NonManualError {
+    #[error("face {0:?} is not one of {list}", list = names(&FACE_EXPRESSIONS))]
+    Face(String),
+    #[error("mouth {0:?} is not one of {list}", list = names(&MOUTH_SHAPES))]
+    Mouth(String),
+    #[error("head {0:?} is not one of nod, shake, forward")]
+    Head(String),
+}
+
 /// Checks the description's `face`, `mouth` and `head` words.
 pub fn parse_nonmanual(
     face: Option<&str>,
     mouth: Option<&str>,
     head: Option<&str>,
-) -> Result<SignNonManual, String> {
-    let find = |word: &str, list: &[(&'static str, &[(usize, f32)])], what: &str| {
-        list.iter()
-            .find(|(n, _)| *n == word)
-            .map(|(n, _)| *n)
-            .ok_or_else(|| format!("{what} {word:?} is not one of {}", names(list)))
+) -> Result<SignNonManual, NonManualError> {
+    let find = |word: &str, list: &[(&'static str, &[(usize, f32)])]| {
+        list.iter().find(|(n, _)| *n == word).map(|(n, _)| *n)
     };
     Ok(SignNonManual {
         face: face
-            .map(|w| find(w, &FACE_EXPRESSIONS, "face"))
+            .map(|w| find(w, &FACE_EXPRESSIONS).ok_or_else(|| NonManualError::Face(w.to_string())))
             .transpose()?,
-        mouth: mouth.map(|w| find(w, &MOUTH_SHAPES, "mouth")).transpose()?,
+        mouth: mouth
+            .map(|w| find(w, &MOUTH_SHAPES).ok_or_else(|| NonManualError::Mouth(w.to_string())))
+            .transpose()?,
         head: head
-            .map(|w| {
-                HeadMotion::from_name(w)
-                    .ok_or_else(|| format!("head {w:?} is not one of nod, shake, forward"))
-            })
+            .map(|w| HeadMotion::from_name(w).ok_or_else(|| NonManualError::Head(w.to_string())))
             .transpose()?,
     })
 }
@@ -194,6 +202,8 @@ head = "nod"
         assert_eq!(nm.head, Some(HeadMotion::Nod));
         assert!(parse_nonmanual(None, None, None).unwrap().is_empty());
         let e = parse_nonmanual(Some("grin"), None, None).unwrap_err();
+        assert_eq!(e, NonManualError::Face("grin".into()));
+        let e = e.to_string();
         assert!(e.contains("grin") && e.contains("smile"), "{e}");
         assert!(
             parse_nonmanual(None, Some("smile"), None).is_err(),
