@@ -902,7 +902,8 @@ fn face_masks(nv: usize, offset_of: &impl Fn(usize, usize) -> Vec3) -> (Vec<f32>
 
 /// Colours: each vertex's by its part and its sides of the cuts (skin, suit, hair, iris, eye
 /// white, tongue), lips and brows mixed over the skin by their masks; and which vertices are
-/// the face's detail for the decimation (skin of the head in front of [`FACE_DEPTH`]).
+/// the face's detail for the decimation (the head's skin below the hairline, less than
+/// [`FACE_DEPTH`] behind the eyes).
 fn paint(
     w: &Work,
     eyes: &Eyes,
