@@ -199,8 +199,14 @@ mod tests {
         assert!((at(pivot.x - MIDLINE_RAMP_M / 2.0) - 0.5).abs() < 1e-12);
         // Mirrored for the left arm.
         let left = DVec3::new(0.02, 1.45, 0.0);
-        assert_eq!(across_midline_score(left, DVec3::new(0.2, 1.3, 0.1), 1.0), 0.0);
-        assert_eq!(across_midline_score(left, DVec3::new(-0.1, 1.3, 0.1), 1.0), 1.0);
+        assert_eq!(
+            across_midline_score(left, DVec3::new(0.2, 1.3, 0.1), 1.0),
+            0.0
+        );
+        assert_eq!(
+            across_midline_score(left, DVec3::new(-0.1, 1.3, 0.1), 1.0),
+            1.0
+        );
     }
 
     #[test]
