@@ -180,6 +180,11 @@ impl<'a> Anchors<'a> {
         if !(step.is_finite() && step > 0.0) {
             return Err(bad(0, "step is not a positive number"));
         }
+        // Every count times the step must be a finite position (the planner measures distances
+        // on them): a step near f32::MAX passes the test above and makes them infinite.
+        if !(step * 32768.0).is_finite() {
+            return Err(bad(0, "step makes positions infinite"));
+        }
         let mut js = [0usize; 4];
         for (k, j) in js.iter_mut().enumerate() {
             *j = r.u16().map_or(usize::MAX, usize::from);
@@ -603,6 +608,17 @@ mod tests {
         let mut b = ok.clone();
         b[0..4].copy_from_slice(&f32::NAN.to_le_bytes());
         assert!(read(b).is_err(), "NaN step");
+        // Found by fuzzing (tests/fuzz-regressions/entries/): a finite step so large that the
+        // counts times it are infinite.
+        let mut b = ok.clone();
+        b[0..4].copy_from_slice(&f32::MAX.to_le_bytes());
+        assert!(read(b).is_err(), "step near f32::MAX");
+        let mut b = ok.clone();
+        b[0..4].copy_from_slice(&(f32::MAX / 32768.0).to_le_bytes());
+        assert!(
+            read(b).is_ok(),
+            "the largest step whose positions are all finite"
+        );
         let mut b = ok.clone();
         b[10..12].copy_from_slice(&(skeleton.len() as u16).to_le_bytes());
         assert!(read(b).is_err(), "joint out of range");
