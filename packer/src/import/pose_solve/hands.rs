@@ -114,45 +114,36 @@ impl HandSolver {
     }
 
     fn finger_locals(&self, rig: &Rig, f: usize, a: &FingerAngles) -> [DQuat; 3] {
-        let thumb = f == 0;
-        [
-            self.finger_joint(f, 0).compose(
-                rig,
-                JointAngles {
-                    flexion: a[0],
-                    deviation: a[1],
-                    twist: if thumb { a[2] } else { 0.0 },
-                },
-            ),
-            self.finger_joint(f, 1).compose(
-                rig,
-                JointAngles {
-                    flexion: a[3],
-                    deviation: 0.0,
-                    twist: 0.0,
-                },
-            ),
-            self.finger_joint(f, 2).compose(
-                rig,
-                JointAngles {
-                    flexion: a[4],
-                    deviation: 0.0,
-                    twist: 0.0,
-                },
-            ),
-        ]
+        [0, 1, 2].map(|k| self.finger_local(rig, f, k, a))
     }
 
-    /// The finger's joint positions (knuckle, middle, end, tip) for the angles.
+    /// The local rotation of the finger's `k`-th joint (knuckle 0, middle 1, end 2) for the
+    /// angles: the knuckle takes flexion, spread and (the thumb only) twist, the others flexion.
+    fn finger_local(&self, rig: &Rig, f: usize, k: usize, a: &FingerAngles) -> DQuat {
+        let angles = match k {
+            0 => JointAngles {
+                flexion: a[0],
+                deviation: a[1],
+                twist: if f == 0 { a[2] } else { 0.0 },
+            },
+            _ => JointAngles {
+                flexion: a[k + 2],
+                deviation: 0.0,
+                twist: 0.0,
+            },
+        };
+        self.finger_joint(f, k).compose(rig, angles)
+    }
+
+    /// The finger's joint positions (knuckle, middle, end, tip) for its joints' local rotations.
     fn finger_points(
         &self,
         rig: &Rig,
         f: usize,
         hand: (DQuat, DVec3),
-        a: &FingerAngles,
+        q: &[DQuat; 3],
     ) -> [DVec3; 4] {
         let arm = rig.arm(self.side);
-        let q = self.finger_locals(rig, f, a);
         let (mut r, mut p) = hand;
         let mut out = [DVec3::ZERO; 4];
         for k in 0..3 {
@@ -197,8 +188,8 @@ impl HandSolver {
         let ranges = self.ranges(f);
         let seen2 = seen.truncate();
         let seen_dir = seen2.normalize_or_zero();
-        let cost = |a: &FingerAngles| {
-            let p = self.finger_points(rig, f, hand, a);
+        let cost = |a: &FingerAngles, q: &[DQuat; 3]| {
+            let p = self.finger_points(rig, f, hand, q);
             let mut c = 0.0;
             for k in 0..3 {
                 let d = (p[k + 1] - p[k]).normalize_or(DVec3::Y);
@@ -215,9 +206,13 @@ impl HandSolver {
                 *v = v.clamp(lo, hi);
             }
         };
+        // Which joint each angle of `FingerAngles` turns: a step in one angle recomposes that
+        // joint only (the search's cost is mostly `compose`; the result is the same to the bit).
+        const JOINT_OF_ANGLE: [usize; 5] = [0, 0, 0, 1, 2];
         let search = |mut a: FingerAngles| {
             clamp(&mut a);
-            let mut best = cost(&a);
+            let mut q = self.finger_locals(rig, f, &a);
+            let mut best = cost(&a, &q);
             let mut step = 16.0;
             while step >= 0.5 {
                 let mut moved = false;
@@ -228,10 +223,13 @@ impl HandSolver {
                     for s in [-1.0, 1.0] {
                         let mut t = a;
                         t[i] += s * step;
+                        // `a` is clamped already, so this clamps `t[i]` only.
                         clamp(&mut t);
-                        let c = cost(&t);
+                        let mut qt = q;
+                        qt[JOINT_OF_ANGLE[i]] = self.finger_local(rig, f, JOINT_OF_ANGLE[i], &t);
+                        let c = cost(&t, &qt);
                         if c < best - 1e-12 {
-                            (best, a, moved) = (c, t, true);
+                            (best, a, q, moved) = (c, t, qt, true);
                         }
                     }
                 }
