@@ -119,6 +119,9 @@ impl Body {
             "chin" => (h + v(0.0, -0.074, 0.130), DVec3::Z),
             "cheek" => (h + v(0.055 * sx, -0.01, 0.108), v(sx, 0.0, 0.8).normalize()),
             "ear" => (h + v(0.088 * sx, 0.026, 0.024), v(sx, 0.0, 0.0)),
+            // The lobe, below the ear's middle at the height of the nose (HamNoSys has it as
+            // its own place): where the earlobe is pinched.
+            "earlobe" => (h + v(0.076 * sx, -0.012, 0.030), v(sx, 0.0, 0.0)),
             "neck" => (self.neck + v(0.0, 0.0, 0.062), DVec3::Z),
             "shoulder" => (
                 self.shoulders[side as usize] + v(0.0, 0.02, 0.055),

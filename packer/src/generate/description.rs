@@ -23,7 +23,7 @@ use super::nonmanual::NonManualError;
 use super::GenerateError;
 
 /// Places a hand can be put, resolved on the rest pose by [`super::body::Body::place`].
-pub const PLACES: [&str; 18] = [
+pub const PLACES: [&str; 19] = [
     "head-top",
     "forehead",
     "eyes",
@@ -32,6 +32,7 @@ pub const PLACES: [&str; 18] = [
     "chin",
     "cheek",
     "ear",
+    "earlobe",
     "neck",
     "shoulder",
     "chest",

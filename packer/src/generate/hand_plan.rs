@@ -59,8 +59,7 @@ pub fn within_comfortable_reach(shoulder: DVec3, wrist: DVec3, (upper, fore): (f
         return wrist;
     }
     let max = upper + fore;
-    let interior = (180.0 - super::ik::ELBOW_MAX_FLEXION_DEG).to_radians();
-    let min = (upper * upper + fore * fore - 2.0 * upper * fore * interior.cos()).sqrt();
+    let min = folded_reach((upper, fore));
     let far = soft_above(d, REACH_KNEE * max, REACH_LIMIT * max);
     // Mirror image for the near end: saturate the distance below NEAR_KNEE·min toward min.
     let near_knee = NEAR_KNEE * min;
@@ -75,6 +74,12 @@ pub fn within_comfortable_reach(shoulder: DVec3, wrist: DVec3, (upper, fore): (f
         far
     };
     shoulder + to * (r / d)
+}
+
+/// The shoulder-to-wrist distance of the arm folded to its elbow limit.
+fn folded_reach((upper, fore): (f64, f64)) -> f64 {
+    let interior = (180.0 - super::ik::ELBOW_MAX_FLEXION_DEG).to_radians();
+    (upper * upper + fore * fore - 2.0 * upper * fore * interior.cos()).sqrt()
 }
 
 /// One hand's resolved plan.
@@ -768,7 +773,11 @@ const GIRDLE_ELEVATION_DEG: f64 = 20.0;
 const GIRDLE_FROM_M: f64 = 0.0;
 const GIRDLE_FULL_M: f64 = 0.20;
 
-/// The shoulder girdle's turn (world frame, about the clavicle's joint) for a wrist at `wrist`.
+/// The shoulder girdle's turn (world frame, about the clavicle's joint) for a wrist at `wrist`:
+/// the rhythm's elevation, less where the raised shoulder joint would come so close to the wrist
+/// (a hand at the ear or the eyes) that only an arm folded past its comfortable range reaches
+/// it, and [`within_comfortable_reach`] would push the hand off its place: there the girdle rises
+/// only as far as keeps the wrist at the comfortable near distance.
 fn girdle(plan: &HandPlan, world_rest: &World, wrist: DVec3) -> DQuat {
     let shoulder = world_rest[plan.arm_joints.0].1;
     let u =
@@ -778,10 +787,28 @@ fn girdle(plan: &HandPlan, world_rest: &World, wrist: DVec3) -> DQuat {
         return DQuat::IDENTITY;
     }
     // Elevation turns the lateral end (+X for the left arm) up about the body's forward axis.
-    DQuat::from_axis_angle(
-        DVec3::Z * plan.side.sign(),
-        s * GIRDLE_ELEVATION_DEG.to_radians(),
-    )
+    let turn = |angle: f64| DQuat::from_axis_angle(DVec3::Z * plan.side.sign(), angle);
+    let pivot = world_rest[plan.clavicle].1;
+    let near = NEAR_KNEE * folded_reach(plan.lengths);
+    let distance = |angle: f64| (pivot + turn(angle) * (shoulder - pivot)).distance(wrist);
+    let full = s * GIRDLE_ELEVATION_DEG.to_radians();
+    if distance(full) >= near {
+        return turn(full);
+    }
+    if distance(0.0) <= near {
+        return DQuat::IDENTITY;
+    }
+    // The distance falls as the shoulder rises toward the hand: bisect for `near`.
+    let (mut lo, mut hi) = (0.0, full);
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if distance(mid) >= near {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    turn(lo)
 }
 
 /// The arm's IK for a wrist target: the shoulder girdle turned for it ([`girdle`]), out of the

@@ -330,12 +330,14 @@ palm = "in"
 direction = "up"
 movement = "circle out small repeat 2"
 duration = 1.0
+# The index across the chin, palm down (palm in, the wrist of the 0.31 m arm would sit 16 cm from
+# the shoulder joint: folded past the arm's comfortable range, so the generator eases it away).
 [signs.c]
 source = "test"
 handshape = "finger2"
 location = "chin touch"
 contact = "index"
-palm = "in"
+palm = "down"
 direction = "left"
 movement = "wiggle"
 [signs.d]
@@ -474,8 +476,8 @@ direction = "out"
                 .fold(f64::MAX, f64::min)
         };
         let places = [
-            "head-top", "forehead", "eyes", "nose", "mouth", "chin", "cheek", "ear", "neck",
-            "shoulder", "chest", "belly",
+            "head-top", "forehead", "eyes", "nose", "mouth", "chin", "cheek", "ear", "earlobe",
+            "neck", "shoulder", "chest", "belly",
         ];
         let mut failures = Vec::new();
         for place in places {
