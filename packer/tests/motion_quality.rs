@@ -26,43 +26,18 @@ fn shared(rel: &str) -> Option<PathBuf> {
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
 /// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 7] = [
-    (
-        "words: share of entries lifting",
-        0.045,
-        "at the forehead, ear, eyes and head-top the wrist is 10-30 cm above the shoulder joint; \
-         with the 0.31 m upper arm (0.228 m before) the elbow cannot stay below the shoulder \
-         there: 5.2 % since the longer arm with the rising shoulder girdle (worse than this bound; see the README)",
-    ),
-    (
-        "tatoeba-cmn-en.tsv: share of frames",
-        0.017,
-        "the same signs in sentences: 1.46 % with the rising shoulder girdle",
-    ),
-    (
-        "entries with the contact point",
-        0.91,
-        "the own shoulder and hands whose description puts them into the head or the chest",
-    ),
-    (
-        "orientation error at the start hold, p90",
-        39.5,
-        "orientation gives way to a low elbow",
-    ),
+const NOT_REACHED: [(&str, f64, &str); 2] = [
     (
         "orientation error at the end hold, p90",
-        41.4,
-        "orientation gives way to a low elbow",
-    ),
-    (
-        "entries covering the eyes",
-        4.0,
-        "flat hands and claws at the forehead, a thumb at the cheek, a flat hand at the chin",
+        38.5,
+        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
+         flat against the chest with the fingers up, movements that carry the hand where the \
+         wrist cannot hold its turn",
     ),
     (
         "entries covering the mouth",
-        5.0,
-        "hands at the chin and the nose: 7 since the longer arm (worse than this bound)",
+        1.0,
+        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is)",
     ),
 ];
 

@@ -65,8 +65,9 @@
 //!
 //! # Skin weights
 //! The painted weights change from one bone to the next within millimetres at the armpit, the
-//! elbow and the thumb's web; Laplacian smoothing there ([`WEIGHT_SMOOTHING_PASSES`],
-//! [`THUMB_SMOOTHING_PASSES`]) spreads the change (measured by `signpack skinning`).
+//! elbow, the thumb's web and the wrist; Laplacian smoothing there ([`WEIGHT_SMOOTHING_PASSES`],
+//! [`THUMB_SMOOTHING_PASSES`], [`WRIST_SMOOTHING_PASSES`]) spreads the change (measured by
+//! `signpack skinning`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -787,8 +788,8 @@ fn bind_skin_weights(
 }
 
 /// Smooths the painted weights where they change from one bone to the next within millimetres:
-/// the shoulders and elbows ([`WEIGHT_SMOOTHING_PASSES`]) and the thumb's web
-/// ([`THUMB_SMOOTHING_PASSES`]).
+/// the shoulders and elbows ([`WEIGHT_SMOOTHING_PASSES`]), the thumb's web
+/// ([`THUMB_SMOOTHING_PASSES`]) and the wrist ([`WRIST_SMOOTHING_PASSES`]).
 fn smooth_skin_weights(w: &mut Work, skeleton: &Skeleton) {
     // Shoulders and elbows: the painted weights change from one bone to the next within a few
     // millimetres at the armpit and the elbow crease, so a raised arm stretched those edges up
@@ -843,6 +844,28 @@ fn smooth_skin_weights(w: &mut Work, skeleton: &Skeleton) {
         &thumb_web,
         skeleton.len(),
         THUMB_SMOOTHING_PASSES,
+    );
+    // The wrist: the painted weights pass from the forearm to the hand within a centimetre, so
+    // a bent wrist stretched the edges there most of all (`hand_r` led the stretched edges);
+    // spreading the change over the wrist's band took the default archive's stretch p99 from
+    // 0.4115 to 0.4065 and its inverted triangles from 222 to 217 (4 passes: 0.4075; 12: no better).
+    let wrist: Vec<bool> = w
+        .influences
+        .iter()
+        .map(|inf| {
+            let n = |j: usize| joint_name(j);
+            inf.iter().any(|&(j, _)| n(j).starts_with("hand_"))
+                && inf
+                    .iter()
+                    .all(|&(j, _)| n(j).starts_with("hand_") || n(j).starts_with("lowerarm_"))
+        })
+        .collect();
+    smooth_weights(
+        &mut w.influences,
+        &w.indices,
+        &wrist,
+        skeleton.len(),
+        WRIST_SMOOTHING_PASSES,
     );
 }
 
@@ -1522,6 +1545,8 @@ fn smoothstep(lo: f32, hi: f32, x: f32) -> f32 {
 /// Weight smoothing passes at the shoulders and elbows, and at the thumb's web.
 pub const WEIGHT_SMOOTHING_PASSES: usize = 24;
 pub const THUMB_SMOOTHING_PASSES: usize = 4;
+/// Weight smoothing passes at the wrist (the forearm's and the hand's weights).
+pub const WRIST_SMOOTHING_PASSES: usize = 8;
 /// The neckline: this far above the neck's base joint at the side, lower in front by this slope
 /// (metres of height per metre forward).
 pub const NECKLINE_ABOVE_NECK: f32 = 0.005;
