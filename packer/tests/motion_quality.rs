@@ -29,7 +29,7 @@ fn shared(rel: &str) -> Option<PathBuf> {
 const NOT_REACHED: [(&str, f64, &str); 2] = [
     (
         "orientation error at the end hold, p90",
-        38.5,
+        37.5,
         "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
          flat against the chest with the fingers up, movements that carry the hand where the \
          wrist cannot hold its turn",
