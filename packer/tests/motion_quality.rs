@@ -26,29 +26,18 @@ fn shared(rel: &str) -> Option<PathBuf> {
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
 /// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 4] = [
-    (
-        "letters and digits: median elbow rise (issue's figure",
-        -0.60,
-        "a hanging elbow measures -0.68 on this avatar (upper arm 0.68 shoulder widths, real \
-         signers' 0.99); held in upper-arm lengths instead",
-    ),
-    (
-        "orientation error at the start hold, p90",
-        36.0,
-        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
-         flat against the chest with the fingers up, two-handed signs against the other hand",
-    ),
+const NOT_REACHED: [(&str, f64, &str); 2] = [
     (
         "orientation error at the end hold, p90",
-        38.5,
-        "the same, and movements that carry the hand where the wrist cannot hold its turn",
+        37.5,
+        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
+         flat against the chest with the fingers up, movements that carry the hand where the \
+         wrist cannot hold its turn",
     ),
     (
         "entries covering the mouth",
-        2.0,
-        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is); \
-         抱怨's claw under the chin is counted though the mouth stays in view",
+        1.0,
+        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is)",
     ),
 ];
 
@@ -89,8 +78,9 @@ fn the_default_archive_meets_the_motion_targets() {
         .count();
     assert_eq!(letters, 30 + 11, "the manual alphabet and 0–10");
     assert!(c.holds.as_ref().unwrap().entries_measured >= 570);
-    // A hanging elbow on this skeleton: minus the upper arm's length in shoulder widths.
-    assert!((c.upper_arm_per_shoulder_width - 0.68).abs() < 0.01);
+    // A hanging elbow on this skeleton: minus the upper arm's length in shoulder widths (the
+    // avatar's upper arm is 0.31 m, 0.186 of its stature, against shoulders 0.335 m apart).
+    assert!((c.upper_arm_per_shoulder_width - 0.92).abs() < 0.01);
     for s in &c.sentences {
         assert_eq!(s.messages, 2000);
     }

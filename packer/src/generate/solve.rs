@@ -131,7 +131,7 @@ pub(super) fn pose_hand(
         let ik = solve_arm(plan, world_rest, body, elbow_guess, wrist, swivel);
         pose_arm_swivelled(rig, plan.side, world_rest, &ik, swivel, local);
         // The hand's world rotation → local under the posed lower arm.
-        let upper_world = world_rest[arm.clavicle].0 * local[arm.upperarm];
+        let upper_world = ik.girdle * world_rest[arm.clavicle].0 * local[arm.upperarm];
         let lower_world = upper_world * local[arm.lowerarm];
         local[arm.hand] = match phase {
             // On the way in and out the wrist turns from its rest angle to the sign's (relative
