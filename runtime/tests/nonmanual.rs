@@ -124,18 +124,24 @@ fn spans_cover_what_they_scope() {
         let tp = plan(archive, lexicon, player, text);
         let shake = tp.plan.nonmanual[0];
         assert_eq!(shake.start, item_time(&tp, text, "不").0);
-        assert_eq!(shake.end(), item_time(&tp, text, "喜欢").1);
+        // A span's end is its start plus its length (f32): the verb's end to the last bit or so.
+        assert_close(shake.end(), item_time(&tp, text, "喜欢").1);
         // Through a modal to the verb it carries.
         let text = "我不会游泳。";
         let tp = plan(archive, lexicon, player, text);
-        assert_eq!(tp.plan.nonmanual[0].end(), item_time(&tp, text, "游泳").1);
+        assert_close(tp.plan.nonmanual[0].end(), item_time(&tp, text, "游泳").1);
         // A nod over the answer and its pause.
         let text = "是，我去。";
         let tp = plan(archive, lexicon, player, text);
         let nod = tp.plan.nonmanual[0];
         assert_eq!(nod.start, 0.0);
-        assert_eq!(nod.end(), item_time(&tp, text, "，").1);
+        assert_close(nod.end(), item_time(&tp, text, "，").1);
     });
+}
+
+/// Two times equal up to f32 rounding (a microsecond; a frame is 33 ms).
+fn assert_close(a: f32, b: f32) {
+    assert!((a - b).abs() < 1e-6 * b.abs().max(1.0), "{a} against {b}");
 }
 
 fn tatoeba() -> Option<Vec<String>> {
