@@ -465,7 +465,7 @@ fn check_entry(
             for &(side, spec) in &hands {
                 let place = &spec.location.place;
                 let against_other = side == Side::Right && place == "other-hand";
-                let contact_cm = match body.place(place, side) {
+                let contact_cm = match body.place_for_hand(place, side, spec.direction) {
                     Some((base, out)) if !against_other => {
                         let mut target = base + out * spec.location.distance.offset();
                         if hold == "end" {

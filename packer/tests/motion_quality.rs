@@ -25,21 +25,9 @@ fn shared(rel: &str) -> Option<PathBuf> {
 }
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
-/// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 2] = [
-    (
-        "orientation error at the end hold, p90",
-        37.5,
-        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
-         flat against the chest with the fingers up, movements that carry the hand where the \
-         wrist cannot hold its turn",
-    ),
-    (
-        "entries covering the mouth",
-        1.0,
-        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is)",
-    ),
-];
+/// (a part of the target's name, the bound, why). Since the upright hands in the neutral space
+/// and the last descriptions, none: every target is held at the issue's own bound.
+const NOT_REACHED: [(&str, f64, &str); 0] = [];
 
 #[test]
 fn the_default_archive_meets_the_motion_targets() {

@@ -40,6 +40,11 @@ pub struct Body {
     pub shoulders: [DVec3; 2],
 }
 
+/// How much nearer the body and higher the neutral space holds a hand pointing straight up
+/// ([`Body::place_for_hand`]).
+pub const UPRIGHT_NEARER_M: f64 = 0.04;
+pub const UPRIGHT_HIGHER_M: f64 = 0.04;
+
 impl Body {
     pub fn new(rig: &Rig, world: &World) -> Body {
         Body {
@@ -97,6 +102,31 @@ impl Body {
         .map(|(f, _)| f)
     }
 
+    /// [`Body::place`] for a hand whose fingers point along `fingers` (unit, world): in the
+    /// neutral space a hand held fingers up sits nearer the body and higher, where the forearm
+    /// rises steeply enough for the wrist to hold it upright (a signer's does), by up to
+    /// [`UPRIGHT_NEARER_M`] and [`UPRIGHT_HIGHER_M`] as the fingers turn from level to straight
+    /// up; a level or downward hand stays where the forearm can lie forward. Measured on the
+    /// default dictionary (`signpack check`): the end holds' orientation p90 from 36.4° to 33.8°
+    /// and its median from 9.0° to 8.7°, where moving the whole place that far took the p90 to
+    /// 34.9° and the medians to 14-17° (the level hands lost what the upright ones won).
+    pub fn place_for_hand(
+        &self,
+        place: &str,
+        side: Side,
+        fingers: DVec3,
+    ) -> Option<(DVec3, DVec3)> {
+        let (p, out) = self.place(place, side)?;
+        if place != "neutral" {
+            return Some((p, out));
+        }
+        let up = fingers.y.clamp(0.0, 1.0);
+        Some((
+            p + DVec3::new(0.0, UPRIGHT_HIGHER_M, -UPRIGHT_NEARER_M) * up,
+            out,
+        ))
+    }
+
     /// The place's point for a hand on `side`, and the direction "away from the body" there.
     pub fn place(&self, place: &str, side: Side) -> Option<(DVec3, DVec3)> {
         let sx = side.sign();
@@ -131,7 +161,8 @@ impl Body {
             "belly" => (self.belly + v(0.0, 0.07, 0.148), DVec3::Z),
             // In front of the chest and the chin, farther out than the hanging elbow (the upper arm is
             // 0.31 m): with the hand closer the forearm rises steeply and the wrist, at its
-            // range, cannot turn the hand palm down or fingers forward.
+            // range, cannot turn the hand palm down or fingers forward ([`Body::place_for_hand`]
+            // brings a hand with its fingers up nearer).
             "neutral" => (self.chest + v(0.10 * sx, 0.10, 0.32), DVec3::Z),
             "neutral-high" => (self.chest + v(0.10 * sx, 0.20, 0.36), DVec3::Z),
             "neutral-low" => (self.chest + v(0.10 * sx, -0.05, 0.27), DVec3::Z),

@@ -241,7 +241,7 @@ fn plan_hand(
         }
     }
     let (base, out) = body
-        .place(&spec.location.place, side)
+        .place_for_hand(&spec.location.place, side, spec.direction)
         .ok_or_else(|| err(format!("unknown place {:?}", spec.location.place)))?;
     let target = base + out * spec.location.distance.offset();
     let wrist_start = target - orientation * offset;

@@ -410,6 +410,35 @@ direction = "out"
         }
     }
 
+    #[test]
+    fn the_neutral_space_holds_an_upright_hand_nearer_and_higher() {
+        let rig = rig();
+        let body = Body::new(&rig, &rig.fk(&rig.rest_rotation));
+        for side in [Side::Left, Side::Right] {
+            let (base, out) = body.place("neutral", side).unwrap();
+            let at = |fingers: DVec3| body.place_for_hand("neutral", side, fingers).unwrap();
+            // Level, forward or down: where the forearm lies forward.
+            for level in [DVec3::Z, DVec3::X, DVec3::NEG_Y, DVec3::new(0.0, -0.6, 0.8)] {
+                assert_eq!(at(level), (base, out));
+            }
+            // Straight up: the full shift; half up: part of it, along the same line.
+            let (up, up_out) = at(DVec3::Y);
+            assert_eq!(up_out, out);
+            assert!((up.y - base.y - super::super::body::UPRIGHT_HIGHER_M).abs() < 1e-12);
+            assert!((base.z - up.z - super::super::body::UPRIGHT_NEARER_M).abs() < 1e-12);
+            assert_eq!(up.x, base.x);
+            let (half, _) = at(DVec3::new(0.0, 0.5, 0.75_f64.sqrt()));
+            assert!((half - base).length() > 0.0 && (half - base).length() < (up - base).length());
+            // No other place moves.
+            for place in ["neutral-high", "chest", "spelling", "mouth"] {
+                assert_eq!(
+                    body.place_for_hand(place, side, DVec3::Y),
+                    body.place(place, side)
+                );
+            }
+        }
+    }
+
     /// Distance from `p` to the triangle `a b c` (the closest point by its region, as in
     /// Ericson, Real-Time Collision Detection, 5.1.5).
     fn to_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
