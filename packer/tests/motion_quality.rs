@@ -2,9 +2,9 @@
 //! and the issue's targets, printed and held. Sentences and real signers come from
 //! `../shared/data` when it is there (the test says `skipped: …` for what is missing).
 //!
-//! Every target the archive meets is held as the issue sets it. The few it does not meet are
-//! held where the posture-first generator stands, so they cannot get worse unnoticed; each says
-//! why it is not met (README, "Motion quality").
+//! Every target the archive meets is held as the issue sets it. A target it did not meet would
+//! be listed in `NOT_REACHED`, held where the posture-first generator stands so it cannot get
+//! worse unnoticed, with why (README, "Motion quality"); today every target is met.
 
 use std::path::{Path, PathBuf};
 
