@@ -2,9 +2,9 @@
 //! and the issue's targets, printed and held. Sentences and real signers come from
 //! `../shared/data` when it is there (the test says `skipped: …` for what is missing).
 //!
-//! Every target the archive meets is held as the issue sets it. The few it does not meet are
-//! held where the posture-first generator stands, so they cannot get worse unnoticed; each says
-//! why it is not met (README, "Motion quality").
+//! Every target the archive meets is held as the issue sets it. A target it did not meet would
+//! be listed in `NOT_REACHED`, held where the posture-first generator stands so it cannot get
+//! worse unnoticed, with why (README, "Motion quality"); today every target is met.
 
 use std::path::{Path, PathBuf};
 
@@ -25,21 +25,9 @@ fn shared(rel: &str) -> Option<PathBuf> {
 }
 
 /// The issue's targets this archive does not reach, and the bound each is held to instead:
-/// (a part of the target's name, the bound, why).
-const NOT_REACHED: [(&str, f64, &str); 2] = [
-    (
-        "orientation error at the end hold, p90",
-        37.5,
-        "orientation gives way to a low elbow: fingers down with the palm in (J M N P), hands \
-         flat against the chest with the fingers up, movements that carry the hand where the \
-         wrist cannot hold its turn",
-    ),
-    (
-        "entries covering the mouth",
-        1.0,
-        "感冒 pinches the nose (the hand below it is in front of the mouth, as a signer's is)",
-    ),
-];
+/// (a part of the target's name, the bound, why). Since the upright hands in the neutral space
+/// and the last descriptions, none: every target is held at the issue's own bound.
+const NOT_REACHED: [(&str, f64, &str); 0] = [];
 
 #[test]
 fn the_default_archive_meets_the_motion_targets() {
