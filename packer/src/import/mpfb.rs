@@ -43,8 +43,8 @@
 //!    penalty for moving them), and the whole mesh is simplified to the budget.
 //!
 //! Both passes carry the vertex colours as attributes so the part boundaries (cuffs, hairline,
-//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,068 vertices, of
-//! which 9,444 triangles touch a hand or face vertex (14,875 before); 52 face shapes with 18,158
+//! neckline) stay where they were. The committed asset has 12,000 triangles and 6,066 vertices, of
+//! which 9,424 triangles touch a hand or face vertex (14,865 before); 52 face shapes with 18,157
 //! vertex offsets in all.
 //!
 //! # Colours and seams
@@ -791,12 +791,19 @@ fn bind_skin_weights(
 /// the shoulders and elbows ([`WEIGHT_SMOOTHING_PASSES`]), the thumb's web
 /// ([`THUMB_SMOOTHING_PASSES`]) and the wrist ([`WRIST_SMOOTHING_PASSES`]).
 fn smooth_skin_weights(w: &mut Work, skeleton: &Skeleton) {
+    let name = |j: usize| skeleton.name(j);
+    let joints = skeleton.len();
+    // A vertex touched by a bone named `touched` and weighted to bones named `only` alone.
+    let between = |inf: &[(usize, f32)], touched: &str, only: &[&str]| {
+        inf.iter().any(|&(j, _)| name(j).starts_with(touched))
+            && inf
+                .iter()
+                .all(|&(j, _)| only.iter().any(|o| name(j).starts_with(o)))
+    };
     // Shoulders and elbows: the painted weights change from one bone to the next within a few
     // millimetres at the armpit and the elbow crease, so a raised arm stretched those edges up
     // to 6× (see `skin_quality.rs`). Smoothing the weights there spreads the change out.
-    let joint_name = |j: usize| skeleton.name(j);
-    let smooth_joint = |j: usize| {
-        let n = joint_name(j);
+    let arm_joint = |j: usize| {
         [
             "clavicle_",
             "upperarm_",
@@ -805,68 +812,29 @@ fn smooth_skin_weights(w: &mut Work, skeleton: &Skeleton) {
             "spine_03",
         ]
         .iter()
-        .any(|p| n.starts_with(p))
+        .any(|p| name(j).starts_with(p))
     };
-    let smoothed: Vec<bool> = w
-        .influences
-        .iter()
-        .map(|inf| {
-            inf.iter().any(|&(j, _)| smooth_joint(j))
-                && inf
-                    .iter()
-                    .all(|&(j, _)| bone_part(joint_name(j)) != Part::Hand)
-        })
-        .collect();
-    smooth_weights(
-        &mut w.influences,
-        &w.indices,
-        &smoothed,
-        skeleton.len(),
-        WEIGHT_SMOOTHING_PASSES,
-    );
+    smooth_band(w, joints, WEIGHT_SMOOTHING_PASSES, |inf| {
+        inf.iter().any(|&(j, _)| arm_joint(j))
+            && inf.iter().all(|&(j, _)| bone_part(name(j)) != Part::Hand)
+    });
     // The thumb's web: the change from the palm to the thumb's first two bones.
-    let thumb_web: Vec<bool> = w
-        .influences
-        .iter()
-        .map(|inf| {
-            let n = |j: usize| joint_name(j);
-            inf.iter().any(|&(j, _)| n(j).starts_with("thumb_0"))
-                && inf.iter().all(|&(j, _)| {
-                    n(j).starts_with("hand_")
-                        || n(j).starts_with("thumb_01")
-                        || n(j).starts_with("thumb_02")
-                })
-        })
-        .collect();
-    smooth_weights(
-        &mut w.influences,
-        &w.indices,
-        &thumb_web,
-        skeleton.len(),
-        THUMB_SMOOTHING_PASSES,
-    );
+    smooth_band(w, joints, THUMB_SMOOTHING_PASSES, |inf| {
+        between(inf, "thumb_0", &["hand_", "thumb_01", "thumb_02"])
+    });
     // The wrist: the painted weights pass from the forearm to the hand within a centimetre, so
     // a bent wrist stretched the edges there most of all (`hand_r` led the stretched edges);
     // spreading the change over the wrist's band took the default archive's stretch p99 from
     // 0.4115 to 0.4065 and its inverted triangles from 222 to 217 (4 passes: 0.4075; 12: no better).
-    let wrist: Vec<bool> = w
-        .influences
-        .iter()
-        .map(|inf| {
-            let n = |j: usize| joint_name(j);
-            inf.iter().any(|&(j, _)| n(j).starts_with("hand_"))
-                && inf
-                    .iter()
-                    .all(|&(j, _)| n(j).starts_with("hand_") || n(j).starts_with("lowerarm_"))
-        })
-        .collect();
-    smooth_weights(
-        &mut w.influences,
-        &w.indices,
-        &wrist,
-        skeleton.len(),
-        WRIST_SMOOTHING_PASSES,
-    );
+    smooth_band(w, joints, WRIST_SMOOTHING_PASSES, |inf| {
+        between(inf, "hand_", &["hand_", "lowerarm_"])
+    });
+}
+
+/// [`smooth_weights`] over the vertices whose influences `band` selects.
+fn smooth_band(w: &mut Work, joints: usize, passes: usize, band: impl Fn(&[(usize, f32)]) -> bool) {
+    let selected: Vec<bool> = w.influences.iter().map(|inf| band(inf)).collect();
+    smooth_weights(&mut w.influences, &w.indices, &selected, joints, passes);
 }
 
 /// The joint of the largest influence (the lower index among equals).
