@@ -327,11 +327,9 @@ fn load_base_source(
             };
             let rig = crate::generate::Rig::new(skeleton).map_err(gen_err)?;
             let lib = crate::generate::HandshapeLibrary::builtin();
-            let (clip, (first, last)) =
-                crate::generate::generate_spanned(desc, &rig, &lib, GENERATED_FPS)
+            let (clip, _) =
+                crate::generate::generate_entry(desc, skeleton, &rig, &lib, GENERATED_FPS)
                     .map_err(gen_err)?;
-            let mut clip = clip.span(first, last);
-            crate::generate::nonmanual::apply_nonmanual(&desc.nonmanual, skeleton, &mut clip);
             Ok((skeleton.clone(), clip, None))
         }
     }

@@ -39,8 +39,8 @@ use signrt::{Skeleton, Transform, MAX_JOINTS};
 
 use crate::dictionary::Dictionary;
 use crate::generate::body::{palm_points, Body, FaceFeature};
-use crate::generate::description::{Contact, HandSpec, SignDescription};
-use crate::generate::hand_plan::path_offset;
+use crate::generate::description::{on_other_hand, Contact, HandSpec, SignDescription};
+use crate::generate::hand_plan::{path_offset, HAND_HALF_THICKNESS_M};
 use crate::generate::limits::limited_joints;
 use crate::generate::motion::orientation_error;
 use crate::generate::{Rig, Side};
@@ -363,6 +363,28 @@ fn descriptions(path: &Path) -> Result<HashMap<String, SignDescription>, CheckEr
         .collect())
 }
 
+/// The point of the hand on `side` that an `other-…` place names
+/// ([`crate::generate::description::OTHER_HAND_POINTS`]), on the bone line, in the world pose
+/// `world`: the points the generator puts a dominant hand against.
+pub fn other_hand_point(
+    rig: &Rig,
+    world: &crate::generate::World,
+    side: Side,
+    place: &str,
+) -> Option<DVec3> {
+    let arm = rig.arm(side);
+    let joint = |f: usize, k: usize| world[arm.fingers[f][k]].1;
+    Some(match place {
+        "other-palm" | "other-back" => rig.palm_centre(world, side),
+        "other-fingers" => joint(2, 1),
+        "other-tips" => rig.tip_in(world, side, 2),
+        "other-thumb" => 0.5 * (joint(0, 1) + rig.tip_in(world, side, 0)),
+        "other-index" => joint(1, 1),
+        "other-wrist" => world[arm.hand].1,
+        _ => return None,
+    })
+}
+
 fn contact_point(rig: &Rig, world: &crate::generate::World, side: Side, c: Contact) -> DVec3 {
     match c {
         Contact::Palm => rig.palm_centre(world, side),
@@ -385,6 +407,7 @@ fn check_entry(
     index: usize,
     ctx: &EntryContext,
     description: Option<&SignDescription>,
+    part_spans: Option<&[(usize, usize)]>,
 ) -> Result<EntryCheck, CheckError> {
     let info = &archive.clips()[index];
     let clip = archive.decode_clip(index)?;
@@ -456,38 +479,74 @@ fn check_entry(
     let mut holds = Vec::new();
     let (mut covers_eyes, mut covers_mouth) = (false, false);
     if let (Some(rig), Some(body), Some(sign)) = (ctx.rig, ctx.body, description) {
-        let mut hands: Vec<(Side, &HandSpec)> = vec![(Side::Right, &sign.dominant)];
-        if let Some(nd) = &sign.nondominant {
-            hands.push((Side::Left, nd));
-        }
-        for (hold, frame) in [("start", 0), ("end", frames_f64.len() - 1)] {
-            let w = rig.fk(&frames_f64[frame]);
-            for &(side, spec) in &hands {
-                let place = &spec.location.place;
-                let against_other = side == Side::Right && place == "other-hand";
-                let contact_cm = match body.place_for_hand(place, side, spec.direction) {
-                    Some((base, out)) if !against_other => {
-                        let mut target = base + out * spec.location.distance.offset();
-                        if hold == "end" {
-                            target += path_offset(spec, 1.0);
+        // Each part's holds: its span's first and last frames (one part: the clip's ends).
+        let spans = match part_spans {
+            Some(s) if s.len() == sign.part_count() => s.to_vec(),
+            _ => vec![(first, last)],
+        };
+        for (part, &(part_first, part_last)) in sign.parts().into_iter().zip(&spans) {
+            let mut hands: Vec<(Side, &HandSpec)> = vec![(Side::Right, &part.dominant)];
+            if let Some(nd) = &part.nondominant {
+                hands.push((Side::Left, nd));
+            }
+            for (hold, frame) in [("start", part_first - first), ("end", part_last - first)] {
+                let frame = frame.min(frames_f64.len() - 1);
+                let w = rig.fk(&frames_f64[frame]);
+                for &(side, spec) in &hands {
+                    let at_end = hold == "end";
+                    let location = match (&spec.end_location, at_end) {
+                        (Some(end), true) => end,
+                        _ => &spec.location,
+                    };
+                    let place = &location.place;
+                    let p = contact_point(rig, &w, side, spec.contact);
+                    let contact_cm = if on_other_hand(place) {
+                        // Hand to hand: the contact point the description's distance off the
+                        // base hand's skin (both hands' skin a hand's half thickness from the
+                        // bone line), wherever the base is now.
+                        other_hand_point(rig, &w, Side::Left, place).map(|q| {
+                            let want = 2.0 * HAND_HALF_THICKNESS_M + location.distance.offset();
+                            (p.distance(q) - want).abs() * 100.0
+                        })
+                    } else {
+                        let against_other = side == Side::Right && place == "other-hand";
+                        match body.place_for_hand(place, side, spec.direction) {
+                            Some((base, out)) if !against_other => {
+                                let mut target = base + out * location.distance.offset();
+                                if at_end && spec.end_location.is_none() {
+                                    target += path_offset(spec, 1.0);
+                                }
+                                Some(p.distance(target) * 100.0)
+                            }
+                            _ => None,
                         }
-                        let p = contact_point(rig, &w, side, spec.contact);
-                        Some(p.distance(target) * 100.0)
-                    }
-                    _ => None,
-                };
-                holds.push(HoldCheck {
-                    hold,
-                    side: if side == Side::Right { "right" } else { "left" },
-                    place: place.clone(),
-                    contact_cm,
-                    orientation_deg: orientation_error(rig, &frames_f64[frame], side, spec),
-                });
-                for p in palm_points(rig, &w, side) {
-                    match body.face_feature(p) {
-                        Some(FaceFeature::Eyes) => covers_eyes = true,
-                        Some(FaceFeature::Mouth) => covers_mouth = true,
-                        None => {}
+                    };
+                    let oriented = match (spec.end_orientation, at_end) {
+                        (Some((palm, direction)), true) => HandSpec {
+                            palm,
+                            direction,
+                            ..spec.clone()
+                        },
+                        _ => spec.clone(),
+                    };
+                    holds.push(HoldCheck {
+                        hold,
+                        side: if side == Side::Right { "right" } else { "left" },
+                        place: place.clone(),
+                        contact_cm,
+                        orientation_deg: orientation_error(
+                            rig,
+                            &frames_f64[frame],
+                            side,
+                            &oriented,
+                        ),
+                    });
+                    for p in palm_points(rig, &w, side) {
+                        match body.face_feature(p) {
+                            Some(FaceFeature::Eyes) => covers_eyes = true,
+                            Some(FaceFeature::Mouth) => covers_mouth = true,
+                            None => {}
+                        }
                     }
                 }
             }
@@ -824,9 +883,27 @@ pub fn check(bytes: &[u8], options: &CheckOptions) -> Result<Check, CheckError> 
         limits,
     };
     let mut entries = Vec::new();
+    let lib = crate::generate::HandshapeLibrary::builtin();
     for i in 0..archive.clips().len() {
         let gloss = &archive.clips()[i].gloss;
-        entries.push(check_entry(&archive, i, &ctx, described.get(gloss))?);
+        let description = described.get(gloss);
+        // A compound's parts: where each one's holds lie in the stored clip, as the build made
+        // it (generated again; the archive keeps only the whole span).
+        let spans = match (description, &rig) {
+            (Some(d), Some(r)) if d.part_count() > 1 => {
+                crate::generate::generate_entry(d, skeleton, r, &lib, crate::build::GENERATED_FPS)
+                    .ok()
+                    .map(|(_, spans)| spans)
+            }
+            _ => None,
+        };
+        entries.push(check_entry(
+            &archive,
+            i,
+            &ctx,
+            description,
+            spans.as_deref(),
+        )?);
     }
 
     // Groups: medians over the pooled frames' values are not kept per frame, so a group's median

@@ -345,15 +345,12 @@ impl Dictionary {
         if let Some(signs) = &file.signs {
             // Which sign file described each generated gloss, to name both in a duplicate's error.
             let mut described: BTreeMap<String, PathBuf> = BTreeMap::new();
-            for signs in signs.paths() {
-                let signs = base.join(signs);
-                let described_here = match crate::generate::load_signs(&signs) {
-                    Ok(d) => d,
-                    Err(e) => {
-                        problems.extend(gen_errs(e));
-                        continue;
-                    }
-                };
+            let paths: Vec<PathBuf> = signs.paths().iter().map(|p| base.join(p)).collect();
+            let (per_file, bad) = crate::generate::description::load_sign_files(&paths);
+            for e in bad {
+                problems.extend(gen_errs(e));
+            }
+            for (signs, described_here) in paths.iter().zip(per_file) {
                 for (gloss, desc) in described_here {
                     let twice = |what: String| DictionaryError::Entry {
                         path: path.display().to_string(),

@@ -109,6 +109,34 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
+    /// Draft sign descriptions from the national CSL dictionary (《国家通用手语词典》): read each
+    /// WORD's official description (打法) and print a description in this project's TOML format
+    /// (assets/signs/README.md), with every clause the reader could not read marked by a comment
+    /// that quotes it. A draft is where an entry starts: look at the dictionary's drawing and
+    /// the rendered sign, correct it, and delete the marks (they quote the book, which must never
+    /// be committed). Example: `signpack draft 明天 知道`.
+    Draft {
+        /// Words of the dictionary to draft.
+        words: Vec<String>,
+        /// The dictionary's database (SQLite); default ../shared/data/reference/csl-dictionary.db.
+        #[arg(long)]
+        reference: Option<PathBuf>,
+        /// Which of a word's signs (①②…, 1-based) where it has several; default the first.
+        #[arg(long)]
+        variant: Option<u32>,
+        /// The dictionary (TOML) whose entries a part may name as a whole sign
+        /// (`sign = "医生"`); default assets/default.toml where it exists.
+        #[arg(long)]
+        dictionary: Option<PathBuf>,
+        /// Also print each clause with what was read of it.
+        #[arg(long)]
+        clauses: bool,
+        /// Instead of drafting words: the reader's coverage over every sign of the dictionary
+        /// (signs drafted with no unread clause, clauses read) and its most frequent unread
+        /// phrases.
+        #[arg(long)]
+        coverage: bool,
+    },
     /// Write one word's decoded clip as BVH, with the source's frame count and frame time; a clip
     /// with a face also gets OUT.face.csv beside it (a row per frame, the 52 face weights).
     Export {
@@ -252,6 +280,75 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let missed = report.targets.iter().filter(|t| !t.met).count();
             if strict && missed > 0 {
                 return Err(format!("{missed} of {} targets not met", report.targets.len()).into());
+            }
+        }
+        Command::Draft {
+            words,
+            reference,
+            variant,
+            dictionary,
+            clauses,
+            coverage,
+        } => {
+            let path = reference.unwrap_or_else(signpack::reference::default_path);
+            let reference = signpack::reference::Reference::open(&path)?;
+            if coverage {
+                print!("{}", signpack::draft::coverage_report(&reference, 40));
+                return Ok(());
+            }
+            if words.is_empty() {
+                return Err(
+                    "give the words to draft (signpack draft 明天 知道), or --coverage".into(),
+                );
+            }
+            let dict_path = dictionary.or_else(|| {
+                let p = PathBuf::from("assets/default.toml");
+                p.is_file().then_some(p)
+            });
+            let glosses: Vec<String> = match dict_path {
+                Some(p) => signpack::dictionary::Dictionary::load(&p)?
+                    .entries
+                    .into_iter()
+                    .map(|e| e.gloss)
+                    .collect(),
+                None => Vec::new(),
+            };
+            let ctx =
+                signpack::draft::DraftContext::new(&reference, glosses.iter().map(String::as_str));
+            let mut failed = Vec::new();
+            for word in &words {
+                match signpack::draft::draft_word(&reference, word, variant, &ctx) {
+                    Ok(d) => {
+                        if clauses {
+                            for (k, part) in d.parts.iter().enumerate() {
+                                for (i, c) in part.clauses.iter().enumerate() {
+                                    let mark = if c.unread.is_empty() {
+                                        "read"
+                                    } else {
+                                        "UNREAD"
+                                    };
+                                    println!(
+                                        "# {}.{} {mark}: 「{}」 {:?}",
+                                        k + 1,
+                                        i + 1,
+                                        c.text,
+                                        c.facts
+                                    );
+                                }
+                            }
+                        }
+                        println!("{}", d.to_toml(true));
+                    }
+                    Err(e) => {
+                        eprintln!("signpack draft: {e}");
+                        failed.push(word.clone());
+                    }
+                }
+            }
+            if !failed.is_empty() {
+                return Err(
+                    format!("{} of {} words not drafted", failed.len(), words.len()).into(),
+                );
             }
         }
         Command::Export {

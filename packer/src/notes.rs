@@ -125,13 +125,44 @@ fn hand_words(h: &HandSpec) -> String {
         )),
         Path3::Arc(d, z) => Some(format!("arc {} {}", direction_words(*d), size_word(*z))),
         Path3::Circle(d, z) => Some(format!("circle {} {}", direction_words(*d), size_word(*z))),
+        Path3::To { arc } | Path3::Line { arc, .. } => Some(format!(
+            "{} to {}",
+            if *arc { "arc" } else { "straight" },
+            h.end_location
+                .as_ref()
+                .map_or_else(|| "its end".to_string(), location_words)
+        )),
     };
+    if let Some((palm, fingers)) = h.end_orientation {
+        s += &format!(
+            ", turning to palm {}, fingers {}",
+            direction_words(palm),
+            direction_words(fingers)
+        );
+    }
     let mut moves: Vec<String> = path.into_iter().collect();
+    for seg in &h.movement.then {
+        let words = match &seg.path {
+            Path3::Straight(d, z) => format!("straight {} {}", direction_words(*d), size_word(*z)),
+            Path3::Arc(d, z) => format!("arc {} {}", direction_words(*d), size_word(*z)),
+            Path3::Circle(d, z) => format!("circle {} {}", direction_words(*d), size_word(*z)),
+            _ => "on".to_string(),
+        };
+        let times = if seg.repeat > 1 {
+            format!(" ×{}", seg.repeat)
+        } else {
+            String::new()
+        };
+        moves.push(format!("then {words}{times}"));
+    }
     if h.movement.wiggle {
         moves.push("wiggle".into());
     }
     if h.movement.repeat > 1 {
         moves.push(format!("×{}", h.movement.repeat));
+    }
+    if h.movement.alternating {
+        moves.push("alternating".into());
     }
     if moves.is_empty() {
         s += ", held";
@@ -145,6 +176,15 @@ fn hand_words(h: &HandSpec) -> String {
 /// fingers in, circle up small; 0.7 s`, then its face, mouth and head gestures if it has any
 /// (`; face smile, head nod`).
 pub fn describe(d: &SignDescription) -> String {
+    if !d.next.is_empty() {
+        let parts: Vec<String> = d
+            .parts()
+            .iter()
+            .enumerate()
+            .map(|(k, p)| format!("part {}: {}", k + 1, describe(&p.first_part())))
+            .collect();
+        return parts.join("; then ");
+    }
     let body = match (d.hands, &d.nondominant) {
         (Hands::Both, Some(nd)) => format!(
             "right hand: {}; left hand: {}",

@@ -98,7 +98,11 @@ pub fn check(dict: &Dictionary) -> Result<Checked, Vec<BuildError>> {
             }
         }
         if let Some(desc) = &entry.generated {
-            for hand in std::iter::once(&desc.dominant).chain(&desc.nondominant) {
+            let hands = desc
+                .parts()
+                .into_iter()
+                .flat_map(|p| std::iter::once(&p.dominant).chain(&p.nondominant));
+            for hand in hands {
                 handshape(entry, &hand.handshape, &mut problems);
                 if let Some(end) = &hand.end_handshape {
                     handshape(entry, end, &mut problems);

@@ -102,7 +102,7 @@ const fn ch(name: &str) -> usize {
 
 /// Face expressions (`face = "…"` in a sign description; the first two are also the planner's
 /// question markers), as channel weights.
-pub const FACE_EXPRESSIONS: [(&str, &[(usize, f32)]); 6] = [
+pub const FACE_EXPRESSIONS: [(&str, &[(usize, f32)]); 8] = [
     (
         "brows-up",
         &[
@@ -151,6 +151,32 @@ pub const FACE_EXPRESSIONS: [(&str, &[(usize, f32)]); 6] = [
             (ch("eyeWideLeft"), 0.7),
             (ch("eyeWideRight"), 0.7),
             (ch("browInnerUp"), 0.4),
+        ],
+    ),
+    // The national dictionary's 面露思考的表情 (thinking): brows drawn a little together, eyes
+    // narrowed and turned up, lips pressed.
+    (
+        "thinking",
+        &[
+            (ch("browDownLeft"), 0.4),
+            (ch("browDownRight"), 0.4),
+            (ch("eyeSquintLeft"), 0.35),
+            (ch("eyeSquintRight"), 0.35),
+            (ch("eyeLookUpLeft"), 0.3),
+            (ch("eyeLookUpRight"), 0.3),
+            (ch("mouthPressLeft"), 0.35),
+            (ch("mouthPressRight"), 0.35),
+        ],
+    ),
+    // 面露难受／痛苦／悲伤的表情 (distress, sorrow): inner brows up, the mouth's corners down.
+    (
+        "sad",
+        &[
+            (ch("browInnerUp"), 0.7),
+            (ch("mouthFrownLeft"), 0.5),
+            (ch("mouthFrownRight"), 0.5),
+            (ch("eyeSquintLeft"), 0.2),
+            (ch("eyeSquintRight"), 0.2),
         ],
     ),
 ];
@@ -203,13 +229,19 @@ pub enum HeadMotion {
     Nod,
     /// Shakes side to side, [`SHAKE_HZ`] cycles a second (at least one).
     Shake,
+    /// Leaned to one side and held (头微偏: toward the dominant hand's side).
+    Tilt,
+    /// Tipped back and held (头后仰, 抬头).
+    Back,
 }
 
 impl HeadMotion {
-    pub const NAMES: [(&'static str, HeadMotion); 3] = [
+    pub const NAMES: [(&'static str, HeadMotion); 5] = [
         ("forward", HeadMotion::Forward),
         ("nod", HeadMotion::Nod),
         ("shake", HeadMotion::Shake),
+        ("tilt", HeadMotion::Tilt),
+        ("back", HeadMotion::Back),
     ];
 
     pub fn from_name(name: &str) -> Option<HeadMotion> {
@@ -222,6 +254,8 @@ impl HeadMotion {
 
 /// Forward tilt of [`HeadMotion::Forward`], radians (neck and head together).
 pub const HEAD_FORWARD_RAD: f32 = 9.0 * core::f32::consts::PI / 180.0;
+/// Sideways lean of [`HeadMotion::Tilt`], radians.
+pub const HEAD_TILT_RAD: f32 = 10.0 * core::f32::consts::PI / 180.0;
 /// Depth of a nod, radians.
 pub const NOD_RAD: f32 = 12.0 * core::f32::consts::PI / 180.0;
 pub const NOD_HZ: f32 = 2.0;
@@ -245,6 +279,9 @@ pub fn head_angles(motion: HeadMotion, u: f32, dur: f32) -> [f32; 3] {
         HeadMotion::Forward => [HEAD_FORWARD_RAD * env, 0.0, 0.0],
         HeadMotion::Nod => [NOD_RAD * 0.5 * (1.0 - phase(NOD_HZ).cos()) * env, 0.0, 0.0],
         HeadMotion::Shake => [0.0, SHAKE_RAD * phase(SHAKE_HZ).sin() * env, 0.0],
+        // Roll toward the signer's right (the dominant side): negative about the forward axis.
+        HeadMotion::Tilt => [0.0, 0.0, -HEAD_TILT_RAD * env],
+        HeadMotion::Back => [-HEAD_FORWARD_RAD * env, 0.0, 0.0],
     }
 }
 

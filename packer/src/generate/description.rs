@@ -22,8 +22,10 @@ use serde::Deserialize;
 use super::nonmanual::NonManualError;
 use super::GenerateError;
 
-/// Places a hand can be put, resolved on the rest pose by [`super::body::Body::place`].
-pub const PLACES: [&str; 19] = [
+/// Places a hand can be put, resolved on the rest pose by [`super::body::Body::place`]; the
+/// `other-…` places are points of the other hand where the dominant hand acts on it as on a base
+/// ([`OTHER_HAND_POINTS`]).
+pub const PLACES: [&str; 26] = [
     "head-top",
     "forehead",
     "eyes",
@@ -43,7 +45,32 @@ pub const PLACES: [&str; 19] = [
     "side",
     "other-hand",
     "spelling",
+    "other-palm",
+    "other-back",
+    "other-fingers",
+    "other-tips",
+    "other-thumb",
+    "other-index",
+    "other-wrist",
 ];
+
+/// The places on the other hand (the base a dominant hand touches, strokes or moves on): its
+/// palm, the back of the hand, the four fingers (their middle joints), the fingertips, the thumb,
+/// the index finger and the wrist (its palm side, the pulse point).
+pub const OTHER_HAND_POINTS: [&str; 7] = [
+    "other-palm",
+    "other-back",
+    "other-fingers",
+    "other-tips",
+    "other-thumb",
+    "other-index",
+    "other-wrist",
+];
+
+/// Whether `place` is a point of the other hand ([`OTHER_HAND_POINTS`]).
+pub fn on_other_hand(place: &str) -> bool {
+    OTHER_HAND_POINTS.contains(&place)
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Hands {
@@ -105,6 +132,16 @@ pub enum Path3 {
     Arc(DVec3, Size),
     /// A circle in the plane perpendicular to the axis; `Size` is the diameter.
     Circle(DVec3, Size),
+    /// To the hand's `end_location`, bulging like an arc when `arc` (as written; the generator
+    /// resolves it into a [`Path3::Line`] once both places are known).
+    To {
+        arc: bool,
+    },
+    /// Along an offset (world, metres): a resolved [`Path3::To`].
+    Line {
+        offset: DVec3,
+        arc: bool,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -114,6 +151,13 @@ pub struct Movement {
     pub wiggle: bool,
     /// Times the movement is made (a straight or arc repeat goes back between strokes).
     pub repeat: u32,
+    /// This hand runs half a cycle against the other (交替): its path is the other's turned
+    /// round, so one hand goes up while the other comes down. Set on the non-dominant hand only
+    /// (a description may write `alternating` on either hand's movement).
+    pub alternating: bool,
+    /// Movements made after this one, in order (`straight right medium then straight down
+    /// medium`): each a path and its repeat, starting where the one before ended.
+    pub then: Vec<Movement>,
 }
 
 /// Which point of the hand goes to the location.
@@ -139,6 +183,19 @@ pub struct HandSpec {
     pub direction: DVec3,
     pub movement: Movement,
     pub contact: Contact,
+    /// Where the movement ends (a movement from one place to another: the temple, then in
+    /// front); the path is then [`Path3::To`].
+    pub end_location: Option<Location>,
+    /// The hand's orientation at the movement's end, (palm, fingers), unit: a wrist that turns
+    /// (翻转), or turns back and forth with `repeat`.
+    pub end_orientation: Option<(DVec3, DVec3)>,
+}
+
+impl HandSpec {
+    /// Whether the hand changes its shape or its orientation over the movement.
+    pub fn changes_state(&self) -> bool {
+        self.end_handshape.is_some() || self.end_orientation.is_some()
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -156,16 +213,42 @@ pub struct SignDescription {
     pub hold: Option<f64>,
     /// Face, mouth and head gestures the sign carries.
     pub nonmanual: super::nonmanual::SignNonManual,
+    /// The parts signed after this one (a compound: 医院 is 医生, then a roof), in order; each
+    /// is a whole one-part description (its own `next` empty). This description's own fields are
+    /// the first part.
+    pub next: Vec<SignDescription>,
 }
 
 impl SignDescription {
-    /// Whether nothing moves while the sign is made: no path, no wiggle, no change of handshape.
+    /// Whether nothing moves while the sign (this part) is made: no path, no wiggle, no change of
+    /// handshape or orientation.
     pub fn is_static(&self) -> bool {
         std::iter::once(&self.dominant)
             .chain(&self.nondominant)
             .all(|h| {
-                h.movement.path == Path3::None && !h.movement.wiggle && h.end_handshape.is_none()
+                h.movement.path == Path3::None
+                    && h.movement.then.is_empty()
+                    && !h.movement.wiggle
+                    && !h.changes_state()
             })
+    }
+
+    /// The parts in order: this one (as a one-part description) and then [`SignDescription::next`].
+    pub fn parts(&self) -> Vec<&SignDescription> {
+        std::iter::once(self).chain(&self.next).collect()
+    }
+
+    /// This part alone, without the parts after it.
+    pub fn first_part(&self) -> SignDescription {
+        SignDescription {
+            next: Vec::new(),
+            ..self.clone()
+        }
+    }
+
+    /// How many parts the sign has.
+    pub fn part_count(&self) -> usize {
+        1 + self.next.len()
     }
 }
 
@@ -175,42 +258,94 @@ struct RawFile {
     signs: BTreeMap<String, RawSign>,
 }
 
-#[derive(Debug, Deserialize)]
+/// A sign's table, and (with `sign` or without `source`) one of its `[[signs.X.part]]` tables:
+/// one struct for both so a part takes exactly a sign's fields.
+#[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSign {
-    source: String,
-    #[serde(default)]
+    source: Option<String>,
+    /// In a part: the whole sign of this entry is the part.
+    sign: Option<String>,
+    /// The parts, signed one after the other (instead of this table's own hand fields).
+    part: Option<Vec<RawSign>>,
     hands: Option<String>,
-    #[serde(flatten)]
-    hand: RawHand,
-    #[serde(default)]
+    handshape: Option<String>,
+    end_handshape: Option<String>,
+    location: Option<String>,
+    end_location: Option<String>,
+    palm: Option<String>,
+    end_palm: Option<String>,
+    direction: Option<String>,
+    end_direction: Option<String>,
+    movement: Option<String>,
+    contact: Option<String>,
     duration: Option<f64>,
-    #[serde(default)]
     hold: Option<f64>,
-    #[serde(default)]
     nondominant: Option<RawHand>,
-    #[serde(default)]
     note: Option<String>,
-    #[serde(default)]
     face: Option<String>,
-    #[serde(default)]
     mouth: Option<String>,
-    #[serde(default)]
     head: Option<String>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct RawHand {
     handshape: String,
     #[serde(default)]
     end_handshape: Option<String>,
     location: String,
+    #[serde(default)]
+    end_location: Option<String>,
     palm: String,
+    #[serde(default)]
+    end_palm: Option<String>,
     direction: String,
+    #[serde(default)]
+    end_direction: Option<String>,
     #[serde(default)]
     movement: Option<String>,
     #[serde(default)]
     contact: Option<String>,
+}
+
+impl RawSign {
+    /// The dominant hand's fields as a hand, or the name of the first required one missing.
+    fn hand(&self) -> Result<RawHand, &'static str> {
+        Ok(RawHand {
+            handshape: self.handshape.clone().ok_or("handshape")?,
+            end_handshape: self.end_handshape.clone(),
+            location: self.location.clone().ok_or("location")?,
+            end_location: self.end_location.clone(),
+            palm: self.palm.clone().ok_or("palm")?,
+            end_palm: self.end_palm.clone(),
+            direction: self.direction.clone().ok_or("direction")?,
+            end_direction: self.end_direction.clone(),
+            movement: self.movement.clone(),
+            contact: self.contact.clone(),
+        })
+    }
+
+    /// Whether any field of a one-part sign is set (a sign with parts must have none).
+    fn has_part_fields(&self) -> bool {
+        self.hands.is_some()
+            || self.handshape.is_some()
+            || self.end_handshape.is_some()
+            || self.location.is_some()
+            || self.end_location.is_some()
+            || self.palm.is_some()
+            || self.end_palm.is_some()
+            || self.direction.is_some()
+            || self.end_direction.is_some()
+            || self.movement.is_some()
+            || self.contact.is_some()
+            || self.duration.is_some()
+            || self.hold.is_some()
+            || self.nondominant.is_some()
+            || self.face.is_some()
+            || self.mouth.is_some()
+            || self.head.is_some()
+    }
 }
 
 /// Why a direction word is not a direction (the word is in each).
@@ -236,8 +371,18 @@ pub enum MovementError {
     Direction(#[from] DirectionError),
     #[error("{0:?} is not a size (small, medium, large)")]
     Size(String),
-    #[error("{0:?}: movement is none | straight|arc|circle <direction> [small|medium|large] | wiggle, optionally with repeat N")]
+    #[error("{0:?}: movement is none | straight|arc|circle <direction> [small|medium|large] | wiggle, optionally with repeat N and alternating; movements made one after the other are joined by then")]
     Unknown(String),
+    /// A path with a direction and an `end_location`, which sets the path itself.
+    #[error("with an end_location the path goes to that place: write `straight` or `arc` without a direction, or no path")]
+    PathAndEndLocation,
+    /// A circle to an `end_location`.
+    #[error("a circle cannot go to an end_location")]
+    CircleTo,
+    #[error("each movement joined by `then` needs a path")]
+    ThenWithoutPath,
+    #[error("at most {MAX_SEGMENTS} movements joined by `then`")]
+    TooManySegments,
 }
 
 /// Why a `location` field is not a location.
@@ -264,6 +409,17 @@ pub enum HandError {
     Parallel { palm: String, direction: String },
     #[error("contact {0:?} is not palm, wrist or a finger")]
     Contact(String),
+    #[error("end_palm: {0}")]
+    EndPalm(#[source] DirectionError),
+    #[error("end_direction: {0}")]
+    EndDirection(#[source] DirectionError),
+    #[error("end_location: {0}")]
+    EndLocation(#[source] LocationError),
+    #[error("the end's palm and finger direction are (nearly) parallel")]
+    EndParallel,
+    /// The non-dominant hand is the base the dominant hand acts on; it cannot be on itself.
+    #[error("{0:?} is a point of the other hand: only the dominant hand can be placed there")]
+    OnItself(String),
     #[error(transparent)]
     Location(#[from] LocationError),
     #[error(transparent)]
@@ -315,13 +471,55 @@ fn parse_size(word: Option<&str>) -> Result<Size, MovementError> {
 }
 
 /// A `movement` field: `none`, or a path (`straight`, `arc` or `circle`, a direction and an
-/// optional size), optionally `wiggle` and `repeat N`.
+/// optional size), optionally `wiggle`, `repeat N` and `alternating`; several joined by `then`
+/// are made one after the other.
 pub fn parse_movement(text: &str) -> Result<Movement, MovementError> {
+    parse_movement_for(text, false)
+}
+
+/// The most movements one `movement` field may chain with `then`.
+pub const MAX_SEGMENTS: usize = 4;
+
+/// [`parse_movement`] for a hand with an `end_location` (`to_place`): its path goes there, so a
+/// bare `straight` or `arc` (no direction) says how, and no path is `straight`.
+fn parse_movement_for(text: &str, to_place: bool) -> Result<Movement, MovementError> {
     let words: Vec<&str> = text.split_whitespace().collect();
+    let mut segments = words.split(|w| *w == "then");
+    let first = segments.next().unwrap_or(&[]);
+    let mut m = parse_segment(first, to_place)?;
+    for seg in segments {
+        if seg.is_empty() {
+            return Err(MovementError::Unknown("then".into()));
+        }
+        let next = parse_segment(seg, false)?;
+        if next.path == Path3::None {
+            return Err(MovementError::ThenWithoutPath);
+        }
+        m.wiggle |= next.wiggle;
+        m.alternating |= next.alternating;
+        m.then.push(Movement {
+            wiggle: false,
+            alternating: false,
+            ..next
+        });
+    }
+    if m.then.len() + 1 > MAX_SEGMENTS {
+        return Err(MovementError::TooManySegments);
+    }
+    if !m.then.is_empty() && m.path == Path3::None {
+        return Err(MovementError::ThenWithoutPath);
+    }
+    Ok(m)
+}
+
+/// One movement of a `then` chain.
+fn parse_segment(words: &[&str], to_place: bool) -> Result<Movement, MovementError> {
     let mut m = Movement {
         path: Path3::None,
         wiggle: false,
         repeat: 1,
+        alternating: false,
+        then: Vec::new(),
     };
     let mut i = 0;
     while i < words.len() {
@@ -329,6 +527,10 @@ pub fn parse_movement(text: &str) -> Result<Movement, MovementError> {
             "none" => i += 1,
             "wiggle" => {
                 m.wiggle = true;
+                i += 1;
+            }
+            "alternating" => {
+                m.alternating = true;
                 i += 1;
             }
             "repeat" => {
@@ -340,6 +542,17 @@ pub fn parse_movement(text: &str) -> Result<Movement, MovementError> {
                 m.repeat = n;
                 i += 2;
             }
+            kind @ ("straight" | "arc") if to_place => {
+                if m.path != Path3::None {
+                    return Err(MovementError::TwoPaths);
+                }
+                if words.get(i + 1).is_some_and(|w| parse_direction(w).is_ok()) {
+                    return Err(MovementError::PathAndEndLocation);
+                }
+                m.path = Path3::To { arc: kind == "arc" };
+                i += 1;
+            }
+            "circle" if to_place => return Err(MovementError::CircleTo),
             kind @ ("straight" | "arc" | "circle") => {
                 if m.path != Path3::None {
                     return Err(MovementError::TwoPaths);
@@ -363,6 +576,9 @@ pub fn parse_movement(text: &str) -> Result<Movement, MovementError> {
             }
             w => return Err(MovementError::Unknown(w.to_string())),
         }
+    }
+    if to_place && m.path == Path3::None {
+        m.path = Path3::To { arc: false };
     }
     Ok(m)
 }
@@ -413,14 +629,54 @@ fn parse_hand(raw: &RawHand) -> Result<HandSpec, HandError> {
             super::handshape::finger_index(f).ok_or_else(|| HandError::Contact(f.to_string()))?,
         ),
     };
+    let end_location = raw
+        .end_location
+        .as_deref()
+        .map(parse_location)
+        .transpose()
+        .map_err(HandError::EndLocation)?;
+    let end_palm = raw
+        .end_palm
+        .as_deref()
+        .map(parse_direction)
+        .transpose()
+        .map_err(HandError::EndPalm)?;
+    let end_direction = raw
+        .end_direction
+        .as_deref()
+        .map(parse_direction)
+        .transpose()
+        .map_err(HandError::EndDirection)?;
+    // A turned end given by one of its two directions keeps the other as near as it can: the
+    // start's, made perpendicular to the new one.
+    let end_orientation = match (end_palm, end_direction) {
+        (None, None) => None,
+        (p, d) => {
+            let (p, d) = match (p, d) {
+                (Some(p), Some(d)) => (p, d),
+                (Some(p), None) => (p, (direction - p * direction.dot(p)).normalize_or_zero()),
+                (None, Some(d)) => ((palm - d * palm.dot(d)).normalize_or_zero(), d),
+                (None, None) => unreachable!(),
+            };
+            if p == DVec3::ZERO || d == DVec3::ZERO || p.dot(d).abs() > 0.8 {
+                return Err(HandError::EndParallel);
+            }
+            Some((p, d))
+        }
+    };
     Ok(HandSpec {
         handshape: raw.handshape.clone(),
         end_handshape: raw.end_handshape.clone(),
         location: parse_location(&raw.location)?,
         palm,
         direction,
-        movement: parse_movement(raw.movement.as_deref().unwrap_or("none"))?,
+        movement: parse_movement_for(
+            raw.movement.as_deref().unwrap_or("none"),
+            end_location.is_some(),
+        )?,
         contact,
+        end_location,
+        end_orientation,
     })
 }
 
@@ -430,40 +686,52 @@ fn mirror(v: DVec3) -> DVec3 {
 
 /// The dominant hand's spec mirrored across the midline, for `symmetric` signs.
 pub fn mirrored(h: &HandSpec) -> HandSpec {
-    let path = match &h.movement.path {
-        Path3::None => Path3::None,
-        Path3::Straight(d, s) => Path3::Straight(mirror(*d), *s),
-        Path3::Arc(d, s) => Path3::Arc(mirror(*d), *s),
-        Path3::Circle(d, s) => Path3::Circle(mirror(*d), *s),
-    };
     HandSpec {
         palm: mirror(h.palm),
         direction: mirror(h.direction),
-        movement: Movement {
-            path,
-            ..h.movement.clone()
-        },
+        movement: mirrored_movement(&h.movement),
+        end_orientation: h.end_orientation.map(|(p, d)| (mirror(p), mirror(d))),
         ..h.clone()
     }
 }
 
-/// Parses a sign file's text; `path` only names it in errors. Signs come sorted by name.
+fn mirrored_movement(m: &Movement) -> Movement {
+    let path = match &m.path {
+        Path3::None => Path3::None,
+        Path3::Straight(d, s) => Path3::Straight(mirror(*d), *s),
+        Path3::Arc(d, s) => Path3::Arc(mirror(*d), *s),
+        Path3::Circle(d, s) => Path3::Circle(mirror(*d), *s),
+        Path3::To { arc } => Path3::To { arc: *arc },
+        Path3::Line { offset, arc } => Path3::Line {
+            offset: mirror(*offset),
+            arc: *arc,
+        },
+    };
+    Movement {
+        path,
+        then: m.then.iter().map(mirrored_movement).collect(),
+        ..m.clone()
+    }
+}
+
+/// Parses a sign file's text; `path` only names it in errors. Signs come sorted by name. A part
+/// that names another sign (`sign = "医生"`) must name one of this file
+/// ([`parse_sign_files`] resolves names across files).
 pub fn parse_signs(
     text: &str,
     path: &str,
 ) -> Result<Vec<(String, SignDescription)>, GenerateError> {
-    let file: RawFile = toml::from_str(text).map_err(|e| GenerateError::Toml {
-        path: path.to_string(),
-        message: e.to_string(),
-    })?;
-    let mut out = Vec::with_capacity(file.signs.len());
-    let mut problems = Vec::new();
-    for (name, raw) in file.signs {
-        match parse_sign(name, raw, path) {
-            Ok(sign) => out.push(sign),
-            Err(e) => problems.push(e),
-        }
-    }
+    let mut files = parse_sign_files(&[(text, path)])?;
+    Ok(files.remove(0))
+}
+
+/// Parses several sign files at once, `(text, path)` each, and returns each file's signs (sorted
+/// by name) in the order given. Parts that name another sign are looked up in all of them (the
+/// first file that describes a name wins; the dictionary reports a name described twice).
+pub fn parse_sign_files(
+    files: &[(&str, &str)],
+) -> Result<Vec<Vec<(String, SignDescription)>>, GenerateError> {
+    let (out, mut problems) = parse_sign_files_all(files);
     match problems.len() {
         0 => Ok(out),
         1 => Err(problems.remove(0)),
@@ -471,77 +739,233 @@ pub fn parse_signs(
     }
 }
 
-/// One sign of a sign file.
-fn parse_sign(
-    name: String,
-    raw: RawSign,
-    path: &str,
-) -> Result<(String, SignDescription), GenerateError> {
-    {
-        let err = |what: String| GenerateError::Sign {
-            sign: name.clone(),
-            what: format!("{path}: {what}"),
-        };
-        let _ = &raw.note;
-        if raw.source.trim().is_empty() {
-            return Err(err("`source` is empty".into()));
-        }
-        let hands = match raw.hands.as_deref() {
-            None | Some("dominant") => Hands::Dominant,
-            Some("both") => Hands::Both,
-            Some("symmetric") => Hands::Symmetric,
-            Some(h) => {
-                return Err(err(format!(
-                    "hands {h:?}: expected dominant, both or symmetric"
-                )))
-            }
-        };
-        let field = |source: SignFieldError| GenerateError::Description {
-            sign: name.clone(),
-            path: path.to_string(),
-            source,
-        };
-        let dominant = parse_hand(&raw.hand).map_err(|e| field(e.into()))?;
-        let nondominant = match (hands, &raw.nondominant) {
-            (Hands::Both, Some(nd)) => {
-                Some(parse_hand(nd).map_err(|e| field(SignFieldError::Nondominant(e)))?)
-            }
-            (Hands::Both, None) => {
-                return Err(err("hands = \"both\" needs a [nondominant] table".into()))
-            }
-            (_, Some(_)) => return Err(err("a [nondominant] table needs hands = \"both\"".into())),
-            (Hands::Symmetric, None) => Some(mirrored(&dominant)),
-            (Hands::Dominant, None) => None,
-        };
-        let duration = raw.duration.unwrap_or(0.6);
-        if !(0.1..=5.0).contains(&duration) {
-            return Err(err(format!("duration {duration} s is outside 0.1..5")));
-        }
-        if let Some(h) = raw.hold {
-            if !(0.0..=1.0).contains(&h) {
-                return Err(err(format!("hold {h} s is outside 0..1")));
+/// [`parse_sign_files`] that goes on past a file that does not parse: every file's good signs
+/// (none for a file that is not TOML) and every problem.
+pub fn parse_sign_files_all(
+    files: &[(&str, &str)],
+) -> (Vec<Vec<(String, SignDescription)>>, Vec<GenerateError>) {
+    let mut problems = Vec::new();
+    let mut raws: Vec<(&str, BTreeMap<String, RawSign>)> = Vec::with_capacity(files.len());
+    for &(text, path) in files {
+        match toml::from_str::<RawFile>(text) {
+            Ok(file) => raws.push((path, file.signs)),
+            Err(e) => {
+                problems.push(GenerateError::Toml {
+                    path: path.to_string(),
+                    message: e.to_string(),
+                });
+                raws.push((path, BTreeMap::new()));
             }
         }
-        let nonmanual = super::nonmanual::parse_nonmanual(
-            raw.face.as_deref(),
-            raw.mouth.as_deref(),
-            raw.head.as_deref(),
-        )
-        .map_err(|e| field(e.into()))?;
-        Ok((
-            name.clone(),
-            SignDescription {
-                name,
-                source: raw.source,
-                hands,
-                dominant,
-                nondominant,
-                duration,
-                hold: raw.hold,
-                nonmanual,
-            },
-        ))
     }
+    let mut named: BTreeMap<&str, (&RawSign, &str)> = BTreeMap::new();
+    for (path, signs) in &raws {
+        for (name, raw) in signs {
+            named.entry(name.as_str()).or_insert((raw, path));
+        }
+    }
+    let mut out = Vec::with_capacity(raws.len());
+    for (path, signs) in &raws {
+        let mut here = Vec::with_capacity(signs.len());
+        for (name, raw) in signs {
+            match parse_sign(name, raw, path, &named, &mut vec![name.clone()]) {
+                Ok(sign) => here.push((name.clone(), sign)),
+                Err(e) => problems.push(e),
+            }
+        }
+        out.push(here);
+    }
+    (out, problems)
+}
+
+/// The most parts a sign may have (the dictionary's longest compounds have four).
+pub const MAX_PARTS: usize = 6;
+
+/// One sign of a sign file: its own fields (one part), or its parts, each inline or the whole
+/// of another named sign (`named`), flattened in order. `stack` holds the signs being resolved,
+/// to report a cycle.
+fn parse_sign(
+    name: &str,
+    raw: &RawSign,
+    path: &str,
+    named: &BTreeMap<&str, (&RawSign, &str)>,
+    stack: &mut Vec<String>,
+) -> Result<SignDescription, GenerateError> {
+    let err = |what: String| GenerateError::Sign {
+        sign: name.to_string(),
+        what: format!("{path}: {what}"),
+    };
+    let _ = &raw.note;
+    let source = raw.source.clone().unwrap_or_default();
+    if source.trim().is_empty() {
+        return Err(err("`source` is empty".into()));
+    }
+    if raw.sign.is_some() {
+        return Err(err(
+            "`sign` names another sign only in a [[part]] table".into()
+        ));
+    }
+    let Some(parts) = &raw.part else {
+        let mut sign = parse_part(name, raw, path)?;
+        sign.source = source;
+        return Ok(sign);
+    };
+    if raw.has_part_fields() {
+        return Err(err(
+            "a sign with [[part]] tables describes its hands in the parts, not beside them".into(),
+        ));
+    }
+    let mut flat: Vec<SignDescription> = Vec::new();
+    for (k, part) in parts.iter().enumerate() {
+        let where_ = |what: String| err(format!("part {}: {what}", k + 1));
+        if part.source.is_some() || part.part.is_some() || part.note.is_some() {
+            return Err(where_(
+                "a part has no `source`, `note` or parts of its own".into(),
+            ));
+        }
+        match &part.sign {
+            Some(other) => {
+                if part.has_part_fields() {
+                    return Err(where_(format!(
+                        "a part that is the sign {other:?} has no fields of its own"
+                    )));
+                }
+                if stack.iter().any(|s| s == other) {
+                    return Err(where_(format!(
+                        "the parts come round to {other:?} again ({} → {other})",
+                        stack.join(" → ")
+                    )));
+                }
+                let (raw_other, other_path) = named
+                    .get(other.as_str())
+                    .ok_or_else(|| where_(format!("{other:?} is not a described sign")))?;
+                stack.push(other.clone());
+                let whole = parse_sign(other, raw_other, other_path, named, stack);
+                stack.pop();
+                let whole = whole?;
+                for p in whole.parts() {
+                    flat.push(p.first_part());
+                }
+            }
+            None => flat.push(parse_part(&format!("{name}#{}", k + 1), part, path)?),
+        }
+    }
+    if flat.len() < 2 {
+        return Err(err(
+            "[[part]] tables make a sign of two or more parts".into()
+        ));
+    }
+    if flat.len() > MAX_PARTS {
+        return Err(err(format!("{} parts: at most {MAX_PARTS}", flat.len())));
+    }
+    let mut first = flat.remove(0);
+    first.name = name.to_string();
+    first.source = source.clone();
+    for p in &mut flat {
+        p.source = source.clone();
+    }
+    first.next = flat;
+    Ok(first)
+}
+
+/// One part's fields (a one-part sign's, or one [[part]] table's) as a description named `name`.
+fn parse_part(name: &str, raw: &RawSign, path: &str) -> Result<SignDescription, GenerateError> {
+    let err = |what: String| GenerateError::Sign {
+        sign: name.to_string(),
+        what: format!("{path}: {what}"),
+    };
+    let hands = match raw.hands.as_deref() {
+        None | Some("dominant") => Hands::Dominant,
+        Some("both") => Hands::Both,
+        Some("symmetric") => Hands::Symmetric,
+        Some(h) => {
+            return Err(err(format!(
+                "hands {h:?}: expected dominant, both or symmetric"
+            )))
+        }
+    };
+    let field = |source: SignFieldError| GenerateError::Description {
+        sign: name.to_string(),
+        path: path.to_string(),
+        source,
+    };
+    let hand = raw
+        .hand()
+        .map_err(|missing| err(format!("missing field `{missing}`")))?;
+    let mut dominant = parse_hand(&hand).map_err(|e| field(e.into()))?;
+    let mut nondominant = match (hands, &raw.nondominant) {
+        (Hands::Both, Some(nd)) => {
+            let nd = parse_hand(nd).map_err(|e| field(SignFieldError::Nondominant(e)))?;
+            for place in std::iter::once(&nd.location).chain(&nd.end_location) {
+                if on_other_hand(&place.place) {
+                    return Err(field(SignFieldError::Nondominant(HandError::OnItself(
+                        place.place.clone(),
+                    ))));
+                }
+            }
+            Some(nd)
+        }
+        (Hands::Both, None) => {
+            return Err(err("hands = \"both\" needs a [nondominant] table".into()))
+        }
+        (_, Some(_)) => return Err(err("a [nondominant] table needs hands = \"both\"".into())),
+        (Hands::Symmetric, None) => {
+            for place in std::iter::once(&dominant.location).chain(&dominant.end_location) {
+                if on_other_hand(&place.place) {
+                    return Err(err(format!(
+                        "{:?} is a point of the other hand: a mirrored sign has no base hand",
+                        place.place
+                    )));
+                }
+            }
+            Some(mirrored(&dominant))
+        }
+        (Hands::Dominant, None) => None,
+    };
+    let on_base = std::iter::once(&dominant.location)
+        .chain(&dominant.end_location)
+        .any(|l| on_other_hand(&l.place));
+    if on_base && hands != Hands::Both {
+        return Err(err(
+            "a hand placed on the other hand needs hands = \"both\" and the other hand's table"
+                .into(),
+        ));
+    }
+    // Alternation runs the non-dominant hand half a cycle behind, whichever hand says it.
+    if let Some(nd) = &mut nondominant {
+        if dominant.movement.alternating || nd.movement.alternating {
+            nd.movement.alternating = true;
+        }
+    } else if dominant.movement.alternating {
+        return Err(err("`alternating` needs both hands".into()));
+    }
+    dominant.movement.alternating = false;
+    let duration = raw.duration.unwrap_or(0.6);
+    if !(0.1..=5.0).contains(&duration) {
+        return Err(err(format!("duration {duration} s is outside 0.1..5")));
+    }
+    if let Some(h) = raw.hold {
+        if !(0.0..=1.0).contains(&h) {
+            return Err(err(format!("hold {h} s is outside 0..1")));
+        }
+    }
+    let nonmanual = super::nonmanual::parse_nonmanual(
+        raw.face.as_deref(),
+        raw.mouth.as_deref(),
+        raw.head.as_deref(),
+    )
+    .map_err(|e| field(e.into()))?;
+    Ok(SignDescription {
+        name: name.to_string(),
+        source: String::new(),
+        hands,
+        dominant,
+        nondominant,
+        duration,
+        hold: raw.hold,
+        nonmanual,
+        next: Vec::new(),
+    })
 }
 
 pub fn load_signs(path: &Path) -> Result<Vec<(String, SignDescription)>, GenerateError> {
@@ -550,6 +974,44 @@ pub fn load_signs(path: &Path) -> Result<Vec<(String, SignDescription)>, Generat
         source,
     })?;
     parse_signs(&text, &path.display().to_string())
+}
+
+/// Reads and parses several sign files together ([`parse_sign_files_all`]): each file's good
+/// signs (none for one that does not read or parse) and every problem.
+pub fn load_sign_files(
+    paths: &[std::path::PathBuf],
+) -> (Vec<Vec<(String, SignDescription)>>, Vec<GenerateError>) {
+    let mut texts = Vec::with_capacity(paths.len());
+    let mut problems = Vec::new();
+    for path in paths {
+        match std::fs::read_to_string(path) {
+            Ok(t) => texts.push(Some((t, path.display().to_string()))),
+            Err(source) => {
+                problems.push(GenerateError::Io {
+                    path: path.display().to_string(),
+                    source,
+                });
+                texts.push(None);
+            }
+        }
+    }
+    let files: Vec<(&str, &str)> = texts
+        .iter()
+        .flatten()
+        .map(|(t, p)| (t.as_str(), p.as_str()))
+        .collect();
+    let (parsed, more) = parse_sign_files_all(&files);
+    problems.extend(more);
+    // Back in the order given, nothing for a file that did not read.
+    let mut parsed = parsed.into_iter();
+    let out = texts
+        .iter()
+        .map(|t| match t {
+            Some(_) => parsed.next().unwrap_or_default(),
+            None => Vec::new(),
+        })
+        .collect();
+    (out, problems)
 }
 
 /// Synonyms (word → the sign's word) and function words that are not signed.
@@ -681,7 +1143,8 @@ direction = "out"
         assert!(
             message.ends_with(
                 ": \"zigzag\": movement is none | straight|arc|circle <direction> \
-                 [small|medium|large] | wiggle, optionally with repeat N"
+                 [small|medium|large] | wiggle, optionally with repeat N and alternating; \
+                 movements made one after the other are joined by then"
             ),
             "{message}"
         );

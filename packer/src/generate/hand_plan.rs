@@ -9,7 +9,9 @@
 use glam::{DMat3, DQuat, DVec3};
 
 use super::body::{Body, CONTACT_ALLOWANCE_M, TORSO_RADIUS_M};
-use super::description::{Contact, HandSpec, Hands, Path3, SignDescription};
+use super::description::{
+    on_other_hand, Contact, HandSpec, Hands, Movement, Path3, SignDescription,
+};
 use super::handshape::{HandAngles, HandAxes, HandshapeLibrary};
 use super::ik::{arm_lengths, fabrik_arm, pose_arm_swivelled, swivelled_pole};
 use super::limits::{limited_joints, LimitedJoint};
@@ -93,6 +95,9 @@ pub(super) struct HandPlan {
     pub(super) orientation: DQuat,
     /// The hand world rotation the description asks for (palm and finger direction).
     pub(super) described: DQuat,
+    /// The one it asks for at the movement's end, where the hand turns (`end_palm`,
+    /// `end_direction`); `aim` is then that, tilted as the start is.
+    pub(super) end_described: Option<DQuat>,
     /// The elbow's swivel (radians about the shoulder–wrist line, from the natural elbow of
     /// [`super::ik::pole`]) at the movement's start and end, chosen so the wrist can give the
     /// hand its orientation; the transitions turn it in from and back out to 0.
@@ -135,29 +140,86 @@ pub(super) struct HandPlan {
     pub(super) part: DVec3,
 }
 
-/// The movement's offset at `u` ∈ [0, 1] of the movement phase (world, metres).
+/// Where the movement's strokes are at `u` ∈ [0, 1] of the movement phase, 0 at the start's
+/// end of the stroke and 1 at the far end: a movement repeated `r` times goes out and back
+/// (2r − 1 strokes, each eased by minimum jerk, ending out), as strokes along a path do and a
+/// hand that opens and closes, or turns to and fro, does with its shape and orientation.
+pub fn stroke(m: &Movement, u: f64) -> f64 {
+    let r = m.repeat.max(1) as f64;
+    let segs = 2.0 * r - 1.0;
+    let x = u.clamp(0.0, 1.0) * segs;
+    let k = x.floor().min(segs - 1.0);
+    let e = min_jerk(x - k);
+    if (k as u32).is_multiple_of(2) {
+        e
+    } else {
+        1.0 - e
+    }
+}
+
+/// How far the hand's shape and orientation have gone from the start's toward the end's at `u`:
+/// with the strokes ([`stroke`]) where the movement repeats (the fingers open and close, the
+/// wrist turns to and fro), else once over the whole movement.
+pub fn state_progress(m: &Movement, u: f64) -> f64 {
+    if m.repeat > 1 && m.then.is_empty() && !matches!(m.path, Path3::Circle(..)) {
+        stroke(m, u)
+    } else {
+        min_jerk(u)
+    }
+}
+
+/// The bulge of an arc stroke of length `len` along `d` (unit) at `along` ∈ [0, 1] of it:
+/// upward, or outward for a vertical stroke.
+fn arc_bulge(d: DVec3, len: f64, along: f64) -> DVec3 {
+    let up = if d.y.abs() > 0.7 { DVec3::Z } else { DVec3::Y };
+    let up = (up - d * up.dot(d)).normalize();
+    up * (0.35 * len * (std::f64::consts::PI * along).sin())
+}
+
+/// The movement's offset at `u` ∈ [0, 1] of the movement phase (world, metres). Movements
+/// chained with `then` ([`Movement::then`]) share the phase equally, each starting where the one
+/// before ended. A hand that alternates with the other ([`Movement::alternating`]) makes the same
+/// path turned round (point reflected), so the two are half a cycle apart. A path to a place not
+/// yet resolved ([`Path3::To`]) has no offset.
 pub fn path_offset(spec: &HandSpec, u: f64) -> DVec3 {
     let m = &spec.movement;
+    let off = if m.then.is_empty() {
+        segment_offset(m, u)
+    } else {
+        let segs = 1 + m.then.len();
+        let x = u.clamp(0.0, 1.0) * segs as f64;
+        let k = (x.floor() as usize).min(segs - 1);
+        let seg = |i: usize| if i == 0 { m } else { &m.then[i - 1] };
+        (0..k).map(|i| segment_offset(seg(i), 1.0)).sum::<DVec3>()
+            + segment_offset(seg(k), x - k as f64)
+    };
+    if m.alternating {
+        -off
+    } else {
+        off
+    }
+}
+
+/// One movement's offset at `u` ∈ [0, 1] of its share of the phase.
+fn segment_offset(m: &Movement, u: f64) -> DVec3 {
     let r = m.repeat.max(1) as f64;
     match &m.path {
-        Path3::None => DVec3::ZERO,
+        Path3::None | Path3::To { .. } => DVec3::ZERO,
         Path3::Straight(d, s) | Path3::Arc(d, s) => {
-            // Strokes out and back: 2r−1 segments, each eased, ending out.
-            let segs = 2.0 * r - 1.0;
-            let x = u.clamp(0.0, 1.0) * segs;
-            let k = x.floor().min(segs - 1.0);
-            let e = min_jerk(x - k);
-            let along = if (k as u32).is_multiple_of(2) {
-                e
-            } else {
-                1.0 - e
-            };
+            let along = stroke(m, u);
             let len = s.metres();
             let mut off = *d * (along * len);
             if matches!(m.path, Path3::Arc(..)) {
-                let up = if d.y.abs() > 0.7 { DVec3::Z } else { DVec3::Y };
-                let up = (up - *d * up.dot(*d)).normalize();
-                off += up * (0.35 * len * (std::f64::consts::PI * along).sin());
+                off += arc_bulge(*d, len, along);
+            }
+            off
+        }
+        Path3::Line { offset, arc } => {
+            let along = stroke(m, u);
+            let len = offset.length();
+            let mut off = *offset * along;
+            if *arc && len > 1e-6 {
+                off += arc_bulge(*offset / len, len, along);
             }
             off
         }
@@ -209,11 +271,13 @@ fn plan_hand(
         None => start,
     };
     let arm = rig.arm(side);
-    let orientation = {
-        let m = frame(spec.direction, spec.palm)
-            * frame(arm.finger_dir_local, arm.palm_normal_local).transpose();
+    let orientation_of = |direction: DVec3, palm: DVec3| {
+        let m =
+            frame(direction, palm) * frame(arm.finger_dir_local, arm.palm_normal_local).transpose();
         DQuat::from_mat3(&m).normalize()
     };
+    let orientation = orientation_of(spec.direction, spec.palm);
+    let end_described = spec.end_orientation.map(|(p, d)| orientation_of(d, p));
     // The contact point in the hand's frame, with the handshape applied.
     let mut local = rig.rest_rotation.clone();
     axes.apply(rig, side, &start, &mut local);
@@ -240,10 +304,33 @@ fn plan_hand(
             points.push(hr.conjugate() * (p - hp));
         }
     }
-    let (base, out) = body
-        .place_for_hand(&spec.location.place, side, spec.direction)
-        .ok_or_else(|| err(format!("unknown place {:?}", spec.location.place)))?;
-    let target = base + out * spec.location.distance.offset();
+    // A place on the other hand is found once that hand is planned ([`place_on_base`]): until
+    // then the hand waits where hands meet.
+    let place_now = |place: &str| {
+        if on_other_hand(place) {
+            "other-hand"
+        } else {
+            place
+        }
+        .to_string()
+    };
+    let resolve = |place: &str, distance: f64| {
+        body.place_for_hand(&place_now(place), side, spec.direction)
+            .map(|(base, out)| (base + out * distance, out))
+            .ok_or_else(|| err(format!("unknown place {place:?}")))
+    };
+    let (target, out) = resolve(&spec.location.place, spec.location.distance.offset())?;
+    let mut spec = spec.clone();
+    if let (Path3::To { arc }, Some(end)) = (&spec.movement.path, &spec.end_location) {
+        // Either end on the other hand: [`place_on_base`] resolves the path.
+        if !on_other_hand(&end.place) && !on_other_hand(&spec.location.place) {
+            let (end_target, _) = resolve(&end.place, end.distance.offset())?;
+            spec.movement.path = Path3::Line {
+                offset: end_target - target,
+                arc: *arc,
+            };
+        }
+    }
     let wrist_start = target - orientation * offset;
     Ok(HandPlan {
         side,
@@ -252,6 +339,7 @@ fn plan_hand(
         end,
         orientation,
         described: orientation,
+        end_described,
         swivel: (0.0, 0.0),
         max_swivel,
         tilt: true,
@@ -259,7 +347,7 @@ fn plan_hand(
         wrist_end: wrist_start,
         aim: orientation,
         target,
-        spec: spec.clone(),
+        spec,
         lengths: arm_lengths(rig, world_rest, side),
         offset,
         points,
@@ -316,12 +404,28 @@ pub(super) fn plan_hands(
         let (d, nd) = plans.split_at_mut(1);
         place_on_other_hand(rig, &mut d[0], &mut nd[0], world_rest, body);
     }
+    let on_base = |s: &HandSpec| {
+        std::iter::once(&s.location)
+            .chain(&s.end_location)
+            .any(|l| on_other_hand(&l.place))
+    };
+    if plans.len() == 2 && on_base(&plans[0].spec) {
+        let (d, nd) = plans.split_at_mut(1);
+        place_on_base(rig, &mut d[0], &nd[0], world_rest, body);
+    }
     for p in &mut plans {
         keep_clear(rig, p, world_rest, body);
-        if p.max_swivel == 0.0 && !p.tilt {
-            // The last resort holds the start's orientation through the movement.
-            p.aim = p.orientation;
-        }
+        // The last resort holds the start's orientation through the movement (turned as the
+        // description turns it, where it does).
+        let start = if p.max_swivel == 0.0 && !p.tilt {
+            p.orientation
+        } else {
+            p.aim
+        };
+        p.aim = match p.end_described {
+            Some(end) => (start * p.described.conjugate() * end).normalize(),
+            None => start,
+        };
         fit_end_swivel(rig, p, world_rest, body, sign.duration);
         // Where the wrist ends: the contact point on its place moved along the path, with the
         // hand as the wrist holds it on the end's arm.
@@ -507,6 +611,12 @@ fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Bod
     let start = plan.swivel.0;
     let natural = natural_swivel(plan, world_rest, body, wrist);
     let max_change = SWIVEL_CHANGE_PER_S * duration;
+    // The orientation to hold at the end: the start's, or the turned one the hand ends in.
+    let end_orientation = if plan.end_described.is_some() {
+        plan.aim
+    } else {
+        plan.orientation
+    };
     let mut best: Option<(f64, f64)> = None;
     for swivel in swivels_around(start, max_change) {
         let offset = swivel - start;
@@ -518,9 +628,9 @@ fn fit_end_swivel(rig: &Rig, plan: &mut HandPlan, world_rest: &World, body: &Bod
             continue;
         }
         let lower_world = forearm_world(rig, plan, world_rest, &ik, swivel);
-        let hand = (lower_world.conjugate() * plan.orientation).normalize();
+        let hand = (lower_world.conjugate() * end_orientation).normalize();
         let held = lower_world * wrist_limits.nearest(rig, hand);
-        let cost = held.angle_between(plan.orientation).to_degrees()
+        let cost = held.angle_between(end_orientation).to_degrees()
             + posture_cost(plan, world_rest, &ik)
             + SWIVEL_CHANGE_COST * offset.abs().to_degrees();
         if best.is_none_or(|b| cost < b.0) {
@@ -601,6 +711,88 @@ fn place_on_other_hand(
             nd.wrist_start = nd.target - nd.orientation * nd.offset;
         }
         d.wrist_start = d.target - d.orientation * d.offset;
+    }
+}
+
+/// A point of the non-dominant hand ([`super::description::OTHER_HAND_POINTS`]) as planned at
+/// the movement's start: where it is and the directions its surface may face there, the first
+/// the place's own (the palm's side for `other-palm`, the back's for `other-back`, the fingertips'
+/// end for `other-tips`, the pulse point's for `other-wrist`); for points with several sides (the
+/// fingers, the thumb, the index) every side, of which the one toward the dominant hand is taken.
+fn base_point(rig: &Rig, nd: &HandPlan, place: &str) -> Option<(DVec3, Vec<DVec3>)> {
+    let arm = rig.arm(nd.side);
+    let at = |i: usize| nd.wrist_start + nd.orientation * nd.points[i];
+    let palm = nd.orientation * arm.palm_normal_local;
+    let fingers = nd.orientation * arm.finger_dir_local;
+    // The thumb's side of the hand: from the little finger's knuckle to the index's, across.
+    let across = at(3) - at(12);
+    let radial =
+        (across - fingers * across.dot(fingers) - palm * across.dot(palm)).normalize_or_zero();
+    // Of a plan's points: 0..15 the finger joints (thumb, index, middle, ring, little; proximal
+    // first), 15..20 the fingertips, 20 the palm centre.
+    Some(match place {
+        "other-palm" => (at(20), vec![palm]),
+        "other-back" => (at(20), vec![-palm]),
+        "other-fingers" => (at(7), vec![palm, -palm]),
+        "other-tips" => (at(17), vec![(at(17) - at(8)).normalize_or(fingers)]),
+        "other-thumb" => {
+            let thumb = (at(15) - at(1)).normalize_or(fingers);
+            (0.5 * (at(1) + at(15)), vec![radial, palm, -palm, thumb])
+        }
+        "other-index" => (at(4), vec![radial, palm, -palm]),
+        "other-wrist" => (nd.wrist_start + palm * 0.004, vec![palm]),
+        _ => return None,
+    })
+}
+
+/// Puts the dominant hand on the point of the non-dominant hand its place names (the base it
+/// touches, strokes or moves on: 茶's fingers on the other hand's fingers, 在's hand on the
+/// other palm), and ends its movement on such a point where the `end_location` names one. The
+/// contact point stands the description's distance off the base's surface (both hands' skin
+/// [`HAND_HALF_THICKNESS_M`] from the bone line), on the side of it that faces the dominant
+/// hand.
+fn place_on_base(rig: &Rig, d: &mut HandPlan, nd: &HandPlan, world_rest: &World, body: &Body) {
+    let from = body
+        .place("neutral", d.side)
+        .map_or(world_rest[d.arm_joints.0].1, |(p, _)| p);
+    let on = |location: &super::description::Location| -> Option<DVec3> {
+        let (point, sides) = base_point(rig, nd, &location.place)?;
+        let toward = (from - point).normalize_or(DVec3::Z);
+        let side = sides
+            .iter()
+            .copied()
+            .filter(|n| n.length_squared() > 0.5)
+            .enumerate()
+            .map(|(k, n)| (k, n))
+            .max_by(|a, b| {
+                // The place's own side first unless another faces the dominant hand clearly more.
+                let score =
+                    |(k, n): (usize, DVec3)| n.dot(toward) + if k == 0 { 0.25 } else { 0.0 };
+                score(*a).total_cmp(&score(*b))
+            })
+            .map_or(DVec3::Z, |(_, n)| n);
+        Some(point + side * (2.0 * HAND_HALF_THICKNESS_M + location.distance.offset()))
+    };
+    let start = on(&d.spec.location);
+    if let Some(target) = start {
+        d.target = target;
+        d.out = (target - nd.target).normalize_or(d.out);
+        d.wrist_start = d.target - d.orientation * d.offset;
+        fit_wrist(rig, d, world_rest, body);
+    }
+    if let (Path3::To { arc }, Some(end)) =
+        (d.spec.movement.path.clone(), d.spec.end_location.clone())
+    {
+        let end_target = on(&end).or_else(|| {
+            body.place_for_hand(&end.place, d.side, d.spec.direction)
+                .map(|(b, out)| b + out * end.distance.offset())
+        });
+        if let Some(end_target) = end_target {
+            d.spec.movement.path = Path3::Line {
+                offset: end_target - d.target,
+                arc,
+            };
+        }
     }
 }
 

@@ -17,6 +17,7 @@ pub mod ik;
 pub mod limits;
 pub mod motion;
 pub mod nonmanual;
+pub mod parts;
 pub mod solve;
 pub mod timeline;
 
@@ -28,7 +29,7 @@ pub use description::{
 };
 pub use handshape::{Handshape, HandshapeLibrary};
 pub use ik::{fabrik_arm, IkResult};
-pub use motion::{generate, generate_spanned};
+pub use motion::{generate, generate_entry, generate_parts, generate_spanned};
 
 #[derive(Debug, thiserror::Error)]
 pub enum GenerateError {

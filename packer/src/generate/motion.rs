@@ -79,7 +79,65 @@ pub fn generate_on(
 /// clip: the frames from the first of the start hold to the last of the end hold, both included.
 /// The rise from rest before it and the return after it are what the planner's transitions
 /// between words replace.
+///
+/// A sign in parts ([`SignDescription::next`]) is each part generated so, joined by
+/// [`super::parts::join_parts`]: the span runs from the first part's start hold to the last
+/// part's end hold.
 pub fn generate_spanned(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<(SourceClip, (usize, usize)), GenerateError> {
+    let (clip, spans) = generate_parts(sign, rig, lib, fps)?;
+    let span = (spans[0].0, spans[spans.len() - 1].1);
+    Ok((clip, span))
+}
+
+/// [`generate_spanned`] with each part's span in the clip (one for a one-part sign).
+pub fn generate_parts(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<(SourceClip, Vec<(usize, usize)>), GenerateError> {
+    if sign.next.is_empty() {
+        let (clip, span) = generate_part(sign, rig, lib, fps)?;
+        return Ok((clip, vec![span]));
+    }
+    let parts = sign
+        .parts()
+        .into_iter()
+        .map(|p| generate_part(&p.first_part(), rig, lib, fps))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(super::parts::join_parts(rig, parts))
+}
+
+/// The clip of an entry as the archive stores it: its useful span only (the planner plays
+/// nothing else; its transitions between words stand in for the rise from rest and the return
+/// to it), with each part's span in it, each part with its own face, mouth and head gestures
+/// ([`super::nonmanual::apply_nonmanual`]), the parts joined by [`super::parts::join_parts`].
+pub fn generate_entry(
+    sign: &SignDescription,
+    skeleton: &Skeleton,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<(SourceClip, Vec<(usize, usize)>), GenerateError> {
+    let mut parts = Vec::with_capacity(sign.part_count());
+    for part in sign.parts() {
+        let part = part.first_part();
+        let (clip, (first, last)) = generate_part(&part, rig, lib, fps)?;
+        let mut clip = clip.span(first, last);
+        super::nonmanual::apply_nonmanual(&part.nonmanual, skeleton, &mut clip);
+        let last = clip.frame_count() - 1;
+        parts.push((clip, (0, last)));
+    }
+    Ok(super::parts::join_parts(rig, parts))
+}
+
+/// One part's clip and its useful span.
+fn generate_part(
     sign: &SignDescription,
     rig: &Rig,
     lib: &HandshapeLibrary,

@@ -4,9 +4,9 @@
 //!
 //! ```toml
 //! [signs."高兴"]
-//! face = "smile"        # brows-up | brows-down | smile | frown | squint | wide-eyes
+//! face = "smile"        # brows-up | brows-down | smile | frown | squint | wide-eyes | thinking | sad
 //! mouth = "open"        # open | pursed | closed | puffed | o | tongue | stretched
-//! head = "nod"          # nod | shake | forward
+//! head = "nod"          # nod | shake | forward | tilt | back
 //! ```
 //!
 //! The shapes are the runtime's ([`signrt::nonmanual`]), so a sign's own brow raise is the same
@@ -48,7 +48,7 @@ pub enum NonManualError {
     Face(String),
     #[error("mouth {0:?} is not one of {list}", list = names(&MOUTH_SHAPES))]
     Mouth(String),
-    #[error("head {0:?} is not one of nod, shake, forward")]
+    #[error("head {0:?} is not one of nod, shake, forward, tilt, back")]
     Head(String),
 }
 

@@ -8,7 +8,7 @@
 use glam::{DQuat, DVec3};
 
 use super::body::{Body, CONTACT_ALLOWANCE_M};
-use super::hand_plan::{path_offset, solve_arm, wrist_joint, HandPlan};
+use super::hand_plan::{path_offset, solve_arm, state_progress, wrist_joint, HandPlan};
 use super::ik::pose_arm_swivelled;
 use super::limits::clamp_arm;
 use super::timeline::{min_jerk, Phase};
@@ -98,10 +98,18 @@ pub(super) fn pose_hand(
             // Along the path, and from the start's wrist to the end's (each puts the contact
             // point on its place with the hand as the wrist holds it there).
             let path_end = plan.wrist_start + path_offset(&plan.spec, 1.0);
+            // A hand that turns or changes its shape does so with its strokes (to and fro where
+            // the movement repeats); otherwise the aim turns in once over the movement.
+            let state = state_progress(&plan.spec.movement, u);
+            let turn = if plan.end_described.is_some() {
+                state
+            } else {
+                s
+            };
             (
                 plan.wrist_start + path_offset(&plan.spec, u) + (plan.wrist_end - path_end) * s,
-                plan.orientation.slerp(plan.aim, s),
-                plan.start.lerp(&plan.end, s),
+                plan.orientation.slerp(plan.aim, turn),
+                plan.start.lerp(&plan.end, state),
                 wig,
             )
         }
