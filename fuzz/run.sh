@@ -55,13 +55,14 @@ dict_of() {
     bvh) echo fuzz/dict/bvh.dict ;;
     pose) echo fuzz/dict/pose.dict ;;
     description|dictionary) echo fuzz/dict/toml.dict ;;
+    draft) echo fuzz/dict/draft.dict ;;
   esac
 }
 max_len_of() {
   case "$1" in
     archive|entries) echo 24576 ;;
     pose) echo 65536 ;;
-    text) echo 2048 ;;
+    text|draft) echo 2048 ;;
     *) echo 32768 ;;
   esac
 }

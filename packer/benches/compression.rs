@@ -82,6 +82,7 @@ fn main() {
     let options = signpack::build::BuildOptions {
         compress: CompressOptions::default(),
         progress: false,
+        jobs: 0,
     };
     let (bytes, report) = signpack::build::build_archive(&dict, &options).expect("build");
     let clip_bytes: usize = report.clips.iter().map(|c| c.bytes).sum();

@@ -77,6 +77,19 @@ pub struct BuildOptions {
     pub compress: CompressOptions,
     /// Print one line per clip on standard error.
     pub progress: bool,
+    /// Clips made at once, each on its own thread; 0: one per core
+    /// ([`std::thread::available_parallelism`]). The archive's bytes do not depend on it.
+    pub jobs: usize,
+}
+
+impl BuildOptions {
+    /// The threads a build with these options uses.
+    pub fn threads(&self) -> usize {
+        match self.jobs {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        }
+    }
 }
 
 /// What was built, clip by clip.
@@ -102,120 +115,174 @@ pub struct BuildReport {
     pub reviewed: (usize, usize, usize),
     /// Glosses the review file judges that the dictionary does not have (their verdicts are not stored).
     pub unmatched_reviews: Vec<String>,
+    /// Wall-clock seconds the build took, and the threads it made clips on.
+    pub seconds: f64,
+    pub threads: usize,
 }
 
-/// Builds the archive bytes for a dictionary.
+/// One entry made: its record for the archive, its report and the solver's note.
+type Made = (ClipRecord, ClipReport, Option<String>);
+
+/// Makes one entry's clip (generated, solved or read, then edited) and compresses it against
+/// the archive's skeleton `skel` (`None`: the entry's own, for the first entry), unless
+/// `failed` says the build has already failed (then it is made, to find its problems, but not
+/// compressed: `Ok(None)`).
+fn make_entry(
+    entry: &crate::dictionary::Entry,
+    avatar: Option<&Skeleton>,
+    skel: Option<&Skeleton>,
+    options: &BuildOptions,
+    failed: &std::sync::atomic::AtomicBool,
+) -> Result<(Skeleton, Option<Made>), BuildError> {
+    let (s, clip, note) = load_source_noted(entry, avatar)?;
+    if let Some(k) = skel {
+        check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh)?;
+    }
+    let frames = clip.frame_count();
+    let start = entry.start.unwrap_or(0);
+    let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
+    if start > end || end as usize >= frames {
+        return Err(BuildError::Span {
+            path: entry.bvh.display().to_string(),
+            start,
+            end,
+            frames,
+        });
+    }
+    if failed.load(std::sync::atomic::Ordering::Relaxed) {
+        return Ok((s, None));
+    }
+    let out = compress_clip(skel.unwrap_or(&s), &clip, &options.compress).map_err(|source| {
+        BuildError::Compress {
+            path: entry.bvh.display().to_string(),
+            source,
+        }
+    })?;
+    let report = ClipReport {
+        gloss: entry.gloss.clone(),
+        frames,
+        kept_frames: out.kept_frames,
+        bytes: out.bytes.len(),
+        seconds: clip.frame_count() as f64 * clip.frame_time,
+        max_error_m: out.errors.max(),
+        p99_error_m: out.errors.p99(),
+        face_max_error: out.face_max_error,
+    };
+    let face = if clip.face.is_some() {
+        format!(", face max {:.4}", report.face_max_error)
+    } else {
+        String::new()
+    };
+    let line = format!(
+        "{}: {} frames, {} kept, {} B, max {:.3} mm{face}",
+        report.gloss,
+        report.frames,
+        report.kept_frames,
+        report.bytes,
+        report.max_error_m * 1000.0,
+    );
+    let note = Some(match note {
+        Some(n) => format!("{line}\n    {n}"),
+        None => line,
+    });
+    let record = ClipRecord {
+        gloss: entry.gloss.clone(),
+        part_of_speech: entry.part_of_speech.clone(),
+        frame_count: frames as u16,
+        span: (start as u16, end as u16),
+        data: out.bytes,
+    };
+    Ok((s, Some((record, report, note))))
+}
+
+/// Builds the archive bytes for a dictionary. The entries are made and compressed on
+/// [`BuildOptions::threads`] threads (the first alone, for the archive's skeleton); the archive
+/// lists them in the dictionary's order whatever order they finish in, so its bytes do not
+/// depend on the threads.
 pub fn build_archive(
     dict: &Dictionary,
     options: &BuildOptions,
 ) -> Result<(Vec<u8>, BuildReport), BuildError> {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::Mutex;
+
     let started = Instant::now();
     // Everything that can be checked without the expensive work, all at once.
     let checked = crate::preflight::check(dict).map_err(|p| all(p, BuildError::Checks))?;
     let avatar = checked.avatar;
-    let mut skeleton: Option<Skeleton> = None;
-    let mut records = Vec::new();
-    let mut reports = Vec::new();
+    let avatar_skeleton = avatar.as_ref().map(|(_, a)| &a.skeleton);
+    let total = dict.entries.len();
+    let width = total.to_string().len();
+    let failed = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
+    let progress = |result: &Result<(Skeleton, Option<Made>), BuildError>, gloss: &str| {
+        if !options.progress {
+            return;
+        }
+        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+        let what = match result {
+            Ok((_, Some((_, _, Some(line))))) => line.clone(),
+            Ok((_, None)) => format!("{gloss}: made, not compressed (the build has failed)"),
+            Ok((_, Some(_))) => gloss.to_string(),
+            Err(e) => format!("{gloss}: {e}"),
+        };
+        eprintln!(
+            "[{k:>width$}/{total}] {what} ({:.1} s)",
+            started.elapsed().as_secs_f64()
+        );
+    };
     // What only making the clips finds; once there is one, the rest are made (to find theirs)
     // but not compressed: the archive will not be written.
-    let mut problems: Vec<BuildError> = Vec::new();
-    let total = dict.entries.len();
-    for (i, entry) in dict.entries.iter().enumerate() {
-        let (s, clip, note) =
-            match load_source_noted(entry, avatar.as_ref().map(|(_, a)| &a.skeleton)) {
-                Ok(x) => x,
-                Err(e) => {
-                    problems.push(e);
-                    continue;
+    let mut results: Vec<Option<Result<(Skeleton, Option<Made>), BuildError>>> =
+        (0..total).map(|_| None).collect();
+    let Some(first) = dict.entries.first() else {
+        return Err(BuildError::Dictionary(DictionaryError::Empty {
+            path: String::new(),
+        }));
+    };
+    let r0 = make_entry(first, avatar_skeleton, None, options, &failed);
+    progress(&r0, &first.gloss);
+    if r0.is_err() {
+        failed.store(true, Ordering::Relaxed);
+    }
+    let skeleton: Option<Skeleton> = r0.as_ref().ok().map(|(s, _)| s.clone());
+    results[0] = Some(r0);
+    let next = AtomicUsize::new(1);
+    let slots = Mutex::new(&mut results);
+    std::thread::scope(|scope| {
+        for _ in 0..options.threads().min(total.saturating_sub(1)).max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= total {
+                    break;
                 }
-            };
-        let skel = match &skeleton {
-            Some(k) => {
-                if let Err(e) = check_same_skeleton(k, &s, &clip.translation_channels, &entry.bvh) {
-                    problems.push(e.into());
-                    continue;
+                let entry = &dict.entries[i];
+                let r = make_entry(entry, avatar_skeleton, skeleton.as_ref(), options, &failed);
+                if r.is_err() {
+                    failed.store(true, Ordering::Relaxed);
                 }
-                k
-            }
-            None => skeleton.insert(s),
-        };
-        let frames = clip.frame_count();
-        let start = entry.start.unwrap_or(0);
-        let end = entry.end.unwrap_or(frames.saturating_sub(1) as u32);
-        if start > end || end as usize >= frames {
-            problems.push(BuildError::Span {
-                path: entry.bvh.display().to_string(),
-                start,
-                end,
-                frames,
+                progress(&r, &entry.gloss);
+                slots.lock().expect("no thread panics holding it")[i] = Some(r);
             });
-            continue;
         }
-        if !problems.is_empty() {
-            if options.progress {
-                eprintln!(
-                    "[{:>width$}/{total}] {}: made, not compressed (the build has failed)",
-                    i + 1,
-                    entry.gloss,
-                    width = total.to_string().len(),
-                );
+    });
+    let mut problems: Vec<BuildError> = Vec::new();
+    let mut records = Vec::new();
+    let mut reports = Vec::new();
+    for r in results.into_iter().flatten() {
+        match r {
+            Ok((_, Some((record, report, _)))) => {
+                records.push(record);
+                reports.push(report);
             }
-            continue;
+            Ok((_, None)) => {}
+            Err(e) => problems.push(e),
         }
-        let out = match compress_clip(skel, &clip, &options.compress) {
-            Ok(out) => out,
-            Err(source) => {
-                problems.push(BuildError::Compress {
-                    path: entry.bvh.display().to_string(),
-                    source,
-                });
-                continue;
-            }
-        };
-        let report = ClipReport {
-            gloss: entry.gloss.clone(),
-            frames,
-            kept_frames: out.kept_frames,
-            bytes: out.bytes.len(),
-            seconds: clip.frame_count() as f64 * clip.frame_time,
-            max_error_m: out.errors.max(),
-            p99_error_m: out.errors.p99(),
-            face_max_error: out.face_max_error,
-        };
-        if options.progress {
-            let face = if clip.face.is_some() {
-                format!(", face max {:.4}", report.face_max_error)
-            } else {
-                String::new()
-            };
-            eprintln!(
-                "[{:>width$}/{total}] {}: {} frames, {} kept, {} B, max {:.3} mm{face} ({:.1} s)",
-                i + 1,
-                report.gloss,
-                report.frames,
-                report.kept_frames,
-                report.bytes,
-                report.max_error_m * 1000.0,
-                started.elapsed().as_secs_f64(),
-                width = total.to_string().len(),
-            );
-            if let Some(note) = note {
-                eprintln!("    {note}");
-            }
-        }
-        records.push(ClipRecord {
-            gloss: entry.gloss.clone(),
-            part_of_speech: entry.part_of_speech.clone(),
-            frame_count: frames as u16,
-            span: (start as u16, end as u16),
-            data: out.bytes,
-        });
-        reports.push(report);
     }
     if !problems.is_empty() {
         return Err(all(problems, BuildError::Problems));
     }
-    let skeleton = skeleton.expect("a loaded dictionary has at least one word");
+    let skeleton = skeleton.expect("the first entry was made");
     let joints = skeleton.len();
     let mut writer = ArchiveWriter::new(skeleton);
     writer.clips = records;
@@ -247,6 +314,8 @@ pub fn build_archive(
         joints,
         reviewed,
         unmatched_reviews,
+        seconds: started.elapsed().as_secs_f64(),
+        threads: options.threads(),
     };
     Ok((bytes, report))
 }

@@ -76,6 +76,9 @@ pub struct CheckOptions {
     pub max_sentences: Option<usize>,
     /// MediaPipe `.pose` files, or folders of them, of real signers.
     pub real_pose: Vec<PathBuf>,
+    /// The national CSL dictionary (SQLite): every entry of `source` compared with the sign it
+    /// cites ([`crate::check_reference`]).
+    pub reference: Option<PathBuf>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -103,6 +106,12 @@ pub enum CheckError {
     NoLexicon,
     #[error("{0}")]
     Lexicon(String),
+    #[error(transparent)]
+    Reference(#[from] crate::reference::ReferenceError),
+    #[error(
+        "--reference compares the dictionary's descriptions with the reference: it needs --source"
+    )]
+    ReferenceWithoutSource,
 }
 
 /// What kind of entry: the manual alphabet and digits, or a word.
@@ -300,6 +309,8 @@ pub struct Check {
     /// Upper-arm length in shoulder widths on the archive's skeleton: a hanging elbow's rise.
     pub upper_arm_per_shoulder_width: f64,
     pub clip_bytes_per_word: f64,
+    /// With `--reference`: the entries against the national dictionary.
+    pub reference: Option<crate::check_reference::ReferenceCheck>,
     pub targets: Vec<Target>,
 }
 
@@ -1014,8 +1025,20 @@ pub fn check(bytes: &[u8], options: &CheckOptions) -> Result<Check, CheckError> 
         ),
     });
 
+    let reference = match (&options.reference, &options.source) {
+        (None, _) => None,
+        (Some(_), None) => return Err(CheckError::ReferenceWithoutSource),
+        (Some(db), Some(source)) => {
+            let reference = crate::reference::Reference::open(db)?;
+            let dict = Dictionary::load(source)?;
+            Some(crate::check_reference::ReferenceCheck::compute(
+                &dict, &reference,
+            ))
+        }
+    };
     let clip_bytes: usize = archive.clips().iter().map(|c| c.byte_len()).sum();
     let mut check = Check {
+        reference,
         entries,
         groups,
         holds,
@@ -1181,6 +1204,17 @@ impl Check {
             bound: 300.0,
             met: self.clip_bytes_per_word <= 300.0,
         });
+        if let Some(r) = &self.reference {
+            for (name, value, bound) in r.targets() {
+                out.push(Target {
+                    name,
+                    value,
+                    relation: ">=",
+                    bound,
+                    met: value >= bound,
+                });
+            }
+        }
         out
     }
 
@@ -1329,7 +1363,11 @@ impl Check {
                 r.upper_arm_per_shoulder_width_median
             );
         }
-        s += "\ntargets (issue #10):\n";
+        if let Some(r) = &self.reference {
+            s += "\n";
+            s += &r.to_table();
+        }
+        s += "\ntargets (issues #10 and #22):\n";
         for t in &self.targets {
             s += &format!(
                 "  [{}] {}: {:.3} (bound {} {})\n",

@@ -804,6 +804,7 @@ mod tests {
         let options = crate::build::BuildOptions {
             compress: crate::compress::CompressOptions::default(),
             progress: false,
+            jobs: 0,
         };
         let (bytes, report) = crate::build::build_archive(&d2, &options).unwrap();
         assert_eq!(report.clips.len(), 2);

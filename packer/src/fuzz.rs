@@ -14,6 +14,9 @@
 //!   default avatar as `signpack build` generates it.
 //! - [`dictionary`]: a dictionary TOML file, in a folder that holds nothing (so every path it
 //!   names is missing).
+//! - [`draft`]: a sign's description in the national dictionary's words (打法, UTF-8), drafted
+//!   as `signpack draft` drafts it: the draft must be a description of the format (it parses,
+//!   its handshapes are the table's) whatever the text.
 
 use std::path::Path;
 use std::sync::OnceLock;
@@ -133,6 +136,42 @@ pub fn description(data: &[u8]) {
             assert_eq!(&s, skeleton);
             assert!(clip.frame_count() >= 1);
             check_clip(&s, &clip);
+        }
+    }
+}
+
+pub fn draft(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let sign = crate::reference::RefSign {
+        id: 1,
+        headword: "x".into(),
+        description: text.to_string(),
+        image_path: String::new(),
+        meanings: Vec::new(),
+    };
+    let d = crate::draft::draft("x", &sign, &crate::draft::DraftContext::default());
+    let (read, clauses) = d.clause_counts();
+    assert!(read <= clauses);
+    // Marks quote the text; the draft without them must be a description of the format.
+    let _ = d.to_toml(true);
+    if d.parts.is_empty() {
+        return;
+    }
+    let toml = d.to_toml(false);
+    let signs = crate::generate::parse_signs(&toml, "draft.toml")
+        .unwrap_or_else(|e| panic!("the draft does not parse: {e}\n{toml}"));
+    assert_eq!(signs.len(), 1);
+    let lib = crate::generate::HandshapeLibrary::builtin();
+    for part in signs[0].1.parts() {
+        for hand in std::iter::once(&part.dominant).chain(&part.nondominant) {
+            for shape in std::iter::once(&hand.handshape).chain(&hand.end_handshape) {
+                assert!(
+                    lib.get(shape).is_ok(),
+                    "handshape {shape:?} is not in the table"
+                );
+            }
         }
     }
 }

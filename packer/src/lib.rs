@@ -5,6 +5,7 @@
 
 pub mod build;
 pub mod check;
+pub mod check_reference;
 pub mod compress;
 pub mod dictionary;
 pub mod draft;

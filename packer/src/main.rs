@@ -50,6 +50,9 @@ enum Command {
         /// No per-clip progress lines.
         #[arg(short, long)]
         quiet: bool,
+        /// Clips made at once (threads); default one per core.
+        #[arg(short, long, default_value_t = 0)]
+        jobs: usize,
     },
     /// Per clip and in total: frames kept, bytes, bytes per second, ratio against raw, and the
     /// error against the source when --source is given.
@@ -102,6 +105,11 @@ enum Command {
         /// MediaPipe .pose files (or folders of them) of real signers, measured the same way.
         #[arg(long)]
         real_pose: Vec<PathBuf>,
+        /// The national CSL dictionary (SQLite, ../shared/data/reference/csl-dictionary.db):
+        /// every entry of --source compared with the sign its source cites (`ref = ID`) on hands,
+        /// place, handshape, repetition and parts, per entry and in total (needs --source).
+        #[arg(long)]
+        reference: Option<PathBuf>,
         /// One JSON object instead of a table.
         #[arg(long)]
         json: bool,
@@ -166,6 +174,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             reduction,
             drop,
             quiet,
+            jobs,
         } => {
             if !(tolerance_mm.is_finite() && tolerance_mm > 0.0) {
                 return Err("--tolerance-mm must be a positive number".into());
@@ -183,6 +192,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     ..Default::default()
                 },
                 progress: !quiet,
+                jobs,
             };
             let report = build(&source, &output, &options)?;
             if !report.unmatched_reviews.is_empty() {
@@ -207,12 +217,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 .map(|c| c.max_error_m)
                 .fold(0.0, f32::max);
             eprintln!(
-                "wrote {}: {} words, {} B ({:.0} B/s of motion), max error {:.3} mm",
+                "wrote {}: {} words, {} B ({:.0} B/s of motion), max error {:.3} mm, in {:.1} s on {} threads",
                 output.display(),
                 report.clips.len(),
                 report.archive_bytes,
                 report.archive_bytes as f64 / seconds.max(1e-9),
-                max * 1000.0
+                max * 1000.0,
+                report.seconds,
+                report.threads
             );
         }
         Command::Stats {
@@ -258,6 +270,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             header,
             max_sentences,
             real_pose,
+            reference,
             json,
             strict,
         } => {
@@ -270,6 +283,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 header,
                 max_sentences,
                 real_pose,
+                reference,
             };
             let report = check(&bytes, &options)?;
             if json {

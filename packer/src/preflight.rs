@@ -211,6 +211,7 @@ mod tests {
         BuildOptions {
             compress: Default::default(),
             progress: false,
+            jobs: 0,
         }
     }
 

@@ -230,6 +230,7 @@ fn a_dictionary_names_pose_files_with_optional_spans() {
     let options = signpack::build::BuildOptions {
         compress: Default::default(),
         progress: false,
+        jobs: 0,
     };
     let (bytes, report) = signpack::build::build_archive(&dict, &options).unwrap();
     assert!(report.clips.iter().all(|c| c.max_error_m <= 0.001));

@@ -12,7 +12,7 @@ use signrt::format::{Archive, ArchiveWriter, ClipRecord};
 use signrt::lexicon::{Letter, LexiconBuilder};
 
 /// Every fuzz target, as `fuzz/fuzz_targets/<name>.rs` names it.
-pub const TARGETS: [&str; 7] = [
+pub const TARGETS: [&str; 8] = [
     "archive",
     "entries",
     "text",
@@ -20,6 +20,7 @@ pub const TARGETS: [&str; 7] = [
     "pose",
     "description",
     "dictionary",
+    "draft",
 ];
 
 /// The body of fuzz target `name` (`None` for a name that is no target).
@@ -32,6 +33,7 @@ pub fn body(name: &str) -> Option<fn(&[u8])> {
         "pose" => signpack::fuzz::pose,
         "description" => signpack::fuzz::description,
         "dictionary" => signpack::fuzz::dictionary,
+        "draft" => signpack::fuzz::draft,
         _ => return None,
     })
 }
@@ -80,6 +82,7 @@ pub fn seeds() -> Vec<Seed> {
     pose(&mut s);
     descriptions(&mut s);
     dictionaries(&mut s);
+    drafts(&mut s);
     s.seeds
 }
 
@@ -229,6 +232,7 @@ fn archives(s: &mut Seeds) {
         let options = signpack::build::BuildOptions {
             compress: Default::default(),
             progress: false,
+            jobs: 0,
         };
         let (bytes, _) = signpack::build::build_archive(&dict, &options).expect("bandai archive");
         made.push(("bandai.sign".into(), bytes));
@@ -410,5 +414,32 @@ fn dictionaries(s: &mut Seeds) {
     ];
     for (i, t) in made.iter().enumerate() {
         s.put("dictionary", &format!("made-{i}.toml"), t.as_bytes());
+    }
+}
+
+/// Descriptions in the national dictionary's words: a few made up here (always), and every
+/// 25th sign of the shared reference (read at run time, never copied in).
+fn drafts(s: &mut Seeds) {
+    let made_up = [
+        "一手伸食指，指尖朝上，点两下太阳穴。",
+        "左手横伸；右手伸拇、小指，从上向下移至左手掌心。",
+        "（一）双手平伸，掌心向下，同时向下按动一下。\n（二）双手搭成“∧”形。\n（可根据实际表示）",
+        "双手握拳，一上一下，右拳向下砸一下左拳，面露思考的表情，头微偏。",
+        "一手五指撮合，指尖朝前，置于嘴部，边向前移动边张开，然后向下做弧形移动。",
+        "，，；。（（））“”",
+    ];
+    for (k, t) in made_up.iter().enumerate() {
+        s.put("draft", &format!("made-up-{k}.txt"), t.as_bytes());
+    }
+    let Some(db) = shared("reference/csl-dictionary.db") else {
+        return;
+    };
+    let reference = signpack::reference::Reference::open(&db).expect("the shared reference reads");
+    for sign in reference.signs().iter().step_by(25) {
+        s.put(
+            "draft",
+            &format!("ref-{}.txt", sign.id),
+            sign.description.as_bytes(),
+        );
     }
 }

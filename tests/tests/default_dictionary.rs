@@ -14,6 +14,7 @@ fn default_archive_is_rebuilt_byte_identical_from_its_sources() {
     let options = BuildOptions {
         compress: CompressOptions::default(),
         progress: false,
+        jobs: 0,
     };
     let (bytes, report) = build_archive(&dict, &options).unwrap();
     let committed = std::fs::read(assets.join("default.sign")).unwrap();

@@ -179,6 +179,7 @@ fn real_clips_round_trip_within_tolerance() {
         &BuildOptions {
             compress: CompressOptions::default(),
             progress: false,
+            jobs: 0,
         },
     )
     .unwrap();
@@ -229,6 +230,7 @@ fn a_failed_build_leaves_no_archive() {
         &BuildOptions {
             compress: CompressOptions::default(),
             progress: false,
+            jobs: 0,
         },
     )
     .unwrap_err();
@@ -247,6 +249,7 @@ fn a_failed_build_leaves_no_archive() {
         &BuildOptions {
             compress: CompressOptions::default(),
             progress: false,
+            jobs: 0,
         },
     )
     .unwrap_err();
@@ -259,6 +262,7 @@ fn a_failed_build_leaves_no_archive() {
         &BuildOptions {
             compress: CompressOptions::default(),
             progress: false,
+            jobs: 0,
         },
     )
     .unwrap();

@@ -93,6 +93,7 @@ fn verdicts_flow_from_the_review_file_into_the_archive_and_the_planner() {
     let options = BuildOptions {
         compress: CompressOptions::default(),
         progress: false,
+        jobs: 0,
     };
     let report = build(&dir.join("dict.toml"), &out, &options).unwrap();
     assert_eq!(report.reviewed, (1, 1, 1));

@@ -443,6 +443,7 @@ fn build_with_review(review: &Path, work: &Path) {
     let options = signpack::build::BuildOptions {
         compress: signpack::compress::CompressOptions::default(),
         progress: false,
+        jobs: 0,
     };
     let (bytes, report) = signpack::build::build_archive(&dict, &options).unwrap();
     assert_eq!(report.reviewed, (1, 1, 0));

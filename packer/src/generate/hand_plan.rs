@@ -435,7 +435,14 @@ pub(super) fn plan_hands(
         let correction = contact - held * p.offset - path_end;
         // A hand the end's arm turns far from the start's would have the wrist cross the
         // body's clearance, which is checked along the path: a few centimetres at most.
-        p.wrist_end = path_end + correction.clamp_length_max(MAX_END_CORRECTION_M);
+        // A path to a place ends there whatever the hand's turn on the way (the correction
+        // blends in over the movement).
+        let max = if matches!(p.spec.movement.path, Path3::Line { .. }) {
+            MAX_END_CORRECTION_TO_PLACE_M
+        } else {
+            MAX_END_CORRECTION_M
+        };
+        p.wrist_end = path_end + correction.clamp_length_max(max);
     }
     Ok(plans)
 }
@@ -1040,6 +1047,8 @@ fn ik_shoulder(plan: &HandPlan, world_rest: &World, ik: &super::ik::IkResult) ->
 /// How far the wrist may be moved off the path over the movement so that the contact point
 /// ends on its place where the end's arm turns the hand (metres).
 const MAX_END_CORRECTION_M: f64 = 0.03;
+/// The same for a movement to a place (`end_location`), where the end's place is the point.
+const MAX_END_CORRECTION_TO_PLACE_M: f64 = 0.12;
 
 /// One way of planning a sign's hands: how far the elbow may swivel from its natural place
 /// (degrees), and whether a hand the description puts into the body or over the face is tilted

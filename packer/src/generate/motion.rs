@@ -584,6 +584,211 @@ direction = "out"
     }
 
     /// The start hold's first frame: the first of the generator's useful span.
+    const LANGUAGE: &str = r#"
+[signs.base]
+source = "test: a Y hand comes down onto the other palm"
+hands = "both"
+handshape = "thumb-pinky"
+location = "neutral-high"
+end_location = "other-palm touch"
+contact = "pinky"
+palm = "left"
+direction = "up"
+[signs.base.nondominant]
+handshape = "flat"
+location = "neutral"
+palm = "up"
+direction = "right"
+
+[signs.tap]
+source = "test: the index taps the back of the other hand twice"
+hands = "both"
+handshape = "finger2"
+location = "other-back touch"
+contact = "index"
+palm = "left"
+direction = "down"
+movement = "straight up small repeat 2"
+[signs.tap.nondominant]
+handshape = "flat"
+location = "neutral"
+palm = "down"
+direction = "right"
+
+[signs.away]
+source = "test: the index from the temple out"
+handshape = "finger2"
+location = "forehead touch"
+contact = "index"
+end_location = "neutral-high"
+palm = "left"
+direction = "up"
+
+[signs.wave]
+source = "test: both hands up and down in turn"
+hands = "symmetric"
+handshape = "flat"
+location = "neutral"
+palm = "down"
+direction = "out"
+movement = "straight up small repeat 2 alternating"
+duration = 0.8
+
+[signs.turn]
+source = "test: the wrist turns palm down to palm toward the midline and back, twice"
+handshape = "flat"
+location = "neutral"
+palm = "down"
+direction = "out"
+end_palm = "left"
+movement = "repeat 2"
+duration = 0.9
+
+[signs.flip]
+source = "test: the wrist flips palm down to palm up"
+handshape = "flat"
+location = "neutral"
+palm = "down"
+direction = "out"
+end_palm = "up"
+duration = 0.7
+
+[signs.chain]
+source = "test: right, then down"
+handshape = "finger2"
+location = "neutral-high"
+palm = "out"
+direction = "up"
+movement = "straight right medium then straight down medium"
+duration = 0.8
+"#;
+
+    /// What issue #22 added to the language, measured on generated clips: a hand on the other
+    /// hand's palm or back within 2 cm of its skin (the generator's contact: both hands'
+    /// surfaces the description's distance apart); a movement that ends at its end place; an
+    /// alternating pair that moves against each other; a wrist that turns to its end palm and
+    /// back; movements chained with `then` that end where their offsets add up to.
+    #[test]
+    fn the_dictionarys_ways_of_moving_are_generated() {
+        let rig = rig();
+        let lib = HandshapeLibrary::builtin();
+        let world_rest = rig.fk(&rig.rest_rotation);
+        let body = Body::new(&rig, &world_rest);
+        let signs: std::collections::HashMap<String, SignDescription> =
+            parse_signs(LANGUAGE, "t").unwrap().into_iter().collect();
+        let gen = |name: &str| {
+            let sign = &signs[name];
+            let (clip, span) = generate_spanned(sign, &rig, &lib, 30.0).unwrap();
+            check_clip(&rig, &body, name, &clip);
+            (sign, clip, span)
+        };
+        let hand_to_hand = |sign: &SignDescription, world: &World, place: &str| {
+            let p = point(&rig, world, Side::Right, sign.dominant.contact);
+            let q = crate::check::other_hand_point(&rig, world, Side::Left, place).unwrap();
+            p.distance(q) - 2.0 * super::super::hand_plan::HAND_HALF_THICKNESS_M
+        };
+        // On the base: at the end hold for `base`, at both holds for `tap`.
+        let (sign, clip, (_, last)) = gen("base");
+        let gap = hand_to_hand(sign, &rig.fk(&clip.rotations[last]), "other-palm");
+        assert!(gap.abs() < 0.02, "base: {gap} m off the other palm");
+        let (sign, clip, (first, last)) = gen("tap");
+        for f in [first, last] {
+            let gap = hand_to_hand(sign, &rig.fk(&clip.rotations[f]), "other-back");
+            // The tap ends up to its stroke (5 cm) above the back.
+            assert!(
+                (-0.02..0.07).contains(&gap),
+                "tap frame {f}: {gap} m off the back"
+            );
+        }
+        let first_gap = hand_to_hand(sign, &rig.fk(&clip.rotations[first]), "other-back");
+        assert!(
+            first_gap.abs() < 0.02,
+            "tap: starts {first_gap} m off the back"
+        );
+        // To the end place: the contact point ends at the neutral-high place.
+        let (sign, clip, (first, last)) = gen("away");
+        let end = body
+            .place_for_hand("neutral-high", Side::Right, sign.dominant.direction)
+            .unwrap()
+            .0;
+        let start = body.place("forehead", Side::Right).unwrap().0;
+        let at = |f: usize| {
+            point(
+                &rig,
+                &rig.fk(&clip.rotations[f]),
+                Side::Right,
+                sign.dominant.contact,
+            )
+        };
+        assert!(
+            at(first).distance(start) < 0.02,
+            "away: starts {} m off the temple",
+            at(first).distance(start)
+        );
+        assert!(
+            at(last).distance(end) < 0.03,
+            "away: ends {} m off its place: {:?} vs {:?} (start {:?})",
+            at(last).distance(end),
+            at(last),
+            end,
+            at(first)
+        );
+        // Alternating: over the movement the two hands' heights change against each other.
+        let (_, clip, (first, last)) = gen("wave");
+        let height = |f: usize, side: Side| rig.fk(&clip.rotations[f])[rig.arm(side).hand].1.y;
+        let mid = first + (last - first) / 3;
+        let (dr, dl) = (
+            height(mid, Side::Right) - height(first, Side::Right),
+            height(mid, Side::Left) - height(first, Side::Left),
+        );
+        assert!(
+            dr * dl < 0.0 && dr.abs() > 0.01 && dl.abs() > 0.01,
+            "wave: {dr} {dl}"
+        );
+        // The wrist turns palm up at the first stroke's end and back to palm down.
+        let (sign, clip, (first, last)) = gen("turn");
+        let palm = |f: usize| {
+            let w = rig.fk(&clip.rotations[f]);
+            w[rig.arm(Side::Right).hand].0 * rig.arm(Side::Right).palm_normal_local
+        };
+        let holds = hold_seconds(sign) * 30.0;
+        let moving = (last - first) as f64 - 2.0 * holds;
+        let peak = first + (holds + moving / 3.0).round() as usize;
+        assert!(palm(first).y < -0.5, "turn: starts palm {:?}", palm(first));
+        assert!(
+            palm(peak).x > 0.6,
+            "turn: palm {:?} at the first stroke's end",
+            palm(peak)
+        );
+        let back = first + (holds + 2.0 * moving / 3.0).round() as usize;
+        assert!(
+            palm(back).y < -0.5,
+            "turn: palm {:?} at the second stroke's end",
+            palm(back)
+        );
+        assert!(
+            palm(last).x > 0.6,
+            "turn: ends palm {:?} (three strokes)",
+            palm(last)
+        );
+        let (_, clip, (first, last)) = gen("flip");
+        let palm = |f: usize| {
+            let w = rig.fk(&clip.rotations[f]);
+            w[rig.arm(Side::Right).hand].0 * rig.arm(Side::Right).palm_normal_local
+        };
+        assert!(
+            palm(first).y < -0.5 && palm(last).y > 0.5,
+            "flip: {:?} → {:?}",
+            palm(first),
+            palm(last)
+        );
+        // Chained: the wrist ends right of and below where it started by the two strokes.
+        let (_, clip, (first, last)) = gen("chain");
+        let wrist = |f: usize| rig.fk(&clip.rotations[f])[rig.arm(Side::Right).hand].1;
+        let moved = wrist(last) - wrist(first);
+        assert!(moved.x < -0.06 && moved.y < -0.06, "chain: moved {moved:?}");
+    }
+
     pub(crate) fn clip_hold_frame(
         sign: &SignDescription,
         fps: f64,

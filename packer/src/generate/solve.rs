@@ -37,6 +37,9 @@ pub fn arc_lerp(centre: DVec3, a: DVec3, b: DVec3, t: f64) -> DVec3 {
 /// The most the hand's rotation under the forearm turns from one frame of the movement to the
 /// next (radians; 3.6 rad/s at 30 frames a second).
 const HAND_STEP_RAD: f64 = 0.12;
+/// The same for a hand whose description turns it (翻转: `end_palm`, `end_direction`): a wrist
+/// that flips turns fast, 6 rad/s at 30 frames a second (half a turn in about 0.5 s).
+const TURNING_HAND_STEP_RAD: f64 = 0.2;
 
 /// What one frame of an arm hands to the next, so neighbouring frames solve alike.
 #[derive(Clone, Copy, Debug)]
@@ -163,8 +166,13 @@ pub(super) fn pose_hand(
                     Some(seed) => {
                         let next = wrist_limits.nearest_from(rig, want, seed);
                         let step = seed.angle_between(next);
-                        if step > HAND_STEP_RAD {
-                            seed.slerp(next, HAND_STEP_RAD / step)
+                        let max = if plan.end_described.is_some() {
+                            TURNING_HAND_STEP_RAD
+                        } else {
+                            HAND_STEP_RAD
+                        };
+                        if step > max {
+                            seed.slerp(next, max / step)
                         } else {
                             next
                         }
