@@ -124,7 +124,7 @@ enum Command {
     /// the rendered sign, correct it, and delete the marks (they quote the book, which must never
     /// be committed). Example: `signpack draft 明天 知道`.
     Draft {
-        /// Words of the dictionary to draft.
+        /// Words of the dictionary to draft; `WORD/2` drafts the word's second sign (②).
         words: Vec<String>,
         /// The dictionary's database (SQLite); default ../shared/data/reference/csl-dictionary.db.
         #[arg(long)]
@@ -139,6 +139,10 @@ enum Command {
         /// Also print each clause with what was read of it.
         #[arg(long)]
         clauses: bool,
+        /// Print the descriptions only, without the comments that mark unread clauses (and quote
+        /// them): for a file the entries are then corrected in by hand.
+        #[arg(long)]
+        no_marks: bool,
         /// Instead of drafting words: the reader's coverage over every sign of the dictionary
         /// (signs drafted with no unread clause, clauses read) and its most frequent unread
         /// phrases.
@@ -302,6 +306,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             variant,
             dictionary,
             clauses,
+            no_marks,
             coverage,
         } => {
             let path = reference.unwrap_or_else(signpack::reference::default_path);
@@ -330,7 +335,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let ctx =
                 signpack::draft::DraftContext::new(&reference, glosses.iter().map(String::as_str));
             let mut failed = Vec::new();
-            for word in &words {
+            for spec in &words {
+                let (word, variant) = match spec.rsplit_once('/') {
+                    Some((w, k)) if k.parse::<u32>().is_ok() => (w, k.parse().ok()),
+                    _ => (spec.as_str(), variant),
+                };
                 match signpack::draft::draft_word(&reference, word, variant, &ctx) {
                     Ok(d) => {
                         if clauses {
@@ -351,11 +360,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                                 }
                             }
                         }
-                        println!("{}", d.to_toml(true));
+                        println!("{}", d.to_toml(!no_marks));
                     }
                     Err(e) => {
                         eprintln!("signpack draft: {e}");
-                        failed.push(word.clone());
+                        failed.push(word.to_string());
                     }
                 }
             }

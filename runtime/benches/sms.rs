@@ -2,7 +2,9 @@
 //! runtime core needs while it plans and plays every sentence of the Tatoeba Chinese column. Prints figures;
 //! asserts nothing about time.
 //!
-//! `cargo bench -p signrt --bench sms`
+//! `cargo bench -p signrt --bench sms`; `SIGNRT_BENCH_ARCHIVES=a.sign,b.sign cargo bench -p signrt --bench
+//! sms` also measures those archives' open and first-pose times in the same run, after the built-in one (an
+//! archive of another size, to compare ratios within one run).
 //!
 //! - **SMS → first pose, cold**: a 70-character Chinese message (real sentences from
 //!   `../shared/data/text/tatoeba-cmn-en.tsv` joined and cut at 70 characters; a fixed message when the data is
@@ -32,6 +34,37 @@ const SMS_CHARS: usize = 70;
 fn percentile(v: &mut [f64], p: f64) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+/// Opening an archive and parsing its lexicon, the median of 21 runs (one is at the mercy of the
+/// machine's noise), milliseconds.
+fn open_median_ms(bytes: &[u8]) -> f64 {
+    let mut times: Vec<f64> = (0..21)
+        .map(|_| {
+            let t = Instant::now();
+            let a = Archive::open(bytes).expect("archive opens");
+            black_box(Lexicon::parse(a.lexicon_bytes().expect("lexicon entry")).expect("lexicon"));
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    percentile(&mut times, 0.5)
+}
+
+/// Each message planned on a new player (every clip it needs decoded) to its first pose:
+/// milliseconds each, and the clip decodes in all.
+fn first_poses(archive: &Archive, lexicon: &Lexicon, messages: &[String]) -> (Vec<f64>, u64) {
+    let opts = PlanOptions::default();
+    let mut cold = Vec::new();
+    let mut decodes = 0u64;
+    for m in messages {
+        let t = Instant::now();
+        let mut player = Player::new(archive, None).expect("player");
+        let tp = plan_text(&mut player, lexicon, archive, m, &opts).expect("plan");
+        black_box(player.pose_at(&tp.plan, 0.0).expect("pose"));
+        cold.push(t.elapsed().as_secs_f64() * 1e3);
+        decodes += player.decode_count();
+    }
+    (cold, decodes)
 }
 
 fn main() {
@@ -69,10 +102,9 @@ fn main() {
     }
 
     let base = signrt::alloc_stats::live();
-    let t = Instant::now();
     let archive = Archive::open(DICT).expect("built-in dictionary opens");
     let lexicon = Lexicon::parse(archive.lexicon_bytes().expect("lexicon entry")).expect("lexicon");
-    let open_ms = t.elapsed().as_secs_f64() * 1e3;
+    let open_ms = open_median_ms(DICT);
     let opts = PlanOptions::default();
     let (mut decoded, mut keys) = (0usize, 0usize);
     let t = Instant::now();
@@ -98,16 +130,7 @@ fn main() {
     );
 
     // Cold: a new player per message.
-    let mut cold = Vec::new();
-    let mut decodes = 0u64;
-    for m in &messages {
-        let t = Instant::now();
-        let mut player = Player::new(&archive, None).expect("player");
-        let tp = plan_text(&mut player, &lexicon, &archive, m, &opts).expect("plan");
-        black_box(player.pose_at(&tp.plan, 0.0).expect("pose"));
-        cold.push(t.elapsed().as_secs_f64() * 1e3);
-        decodes += player.decode_count();
-    }
+    let (mut cold, decodes) = first_poses(&archive, &lexicon, &messages);
     // Warm: one player that has seen every message.
     let mut player = Player::new(&archive, None).expect("player");
     for m in &messages {
@@ -138,6 +161,26 @@ fn main() {
         percentile(&mut warm, 0.95)
     );
     drop(player);
+
+    // Other archives, in the same run: open and first pose.
+    for path in std::env::var("SIGNRT_BENCH_ARCHIVES")
+        .unwrap_or_default()
+        .split(',')
+        .filter(|p| !p.is_empty())
+    {
+        let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let other = Archive::open(&bytes).expect("archive opens");
+        let lex = Lexicon::parse(other.lexicon_bytes().expect("lexicon entry")).expect("lexicon");
+        let open = open_median_ms(&bytes);
+        let (mut cold, _) = first_poses(&other, &lex, &messages);
+        println!(
+            "{path}: {} bytes, {} clips; open + lexicon parse {open:.3} ms; SMS -> first pose, cold: median {:.3} ms, p95 {:.3} ms",
+            bytes.len(),
+            other.clips().len(),
+            percentile(&mut cold, 0.5),
+            percentile(&mut cold, 0.95)
+        );
+    }
 
     if lines.is_empty() {
         return;

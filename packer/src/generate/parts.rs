@@ -5,8 +5,9 @@
 //! The transition between two parts is the planner's between two words
 //! ([`signrt::plan`]: its length from the elbows' and wrists' travel by the reference method's
 //! distance, each joint's rotation SLERPed and eased by smoothstep), made longer where a joint
-//! would otherwise turn more than [`MAX_PART_STEP_RAD`] in one frame. The face blends linearly
-//! across it.
+//! would otherwise turn more than [`MAX_PART_STEP_RAD`] in one frame, every arm joint kept in its
+//! anatomical range ([`super::limits`]: a SLERP between two poses in range can leave the wrist's).
+//! The face blends linearly across it.
 
 use glam::{DQuat, DVec3, Vec3};
 use signrt::face::{FaceWeights, NEUTRAL_FACE};
@@ -64,6 +65,10 @@ pub fn join_parts(
     let frame_time = parts[0].0.frame_time;
     let fps = 1.0 / frame_time;
     let with_face = parts.iter().any(|(c, _)| c.face.is_some());
+    let limits = [
+        super::limits::limited_joints(rig, Side::Left),
+        super::limits::limited_joints(rig, Side::Right),
+    ];
     let mut out = SourceClip {
         frame_time,
         rotations: Vec::new(),
@@ -98,6 +103,9 @@ pub fn join_parts(
                         x.slerp(y, t).normalize()
                     })
                     .collect();
+                for joints in &limits {
+                    super::limits::clamp_arm(rig, joints, &mut pose);
+                }
                 keep_continuous(&out.rotations, &mut pose);
                 out.rotations.push(pose);
                 out.translations.push(
