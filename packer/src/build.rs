@@ -407,7 +407,26 @@ fn load_base_source(
 /// Builds `source` into the archive file `out`. The bytes go to a temporary file beside `out`
 /// that is renamed over it only when complete, so a failed build never leaves a partial archive.
 pub fn build(source: &Path, out: &Path, options: &BuildOptions) -> Result<BuildReport, BuildError> {
-    let dict = Dictionary::load(source)?;
+    build_only(source, out, options, None)
+}
+
+/// [`build`] with only the entries `only` names (a preview), where given.
+pub fn build_only(
+    source: &Path,
+    out: &Path,
+    options: &BuildOptions,
+    only: Option<&[String]>,
+) -> Result<BuildReport, BuildError> {
+    let mut dict = Dictionary::load(source)?;
+    if let Some(words) = only {
+        let missing = dict.retain_words(words);
+        if !missing.is_empty() {
+            return Err(BuildError::Generate {
+                word: missing.join(", "),
+                what: "not an entry of the dictionary (--only)".into(),
+            });
+        }
+    }
     let (bytes, report) = build_archive(&dict, options)?;
     write_atomic(out, &bytes)?;
     Ok(report)

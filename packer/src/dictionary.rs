@@ -164,6 +164,22 @@ pub struct Dictionary {
 }
 
 impl Dictionary {
+    /// Only the entries `words` names (and the synonyms of those): a preview of a few signs
+    /// builds in seconds. Names that are no entry are returned.
+    pub fn retain_words(&mut self, words: &[String]) -> Vec<String> {
+        let missing = words
+            .iter()
+            .filter(|w| !self.entries.iter().any(|e| &e.gloss == *w))
+            .cloned()
+            .collect();
+        self.entries.retain(|e| words.contains(&e.gloss));
+        let kept: std::collections::HashSet<&str> =
+            self.entries.iter().map(|e| e.gloss.as_str()).collect();
+        self.synonyms
+            .retain(|(_, base)| kept.contains(base.as_str()));
+        missing
+    }
+
     /// Glosses the review file judges that are no entry of the dictionary (a word renamed or
     /// removed since it was reviewed): their verdicts go nowhere, so the build warns about them.
     pub fn unmatched_reviews(&self) -> Vec<&str> {

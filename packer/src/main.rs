@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use signpack::build::{build, BuildOptions};
+use signpack::build::BuildOptions;
 use signpack::check::{check, CheckOptions};
 use signpack::compress::{CompressOptions, Reduction};
 use signpack::stats::{stats, StatsOptions};
@@ -53,6 +53,10 @@ enum Command {
         /// Clips made at once (threads); default one per core.
         #[arg(short, long, default_value_t = 0)]
         jobs: usize,
+        /// Build only these words (comma-separated) and their synonyms: a preview of a few signs
+        /// to look at (`--only 明天,知道`); the archive is not the dictionary's.
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
     },
     /// Per clip and in total: frames kept, bytes, bytes per second, ratio against raw, and the
     /// error against the source when --source is given.
@@ -179,6 +183,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             drop,
             quiet,
             jobs,
+            only,
         } => {
             if !(tolerance_mm.is_finite() && tolerance_mm > 0.0) {
                 return Err("--tolerance-mm must be a positive number".into());
@@ -198,7 +203,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress: !quiet,
                 jobs,
             };
-            let report = build(&source, &output, &options)?;
+            let only = (!only.is_empty()).then_some(only.as_slice());
+            let report = signpack::build::build_only(&source, &output, &options, only)?;
             if !report.unmatched_reviews.is_empty() {
                 eprintln!(
                     "warning: the review file judges {} gloss(es) the dictionary does not have (not stored): {}",

@@ -111,10 +111,17 @@ fn hand_words(h: &HandSpec) -> String {
             .unwrap_or("finger");
         s += &format!(" ({finger} tip)");
     }
+    let given = |yes: bool, v: DVec3| {
+        if yes {
+            direction_words(v)
+        } else {
+            format!("{} (natural)", direction_words(v))
+        }
+    };
     s += &format!(
         ", palm {}, fingers {}",
-        direction_words(h.palm),
-        direction_words(h.direction)
+        given(h.palm_given, h.palm),
+        given(h.direction_given, h.direction)
     );
     let path = match &h.movement.path {
         Path3::None => None,

@@ -181,6 +181,11 @@ pub struct HandSpec {
     pub palm: DVec3,
     /// Which way the extended fingers point, unit, perpendicular enough to `palm`.
     pub direction: DVec3,
+    /// Whether the description gives the palm (`palm = …`) and the fingers' direction; one it
+    /// leaves out is the hand's natural one ([`natural_palm`], [`natural_direction`]), and
+    /// orientation is measured only on what it gives.
+    pub palm_given: bool,
+    pub direction_given: bool,
     pub movement: Movement,
     pub contact: Contact,
     /// Where the movement ends (a movement from one place to another: the temple, then in
@@ -297,10 +302,12 @@ struct RawHand {
     location: String,
     #[serde(default)]
     end_location: Option<String>,
-    palm: String,
+    #[serde(default)]
+    palm: Option<String>,
     #[serde(default)]
     end_palm: Option<String>,
-    direction: String,
+    #[serde(default)]
+    direction: Option<String>,
     #[serde(default)]
     end_direction: Option<String>,
     #[serde(default)]
@@ -317,9 +324,9 @@ impl RawSign {
             end_handshape: self.end_handshape.clone(),
             location: self.location.clone().ok_or("location")?,
             end_location: self.end_location.clone(),
-            palm: self.palm.clone().ok_or("palm")?,
+            palm: self.palm.clone(),
             end_palm: self.end_palm.clone(),
-            direction: self.direction.clone().ok_or("direction")?,
+            direction: self.direction.clone(),
             end_direction: self.end_direction.clone(),
             movement: self.movement.clone(),
             contact: self.contact.clone(),
@@ -613,13 +620,60 @@ pub fn parse_location(text: &str) -> Result<Location, LocationError> {
     })
 }
 
-fn parse_hand(raw: &RawHand) -> Result<HandSpec, HandError> {
-    let palm = parse_direction(&raw.palm).map_err(HandError::Palm)?;
-    let direction = parse_direction(&raw.direction).map_err(HandError::Direction)?;
+/// The palm a hand holds with its fingers along `direction` where the description does not say:
+/// turned toward the midline and a little down, as a relaxed forearm carries it (the right hand's
+/// palm faces left; `right` false mirrors it), made perpendicular to the fingers.
+pub fn natural_palm(direction: DVec3, right: bool) -> DVec3 {
+    let toward_midline = if right { DVec3::X } else { DVec3::NEG_X };
+    for preferred in [
+        toward_midline + DVec3::NEG_Y * 0.5,
+        DVec3::NEG_Z,
+        DVec3::NEG_Y,
+    ] {
+        let p = preferred - direction * preferred.dot(direction);
+        if p.length() > 0.3 {
+            return p.normalize();
+        }
+    }
+    direction.any_orthonormal_vector()
+}
+
+/// The fingers' direction of a hand whose palm faces `palm` where the description does not say:
+/// forward and a little up, in the palm's plane.
+pub fn natural_direction(palm: DVec3) -> DVec3 {
+    for preferred in [DVec3::Z + DVec3::Y * 0.3, DVec3::Y, DVec3::Z] {
+        let d = preferred - palm * preferred.dot(palm);
+        if d.length() > 0.3 {
+            return d.normalize();
+        }
+    }
+    palm.any_orthonormal_vector()
+}
+
+/// One hand's fields; `right` for the dominant (right) hand, which a natural palm faces left on.
+fn parse_hand(raw: &RawHand, right: bool) -> Result<HandSpec, HandError> {
+    let given_palm = raw
+        .palm
+        .as_deref()
+        .map(parse_direction)
+        .transpose()
+        .map_err(HandError::Palm)?;
+    let given_direction = raw
+        .direction
+        .as_deref()
+        .map(parse_direction)
+        .transpose()
+        .map_err(HandError::Direction)?;
+    let (palm, direction) = match (given_palm, given_direction) {
+        (Some(p), Some(d)) => (p, d),
+        (Some(p), None) => (p, natural_direction(p)),
+        (None, Some(d)) => (natural_palm(d, right), d),
+        (None, None) => (natural_palm(DVec3::Z, right), DVec3::Z),
+    };
     if palm.dot(direction).abs() > 0.8 {
         return Err(HandError::Parallel {
-            palm: raw.palm.clone(),
-            direction: raw.direction.clone(),
+            palm: raw.palm.clone().unwrap_or_default(),
+            direction: raw.direction.clone().unwrap_or_default(),
         });
     }
     let contact = match raw.contact.as_deref() {
@@ -677,6 +731,8 @@ fn parse_hand(raw: &RawHand) -> Result<HandSpec, HandError> {
         contact,
         end_location,
         end_orientation,
+        palm_given: given_palm.is_some(),
+        direction_given: given_direction.is_some(),
     })
 }
 
@@ -892,10 +948,10 @@ fn parse_part(name: &str, raw: &RawSign, path: &str) -> Result<SignDescription, 
     let hand = raw
         .hand()
         .map_err(|missing| err(format!("missing field `{missing}`")))?;
-    let mut dominant = parse_hand(&hand).map_err(|e| field(e.into()))?;
+    let mut dominant = parse_hand(&hand, true).map_err(|e| field(e.into()))?;
     let mut nondominant = match (hands, &raw.nondominant) {
         (Hands::Both, Some(nd)) => {
-            let nd = parse_hand(nd).map_err(|e| field(SignFieldError::Nondominant(e)))?;
+            let nd = parse_hand(nd, false).map_err(|e| field(SignFieldError::Nondominant(e)))?;
             for place in std::iter::once(&nd.location).chain(&nd.end_location) {
                 if on_other_hand(&place.place) {
                     return Err(field(SignFieldError::Nondominant(HandError::OnItself(

@@ -391,6 +391,60 @@ mod dictionary_tests {
             .collect()
     }
 
+    /// One generated entry: its description, its whole clip (rest to rest) and each part's span.
+    pub(crate) struct Generated {
+        pub name: String,
+        pub sign: SignDescription,
+        pub clip: crate::source::SourceClip,
+        pub spans: Vec<(usize, usize)>,
+    }
+
+    impl Generated {
+        /// The useful span: the first part's start hold to the last part's end hold.
+        pub fn span(&self) -> (usize, usize) {
+            (self.spans[0].0, self.spans[self.spans.len() - 1].1)
+        }
+    }
+
+    /// Every described entry of the default dictionary generated once per test binary, on every
+    /// core (the dictionary-wide tests below all walk the same clips; at 2,000 entries each
+    /// generating them again would cost minutes).
+    pub(crate) fn default_dictionary_generated() -> &'static [Generated] {
+        static G: std::sync::OnceLock<Vec<Generated>> = std::sync::OnceLock::new();
+        G.get_or_init(|| {
+            let signs = default_dictionary_signs();
+            let rig = rig();
+            let lib = HandshapeLibrary::builtin();
+            let next = std::sync::atomic::AtomicUsize::new(0);
+            let out = std::sync::Mutex::new(Vec::with_capacity(signs.len()));
+            let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+            std::thread::scope(|scope| {
+                for _ in 0..threads {
+                    scope.spawn(|| loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some((name, sign)) = signs.get(i) else {
+                            break;
+                        };
+                        let (clip, spans) = generate_parts(sign, &rig, &lib, 30.0)
+                            .unwrap_or_else(|e| panic!("{name}: {e}"));
+                        out.lock().unwrap().push((
+                            i,
+                            Generated {
+                                name: name.clone(),
+                                sign: sign.clone(),
+                                clip,
+                                spans,
+                            },
+                        ));
+                    });
+                }
+            });
+            let mut out = out.into_inner().unwrap();
+            out.sort_by_key(|(i, _)| *i);
+            out.into_iter().map(|(_, g)| g).collect()
+        })
+    }
+
     /// The default dictionary's words made by editing another (`base = ...`), their motion as the
     /// packer builds it (the useful span only).
     fn default_dictionary_edited() -> Vec<(String, crate::source::SourceClip)> {
@@ -418,9 +472,10 @@ mod dictionary_tests {
         let body = Body::new(&rig, &world_rest);
         for (name, sign) in &signs {
             assert!(sign.source.contains("Deaf signers"), "{name}: source");
-            let clip = generate(sign, &skeleton, 30.0).unwrap_or_else(|e| panic!("{name}: {e}"));
-            assert_eq!(clip.rotations[0].len(), skeleton.len());
-            motion::tests::check_clip(&rig, &body, name, &clip);
+        }
+        for g in default_dictionary_generated() {
+            assert_eq!(g.clip.rotations[0].len(), skeleton.len());
+            motion::tests::check_clip(&rig, &body, &g.name, &g.clip);
         }
     }
 
@@ -490,9 +545,10 @@ mod dictionary_tests {
                 failures.push(format!("{name}: {:.3} m, {}", worst.0, worst.1));
             }
         };
-        for (name, sign) in default_dictionary_signs() {
-            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
-            check(&name, &clip.rotations, first, last);
+        let _ = &lib;
+        for g in default_dictionary_generated() {
+            let (first, last) = g.span();
+            check(&g.name, &g.clip.rotations, first, last);
         }
         for (name, clip) in default_dictionary_edited() {
             check(&name, &clip.rotations, 0, clip.rotations.len() - 1);
@@ -545,9 +601,9 @@ mod dictionary_tests {
                 failures.push(format!("{name}: {:.1}° past, {}", worst.0, worst.1));
             }
         };
-        for (name, sign) in default_dictionary_signs() {
-            let (clip, _) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
-            check(&name, &clip.rotations);
+        let _ = &lib;
+        for g in default_dictionary_generated() {
+            check(&g.name, &g.clip.rotations);
         }
         for (name, clip) in default_dictionary_edited() {
             check(&name, &clip.rotations);
@@ -576,25 +632,37 @@ mod dictionary_tests {
         let lib = HandshapeLibrary::builtin();
         let mut start = Vec::new();
         let mut end = Vec::new();
-        for (name, sign) in default_dictionary_signs() {
-            let (clip, (first, last)) = generate_spanned(&sign, &rig, &lib, 30.0).unwrap();
-            let mut hands = vec![(Side::Right, &sign.dominant)];
-            if let Some(nd) = &sign.nondominant {
-                hands.push((Side::Left, nd));
+        let _ = &lib;
+        for g in default_dictionary_generated() {
+            // Each part's holds: its start against the part's description, its end likewise
+            // (turned to its end orientation where the hand turns).
+            for (part, &(first, last)) in g.sign.parts().into_iter().zip(&g.spans) {
+                let mut hands = vec![(Side::Right, &part.dominant)];
+                if let Some(nd) = &part.nondominant {
+                    hands.push((Side::Left, nd));
+                }
+                let worst = |frame: usize, at_end: bool| {
+                    hands
+                        .iter()
+                        .map(|&(side, spec)| {
+                            let spec = match (spec.end_orientation, at_end) {
+                                (Some((palm, direction)), true) => HandSpec {
+                                    palm,
+                                    direction,
+                                    ..spec.clone()
+                                },
+                                _ => spec.clone(),
+                            };
+                            (
+                                orientation_error(&rig, &g.clip.rotations[frame], side, &spec),
+                                side,
+                            )
+                        })
+                        .fold((0.0, Side::Right), |a, b| if b.0 > a.0 { b } else { a })
+                };
+                start.push((worst(first, false), g.name.clone()));
+                end.push((worst(last, true), g.name.clone()));
             }
-            let worst = |frame: usize| {
-                hands
-                    .iter()
-                    .map(|&(side, spec)| {
-                        (
-                            orientation_error(&rig, &clip.rotations[frame], side, spec),
-                            side,
-                        )
-                    })
-                    .fold((0.0, Side::Right), |a, b| if b.0 > a.0 { b } else { a })
-            };
-            start.push((worst(first), name.clone()));
-            end.push((worst(last), name));
         }
         let mut report = Vec::new();
         let mut stats = Vec::new();

@@ -54,15 +54,27 @@ pub fn generate(
 /// `spec` asks for: the larger of the palm normal's and the extended fingers' angles to the
 /// described palm (made perpendicular to the fingers, as the generator's frame does) and finger
 /// direction.
+///
+/// Only what the description gives is measured: a hand whose palm it leaves to the generator
+/// (no `palm`) is measured on its fingers' direction alone, and the other way round.
 pub fn orientation_error(rig: &Rig, frame: &[DQuat], side: Side, spec: &HandSpec) -> f64 {
     let world = rig.fk(frame);
     let arm = rig.arm(side);
     let r = world[arm.hand].0;
     let finger = spec.direction.normalize();
-    let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
-    let palm_err = (r * arm.palm_normal_local).angle_between(palm);
-    let finger_err = (r * arm.finger_dir_local).angle_between(finger);
-    palm_err.max(finger_err).to_degrees()
+    let held_finger = r * arm.finger_dir_local;
+    let held_palm = r * arm.palm_normal_local;
+    let finger_err = held_finger.angle_between(finger);
+    let err = match (spec.palm_given, spec.direction_given) {
+        (true, true) => {
+            let palm = (spec.palm - finger * spec.palm.dot(finger)).normalize();
+            held_palm.angle_between(palm).max(finger_err)
+        }
+        (true, false) => held_palm.angle_between(spec.palm.normalize()),
+        (false, true) => finger_err,
+        (false, false) => 0.0,
+    };
+    err.to_degrees()
 }
 
 /// Generates with a given rig and handshape table.

@@ -20,7 +20,7 @@ use crate::source::SourceClip;
 
 /// The most a joint turns between two frames of a transition between parts (radians): below
 /// the generator's soundness bound with a margin for smoothstep's peak.
-pub const MAX_PART_STEP_RAD: f64 = 0.15;
+pub const MAX_PART_STEP_RAD: f64 = 0.2;
 
 /// The elbows' and wrists' positions in [`signrt::plan::HandJoints::positions`]' order (left
 /// elbow, left wrist, right elbow, right wrist), for the transition rule.
