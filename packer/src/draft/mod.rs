@@ -20,7 +20,7 @@ pub mod read;
 
 use std::collections::{BTreeSet, HashMap};
 
-use read::{Dir, Extent, Facet, Fact, Form, Motion, Pair, ReadClause, Toward, Who};
+use read::{Dir, Extent, Facet, Fact, Form, Motion, Pair, ReadClause, Side, Speed, Toward, Who};
 
 use crate::reference::{split_description, RefSign};
 
@@ -36,6 +36,7 @@ pub struct DraftHand {
     pub palm: String,
     pub direction: String,
     pub end_palm: Option<String>,
+    pub end_direction: Option<String>,
     /// The `movement` field; empty for none.
     pub movement: String,
 }
@@ -136,7 +137,7 @@ fn normalise_part(text: &str) -> String {
 /// Drafts `sign` for `word`.
 pub fn draft(word: &str, sign: &RefSign, ctx: &DraftContext) -> Draft {
     let split = split_description(&sign.description);
-    let parts = split
+    let mut parts: Vec<DraftPart> = split
         .parts
         .iter()
         .map(|text| {
@@ -152,6 +153,14 @@ pub fn draft(word: &str, sign: &RefSign, ctx: &DraftContext) -> Draft {
             part
         })
         .collect();
+    // More parts than a description has: the draft keeps the first and says so.
+    if parts.len() > crate::generate::description::MAX_PARTS {
+        parts.truncate(crate::generate::description::MAX_PARTS);
+        if let Some(last) = parts.last_mut() {
+            last.unplaced
+                .push("more parts than a description has (the rest left out)".into());
+        }
+    }
     Draft {
         word: word.to_string(),
         sign_id: sign.id,
@@ -180,10 +189,64 @@ struct HandFacts {
     flex: Option<&'static str>,
     wiggle: bool,
     turn: bool,
+    /// The wrist turns the fingers this way (向下转腕).
+    turn_toward: Option<Toward>,
     end_palm: Option<Dir>,
+    /// The fingers' direction after a turn (翻转为指尖朝上).
+    end_tips: Option<Dir>,
+    /// The end was taken from a form word (然后直立): a facing said after it is more exact.
+    end_soft: bool,
+    /// The book has said 然后 / 再 since the hand was first described: what it says of the
+    /// hand now is where it ends.
+    later: bool,
+    /// The side of the body named with the hand's place (左胸部).
+    place_side: Option<Side>,
     still: bool,
+    /// How big the movements are, where the book says (幅度要大些).
+    size: Option<Extent>,
     /// The part of the hand put at the place (拇指尖抵于…, 掌心贴于…).
     contact: Option<&'static str>,
+    /// The shape of the fingers the book names as acting (右手食指点…), for a hand it gives no
+    /// shape.
+    part_shape: Option<&'static str>,
+}
+
+impl HandFacts {
+    /// Whether anything of the hand moves.
+    fn moves(&self) -> bool {
+        self.motion.is_some()
+            || self.end_place.is_some()
+            || self.flex.is_some()
+            || self.wiggle
+            || self.turn
+            || self.to_shape.is_some()
+    }
+    /// Whether the hand goes anywhere (a path, not only a change of shape).
+    fn moves_on_path(&self) -> bool {
+        self.motion.is_some() || self.end_place.is_some()
+    }
+    /// Whether the fingertips are put on a place of the body (指尖抵于前额): they point at it.
+    fn tips_on_place(&self) -> bool {
+        matches!(self.contact, Some("tips" | "index" | "middle"))
+            && self
+                .place
+                .is_some_and(|(p, touch)| touch && read::toward_place(p).is_some())
+    }
+    /// Adds a movement: the first, or one after it (先…再…).
+    fn push_motion(&mut self, m: Motion) {
+        if self.motion.is_none() && self.end_place.is_some() {
+            // Gone to a place first (移至…，然后前后移动): this movement comes after the path.
+            if self.then.last().map(|t| t.0) != Some(m) {
+                self.then.push((m, None));
+            }
+        } else if self.motion.is_none() {
+            self.motion = Some(m);
+        } else if !matches!(m, Motion::Tap)
+            && self.then.last().map_or(self.motion, |t| Some(t.0)) != Some(m)
+        {
+            self.then.push((m, None));
+        }
+    }
 }
 
 /// The facing a form gives the hand on the right (`right`) or the left: (fingers, palm).
@@ -243,6 +306,22 @@ fn parallel(a: Dir, b: Dir) -> bool {
 /// The hand's (fingers, palm) from what the book says, with a signer's defaults for the rest.
 fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
     let across = if right { Dir::LEFT } else { Dir::RIGHT };
+    // Fingertips put on the face or the body with no direction said point at it.
+    let tips_at = h
+        .tips_on_place()
+        .then(|| h.place.and_then(|(p, _)| read::toward_place(p)))
+        .flatten()
+        .map(|t| t.for_hand(right, Dir::OUT));
+    let h = &HandFacts {
+        tips: h
+            .tips
+            .or(if h.palm.is_none() && h.web.is_none() && h.form.is_none() {
+                tips_at
+            } else {
+                None
+            }),
+        ..h.clone()
+    };
     let (form_tips, form_palm) = match h.form {
         Some(f) => {
             let (t, p) = form_facing(f, right);
@@ -291,7 +370,7 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
     }
     let tips = tips.or(form_tips);
     let palm = palm.or(form_palm);
-    let default_for_tips = |t: Dir| -> Dir {
+    let default_palm_for = |t: Dir| -> Dir {
         if t.1 > 0 && t.0 == 0 && t.2 == 0 {
             if fist_like(shape) {
                 across
@@ -302,6 +381,17 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
             Dir::IN
         } else if fist_like(shape) {
             across
+        } else {
+            Dir::DOWN
+        }
+    };
+    let default_for_tips = |t: Dir| -> Dir {
+        let first = default_palm_for(t);
+        // A fist-like hand pointing across (指尖朝左) has its palm down, not across.
+        if !parallel(first, t) {
+            first
+        } else if parallel(Dir::DOWN, t) {
+            Dir::IN
         } else {
             Dir::DOWN
         }
@@ -325,18 +415,17 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
         (Some(t), Some(_)) => (t, default_for_tips(t)),
         (Some(t), None) => (t, default_for_tips(t)),
         (None, Some(p)) => (default_for_palm(p), p),
-        (None, None) => {
-            if fist_like(shape) {
-                (Dir::OUT, across)
-            } else if matches!(
-                shape,
-                "flat" | "finger2345" | "curved" | "claw" | "cee" | "bunch"
-            ) {
-                (Dir::OUT, across)
-            } else {
-                (Dir::UP, Dir::OUT)
-            }
+        // Nothing said: a fist or an open hand forward, its palm to the midline; fingers up.
+        (None, None)
+            if fist_like(shape)
+                || matches!(
+                    shape,
+                    "flat" | "finger2345" | "curved" | "claw" | "cee" | "bunch"
+                ) =>
+        {
+            (Dir::OUT, across)
         }
+        (None, None) => (Dir::UP, Dir::OUT),
     };
     let p = if parallel(t, p) {
         default_for_tips(t)
@@ -346,16 +435,31 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
     (t, p)
 }
 
-/// The shape a hand bends into (弯动) from `shape`.
-fn bent(shape: &str) -> &'static str {
-    match shape {
-        "finger2" | "L" => "hook2",
+/// The shape a hand bends into (弯动) from `shape`; `None` for a hand with no finger held out
+/// to bend (a fist, a pinch).
+fn bent(shape: &str) -> Option<&'static str> {
+    Some(match shape {
+        "finger2" => "hook2",
+        // The thumb stays out while the index bends (有): a small C.
+        "L" => "c-index",
         "finger23" | "finger23spread" | "cross23" => "bent23",
         "flat" | "finger2345-thumbin" => "flat-bent",
-        "finger2345" | "curved" => "claw",
-        "thumb-out" => "fist",
-        "finger234" | "finger345" => "claw",
-        _ => "claw",
+        "finger2345" | "curved" | "cee" => "claw",
+        "thumb-out" | "finger5" | "thumb-pinky" | "horns" => "fist",
+        "finger234" | "finger345" | "thumb-index-middle" | "thumb-index-pinky" => "claw",
+        "c-index" => "pinch",
+        _ => return None,
+    })
+}
+
+/// The shape a hand opens into (弹开, 分开) from `shape`: a pinch or a fist flicks its fingers
+/// open, two fingers spread.
+fn opened(shape: &str) -> &'static str {
+    match shape {
+        "finger23" | "cross23" | "bent23" => "finger23spread",
+        "hook2" => "finger2",
+        "ring" => "c-index",
+        _ => "finger2345",
     }
 }
 
@@ -385,34 +489,78 @@ fn away_from(place: &str, right: bool) -> Dir {
         "forehead" | "cheek" => Dir::OUT.add(side),
         "ear" | "earlobe" | "side" | "shoulder" => side,
         "head-top" => Dir::UP,
+        // Two hands meeting (互碰): each off to its own side and back.
+        "other-hand" => side,
         p if p.starts_with("other-") => Dir::UP,
         _ => Dir::OUT,
     }
 }
 
-/// One movement in the description's words, for the hand on the right or the left at `place`.
-fn motion_words(m: Motion, right: bool, place: &str) -> Option<String> {
+/// Places whose point is on the hand's own side of the body (the description has no way to
+/// put a hand on the other side's).
+fn sided(place: &str) -> bool {
+    matches!(
+        place,
+        "forehead"
+            | "cheek"
+            | "ear"
+            | "earlobe"
+            | "shoulder"
+            | "side"
+            | "neutral"
+            | "neutral-high"
+            | "neutral-low"
+    )
+}
+
+const OTHER_SIDE: &str = "a place on the other side of the body (左肩 for the right hand)";
+
+/// One movement in the description's words, for the hand on the right or the left at `place`,
+/// its fingers pointing `tips`; `size` where the book says how big.
+fn motion_words(
+    m: Motion,
+    right: bool,
+    place: &str,
+    tips: Dir,
+    size: Option<Extent>,
+) -> Option<String> {
+    let sized = |e: Extent| size_word(size.unwrap_or(e));
     match m {
         Motion::Straight(t, e) => {
-            let d = t.for_hand(right);
-            (!d.is_zero()).then(|| format!("straight {} {}", d.words(), size_word(e)))
+            let d = t.for_hand(right, tips);
+            (!d.is_zero()).then(|| format!("straight {} {}", d.words(), sized(e)))
         }
         Motion::Arc(t, e) => {
-            let d = t.for_hand(right);
-            (!d.is_zero()).then(|| format!("arc {} {}", d.words(), size_word(e)))
+            let d = t.for_hand(right, tips);
+            (!d.is_zero()).then(|| format!("arc {} {}", d.words(), sized(e)))
         }
         Motion::Circle(axis, e) => {
             let a = if right { axis } else { axis.mirror() };
-            Some(format!("circle {} {}", a.words(), size_word(e)))
+            Some(format!("circle {} {}", a.words(), sized(e)))
         }
         // To and fro is the same either way: the left hand's mirrors the right's.
         Motion::Shake(axis) => {
             let a = if right { axis } else { axis.mirror() };
-            Some(format!("straight {} small", a.words()))
+            Some(format!("straight {} {}", a.words(), sized(Extent::Small)))
         }
         Motion::Tap => Some(format!(
             "straight {} small",
             away_from(place, right).words()
+        )),
+        // Along the surface: toward the signer on the base hand, down the face and the body.
+        Motion::Stroke => Some(format!(
+            "straight {} small",
+            if place.starts_with("other-") {
+                Dir::IN
+            } else {
+                Dir::DOWN
+            }
+            .words()
+        )),
+        Motion::Away(e) => Some(format!(
+            "straight {} {}",
+            away_from(place, right).words(),
+            sized(e)
         )),
     }
 }
@@ -425,6 +573,47 @@ fn size_word(e: Extent) -> &'static str {
     }
 }
 
+/// `v` turned about the axis `tips × to` by the angle from `tips` to `to` (a wrist turning the
+/// fingers from `tips` to `to`), as the nearest direction.
+fn turned(v: Dir, tips: Dir, to: Dir) -> Dir {
+    let f = |d: Dir| [d.0 as f64, d.1 as f64, d.2 as f64];
+    let norm = |a: [f64; 3]| {
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        [a[0] / l, a[1] / l, a[2] / l]
+    };
+    let (t, d, v) = (norm(f(tips)), norm(f(to)), f(v));
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let axis = cross(t, d);
+    let s = dot(axis, axis).sqrt();
+    let cos = dot(t, d);
+    if s < 1e-9 {
+        return Dir(v[0] as i8, v[1] as i8, v[2] as i8);
+    }
+    let k = [axis[0] / s, axis[1] / s, axis[2] / s];
+    let kv = cross(k, v);
+    let kd = dot(k, v);
+    let r: Vec<f64> = (0..3)
+        .map(|i| v[i] * cos + kv[i] * s + k[i] * kd * (1.0 - cos))
+        .collect();
+    let round = |x: f64| {
+        if x > 0.38 {
+            1
+        } else if x < -0.38 {
+            -1
+        } else {
+            0
+        }
+    };
+    Dir(round(r[0]), round(r[1]), round(r[2]))
+}
+
 /// The hand's description from its facts, `right` for the dominant hand.
 fn hand_of(
     h: &HandFacts,
@@ -435,6 +624,7 @@ fn hand_of(
     let shape = h
         .shape
         .or_else(|| h.form.map(|_| "flat"))
+        .or(h.part_shape)
         .or_else(|| other.and_then(|o| o.shape))
         .unwrap_or("flat");
     let (tips, palm) = facing(h, shape, right);
@@ -443,7 +633,7 @@ fn hand_of(
         place,
         "neutral" | "neutral-high" | "neutral-low" | "other-hand"
     ) && !place.starts_with("other-");
-    let location = if place.starts_with("other-") {
+    let location = if place.starts_with("other-") && place != "other-hand" {
         format!("{place} touch")
     } else if on_body {
         format!("{place} {}", if touch { "touch" } else { "near" })
@@ -452,10 +642,10 @@ fn hand_of(
     } else {
         place.to_string()
     };
+    let on_base =
+        place.starts_with("other-") || h.end_place.is_some_and(|(p, _)| p.starts_with("other-"));
     let contact = match h.contact {
-        Some("thumb") => Some("thumb"),
-        Some("index") => Some("index"),
-        Some("wrist") => Some("wrist"),
+        Some(c @ ("thumb" | "index" | "middle" | "ring" | "pinky" | "wrist")) => Some(c),
         Some("palm") => None,
         Some("tips") | None
             if (on_body && touch) || place.starts_with("other-") || h.end_place.is_some() =>
@@ -465,6 +655,9 @@ fn hand_of(
                 | "bent23" | "cross23" | "horns" | "thumb-index-middle" | "thumb-index-pinky" => {
                     Some("index")
                 }
+                // The Y hand stands on a base on its little finger, and puts its thumb to the
+                // face.
+                "thumb-pinky" if on_base => Some("pinky"),
                 "thumb-out" | "thumb-pinky" => Some("thumb"),
                 "finger5" => Some("pinky"),
                 "bunch" | "pinch" | "pinch3" | "ring" | "o" => Some("index"),
@@ -475,30 +668,37 @@ fn hand_of(
         _ => None,
     };
     let mut movement = Vec::new();
-    let mut end_location = h.end_place.map(|(p, _)| {
-        if p.starts_with("other-") || !matches!(p, "neutral" | "neutral-high" | "neutral-low") {
+    let mut end_location = h.end_place.map(|(p, touch)| {
+        if p.starts_with("other-") && p != "other-hand" {
             format!("{p} touch")
-        } else {
+        } else if matches!(p, "neutral" | "neutral-high" | "neutral-low") {
             p.to_string()
+        } else if p == "other-hand" {
+            format!("other-hand {}", if touch { "touch" } else { "near" })
+        } else {
+            format!("{p} {}", if touch { "touch" } else { "near" })
         }
     });
     let repeat = h.repeat.unwrap_or(1).clamp(1, 6);
     let mut end_handshape = h.to_shape.filter(|s| *s != shape).map(str::to_string);
+    if end_location.as_deref() == Some(location.as_str()) {
+        end_location = None;
+    }
+    let words = |m: Motion| motion_words(m, right, place, tips, h.size);
     match h.motion {
         _ if end_location.is_some() => {
             if matches!(h.motion, Some(Motion::Arc(..))) {
                 movement.push("arc".to_string());
             }
         }
-        Some(m) => movement.extend(motion_words(m, right, place)),
+        Some(m) => movement.extend(words(m)),
         None => {}
     }
     // Movements after the first, joined by `then` (a path to a place takes the first's slot).
     let first_is_path = !movement.is_empty() || end_location.is_some();
     let mut then = Vec::new();
     for (m, n) in &h.then {
-        let words = motion_words(*m, right, place);
-        match words {
+        match words(*m) {
             Some(w) if first_is_path || !then.is_empty() => {
                 let n = n.unwrap_or(1).clamp(1, 6);
                 then.push(if n > 1 { format!("{w} repeat {n}") } else { w });
@@ -513,8 +713,9 @@ fn hand_of(
     }
     if let Some(kind) = h.flex {
         let to = match kind {
-            "bend" => bent(shape),
+            "bend" => bent(shape).unwrap_or(shape),
             "pinch" => "pinch",
+            "open" => opened(shape),
             _ => {
                 if shape == "bunch" {
                     "finger2345"
@@ -542,14 +743,14 @@ fn hand_of(
             movement.push(format!("then {t}"));
         }
     }
-    let end_palm = if h.turn {
-        Some(h.end_palm.unwrap_or(palm.neg()).words())
-    } else {
-        None
-    };
-    if end_location.is_some() && movement.is_empty() && repeat == 1 {
-        // A path to the place is the default movement.
-    }
+    let (end_palm, end_direction) = end_orientation(h, right, tips, palm);
+    // A turn that ends where it started (再直立 of an upright hand) is no turn.
+    let (end_palm, end_direction) =
+        if end_palm.unwrap_or(palm) == palm && end_direction.unwrap_or(tips) == tips {
+            (None, None)
+        } else {
+            (end_palm, end_direction)
+        };
     if end_location.as_deref() == Some(location.as_str()) {
         end_location = None;
     }
@@ -561,8 +762,52 @@ fn hand_of(
         contact: contact.map(str::to_string),
         palm: palm.words(),
         direction: tips.words(),
-        end_palm,
+        end_palm: end_palm.map(Dir::words),
+        end_direction: end_direction.map(Dir::words),
         movement: movement.join(" "),
+    }
+}
+
+/// Where a turning wrist leaves the hand: (palm, fingers) at the movement's end. A turn toward a
+/// direction (向下转腕) takes the fingers there and the palm with them; a plain turn (翻转)
+/// ends in the facing the book gives after it, or turns the palm over.
+fn end_orientation(h: &HandFacts, right: bool, tips: Dir, palm: Dir) -> (Option<Dir>, Option<Dir>) {
+    if !h.turn {
+        return (None, None);
+    }
+    if let Some(t) = h.turn_toward {
+        let to = t.for_hand(right, tips);
+        if !to.is_zero() && !parallel(to, tips) {
+            let p = turned(palm, tips, to);
+            if !p.is_zero() && !parallel(p, to) {
+                return (Some(p), Some(to));
+            }
+        }
+        // Toward where the fingers already point (or the palm): the palm turns over.
+        if !to.is_zero() && parallel(to, palm) {
+            return (Some(to), None);
+        }
+    }
+    match (h.end_palm, h.end_tips) {
+        (Some(p), Some(t)) if !parallel(p, t) => (Some(p), Some(t)),
+        (Some(p), _) if !parallel(p, tips) => (Some(p), None),
+        (Some(p), _) => (Some(p), Some(turned(tips, palm, p))),
+        (None, Some(t)) if !parallel(t, palm) => (None, Some(t)),
+        (None, Some(t)) => (Some(turned(palm, tips, t)), Some(t)),
+        (None, None) => (Some(palm.neg()), None),
+    }
+}
+
+/// Which hands a clause's facts go to.
+fn hands_of<'a>(
+    who: Who,
+    right: &'a mut HandFacts,
+    left: &'a mut HandFacts,
+) -> Vec<(&'a mut HandFacts, bool)> {
+    match who {
+        Who::One | Who::Right => vec![(right, true)],
+        Who::Left => vec![(left, false)],
+        Who::Both => vec![(right, true), (left, false)],
     }
 }
 
@@ -580,14 +825,28 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
     let mut named_left = false;
     let mut compose_shape: Option<&'static str> = None;
     let mut pair_facts: Vec<Pair> = Vec::new();
-    let mut unplaced = Vec::new();
+    let mut unplaced: Vec<String> = Vec::new();
+    let mut speed = None;
     for clause in clauses {
+        // The part of the hand the clause speaks of (食指尖抵于…): the contact of what it touches.
+        let mut part: Option<&'static str> = None;
+        let flutter = fingers_flutter(&clause.facts, who);
         for fact in &clause.facts {
-            let hands: Vec<(&mut HandFacts, bool)> = match who {
-                Who::One | Who::Right => vec![(&mut right, true)],
-                Who::Left => vec![(&mut left, false)],
-                Who::Both => vec![(&mut right, true), (&mut left, false)],
-            };
+            if flutter
+                && matches!(
+                    fact,
+                    Fact::Alternating | Fact::Move(Motion::Tap) | Fact::Repeat(_)
+                )
+            {
+                // One open hand, 交替点动: its fingers tapping in turn flutter.
+                if let Fact::Move(_) = fact {
+                    for (h, _) in hands_of(who, &mut right, &mut left) {
+                        h.wiggle = true;
+                    }
+                }
+                continue;
+            }
+            let hands = hands_of(who, &mut right, &mut left);
             match fact {
                 Fact::Subject(w) => {
                     who = *w;
@@ -596,44 +855,85 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                         Who::Left => named_left = true,
                         _ => {}
                     }
-                    for (h, _) in match who {
-                        Who::One | Who::Right => vec![(&mut right, true)],
-                        Who::Left => vec![(&mut left, false)],
-                        Who::Both => vec![(&mut right, true), (&mut left, false)],
-                    } {
+                    for (h, _) in hands_of(who, &mut right, &mut left) {
                         h.used = true;
                     }
                 }
                 Fact::Shape(s) => {
                     for (h, _) in hands {
-                        if h.shape.is_none() || h.motion.is_none() {
-                            h.shape = Some(s);
+                        // A shape named after the hand has been put somewhere or has moved
+                        // (置于前额，然后伸小指) is the one it changes into.
+                        if h.moves() || (h.shape.is_some() && (h.place.is_some() || h.later)) {
+                            if h.shape != Some(s) {
+                                h.to_shape = Some(s);
+                            }
                         } else {
-                            h.to_shape = Some(s);
+                            h.shape = Some(s);
                         }
                     }
                 }
                 Fact::Form(f) => {
-                    for (h, _) in hands {
-                        h.form = Some(*f);
+                    for (h, r) in hands {
+                        // A form after the hand has moved, or a second form (先平放于…，然后竖立
+                        // 起来): the wrist turns the hand into it.
+                        if h.moves() || h.later || (h.form.is_some() && h.place.is_some()) {
+                            let (t, p) = form_facing(*f, r);
+                            h.turn = true;
+                            h.end_tips = Some(t);
+                            h.end_palm = Some(p);
+                            h.end_soft = true;
+                        } else {
+                            h.form = Some(*f);
+                        }
                     }
                 }
                 Fact::Facing(facet, t) => {
                     for (h, r) in hands {
-                        let d = t.for_hand(r);
-                        if h.turn
-                            && h.end_palm.is_none()
-                            && matches!(facet, Facet::Palm | Facet::Back)
-                        {
-                            h.end_palm = Some(if *facet == Facet::Back { d.neg() } else { d });
-                            continue;
+                        let d = t.for_hand(r, h.tips.unwrap_or(Dir::OUT));
+                        // After the hand has moved (or after 然后), a facing it already had, or
+                        // one its fingertips on a place rule out at the start (tips on the
+                        // forehead, then 指尖朝前), is where it ends: the wrist turns.
+                        let known = match facet {
+                            Facet::Palm | Facet::Back => h.palm.is_some(),
+                            Facet::Tips => h.tips.is_some() || h.tips_on_place(),
+                            _ => false,
+                        };
+                        if (h.motion.is_some() || h.later) && known && !h.turn {
+                            h.turn = true;
+                        }
+                        if h.turn {
+                            match facet {
+                                Facet::Palm | Facet::Back if h.end_palm.is_none() || h.end_soft => {
+                                    let p = if *facet == Facet::Back { d.neg() } else { d };
+                                    h.end_palm = Some(p);
+                                    if h.end_tips.is_some_and(|t| parallel(t, p)) {
+                                        h.end_tips = None;
+                                    }
+                                    continue;
+                                }
+                                Facet::Tips if h.end_tips.is_none() || h.end_soft => {
+                                    h.end_tips = Some(d);
+                                    if h.end_palm.is_some_and(|p| parallel(p, d)) {
+                                        h.end_palm = None;
+                                    }
+                                    continue;
+                                }
+                                _ => {}
+                            }
                         }
                         match facet {
                             Facet::Palm => h.palm = Some(d),
                             Facet::Back => h.palm = Some(d.neg()),
                             Facet::Tips => h.tips = Some(d),
                             Facet::Web => h.web = Some(d),
+                            Facet::Edge => h.web = Some(d.neg()),
                         }
+                    }
+                }
+                Fact::Part { contact, shape, .. } => {
+                    part = Some(contact);
+                    for (h, _) in hands {
+                        h.part_shape = h.part_shape.or(*shape);
                     }
                 }
                 Fact::Pair(p) => {
@@ -641,44 +941,95 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                     left.used = true;
                     pair_facts.push(*p);
                     apply_pair(*p, &mut right, &mut left);
+                    if let Some(c) = part.filter(|_| pair_touches(*p)) {
+                        right.contact = right.contact.or(Some(c));
+                        left.contact = left.contact.or(Some(c));
+                    }
                 }
                 Fact::Compose(shape) => {
-                    right.used = true;
-                    left.used = true;
-                    compose_shape = Some(shape);
+                    // 一手…搭成“十”字形: one hand's fingers; 双手… / 左手…与右手…: two.
+                    let two_named = clause.facts.contains(&Fact::Subject(Who::Left))
+                        && clause.facts.contains(&Fact::Subject(Who::Right));
+                    if who == Who::Both || two_named {
+                        right.used = true;
+                        left.used = true;
+                        compose_shape = Some(shape);
+                    } else {
+                        note(&mut unplaced, "a shape one hand's fingers form (搭成…形)");
+                    }
                 }
                 Fact::Place { place, touch } => {
                     for (h, r) in hands {
                         if place.starts_with("other-") && !r {
+                            // The left hand alone on "the other hand": on the right one.
+                            if who == Who::Left {
+                                note(&mut unplaced, read::LEFT_ON_RIGHT);
+                            }
                             continue;
                         }
-                        if h.place.is_none()
+                        if h.place.is_some_and(|p| p.0 == *place) {
+                            // The same place again (再碰一下左手拇指背): no new end.
+                        } else if h.place.is_none()
                             || h.place
                                 .is_some_and(|p| p.0 == "other-hand" || p.0 == "neutral")
                         {
                             h.place = Some((place, *touch));
-                        } else if h.motion.is_some() && h.end_place.is_none() {
+                        } else if h.moves() && h.end_place.is_none() {
                             h.end_place = Some((place, *touch));
+                        }
+                        if *touch {
+                            if let Some(c) = part {
+                                h.contact = h.contact.or(Some(c));
+                            }
                         }
                     }
                 }
                 Fact::EndPlace { place, touch } => {
                     for (h, r) in hands {
                         if place.starts_with("other-") && !r {
+                            // The left hand alone on "the other hand": on the right one.
+                            if who == Who::Left {
+                                note(&mut unplaced, read::LEFT_ON_RIGHT);
+                            }
                             continue;
                         }
                         h.end_place = Some((place, *touch));
+                        if *touch {
+                            if let Some(c) = part {
+                                h.contact = h.contact.or(Some(c));
+                            }
+                        }
+                    }
+                }
+                Fact::Side(side) => {
+                    for (h, r) in hands {
+                        let other = match side {
+                            Side::Left => r,
+                            Side::Right => !r,
+                            Side::Opposite => true,
+                        };
+                        let last = h.end_place.or(h.place).map(|p| p.0);
+                        if other && last.is_some_and(sided) {
+                            note(&mut unplaced, OTHER_SIDE);
+                        }
+                        // 左胸部, then 右胸部: across the middle of the body.
+                        match (h.place_side, side) {
+                            (Some(Side::Left), Side::Right) => h.push_motion(Motion::Straight(
+                                Toward::Abs(Dir::RIGHT),
+                                Extent::Medium,
+                            )),
+                            (Some(Side::Right), Side::Left) => h.push_motion(Motion::Straight(
+                                Toward::Abs(Dir::LEFT),
+                                Extent::Medium,
+                            )),
+                            _ => {}
+                        }
+                        h.place_side = Some(*side);
                     }
                 }
                 Fact::Move(m) => {
                     for (h, _) in hands {
-                        if h.motion.is_none() {
-                            h.motion = Some(*m);
-                        } else if !matches!(m, Motion::Tap)
-                            && h.then.last().map_or(h.motion, |t| Some(t.0)) != Some(*m)
-                        {
-                            h.then.push((*m, None));
-                        }
+                        h.push_motion(*m);
                     }
                 }
                 Fact::Repeat(n) => {
@@ -694,14 +1045,65 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                         }
                     }
                 }
+                Fact::RepeatMore(n) => {
+                    for h in [&mut right, &mut left] {
+                        if h.moves() {
+                            repeat_more(h, *n, &mut unplaced);
+                        }
+                    }
+                }
                 Fact::ToShape(s) => {
                     for (h, _) in hands {
                         h.to_shape = Some(s);
                     }
                 }
+                Fact::Grip(s) => {
+                    for (h, _) in hands {
+                        // 先张开再相捏: the hand opened first, then pinches.
+                        if h.shape.is_none() && h.to_shape.is_some() && !h.moves_on_path() {
+                            h.shape = h.to_shape.take();
+                        }
+                        // A hand described before (一手直立…，其他四指…与拇指捏合) pinches at the
+                        // end; one that only pinches, from the start.
+                        let described = h.moves() || h.later;
+                        // Fingers that bend to the pinch end in it.
+                        if h.flex == Some("bend") {
+                            h.flex = None;
+                        }
+                        if h.shape.is_none() && !described {
+                            h.shape = Some(s);
+                        } else if h.shape != Some(s) {
+                            h.to_shape = Some(s);
+                        }
+                    }
+                }
+                Fact::Flex("bent") => {
+                    for (h, _) in hands {
+                        // 食、中、无名指弯曲 as the hand is first named: its shape; later, the
+                        // shape it bends into.
+                        let base = h.to_shape.or(h.shape).or(h.part_shape).unwrap_or("flat");
+                        let b = bent(base).unwrap_or(base);
+                        if h.shape.is_none() && !h.moves() {
+                            h.shape = Some(b);
+                        } else {
+                            h.to_shape = Some(b);
+                        }
+                    }
+                }
                 Fact::Flex(k) => {
                     for (h, _) in hands {
                         h.flex = Some(k);
+                    }
+                }
+                Fact::Bend(t) => {
+                    for (h, _) in hands {
+                        // 握拳，向内弯动: nothing to bend but the wrist.
+                        if bent(h.shape.or(h.part_shape).unwrap_or("flat")).is_some() {
+                            h.flex = Some("bend");
+                        } else {
+                            h.turn = true;
+                            h.turn_toward = Some(*t);
+                        }
                     }
                 }
                 Fact::Wiggle => {
@@ -714,8 +1116,71 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                         h.turn = true;
                     }
                 }
+                Fact::TurnToward(t) => {
+                    for (h, _) in hands {
+                        h.turn = true;
+                        h.turn_toward = Some(*t);
+                    }
+                }
+                Fact::Size(e) => {
+                    for h in [&mut right, &mut left] {
+                        if h.moves() {
+                            h.size = Some(*e);
+                        }
+                    }
+                }
+                Fact::Speed(s) => speed = Some(*s),
                 Fact::Together => together = true,
                 Fact::Alternating => alternating = true,
+                Fact::Swap => {
+                    right.used = true;
+                    left.used = true;
+                    // The right hand goes where the left was: down from above, in from in front,
+                    // else across to the left; the left, alternating, the other way.
+                    let d = if pair_facts.contains(&Pair::RightAbove) {
+                        Dir::DOWN
+                    } else if pair_facts.contains(&Pair::RightInFront) {
+                        Dir::IN
+                    } else {
+                        Dir::LEFT
+                    };
+                    for h in [&mut right, &mut left] {
+                        h.push_motion(Motion::Straight(Toward::Abs(d), Extent::Medium));
+                    }
+                    alternating = true;
+                }
+                Fact::Apart => {
+                    drop(hands);
+                    let two = who == Who::Both || (left.used && who != Who::Left);
+                    if two {
+                        right.used = true;
+                        left.used = true;
+                        let together = pair_facts.contains(&Pair::PalmsTogether);
+                        for h in [&mut right, &mut left] {
+                            // Hands palm to palm open like a book: they swing apart, the palms
+                            // turning up (书, 贝).
+                            h.push_motion(if together {
+                                Motion::Arc(Toward::OWN_SIDE, Extent::Medium)
+                            } else {
+                                Motion::Straight(Toward::OWN_SIDE, Extent::Medium)
+                            });
+                            if together && !h.turn {
+                                h.turn = true;
+                                h.end_palm = Some(Dir::UP);
+                            }
+                        }
+                    } else {
+                        for (h, _) in hands_of(who, &mut right, &mut left) {
+                            // 指尖稍分开 as the hand is named: its shape; later, a change.
+                            let s = h.to_shape.or(h.shape).unwrap_or("flat");
+                            if h.moves() || h.place.is_some() {
+                                h.to_shape = Some(opened(s));
+                            } else {
+                                h.shape = Some(opened(s));
+                            }
+                        }
+                    }
+                }
                 Fact::Still => {
                     for (h, _) in hands {
                         h.still = true;
@@ -724,35 +1189,21 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                 Fact::Face(f) => face = Some(*f),
                 Fact::Head(x) => head = Some(*x),
                 Fact::Mouth(m) => mouth = Some(*m),
+                Fact::Unexpressed(s) => note(&mut unplaced, s),
+                Fact::OthersOut => {
+                    for (h, _) in hands {
+                        if matches!(h.shape, Some("ring" | "pinch" | "c-index")) {
+                            h.shape = Some("OK");
+                        }
+                    }
+                }
                 Fact::Note => {}
-            }
-        }
-        // A contact named as the clause's subject part: 拇指尖抵于…, 掌心贴于…, 手腕贴于….
-        if clause
-            .facts
-            .iter()
-            .any(|f| matches!(f, Fact::Place { touch: true, .. }))
-        {
-            let contact = if clause.text.contains("拇指尖") {
-                Some("thumb")
-            } else if clause.text.contains("食指尖") {
-                Some("index")
-            } else if clause.text.contains("指尖") {
-                Some("tips")
-            } else if clause.text.contains("掌心")
-                || clause.text.contains("手掌")
-                || clause.text.contains("手背")
-            {
-                Some("palm")
-            } else if clause.text.contains("手腕") {
-                Some("wrist")
-            } else {
-                None
-            };
-            if contact.is_some() {
-                match who {
-                    Who::Left => left.contact = left.contact.or(contact),
-                    _ => right.contact = right.contact.or(contact),
+                Fact::Then => {
+                    for (h, _) in hands {
+                        if h.shape.is_some() || h.form.is_some() || h.place.is_some() || h.moves() {
+                            h.later = true;
+                        }
+                    }
                 }
             }
         }
@@ -763,7 +1214,12 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
     if let Some(shape) = compose_shape {
         apply_composition(shape, &mut right, &mut left, &mut unplaced);
     }
-    let two = left.used || named_both || named_left;
+    // A dominant hand on the other hand (在左手掌心上…) needs the other hand there as its base.
+    let on_other = [right.place, right.end_place]
+        .iter()
+        .flatten()
+        .any(|(p, _)| p.starts_with("other-"));
+    let two = left.used || named_both || named_left || on_other;
     let mut dominant = hand_of(&right, true, None, &mut unplaced);
     let part_hands;
     let mut nondominant = None;
@@ -774,13 +1230,23 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
             if nd.location.starts_with("other-hand") {
                 nd.location = "neutral".into();
             }
-            nd.movement.clear();
+            if !left.moves() || left.still {
+                nd.movement.clear();
+            }
         }
-        if alternating && !nd.movement.is_empty() {
+        if alternating && !nd.movement.is_empty() && !nd.movement.contains("alternating") {
             nd.movement.push_str(" alternating");
         }
         let mirrored = mirror_hand(&dominant);
-        if named_both && !named_left && nd == mirrored && !together_parallel(&right, together) {
+        let plain = |h: &DraftHand| DraftHand {
+            movement: h.movement.replace(" alternating", ""),
+            ..h.clone()
+        };
+        if named_both
+            && !named_left
+            && plain(&nd) == plain(&mirrored)
+            && !together_parallel(&right, together)
+        {
             part_hands = "symmetric";
             if alternating && !dominant.movement.is_empty() {
                 dominant.movement.push_str(" alternating");
@@ -806,12 +1272,17 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
     } else {
         0.5 + 0.2 * (repeat as f64 - 1.0)
     };
-    let _ = pair_facts;
+    // 快速 / 缓慢: the movement takes less or more time.
+    let duration = match speed {
+        Some(Speed::Fast) if moving => duration * 0.7,
+        Some(Speed::Slow) if moving => duration * 1.5,
+        _ => duration,
+    };
     DraftPart {
         hands: part_hands,
         dominant,
         nondominant,
-        duration: (duration * 10.0).round() / 10.0,
+        duration: ((duration * 10.0).round() / 10.0).max(0.3),
         face,
         mouth,
         head,
@@ -819,6 +1290,64 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
         clauses: Vec::new(),
         unplaced,
     }
+}
+
+/// 重复一次: a movement made `n` times more; a chain of movements (A then B) is written out
+/// again where the description can chain that many.
+fn repeat_more(h: &mut HandFacts, n: u32, unplaced: &mut Vec<String>) {
+    if h.then.is_empty() {
+        h.repeat = Some(h.repeat.unwrap_or(1) + n);
+        return;
+    }
+    let Some(first) = h.motion else {
+        return;
+    };
+    let chain: Vec<(Motion, Option<u32>)> = std::iter::once((first, h.repeat))
+        .chain(h.then.iter().copied())
+        .collect();
+    if chain.len() * (n as usize + 1) > crate::generate::description::MAX_SEGMENTS {
+        unplaced.push("a chain of movements repeated".into());
+        return;
+    }
+    for _ in 0..n {
+        h.then.extend(chain.iter().copied());
+    }
+}
+
+/// Whether a clause's taps in turn (交替点动) are one hand's fingers fluttering: one hand, no
+/// place tapped.
+fn fingers_flutter(facts: &[Fact], who: Who) -> bool {
+    let who = facts
+        .iter()
+        .find_map(|f| match f {
+            Fact::Subject(w) => Some(*w),
+            _ => None,
+        })
+        .unwrap_or(who);
+    who != Who::Both
+        && facts.contains(&Fact::Alternating)
+        && facts.contains(&Fact::Move(Motion::Tap))
+        && !facts.iter().any(|f| {
+            matches!(
+                f,
+                Fact::Place { .. } | Fact::EndPlace { .. } | Fact::Pair(_)
+            )
+        })
+}
+
+/// Adds what the part says and the description cannot, once.
+fn note(unplaced: &mut Vec<String>, s: &str) {
+    if !unplaced.iter().any(|u| u == s) {
+        unplaced.push(s.to_string());
+    }
+}
+
+/// Pairs in which the hands touch (手腕交叉相搭: the wrists touch).
+fn pair_touches(p: Pair) -> bool {
+    matches!(
+        p,
+        Pair::PalmsTogether | Pair::TipsTouching | Pair::Crossed | Pair::Meet
+    )
 }
 
 /// Whether both hands move the same way (同时向左移动), not mirrored.
@@ -857,6 +1386,7 @@ fn mirror_hand(h: &DraftHand) -> DraftHand {
         palm: mirror_words(&h.palm),
         direction: mirror_words(&h.direction),
         end_palm: h.end_palm.as_deref().map(mirror_words),
+        end_direction: h.end_direction.as_deref().map(mirror_words),
         movement,
         ..h.clone()
     }
@@ -873,6 +1403,13 @@ fn apply_pair(p: Pair, right: &mut HandFacts, left: &mut HandFacts) {
             right.palm = Some(Dir::LEFT);
             left.palm = Some(Dir::RIGHT);
         }
+        Pair::PalmsFrontBack => {
+            // The right hand in front (一前一后), its palm in toward the left's, palm out.
+            right.palm = Some(Dir::IN);
+            left.palm = Some(Dir::OUT);
+            meet(right, false);
+            meet(left, false);
+        }
         Pair::PalmsUpDown => {
             right.palm = Some(Dir::DOWN);
             left.palm = Some(Dir::UP);
@@ -882,8 +1419,12 @@ fn apply_pair(p: Pair, right: &mut HandFacts, left: &mut HandFacts) {
         Pair::PalmsTogether => {
             right.palm = Some(Dir::LEFT);
             left.palm = Some(Dir::RIGHT);
-            right.tips = right.tips.or(Some(Dir::UP));
-            left.tips = left.tips.or(Some(Dir::UP));
+            // Palm to palm, the fingers up (合十) unless a form says otherwise (侧立: forward).
+            for h in [&mut *right, &mut *left] {
+                if h.form.is_none() {
+                    h.tips = h.tips.or(Some(Dir::UP));
+                }
+            }
             meet(right, true);
             meet(left, true);
         }
@@ -905,7 +1446,7 @@ fn apply_pair(p: Pair, right: &mut HandFacts, left: &mut HandFacts) {
             right.web = Some(Dir::LEFT);
             left.web = Some(Dir::RIGHT);
         }
-        Pair::RightAbove | Pair::RightInFront => {
+        Pair::RightAbove | Pair::RightInFront | Pair::SideBySide => {
             meet(right, false);
             meet(left, false);
         }
@@ -928,16 +1469,23 @@ fn apply_composition(
             // Fingertips together above, the hands slanting down to each side.
             for (h, r) in [(&mut *right, true), (&mut *left, false)] {
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
-                h.shape = h.shape.or(Some("flat"));
+                h.shape = h.shape.or(h.part_shape).or(Some("flat"));
                 h.tips = Some(Dir::UP.add(side.neg()));
-                h.palm = Some(Dir::DOWN.add(side.neg()));
+                // Flat hands lean their palms down onto the roof; fingers (人) face out.
+                h.palm = Some(
+                    if fist_like(h.shape.unwrap_or("flat")) || h.shape == Some("flat") {
+                        Dir::DOWN.add(side.neg())
+                    } else {
+                        Dir::OUT
+                    },
+                );
                 h.place = Some(("other-hand", true));
             }
         }
         "cross" => {
             for (h, r) in [(&mut *right, true), (&mut *left, false)] {
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
-                h.shape = h.shape.or(Some("finger2"));
+                h.shape = h.shape.or(h.part_shape).or(Some("finger2"));
                 if h.tips.is_none() {
                     h.tips = Some(Dir::UP.add(side.neg()));
                 }
@@ -950,7 +1498,7 @@ fn apply_composition(
         "vee" => {
             for (h, r) in [(&mut *right, true), (&mut *left, false)] {
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
-                h.shape = h.shape.or(Some("finger2"));
+                h.shape = h.shape.or(h.part_shape).or(Some("finger2"));
                 h.tips = Some(Dir::UP.add(side));
                 h.palm = Some(Dir::OUT);
                 h.place = Some(("other-hand", true));
@@ -984,6 +1532,9 @@ fn hand_lines(h: &DraftHand, out: &mut Vec<String>, with_movement_line: bool) {
     out.push(format!("direction = {}", quote(&h.direction)));
     if let Some(p) = &h.end_palm {
         out.push(format!("end_palm = {}", quote(p)));
+    }
+    if let Some(d) = &h.end_direction {
+        out.push(format!("end_direction = {}", quote(d)));
     }
     if with_movement_line && !h.movement.is_empty() {
         out.push(format!("movement = {}", quote(&h.movement)));
@@ -1250,6 +1801,152 @@ mod tests {
             .1;
         assert_eq!(s.part_count(), 2);
         assert_eq!(s.next[0].hands, crate::generate::Hands::Symmetric);
+    }
+
+    /// The first part of a made-up description as parsed.
+    fn parsed(text: &str) -> (crate::generate::SignDescription, Draft) {
+        let d = draft("x", &sign(9, text), &DraftContext::default());
+        let toml = d.to_toml(false);
+        let s = crate::generate::parse_signs(&toml, "draft")
+            .unwrap_or_else(|e| panic!("{e}\n{toml}"))
+            .remove(0)
+            .1;
+        (s, d)
+    }
+
+    #[test]
+    fn what_is_read_is_composed() {
+        // Wrists crossed, then the hands swap places: touching at the wrists, alternating.
+        let (s, d) = parsed("双手伸拇指，手腕交叉相搭，再互换位置。");
+        assert!(d.is_whole());
+        let p = &d.parts[0];
+        assert_eq!(p.dominant.location, "other-hand touch");
+        assert_eq!(p.dominant.contact.as_deref(), Some("wrist"));
+        assert_eq!(s.hands, crate::generate::Hands::Both);
+        let nd = p.nondominant.as_ref().unwrap();
+        assert_eq!(p.dominant.movement, "straight left medium");
+        assert_eq!(nd.movement, "straight left medium alternating");
+
+        // A pinch at the earlobe.
+        let (s, _) = parsed("一手拇、食指捏一下鼻尖。");
+        assert_eq!(s.dominant.handshape, "pinch");
+        assert_eq!(s.dominant.location.place, "nose");
+
+        // Into the other hand's thumb web.
+        let (s, _) = parsed("左手握拳；右手指尖朝下，插入左手虎口内。");
+        assert_eq!(
+            s.dominant.end_location.as_ref().unwrap().place,
+            "other-thumb"
+        );
+
+        // A short flick up, made once more.
+        let (s, d) = parsed("一手伸食指，向上一挑，重复一次。");
+        assert_eq!(d.parts[0].dominant.movement, "straight up small repeat 2");
+        assert_eq!(s.dominant.movement.repeat, 2);
+
+        // A pinch that flicks open twice.
+        let (s, _) = parsed("一手拇、食指先相捏，再弹动两下。");
+        assert_eq!(s.dominant.handshape, "pinch");
+        assert_eq!(s.dominant.end_handshape.as_deref(), Some("finger2345"));
+        assert_eq!(s.dominant.movement.repeat, 2);
+
+        // The wrist turns the fingers down: the palm comes in.
+        let (_, d) = parsed("一手平伸，掌心向下，向下转腕。");
+        let h = &d.parts[0].dominant;
+        assert_eq!(h.end_direction.as_deref(), Some("down"));
+        assert_eq!(h.end_palm.as_deref(), Some("in"));
+
+        // Palm to palm, then open like a book.
+        let (_, d) = parsed("双手直立，掌心相贴，再打开。");
+        let h = &d.parts[0].dominant;
+        assert_eq!(h.movement, "arc right medium");
+        assert_eq!(h.end_palm.as_deref(), Some("up"));
+
+        // 然后 and a form, a facing: where the hand ends.
+        let (_, d) = parsed("一手伸食指，指尖抵于颏部，然后手直立，掌心贴于耳部。");
+        let h = &d.parts[0].dominant;
+        assert_eq!(h.end_handshape.as_deref(), Some("flat"));
+        assert_eq!(h.end_location.as_deref(), Some("ear touch"));
+        assert_eq!(h.end_palm.as_deref(), Some("left"));
+
+        // One hand's fingers forming a character: that hand's, not two hands'.
+        let (s, d) = parsed("一手拇、食指搭成“十”字形，置于胸前。");
+        assert_eq!(s.hands, crate::generate::Hands::Dominant);
+        assert_eq!(s.dominant.location.place, "neutral");
+        assert!(!d.is_whole());
+
+        // The movement large.
+        let (_, d) = parsed("一手伸食指，向前移动，幅度要大些。");
+        assert_eq!(d.parts[0].dominant.movement, "straight out large");
+    }
+
+    #[test]
+    fn what_the_format_cannot_say_is_not_expressed() {
+        // The right hand on the left shoulder: the description has only its own side's.
+        let (_, d) = parsed("右手按一下左肩。");
+        assert!(!d.is_whole());
+        assert!(d.parts[0].unplaced.iter().any(|u| u.contains("other side")));
+        let (_, d) = parsed("一手伸食指，点一下太阳穴，闭眼。");
+        assert!(!d.is_whole());
+        assert!(!d.to_toml(false).contains("unread"));
+    }
+
+    /// Cut-off and odd text, every prefix of some made-up clauses: the draft never panics and
+    /// always parses (the fuzz target's checks).
+    #[test]
+    fn odd_text_drafts() {
+        let texts = [
+            "在前额转动两下，重复一次",
+            "打手指字母“A”“B”“C”的指式",
+            "双手搭成“∧”形，然后互换位置",
+            "从左手掌心下抽出，指向左手拇指",
+            "一手拇、食指捏一下鼻尖，再弹动两下，头同时微抬",
+            "左手握住右手腕，右手向下转腕，边左右晃动边向前移动",
+            "（一）一手食指直立，绕脸部转动一圈。\n（二）双手打数字“1、2”的手势。",
+        ];
+        for t in texts {
+            let chars: Vec<char> = t.chars().collect();
+            for n in 0..=chars.len() {
+                let s: String = chars[..n].iter().collect();
+                crate::fuzz::draft(s.as_bytes());
+            }
+        }
+    }
+
+    /// Every sign of the dictionary, where the database is here, drafts into a description that
+    /// parses, with handshapes of the table (nothing of the book is kept: only the verdict).
+    #[test]
+    fn every_reference_sign_drafts_a_description() {
+        let Ok(reference) = crate::reference::Reference::open_default() else {
+            return;
+        };
+        let lib = crate::generate::HandshapeLibrary::builtin();
+        let ctx = DraftContext::default();
+        let mut bad = Vec::new();
+        for s in reference.signs() {
+            let d = draft("x", s, &ctx);
+            let toml = d.to_toml(false);
+            let signs = match crate::generate::parse_signs(&toml, "draft") {
+                Ok(signs) => signs,
+                Err(e) => {
+                    bad.push(format!("sign {}: {e}", s.id));
+                    continue;
+                }
+            };
+            for part in signs[0].1.parts() {
+                for hand in std::iter::once(&part.dominant).chain(&part.nondominant) {
+                    for shape in std::iter::once(&hand.handshape).chain(&hand.end_handshape) {
+                        assert!(lib.get(shape).is_ok(), "sign {}: {shape}", s.id);
+                    }
+                }
+            }
+        }
+        assert!(
+            bad.is_empty(),
+            "{} drafts do not parse:\n{}",
+            bad.len(),
+            bad.join("\n")
+        );
     }
 
     #[test]
