@@ -140,6 +140,8 @@ impl EntryKind {
 pub struct HoldCheck {
     /// `start` or `end`.
     pub hold: &'static str,
+    /// Which part of a sign in parts (0 for the first, and for a one-part sign).
+    pub part: usize,
     pub side: &'static str,
     pub place: String,
     /// The contact point's distance from its place; `None` for a dominant hand placed against
@@ -181,13 +183,28 @@ impl EntryCheck {
             .fold(None, |a, b| Some(a.map_or(b, |a: f64| a.max(b))))
     }
 
-    /// The worse hand's orientation error at one hold.
+    /// The worse hand's orientation error at one hold (of any part).
     pub fn orientation_at(&self, hold: &str) -> Option<f64> {
         self.holds
             .iter()
             .filter(|h| h.hold == hold)
             .map(|h| h.orientation_deg)
             .fold(None, |a, b| Some(a.map_or(b, |a: f64| a.max(b))))
+    }
+
+    /// The worse hand's orientation error at one hold of each part: a sign in parts has a start
+    /// and an end hold in each, each a sample of how the hands are turned.
+    pub fn orientation_by_part(&self, hold: &str) -> Vec<f64> {
+        let parts = self.holds.iter().map(|h| h.part + 1).max().unwrap_or(0);
+        (0..parts)
+            .filter_map(|k| {
+                self.holds
+                    .iter()
+                    .filter(|h| h.hold == hold && h.part == k)
+                    .map(|h| h.orientation_deg)
+                    .fold(None, |a, b| Some(a.map_or(b, |a: f64| a.max(b))))
+            })
+            .collect()
     }
 }
 
@@ -495,7 +512,15 @@ fn check_entry(
             Some(s) if s.len() == sign.part_count() => s.to_vec(),
             _ => vec![(first, last)],
         };
-        for (part, &(part_first, part_last)) in sign.parts().into_iter().zip(&spans) {
+        for (k, (part, &(part_first, part_last))) in
+            sign.parts().into_iter().zip(&spans).enumerate()
+        {
+            // A base hand (the one the dominant hand acts on) is held where the generator holds
+            // it for the dominant hand, not at its own described place: only the hand to hand
+            // contact is measured.
+            let dominant_on_base = std::iter::once(&part.dominant.location)
+                .chain(&part.dominant.end_location)
+                .any(|l| on_other_hand(&l.place));
             let mut hands: Vec<(Side, &HandSpec)> = vec![(Side::Right, &part.dominant)];
             if let Some(nd) = &part.nondominant {
                 hands.push((Side::Left, nd));
@@ -511,13 +536,22 @@ fn check_entry(
                     };
                     let place = &location.place;
                     let p = contact_point(rig, &w, side, spec.contact);
-                    let contact_cm = if on_other_hand(place) {
+                    let contact_cm = if side == Side::Left && dominant_on_base {
+                        None
+                    } else if on_other_hand(place) {
                         // Hand to hand: the contact point the description's distance off the
                         // base hand's skin (both hands' skin a hand's half thickness from the
                         // bone line), wherever the base is now.
+                        // At the end hold of a movement on the base (a tap, a stroke) the hand
+                        // is where its path took it from there.
+                        let moved = if at_end && spec.end_location.is_none() {
+                            path_offset(spec, 1.0)
+                        } else {
+                            DVec3::ZERO
+                        };
                         other_hand_point(rig, &w, Side::Left, place).map(|q| {
                             let want = 2.0 * HAND_HALF_THICKNESS_M + location.distance.offset();
-                            (p.distance(q) - want).abs() * 100.0
+                            ((p - moved).distance(q) - want).abs() * 100.0
                         })
                     } else {
                         let against_other = side == Side::Right && place == "other-hand";
@@ -542,6 +576,7 @@ fn check_entry(
                     };
                     holds.push(HoldCheck {
                         hold,
+                        part: k,
                         side: if side == Side::Right { "right" } else { "left" },
                         place: place.clone(),
                         contact_cm,
@@ -945,7 +980,7 @@ pub fn check(bytes: &[u8], options: &CheckOptions) -> Result<Check, CheckError> 
         let orient = |hold: &str| -> Vec<f64> {
             entries
                 .iter()
-                .filter_map(|e| e.orientation_at(hold))
+                .flat_map(|e| e.orientation_by_part(hold))
                 .collect()
         };
         let (start, end) = (orient("start"), orient("end"));

@@ -667,8 +667,9 @@ mod tests {
             .filter(|e| crate::lexicon_build::letter_of(&e.gloss).is_some())
             .count();
         assert_eq!(letters, 30 + 11, "manual letters and 0–10");
-        // Issue #5: at least 400 words besides the letters and digits; the Chinese numerals 一–十
-        // are words too, but sign as the digits do, so they are not counted here.
+        // Issue #22: at least 2,000 words besides the letters and digits (issue #5 asked 400);
+        // the Chinese numerals 一–十 are words too, but sign as the digits do, so they are not
+        // counted here.
         let numerals = ["一", "二", "三", "四", "五", "六", "七", "八", "九", "十"];
         let words = dict
             .entries
@@ -676,9 +677,10 @@ mod tests {
             .filter(|e| crate::lexicon_build::letter_of(&e.gloss).is_none())
             .filter(|e| !numerals.contains(&e.gloss.as_str()))
             .count();
-        assert!(words >= 400, "{words} words");
+        assert!(words >= 2000, "{words} words");
         for w in [
-            "你好", "我们", "妈妈", "哥哥", "今天", "星期", "小时", "分钟", "去", "来", "吃",
+            "你好", "我们", "妈妈", "哥哥", "今天", "明天", "小时", "分钟", "去", "来", "吃",
+            "知道", "医院", "谢谢",
         ] {
             assert!(dict.entries.iter().any(|e| e.gloss == w), "{w}");
         }
@@ -698,8 +700,8 @@ mod tests {
 
     #[test]
     fn every_default_sign_is_told_apart_from_every_other() {
-        // A word with the same hands (shape, place, palm, direction, movement) as another word or
-        // a letter would look the same whatever the durations. A numeral word signs as its digit
+        // A word with the same hands (shape, place, palm, direction, movement) and face as another
+        // word or a letter would look the same whatever the durations. A numeral word signs as its digit
         // (checked below), and so like the letter that shares the digit's sign (B = 4, O = 0);
         // letters and digits among themselves: generate::every_letter_pose_differs_from_every_other.
         let dict = default_dictionary();
@@ -722,10 +724,22 @@ mod tests {
                 if spelled(a) && spelled(b) && !(numeral(a) && numeral(b)) {
                     continue;
                 }
-                let same = sa.hands == sb.hands
-                    && sa.dominant == sb.dominant
-                    && sa.nondominant == sb.nondominant
-                    && edits(a) == edits(b);
+                // The hands of every part, and the face and head (the dictionary tells 不是 from
+                // 是否 by the questioning face alone).
+                let hands = |d: &crate::generate::SignDescription| {
+                    d.parts()
+                        .into_iter()
+                        .map(|p| {
+                            (
+                                p.hands,
+                                p.dominant.clone(),
+                                p.nondominant.clone(),
+                                p.nonmanual.clone(),
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                };
+                let same = hands(sa) == hands(sb) && edits(a) == edits(b);
                 assert!(!same, "{a} and {b} have the same description");
             }
         }
@@ -758,7 +772,7 @@ mod tests {
         for (form, base) in [
             ("您好", "你好"),
             ("谢了", "谢谢"),
-            ("咱们", "我们"),
+            ("母亲", "妈妈"),
             ("大伙", "大家"),
         ] {
             assert!(
@@ -772,13 +786,18 @@ mod tests {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets")
     }
 
-    /// A dictionary over the default avatar and signs, with extra `[words]` tables.
+    /// A dictionary over the default avatar and every sign file of the default dictionary, with
+    /// extra `[words]` tables.
     fn with_words(words: &str) -> Result<Dictionary, DictionaryError> {
         let a = assets();
+        let default = std::fs::read_to_string(a.join("default.toml")).unwrap();
+        let signs = default
+            .lines()
+            .find(|l| l.starts_with("signs = "))
+            .expect("the default dictionary names its sign files");
         let text = format!(
-            "avatar = {:?}\nsigns = {:?}\n{words}",
+            "avatar = {:?}\n{signs}\n{words}",
             a.join("avatar/mpfb2-body.srav").display().to_string(),
-            a.join("signs/csl.toml").display().to_string()
         );
         Dictionary::parse(&text, &a.join("edited.toml"))
     }

@@ -254,14 +254,31 @@ mod tests {
 
     #[test]
     fn summaries_say_what_the_description_says() {
-        // [signs."我们"]: finger2, chest near, contact index, palm down, direction in,
-        // movement "circle up small", duration 0.7.
-        let (summary, source) = entry_note(&default_entry("我们"));
+        // A one-part sign: its hand, place, contact, orientation (what the description leaves
+        // to the generator said as natural), movement and time.
+        let d = crate::generate::parse_signs(
+            "[signs.x]\nsource = \"t\"\nhandshape = \"finger2\"\nlocation = \"chest near\"\n\
+             contact = \"index\"\ndirection = \"in\"\nmovement = \"circle up small\"\n\
+             duration = 0.7\n",
+            "t",
+        )
+        .unwrap()
+        .remove(0)
+        .1;
         assert_eq!(
-            summary,
-            "finger2 at chest near (index tip), palm down, fingers in, circle up small; 0.7 s"
+            describe(&d),
+            "finger2 at chest near (index tip), palm down-left (natural), fingers in, circle up \
+             small; 0.7 s"
+        );
+        // A sign in parts: each part, in order.
+        let (summary, source) = entry_note(&default_entry("我们"));
+        assert!(
+            summary.starts_with("part 1: finger2 at chest near")
+                && summary.contains("; then part 2: "),
+            "{summary}"
         );
         assert!(source.contains("awaits review by Deaf signers"), "{source}");
+        assert!(source.starts_with("ref = "), "{source}");
         // An edited word names its edit and its base.
         let (summary, source) = entry_note(&default_entry("两天"));
         assert!(

@@ -271,11 +271,19 @@ mod tests {
         )
         .unwrap();
         let a = assets();
+        let default = std::fs::read_to_string(a.join("default.toml")).unwrap();
+        let files: Vec<String> = default
+            .lines()
+            .find_map(|l| l.strip_prefix("signs = "))
+            .expect("the default dictionary names its sign files")
+            .trim_matches(|c| c == '[' || c == ']')
+            .split(", ")
+            .map(|f| format!("{:?}", a.join(f.trim_matches('"')).display().to_string()))
+            .collect();
         let toml = format!(
-            "avatar = {:?}\nsigns = [{:?}, {:?}, \"more.toml\"]\nlexicon_file = {:?}\n",
+            "avatar = {:?}\nsigns = [{}, \"more.toml\"]\nlexicon_file = {:?}\n",
             a.join("avatar/mpfb2-body.srav").display().to_string(),
-            a.join("signs/csl.toml").display().to_string(),
-            a.join("signs/csl-words.toml").display().to_string(),
+            files.join(", "),
             a.join("signs/lexicon.toml").display().to_string(),
         );
         std::fs::write(d.join("dict.toml"), toml).unwrap();

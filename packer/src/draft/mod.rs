@@ -35,6 +35,10 @@ pub struct DraftHand {
     pub contact: Option<String>,
     pub palm: String,
     pub direction: String,
+    /// Whether the book gives the palm and the fingers' direction: one it leaves out is written
+    /// out of the description (the generator takes the natural one).
+    pub palm_given: bool,
+    pub direction_given: bool,
     pub end_palm: Option<String>,
     pub end_direction: Option<String>,
     /// The `movement` field; empty for none.
@@ -56,6 +60,9 @@ pub struct DraftPart {
     pub same_as: Option<String>,
     /// The clauses as read (their text is the book's: for the terminal only).
     pub clauses: Vec<ReadClause>,
+    /// A one-part sign that is another entry's whole sign: drafted in full, and the marks say
+    /// a synonym may serve instead.
+    pub same_sign_as: Option<String>,
     /// What the composition could not place (a second movement after the first, a composed
     /// shape it has no form for): shown beside the unread clauses.
     pub unplaced: Vec<String>,
@@ -145,9 +152,13 @@ pub fn draft(word: &str, sign: &RefSign, ctx: &DraftContext) -> Draft {
             let mut part = compose(&clauses);
             part.clauses = clauses;
             let key = normalise_part(text);
+            // A part of a compound that is another entry's whole sign names it; a one-part sign
+            // that is another entry's is drafted in full (the marks say a synonym may serve).
             if let Some(other) = ctx.parts_by_text.get(&key) {
-                if other != word || split.parts.len() > 1 {
+                if other != word && split.parts.len() > 1 {
                     part.same_as = Some(other.clone());
+                } else if other != word {
+                    part.same_sign_as = Some(other.clone());
                 }
             }
             part
@@ -303,8 +314,11 @@ fn parallel(a: Dir, b: Dir) -> bool {
     la == 0.0 || lb == 0.0 || (a.dot(b) as f64).abs() / (la * lb).sqrt() > 0.8
 }
 
-/// The hand's (fingers, palm) from what the book says, with a signer's defaults for the rest.
-fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
+/// The hand's (fingers, palm) from what the book says, with a signer's defaults for the rest,
+/// and whether the book gives each ((fingers, palm) given): a direction the book leaves out is
+/// left out of the description too, so the generator takes the hand's natural one and the
+/// check does not hold the hand to a default.
+fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir, (bool, bool)) {
     let across = if right { Dir::LEFT } else { Dir::RIGHT };
     // Fingertips put on the face or the body with no direction said point at it.
     let tips_at = h
@@ -368,6 +382,8 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
             palm = Some(p);
         }
     }
+    let tips_said = tips.is_some() || form_tips.is_some();
+    let palm_said = palm.is_some() || form_palm.is_some() || h.turn;
     let tips = tips.or(form_tips);
     let palm = palm.or(form_palm);
     let default_palm_for = |t: Dir| -> Dir {
@@ -427,12 +443,15 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir) {
         }
         (None, None) => (Dir::UP, Dir::OUT),
     };
+    let conflict = matches!((tips, palm), (Some(t0), Some(p0)) if parallel(t0, p0));
     let p = if parallel(t, p) {
         default_for_tips(t)
     } else {
         p
     };
-    (t, p)
+    // A hand whose only orientation is its fingers touching the face or the body keeps both
+    // (the default palm is part of how it touches).
+    (t, p, (tips_said, palm_said && !conflict))
 }
 
 /// The shape a hand bends into (弯动) from `shape`; `None` for a hand with no finger held out
@@ -525,13 +544,25 @@ fn motion_words(
     size: Option<Extent>,
 ) -> Option<String> {
     let sized = |e: Extent| size_word(size.unwrap_or(e));
+    // 向外 from a place at the side of the head (the temple, the cheek, the ear) is away from the
+    // head there: to the hand's side, not straight forward.
+    let outward = |t: Toward| {
+        let d = t.for_hand(right, tips);
+        if t == Toward::Away
+            && matches!(place, "forehead" | "cheek" | "ear" | "earlobe" | "shoulder")
+        {
+            away_from(place, right)
+        } else {
+            d
+        }
+    };
     match m {
         Motion::Straight(t, e) => {
-            let d = t.for_hand(right, tips);
+            let d = outward(t);
             (!d.is_zero()).then(|| format!("straight {} {}", d.words(), sized(e)))
         }
         Motion::Arc(t, e) => {
-            let d = t.for_hand(right, tips);
+            let d = outward(t);
             (!d.is_zero()).then(|| format!("arc {} {}", d.words(), sized(e)))
         }
         Motion::Circle(axis, e) => {
@@ -627,7 +658,7 @@ fn hand_of(
         .or(h.part_shape)
         .or_else(|| other.and_then(|o| o.shape))
         .unwrap_or("flat");
-    let (tips, palm) = facing(h, shape, right);
+    let (tips, palm, (tips_given, palm_given)) = facing(h, shape, right);
     let (place, touch) = h.place.unwrap_or(("neutral", false));
     let on_body = !matches!(
         place,
@@ -683,6 +714,21 @@ fn hand_of(
     let mut end_handshape = h.to_shape.filter(|s| *s != shape).map(str::to_string);
     if end_location.as_deref() == Some(location.as_str()) {
         end_location = None;
+    }
+    // A movement onto a place with no start said (从上向下移至左手掌心): it starts off that place,
+    // out from it where the hand comes from, not wherever the default place is.
+    let mut location = location;
+    if h.place.is_none() {
+        if let Some((end, _)) = h.end_place {
+            if end.starts_with("other-") && end != "other-hand"
+                || !matches!(
+                    end,
+                    "neutral" | "neutral-high" | "neutral-low" | "other-hand"
+                )
+            {
+                location = format!("{end} far");
+            }
+        }
     }
     let words = |m: Motion| motion_words(m, right, place, tips, h.size);
     match h.motion {
@@ -762,6 +808,9 @@ fn hand_of(
         contact: contact.map(str::to_string),
         palm: palm.words(),
         direction: tips.words(),
+        // A turn starts from a stated facing: both are kept where the hand turns.
+        palm_given: palm_given || end_palm.is_some() || end_direction.is_some(),
+        direction_given: tips_given || end_palm.is_some() || end_direction.is_some(),
         end_palm: end_palm.map(Dir::words),
         end_direction: end_direction.map(Dir::words),
         movement: movement.join(" "),
@@ -794,6 +843,20 @@ fn end_orientation(h: &HandFacts, right: bool, tips: Dir, palm: Dir) -> (Option<
         (Some(p), _) => (Some(p), Some(turned(tips, palm, p))),
         (None, Some(t)) if !parallel(t, palm) => (None, Some(t)),
         (None, Some(t)) => (Some(turned(palm, tips, t)), Some(t)),
+        // A turn made once turns the hand over; turned to and fro (翻动两下) it rocks a quarter
+        // turn toward the midline and back, as a wrist does fast.
+        (None, None) if h.repeat.unwrap_or(1) > 1 => {
+            let quarter = if right {
+                tips.cross(palm)
+            } else {
+                palm.cross(tips)
+            };
+            if quarter.is_zero() {
+                (Some(palm.neg()), None)
+            } else {
+                (Some(quarter), None)
+            }
+        }
         (None, None) => (Some(palm.neg()), None),
     }
 }
@@ -1224,6 +1287,25 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
     let part_hands;
     let mut nondominant = None;
     if two {
+        // A base whose palm (or back) the dominant hand comes onto faces it: 左手横伸；右手…移至
+        // 左手掌心 shows the palm up (the drawing's), though 横伸 alone holds it down.
+        let onto = |p: &str| {
+            dominant.location.starts_with(p)
+                || dominant
+                    .end_location
+                    .as_deref()
+                    .is_some_and(|l| l.starts_with(p))
+        };
+        if left.palm.is_none() {
+            if let Some(f) = left.form {
+                let (_, form_palm) = form_facing(f, false);
+                if onto("other-palm") && form_palm == Dir::DOWN {
+                    left.palm = Some(Dir::UP);
+                } else if onto("other-back") && form_palm == Dir::UP {
+                    left.palm = Some(Dir::DOWN);
+                }
+            }
+        }
         let mut nd = hand_of(&left, false, Some(&right), &mut unplaced);
         // A base hand for a dominant hand placed on it: held where hands meet the other's.
         if dominant.location.starts_with("other-") && !dominant.location.starts_with("other-hand") {
@@ -1272,6 +1354,14 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
     } else {
         0.5 + 0.2 * (repeat as f64 - 1.0)
     };
+    // A wrist turning takes its time: about 0.3 s a stroke (half a turn at the generator's
+    // 6 rad/s with its easing).
+    let turning = |h: &DraftHand| h.end_palm.is_some() || h.end_direction.is_some();
+    let duration = if turning(&dominant) || nondominant.as_ref().is_some_and(turning) {
+        duration.max(0.3 * (2.0 * repeat as f64 - 1.0))
+    } else {
+        duration
+    };
     // 快速 / 缓慢: the movement takes less or more time.
     let duration = match speed {
         Some(Speed::Fast) if moving => duration * 0.7,
@@ -1287,6 +1377,7 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
         mouth,
         head,
         same_as: None,
+        same_sign_as: None,
         clauses: Vec::new(),
         unplaced,
     }
@@ -1471,14 +1562,11 @@ fn apply_composition(
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
                 h.shape = h.shape.or(h.part_shape).or(Some("flat"));
                 h.tips = Some(Dir::UP.add(side.neg()));
-                // Flat hands lean their palms down onto the roof; fingers (人) face out.
-                h.palm = Some(
-                    if fist_like(h.shape.unwrap_or("flat")) || h.shape == Some("flat") {
-                        Dir::DOWN.add(side.neg())
-                    } else {
-                        Dir::OUT
-                    },
-                );
+                // Flat hands lean their palms down onto the roof; fingers (人) hold their palms
+                // as is natural.
+                if fist_like(h.shape.unwrap_or("flat")) || h.shape == Some("flat") {
+                    h.palm = Some(Dir::DOWN.add(side.neg()));
+                }
                 h.place = Some(("other-hand", true));
             }
         }
@@ -1489,9 +1577,6 @@ fn apply_composition(
                 if h.tips.is_none() {
                     h.tips = Some(Dir::UP.add(side.neg()));
                 }
-                if h.palm.is_none() {
-                    h.palm = Some(Dir::OUT);
-                }
                 h.place = Some(("other-hand", true));
             }
         }
@@ -1500,7 +1585,6 @@ fn apply_composition(
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
                 h.shape = h.shape.or(h.part_shape).or(Some("finger2"));
                 h.tips = Some(Dir::UP.add(side));
-                h.palm = Some(Dir::OUT);
                 h.place = Some(("other-hand", true));
             }
         }
@@ -1528,8 +1612,12 @@ fn hand_lines(h: &DraftHand, out: &mut Vec<String>, with_movement_line: bool) {
     if let Some(c) = &h.contact {
         out.push(format!("contact = {}", quote(c)));
     }
-    out.push(format!("palm = {}", quote(&h.palm)));
-    out.push(format!("direction = {}", quote(&h.direction)));
+    if h.palm_given {
+        out.push(format!("palm = {}", quote(&h.palm)));
+    }
+    if h.direction_given {
+        out.push(format!("direction = {}", quote(&h.direction)));
+    }
     if let Some(p) = &h.end_palm {
         out.push(format!("end_palm = {}", quote(p)));
     }
@@ -1602,6 +1690,12 @@ impl Draft {
                 }
                 for u in &part.unplaced {
                     out.push(format!("# not expressed (part {}): {u}", k + 1));
+                }
+                if let Some(other) = &part.same_sign_as {
+                    out.push(format!(
+                        "# the same sign as the entry {other}: a synonym (\"{}\" = \"{other}\" in lexicon.toml) may serve",
+                        self.word
+                    ));
                 }
             }
             for n in &self.notes {

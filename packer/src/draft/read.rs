@@ -101,6 +101,10 @@ pub enum Toward {
     Mid(Dir),
     /// 向指尖方向: where the hand's fingers point.
     Fingers,
+    /// 向外: away from the body where the hand is (forward before the body; to the hand's side
+    /// beside the head, where 明天's index moves from the temple); as a direction alone,
+    /// forward.
+    Away,
 }
 
 impl Toward {
@@ -118,6 +122,7 @@ impl Toward {
             Toward::Own(d) => side.add(d),
             Toward::Mid(d) => side.neg().add(d),
             Toward::Fingers => tips,
+            Toward::Away => Dir::OUT,
         }
     }
     /// The opposite direction (从上…: the movement goes the other way).
@@ -127,6 +132,7 @@ impl Toward {
             Toward::Own(d) => Toward::Mid(d.neg()),
             Toward::Mid(d) => Toward::Own(d.neg()),
             Toward::Fingers => Toward::Fingers,
+            Toward::Away => Toward::Abs(Dir::IN),
         }
     }
     fn parts(self) -> (u8, Dir) {
@@ -135,6 +141,7 @@ impl Toward {
             Toward::Own(d) => (1, d),
             Toward::Mid(d) => (2, d),
             Toward::Fingers => (3, Dir::ZERO),
+            Toward::Away => (0, Dir::OUT),
         }
     }
     /// Two words of one direction phrase together (前 + 斜下方, 两侧 + 上方, 右 + 斜前方);
@@ -607,7 +614,7 @@ const DIRECTION_WORDS: &[(&str, Toward)] = &[
     ("下", Toward::Abs(Dir::DOWN)),
     ("内", Toward::Abs(Dir::IN)),
     ("里", Toward::Abs(Dir::IN)),
-    ("外", Toward::Abs(Dir::OUT)),
+    ("外", Toward::Away),
     ("左", Toward::Abs(Dir::LEFT)),
     ("右", Toward::Abs(Dir::RIGHT)),
     ("高", Toward::Abs(Dir::UP)),

@@ -44,6 +44,11 @@ pub struct Body {
 /// ([`Body::place_for_hand`]).
 pub const UPRIGHT_NEARER_M: f64 = 0.04;
 pub const UPRIGHT_HIGHER_M: f64 = 0.04;
+/// How much lower and farther out it holds a hand pointing straight down (走's legs, 撮合
+/// fingertips down): the forearm then points down and forward, so the wrist bends the hand down
+/// within its range instead of past it from a forearm that rises to the place.
+pub const DOWNWARD_LOWER_M: f64 = 0.14;
+pub const DOWNWARD_FARTHER_M: f64 = 0.02;
 
 impl Body {
     pub fn new(rig: &Rig, world: &World) -> Body {
@@ -121,8 +126,10 @@ impl Body {
             return Some((p, out));
         }
         let up = fingers.y.clamp(0.0, 1.0);
+        let down = (-fingers.y).clamp(0.0, 1.0);
         Some((
-            p + DVec3::new(0.0, UPRIGHT_HIGHER_M, -UPRIGHT_NEARER_M) * up,
+            p + DVec3::new(0.0, UPRIGHT_HIGHER_M, -UPRIGHT_NEARER_M) * up
+                + DVec3::new(0.0, -DOWNWARD_LOWER_M, DOWNWARD_FARTHER_M) * down,
             out,
         ))
     }
@@ -170,7 +177,9 @@ impl Body {
                 self.shoulders[side as usize] + v(0.12 * sx, -0.22, 0.18),
                 v(sx, 0.0, 0.0),
             ),
-            "other-hand" => (self.chest + v(0.0, 0.03, 0.32), DVec3::Z),
+            // Where hands meet, in front of the chest at the neutral space's height (the
+            // national dictionary's two-hand signs meet there: 人, 家, 书).
+            "other-hand" => (self.chest + v(0.0, 0.09, 0.31), DVec3::Z),
             // Where fingerspelling is held: in front of the shoulder, a little toward the
             // midline, 8 cm below it (the fingers of an upright hand reach the chin), close
             // enough that the 0.31 m upper arm hangs about 25° forward, as real signers' does
@@ -255,6 +264,33 @@ impl Body {
             c + d.normalize_or(DVec3::Z) * radius
         }
     }
+}
+
+/// The upper arm's radius (shoulder to elbow) and the forearm's at the elbow and at the wrist,
+/// metres: a forearm tapers to the wrist (about 25 cm round below the elbow, 16 cm at the wrist),
+/// so a hand touching the other hand's palm near its wrist (在, 茶) is not in the other forearm.
+pub const UPPER_ARM_RADIUS_M: f64 = 0.04;
+pub const FOREARM_RADIUS_AT_ELBOW_M: f64 = 0.04;
+pub const FOREARM_RADIUS_AT_WRIST_M: f64 = 0.025;
+
+/// How deep `p` is inside an arm (shoulder → elbow → wrist; negative: outside by that much): the
+/// upper arm a capsule of [`UPPER_ARM_RADIUS_M`], the forearm a cone from
+/// [`FOREARM_RADIUS_AT_ELBOW_M`] to [`FOREARM_RADIUS_AT_WRIST_M`].
+pub fn arm_depth(p: DVec3, shoulder: DVec3, elbow: DVec3, wrist: DVec3) -> f64 {
+    let closest = |a: DVec3, b: DVec3| {
+        let ab = b - a;
+        let t = if ab.length_squared() < 1e-12 {
+            0.0
+        } else {
+            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        };
+        (t, p.distance(a + ab * t))
+    };
+    let (_, du) = closest(shoulder, elbow);
+    let (t, df) = closest(elbow, wrist);
+    let radius =
+        FOREARM_RADIUS_AT_ELBOW_M + (FOREARM_RADIUS_AT_WRIST_M - FOREARM_RADIUS_AT_ELBOW_M) * t;
+    (UPPER_ARM_RADIUS_M - du).max(radius - df)
 }
 
 /// A part of the face a hand can hide from the viewer.

@@ -404,6 +404,21 @@ pub(super) fn plan_hands(
         let (d, nd) = plans.split_at_mut(1);
         place_on_other_hand(rig, &mut d[0], &mut nd[0], world_rest, body);
     }
+    // Mirrored hands that meet (人's index fingers, 家's roof): each on its own side of the
+    // midline, their contact points the description's distance apart (touching skin to skin),
+    // not both on the one point.
+    if sign.hands == Hands::Symmetric
+        && plans.len() == 2
+        && plans.iter().all(|p| p.spec.location.place == "other-hand")
+    {
+        for p in &mut plans {
+            let apart = HAND_HALF_THICKNESS_M + 0.5 * p.spec.location.distance.offset();
+            p.target += DVec3::X * (p.side.sign() * apart);
+            p.wrist_start = p.target - p.orientation * p.offset;
+            p.part = DVec3::X * (p.side.sign() * PART_M);
+            fit_wrist(rig, p, world_rest, body);
+        }
+    }
     let on_base = |s: &HandSpec| {
         std::iter::once(&s.location)
             .chain(&s.end_location)
@@ -411,6 +426,7 @@ pub(super) fn plan_hands(
     };
     if plans.len() == 2 && on_base(&plans[0].spec) {
         let (d, nd) = plans.split_at_mut(1);
+        hold_base(rig, &d[0], &mut nd[0], world_rest, body);
         place_on_base(rig, &mut d[0], &nd[0], world_rest, body);
     }
     for p in &mut plans {
@@ -752,6 +768,27 @@ fn base_point(rig: &Rig, nd: &HandPlan, place: &str) -> Option<(DVec3, Vec<DVec3
     })
 }
 
+/// How far toward the midline a base hand in the signing space is held, and how much lower it
+/// is held for a dominant hand whose fingers come down onto it (metres): the dominant hand does
+/// not reach across the body to it, and a hand pointing down over it bends at the wrist within
+/// its range from a forearm that slopes down.
+const BASE_TOWARD_MIDLINE_M: f64 = 0.05;
+const BASE_LOWER_FOR_DOWNWARD_M: f64 = 0.10;
+
+/// Holds the base hand (the non-dominant one a dominant hand acts on) where a signer holds it:
+/// nearer the midline than its own side of the signing space, and lower for a dominant hand
+/// that points down onto it.
+fn hold_base(rig: &Rig, d: &HandPlan, nd: &mut HandPlan, world_rest: &World, body: &Body) {
+    if !nd.spec.location.place.starts_with("neutral") {
+        return;
+    }
+    let down = (-d.spec.direction.y).clamp(0.0, 1.0);
+    nd.target += DVec3::X * (-nd.side.sign() * BASE_TOWARD_MIDLINE_M)
+        + DVec3::NEG_Y * (BASE_LOWER_FOR_DOWNWARD_M * down);
+    nd.wrist_start = nd.target - nd.orientation * nd.offset;
+    fit_wrist(rig, nd, world_rest, body);
+}
+
 /// Puts the dominant hand on the point of the non-dominant hand its place names (the base it
 /// touches, strokes or moves on: 茶's fingers on the other hand's fingers, 在's hand on the
 /// other palm), and ends its movement on such a point where the `end_location` names one. The
@@ -815,11 +852,6 @@ const MAX_SEPARATION_M: f64 = 0.15;
 /// arm over the sign's movement.
 fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f64 {
     const SAMPLES: usize = 12;
-    let segment = |p: DVec3, s: DVec3, e: DVec3| {
-        let se = e - s;
-        let t = ((p - s).dot(se) / se.length_squared()).clamp(0.0, 1.0);
-        p.distance(s + se * t)
-    };
     let mut worst = f64::MIN;
     for k in 0..=SAMPLES {
         let u = k as f64 / SAMPLES as f64;
@@ -841,8 +873,8 @@ fn arms_excess(a: &HandPlan, b: &HandPlan, world_rest: &World, body: &Body) -> f
             let shoulder = ik_shoulder(y, world_rest, &iy);
             for &p in &x.points {
                 let q = ix.wrist + x.orientation * p;
-                let d = segment(q, shoulder, iy.elbow).min(segment(q, iy.elbow, iy.wrist));
-                worst = worst.max(ARM_RADIUS_M - d - CONTACT_ALLOWANCE_M);
+                let depth = super::body::arm_depth(q, shoulder, iy.elbow, iy.wrist);
+                worst = worst.max(depth - CONTACT_ALLOWANCE_M);
             }
         }
     }

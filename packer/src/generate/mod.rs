@@ -473,10 +473,17 @@ mod dictionary_tests {
         for (name, sign) in &signs {
             assert!(sign.source.contains("Deaf signers"), "{name}: source");
         }
+        let mut problems = Vec::new();
         for g in default_dictionary_generated() {
             assert_eq!(g.clip.rotations[0].len(), skeleton.len());
-            motion::tests::check_clip(&rig, &body, &g.name, &g.clip);
+            problems.extend(motion::tests::clip_problem(&rig, &body, &g.name, &g.clip));
         }
+        assert!(
+            problems.is_empty(),
+            "{} entries:\n{}",
+            problems.len(),
+            problems.join("\n")
+        );
     }
 
     /// Distance from `p` to the segment `a`–`b`.
@@ -488,8 +495,9 @@ mod dictionary_tests {
 
     /// Coarse body capsules against the hand: palm centre and the five fingertips of each hand
     /// on every frame of every entry must stay outside the torso (spine_01 → spine_03, 11 cm),
-    /// the neck (neck_01 → head, 6 cm), the head (a 9 cm sphere 7 cm above the head joint) and the other arm's upper and lower
-    /// arm (4 cm). Intended contact (touching the chest, chin, cheek) puts a fingertip on the
+    /// the neck (neck_01 → head, 6 cm), the head (a 9 cm sphere 7 cm above the head joint) and the
+    /// other arm ([`super::body::arm_depth`]: the upper arm 4 cm, the forearm tapering from 4 cm at
+    /// the elbow to 2.5 cm at the wrist). Intended contact (touching the chest, chin, cheek) puts a fingertip on the
     /// skin, which these capsules approximate only to a few centimetres: 3 cm of penetration
     /// is allowed for that.
     #[test]
@@ -516,8 +524,12 @@ mod dictionary_tests {
                             0.11 - to_segment(p, w[rig.spine[0]].1, w[rig.spine[2]].1),
                             0.06 - to_segment(p, w[rig.neck].1, w[rig.head].1),
                             0.09 - p.distance(head),
-                            0.04 - to_segment(p, w[other.upperarm].1, w[other.lowerarm].1),
-                            0.04 - to_segment(p, w[other.lowerarm].1, w[other.hand].1),
+                            super::body::arm_depth(
+                                p,
+                                w[other.upperarm].1,
+                                w[other.lowerarm].1,
+                                w[other.hand].1,
+                            ),
                         ];
                         let d = depths.iter().copied().fold(f64::MIN, f64::max);
                         if d > worst.0 {
@@ -556,7 +568,7 @@ mod dictionary_tests {
         assert!(
             failures.is_empty(),
             "{} entries go more than {ALLOWANCE_M} m into the body \
-             [torso, neck, head, other upper arm, other forearm]:\n{}",
+             [torso, neck, head, other arm]:\n{}",
             failures.len(),
             failures.join("\n")
         );

@@ -17,10 +17,10 @@ use signrt::Skeleton;
 
 use super::body::Body;
 use super::description::{Contact, HandSpec, SignDescription};
-use super::hand_plan::{plan_hands, Attempt, HandPlan, ARM_RADIUS_M, SWIVEL_COMFORT_DEG};
+use super::hand_plan::{plan_hands, Attempt, HandPlan, SWIVEL_COMFORT_DEG};
 use super::handshape::HandshapeLibrary;
-use super::solve::{pose_hand, ArmState};
-use super::timeline::{Phase, Timeline};
+use super::solve::{pose_hand, ArmState, FromPose};
+use super::timeline::{min_jerk, Phase, Timeline};
 use super::{GenerateError, Rig, Side, World};
 use crate::source::SourceClip;
 
@@ -114,21 +114,97 @@ pub fn generate_parts(
     fps: f64,
 ) -> Result<(SourceClip, Vec<(usize, usize)>), GenerateError> {
     if sign.next.is_empty() {
-        let (clip, span) = generate_part(sign, rig, lib, fps)?;
+        let (clip, span) = generate_part(sign, rig, lib, fps, None)?;
         return Ok((clip, vec![span]));
     }
-    let parts = sign
-        .parts()
+    let parts = chained_parts(sign, rig, lib, fps)?;
+    let n = parts.len();
+    // Every part but the last ends at its end hold, where the next one's way in starts.
+    let cut = parts
         .into_iter()
-        .map(|p| generate_part(&p.first_part(), rig, lib, fps))
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(super::parts::join_parts(rig, parts))
+        .enumerate()
+        .map(|(k, (clip, span))| {
+            if k + 1 < n {
+                (clip.span(0, span.1), span)
+            } else {
+                (clip, span)
+            }
+        })
+        .collect();
+    Ok(super::parts::join_parts(cut))
+}
+
+/// Each part's clip with its span, the first from rest, each later one coming from the end
+/// hold of the one before (its way in is the transition between them: around the shoulder,
+/// out of the body, as the way in from rest is).
+fn chained_parts(
+    sign: &SignDescription,
+    rig: &Rig,
+    lib: &HandshapeLibrary,
+    fps: f64,
+) -> Result<Vec<(SourceClip, (usize, usize))>, GenerateError> {
+    let world_rest = rig.fk(&rig.rest_rotation);
+    let body = Body::new(rig, &world_rest);
+    let mut out: Vec<(SourceClip, (usize, usize))> = Vec::with_capacity(sign.part_count());
+    for part in sign.parts() {
+        let part = part.first_part();
+        let Some((before, (_, before_last))) = out.last() else {
+            out.push(generate_part(&part, rig, lib, fps, None)?);
+            continue;
+        };
+        let before_last = *before_last;
+        let from = FromPose::new(rig, &before.rotations[before_last]);
+        let (clip, span) = generate_part(&part, rig, lib, fps, Some(&from))?;
+        // A way in from the part before that the arm cannot make smoothly (its elbow swings
+        // over where the wrist passes the shoulder) is made as the planner's transition between
+        // two words instead, each joint turning straight from one hold to the next; where that
+        // cannot be made smoothly either (a wrist turning round past its range), by way of
+        // rest: the part before's way out, then this part's way in.
+        if clip_is_sound(rig, &body, &clip.span(0, span.0)) {
+            out.push((clip, span));
+            continue;
+        }
+        let (alone, (first, last)) = generate_part(&part, rig, lib, fps, None)?;
+        let way = super::parts::straight_way(rig, &from.local, &alone.rotations[first], fps);
+        let mut straight = vec![from.local.clone()];
+        straight.extend(way);
+        straight.push(alone.rotations[first].clone());
+        let probe = SourceClip {
+            rotations: straight.clone(),
+            translations: vec![rig.rest_translation.clone(); straight.len()],
+            rotation_dofs: vec![Vec::new(); straight.len()],
+            ..alone.clone()
+        };
+        let (lead, alone, first, last) = if clip_is_sound(rig, &body, &probe) {
+            straight.pop();
+            (straight, alone, first, last)
+        } else {
+            // Down to the relaxed arms, then in from there.
+            let idle = rig.idle_rotation();
+            let mut lead = vec![from.local.clone()];
+            lead.extend(super::parts::straight_way(rig, &from.local, &idle, fps));
+            let (again, (first, last)) =
+                generate_part(&part, rig, lib, fps, Some(&FromPose::new(rig, &idle)))?;
+            lead.extend(again.rotations[..first].iter().cloned());
+            (lead, again, first, last)
+        };
+        let ahead = lead.len();
+        let mut rotations = lead;
+        rotations.extend(alone.rotations[first..].iter().cloned());
+        let mut clip = alone;
+        clip.translations = vec![rig.rest_translation.clone(); rotations.len()];
+        clip.rotation_dofs = vec![Vec::new(); rotations.len()];
+        clip.rotations = rotations;
+        out.push((clip, (ahead, ahead + last - first)));
+    }
+    Ok(out)
 }
 
 /// The clip of an entry as the archive stores it: its useful span only (the planner plays
 /// nothing else; its transitions between words stand in for the rise from rest and the return
 /// to it), with each part's span in it, each part with its own face, mouth and head gestures
-/// ([`super::nonmanual::apply_nonmanual`]), the parts joined by [`super::parts::join_parts`].
+/// ([`super::nonmanual::apply_nonmanual`]) over its span, the parts joined by
+/// [`super::parts::join_parts`].
 pub fn generate_entry(
     sign: &SignDescription,
     skeleton: &Skeleton,
@@ -136,24 +212,50 @@ pub fn generate_entry(
     lib: &HandshapeLibrary,
     fps: f64,
 ) -> Result<(SourceClip, Vec<(usize, usize)>), GenerateError> {
-    let mut parts = Vec::with_capacity(sign.part_count());
-    for part in sign.parts() {
-        let part = part.first_part();
-        let (clip, (first, last)) = generate_part(&part, rig, lib, fps)?;
-        let mut clip = clip.span(first, last);
-        super::nonmanual::apply_nonmanual(&part.nonmanual, skeleton, &mut clip);
-        let last = clip.frame_count() - 1;
-        parts.push((clip, (0, last)));
+    let parts = chained_parts(sign, rig, lib, fps)?;
+    let n = parts.len();
+    let mut kept = Vec::with_capacity(n);
+    for (k, ((clip, (first, last)), part)) in parts.into_iter().zip(sign.parts()).enumerate() {
+        // The first part from its start hold, the last to its end hold; a later part keeps its
+        // way in from the part before (the transition between them).
+        let from = if k == 0 { first } else { 0 };
+        let to = last;
+        let mut clip = clip.span(from, to);
+        let span = (first - from, last - from);
+        let mut held = clip.span(span.0, span.1);
+        super::nonmanual::apply_nonmanual(&part.nonmanual, skeleton, &mut held);
+        splice(&mut clip, &held, span.0);
+        kept.push((clip, span));
     }
-    Ok(super::parts::join_parts(rig, parts))
+    Ok(super::parts::join_parts(kept))
 }
 
-/// One part's clip and its useful span.
+/// Writes `held` (a span of `clip` starting at frame `at`, with its gestures) back into `clip`.
+fn splice(clip: &mut SourceClip, held: &SourceClip, at: usize) {
+    for (k, r) in held.rotations.iter().enumerate() {
+        clip.rotations[at + k] = r.clone();
+    }
+    if let Some(face) = &held.face {
+        let n = clip.frame_count();
+        let faces = clip
+            .face
+            .get_or_insert_with(|| vec![signrt::face::NEUTRAL_FACE; n]);
+        for (k, f) in face.iter().enumerate() {
+            faces[at + k] = *f;
+        }
+    }
+}
+
+/// The plans a clip was made from, the clip and its useful span.
+type Chosen = (Vec<HandPlan>, SourceClip, (usize, usize));
+
+/// One part's clip and its useful span, its way in from rest or from `from`.
 fn generate_part(
     sign: &SignDescription,
     rig: &Rig,
     lib: &HandshapeLibrary,
     fps: f64,
+    from: Option<&FromPose>,
 ) -> Result<(SourceClip, (usize, usize)), GenerateError> {
     if !(fps.is_finite() && fps >= 5.0) {
         return Err(GenerateError::Sign {
@@ -163,15 +265,27 @@ fn generate_part(
     }
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let (_, clip, span) = choose_plans(sign, rig, lib, &world_rest, &body, fps)?;
-    Ok((clip, span))
+    let ((_, clip, span), sound) = choose_plans(sign, rig, lib, &world_rest, &body, fps, from)?;
+    if sound || sign.is_static() {
+        return Ok((clip, span));
+    }
+    // None sound: the slowest, whose joints turn least in a frame.
+    let mut slowest = (clip, span);
+    for scale in SLOWER {
+        let slower = SignDescription {
+            duration: (sign.duration * scale).min(MAX_SLOWED_S.max(sign.duration)),
+            ..sign.clone()
+        };
+        let ((_, clip, span), sound) =
+            choose_plans(&slower, rig, lib, &world_rest, &body, fps, from)?;
+        if sound {
+            return Ok((clip, span));
+        }
+        slowest = (clip, span);
+    }
+    Ok(slowest)
 }
 
-/// The plans a clip was made from, the clip and its useful span.
-type Chosen = (Vec<HandPlan>, SourceClip, (usize, usize));
-
-/// The plans tried in turn, and the clip of the first that is sound ([`clip_is_sound`]); the
-/// last is taken whatever it gives.
 fn choose_plans(
     sign: &SignDescription,
     rig: &Rig,
@@ -179,7 +293,8 @@ fn choose_plans(
     world_rest: &World,
     body: &Body,
     fps: f64,
-) -> Result<Chosen, GenerateError> {
+    from: Option<&FromPose>,
+) -> Result<(Chosen, bool), GenerateError> {
     let attempts = SWIVEL_LEVELS_DEG
         .iter()
         .map(|&d| Attempt {
@@ -191,15 +306,26 @@ fn choose_plans(
             tilt: false,
         }));
     let n = SWIVEL_LEVELS_DEG.len() + 2;
+    let mut last = None;
     for (k, attempt) in attempts.enumerate() {
         let plans = plan_hands(sign, rig, lib, world_rest, body, attempt)?;
-        let (clip, span) = generate_planned(sign, rig, world_rest, body, plans.clone(), fps)?;
-        if k + 1 == n || clip_is_sound(rig, body, &clip) {
-            return Ok((plans, clip, span));
+        let (clip, span) = generate_planned(sign, rig, world_rest, body, plans.clone(), fps, from)?;
+        if clip_is_sound(rig, body, &clip) {
+            return Ok(((plans, clip, span), true));
+        }
+        if k + 1 == n {
+            last = Some((plans, clip, span));
         }
     }
-    unreachable!("the last attempt is always taken")
+    Ok((last.expect("the last attempt is always taken"), false))
 }
+
+/// How much longer a sign's movement is made when no plan makes it soundly at its own speed
+/// (a hand that opens and closes, or a stroke beside the shoulder, faster than a joint turns
+/// in a frame): a movement the arm cannot make that fast is made slower, up to three times as
+/// long (and at most [`MAX_SLOWED_S`]).
+const SLOWER: [f64; 3] = [1.5, 2.0, 3.0];
+const MAX_SLOWED_S: f64 = 3.0;
 
 /// The largest elbow swivel tried first, then smaller ones: a clip whose swivelled elbows make a
 /// joint step too far between frames, or put a hand into the body or the other arm (the elbow's
@@ -220,11 +346,6 @@ const SOUND_WRIST_TORSO_M: f64 = 0.121;
 /// Whether every frame's joint steps and hand points are within [`SOUND_STEP_RAD`] and
 /// [`SOUND_DEPTH_M`].
 fn clip_is_sound(rig: &Rig, body: &Body, clip: &SourceClip) -> bool {
-    let segment = |p: DVec3, a: DVec3, b: DVec3| {
-        let ab = b - a;
-        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-        p.distance(a + ab * t)
-    };
     for (i, frame) in clip.rotations.iter().enumerate() {
         if i > 0
             && frame
@@ -246,7 +367,7 @@ fn clip_is_sound(rig: &Rig, body: &Body, clip: &SourceClip) -> bool {
                 .map(|f| rig.tip_in(&w, side, f))
                 .chain(std::iter::once(rig.palm_centre(&w, side)));
             for p in points {
-                let arm = ARM_RADIUS_M - segment(p, s, e).min(segment(p, e, h));
+                let arm = super::body::arm_depth(p, s, e, h);
                 if body.depth(p).max(arm) > SOUND_DEPTH_M {
                     return false;
                 }
@@ -264,6 +385,7 @@ fn generate_planned(
     body: &Body,
     plans: Vec<HandPlan>,
     fps: f64,
+    from: Option<&FromPose>,
 ) -> Result<(SourceClip, (usize, usize)), GenerateError> {
     // Transition lengths from the largest joint rotation between rest and the sign's poses.
     // Joints no hand drives (the idle arm of a one-handed sign) stay at the relaxed idle pose.
@@ -274,7 +396,9 @@ fn generate_planned(
         for p in &plans {
             let mut state = ArmState::at_rest(rig, world_rest, p.side);
             for &phase in phases {
-                pose_hand(p, phase, 0.0, rig, world_rest, body, &mut state, &mut local);
+                pose_hand(
+                    p, phase, 0.0, rig, world_rest, body, &mut state, &mut local, None,
+                );
             }
         }
         local
@@ -300,8 +424,9 @@ fn generate_planned(
         let hand = rig.arm(p.side).hand;
         p.hand_local = (start[hand], end[hand]);
     }
+    let before = from.map_or(&idle, |f| &f.local);
     let timeline = Timeline {
-        frames_in: transition(largest(&idle, &start)),
+        frames_in: transition(largest(before, &start)),
         frames_hold: (hold_seconds(sign) * fps).round() as usize,
         frames_move: (sign.duration * fps).round().max(1.0) as usize,
         frames_out: transition(largest(&end, &idle)),
@@ -310,14 +435,33 @@ fn generate_planned(
     let mut rotations: Vec<Vec<DQuat>> = Vec::with_capacity(n);
     let mut states: Vec<ArmState> = plans
         .iter()
-        .map(|p| ArmState::at_rest(rig, world_rest, p.side))
+        .map(|p| match from {
+            Some(f) => ArmState::at(f.world[rig.arm(p.side).lowerarm].1),
+            None => ArmState::at_rest(rig, world_rest, p.side),
+        })
         .collect();
     for i in 0..n {
-        let mut local = idle.clone();
         let phase = timeline.phase(i);
-        for (p, state) in plans.iter().zip(states.iter_mut()) {
+        // Joints no hand drives: from the part before's pose to idle on the way in.
+        let mut local = match (from, phase) {
+            (Some(f), Phase::In(u)) => f
+                .local
+                .iter()
+                .zip(&idle)
+                .map(|(a, b)| a.slerp(*b, min_jerk(u)))
+                .collect(),
+            _ => idle.clone(),
+        };
+        for (p, state) in plans.iter_mut().zip(states.iter_mut()) {
             if matches!(phase, Phase::Sign(_)) && state.hand.is_none() {
                 state.hand = Some(p.hand_local.0);
+            }
+            // The way out starts from the wrist's last turn in the sign as made (the tracked,
+            // step-bounded turn of a hand that turns may end short of the planned one).
+            if matches!(phase, Phase::Out(_)) {
+                if let Some(h) = state.hand.take() {
+                    p.hand_local.1 = h;
+                }
             }
             pose_hand(
                 p,
@@ -328,6 +472,7 @@ fn generate_planned(
                 body,
                 state,
                 &mut local,
+                from,
             );
         }
         if let Some(prev) = rotations.last() {
@@ -370,7 +515,7 @@ pub fn hold_targets(
 ) -> Result<Vec<(Side, DVec3, Contact)>, GenerateError> {
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let (plans, _, _) = choose_plans(sign, rig, lib, &world_rest, &body, fps)?;
+    let ((plans, _, _), _) = choose_plans(sign, rig, lib, &world_rest, &body, fps, None)?;
     Ok(plans
         .into_iter()
         .map(|p| (p.side, p.target, p.spec.contact))
@@ -487,10 +632,18 @@ direction = "out"
         for side in [Side::Left, Side::Right] {
             let (base, out) = body.place("neutral", side).unwrap();
             let at = |fingers: DVec3| body.place_for_hand("neutral", side, fingers).unwrap();
-            // Level, forward or down: where the forearm lies forward.
-            for level in [DVec3::Z, DVec3::X, DVec3::NEG_Y, DVec3::new(0.0, -0.6, 0.8)] {
+            // Level: where the forearm lies forward.
+            for level in [DVec3::Z, DVec3::X] {
                 assert_eq!(at(level), (base, out));
             }
+            // Straight down: lower and farther out by the downward shift, part of it for a hand
+            // half down.
+            let (down, down_out) = at(DVec3::NEG_Y);
+            assert_eq!(down_out, out);
+            assert!((base.y - down.y - super::super::body::DOWNWARD_LOWER_M).abs() < 1e-12);
+            assert!((down.z - base.z - super::super::body::DOWNWARD_FARTHER_M).abs() < 1e-12);
+            let (half_down, _) = at(DVec3::new(0.0, -0.6, 0.8));
+            assert!(half_down.y > down.y && half_down.y < base.y);
             // Straight up: the full shift; half up: part of it, along the same line.
             let (up, up_out) = at(DVec3::Y);
             assert_eq!(up_out, out);
@@ -811,28 +964,46 @@ duration = 0.8
     }
 
     pub(crate) fn check_clip(rig: &Rig, body: &Body, name: &str, clip: &SourceClip) {
+        if let Some(problem) = clip_problem(rig, body, name, clip) {
+            panic!("{problem}");
+        }
+    }
+
+    /// The first thing wrong with a clip, if any: a rotation not a unit quaternion, a joint
+    /// turning more than 0.25 rad between frames, a wrist inside the torso.
+    pub(crate) fn clip_problem(
+        rig: &Rig,
+        body: &Body,
+        name: &str,
+        clip: &SourceClip,
+    ) -> Option<String> {
         for (i, frame) in clip.rotations.iter().enumerate() {
             for q in frame {
-                assert!(
-                    q.is_finite() && (q.length() - 1.0).abs() < 1e-6,
-                    "{name} frame {i}"
-                );
+                if !(q.is_finite() && (q.length() - 1.0).abs() < 1e-6) {
+                    return Some(format!("{name} frame {i}: not a unit rotation"));
+                }
             }
             if i > 0 {
                 for (j, (a, b)) in frame.iter().zip(&clip.rotations[i - 1]).enumerate() {
                     let step = a.angle_between(*b);
-                    assert!(step <= 0.25, "{name} frame {i} joint {j}: step {step} rad");
+                    if step > 0.25 {
+                        return Some(format!(
+                            "{name} frame {i} of {} joint {j}: step {step} rad",
+                            clip.rotations.len()
+                        ));
+                    }
                 }
             }
             let world = rig.fk(frame);
             for side in [Side::Left, Side::Right] {
                 let w = world[rig.arm(side).hand].1;
-                let inside = body.outside_torso(w, 0.12) != w;
-                assert!(
-                    !inside,
-                    "{name} frame {i}: {side:?} wrist {w:?} inside the torso"
-                );
+                if body.outside_torso(w, 0.12) != w {
+                    return Some(format!(
+                        "{name} frame {i}: {side:?} wrist {w:?} inside the torso"
+                    ));
+                }
             }
         }
+        None
     }
 }

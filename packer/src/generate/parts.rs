@@ -1,133 +1,35 @@
 //! Signs in parts (a compound: 医院 is the sign for 医生, then a roof): each part is generated
-//! as a sign of its own ([`super::motion`]) and the parts are joined in one clip, the end hold of
-//! one followed by a transition to the start hold of the next.
-//!
-//! The transition between two parts is the planner's between two words
-//! ([`signrt::plan`]: its length from the elbows' and wrists' travel by the reference method's
-//! distance, each joint's rotation SLERPed and eased by smoothstep), made longer where a joint
-//! would otherwise turn more than [`MAX_PART_STEP_RAD`] in one frame, every arm joint kept in its
-//! anatomical range ([`super::limits`]: a SLERP between two poses in range can leave the wrist's).
-//! The face blends linearly across it.
+//! as a sign of its own ([`super::motion`]), the first from rest and each later one coming from
+//! the end hold of the one before: its way in is the transition between them, made as the way
+//! in from rest is (the wrist around the shoulder, fingers kept out of the body, every joint in
+//! its range, the transition's length from the largest joint rotation it covers). A SLERP
+//! between the two holds instead passed hands through the head (教师: 教育, then 男 at the
+//! forehead). [`join_parts`] strings the clips together.
 
-use glam::{DQuat, DVec3, Vec3};
+use glam::DQuat;
 use signrt::face::{FaceWeights, NEUTRAL_FACE};
-use signrt::plan::{
-    transition_distance_cm, transition_frames, MAX_TRANSITION_FRAMES, TRANSITION_FPS,
-};
 
-use super::{Rig, Side};
 use crate::source::SourceClip;
 
-/// The most a joint turns between two frames of a transition between parts (radians): below
-/// the generator's soundness bound with a margin for smoothstep's peak.
-pub const MAX_PART_STEP_RAD: f64 = 0.2;
-
-/// The elbows' and wrists' positions in [`signrt::plan::HandJoints::positions`]' order (left
-/// elbow, left wrist, right elbow, right wrist), for the transition rule.
-fn hand_joints(rig: &Rig, pose: &[DQuat]) -> [Vec3; 4] {
-    let world = rig.fk(pose);
-    let p = |j: usize| world[j].1.as_vec3();
-    let (l, r) = (rig.arm(Side::Left), rig.arm(Side::Right));
-    [p(l.lowerarm), p(l.hand), p(r.lowerarm), p(r.hand)]
-}
-
-/// Frames inserted between the pose `a` (a part's end hold) and `b` (the next part's start
-/// hold) at `fps`.
-pub fn transition_between(rig: &Rig, a: &[DQuat], b: &[DQuat], fps: f64) -> usize {
-    let d = transition_distance_cm(&hand_joints(rig, a), &hand_joints(rig, b));
-    let by_travel =
-        (transition_frames(d, MAX_TRANSITION_FRAMES) as f64 * fps / TRANSITION_FPS as f64).round();
-    let largest = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| x.angle_between(*y))
-        .fold(0.0, f64::max);
-    // Smoothstep's steepest slope is 1.5 times its mean.
-    let by_step = (1.5 * largest / MAX_PART_STEP_RAD).ceil() - 1.0;
-    by_travel.max(by_step).max(0.0) as usize
-}
-
-fn smoothstep(t: f64) -> f64 {
-    let t = t.clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-/// Joins the parts' clips, each with its useful span `(first, last)`: the first part from its
-/// first frame to its end hold, each later part from its start hold, the last one to its last
-/// frame, with a transition between each end hold and the next start hold. Returns the clip and
-/// each part's span in it.
-pub fn join_parts(
-    rig: &Rig,
-    parts: Vec<(SourceClip, (usize, usize))>,
-) -> (SourceClip, Vec<(usize, usize)>) {
-    let n = parts.len();
-    assert!(n > 0, "a sign has at least one part");
-    let frame_time = parts[0].0.frame_time;
-    let fps = 1.0 / frame_time;
+/// Joins the parts' clips, each with its useful span `(first, last)` in it: the first whole,
+/// each later one without its first frame (the pose the one before ends in, where its way in
+/// starts). Returns the clip and each part's span in it.
+pub fn join_parts(parts: Vec<(SourceClip, (usize, usize))>) -> (SourceClip, Vec<(usize, usize)>) {
+    assert!(!parts.is_empty(), "a sign has at least one part");
     let with_face = parts.iter().any(|(c, _)| c.face.is_some());
-    let limits = [
-        super::limits::limited_joints(rig, Side::Left),
-        super::limits::limited_joints(rig, Side::Right),
-    ];
     let mut out = SourceClip {
-        frame_time,
+        frame_time: parts[0].0.frame_time,
         rotations: Vec::new(),
         translations: Vec::new(),
         rotation_dofs: Vec::new(),
         translation_channels: parts[0].0.translation_channels.clone(),
         face: with_face.then(Vec::new),
     };
-    let mut spans = Vec::with_capacity(n);
+    let mut spans = Vec::with_capacity(parts.len());
     for (k, (clip, (first, last))) in parts.into_iter().enumerate() {
-        let from = if k == 0 { 0 } else { first };
-        let to = if k + 1 == n {
-            clip.frame_count() - 1
-        } else {
-            last
-        };
-        let face_of =
-            |f: usize| -> FaceWeights { clip.face.as_ref().map_or(NEUTRAL_FACE, |faces| faces[f]) };
-        if k > 0 {
-            let a = out.rotations.last().expect("the first part is in").clone();
-            let b = &clip.rotations[first];
-            let inserted = transition_between(rig, &a, b, fps);
-            let face_a = out.face.as_ref().and_then(|f| f.last().copied());
-            let trans_a = out.translations.last().expect("as rotations").clone();
-            for i in 1..=inserted {
-                let t = smoothstep(i as f64 / (inserted + 1) as f64);
-                let mut pose: Vec<DQuat> = a
-                    .iter()
-                    .zip(b)
-                    .map(|(x, y)| {
-                        let y = if x.dot(*y) < 0.0 { -*y } else { *y };
-                        x.slerp(y, t).normalize()
-                    })
-                    .collect();
-                for joints in &limits {
-                    super::limits::clamp_arm(rig, joints, &mut pose);
-                }
-                keep_continuous(&out.rotations, &mut pose);
-                out.rotations.push(pose);
-                out.translations.push(
-                    trans_a
-                        .iter()
-                        .zip(&clip.translations[first])
-                        .map(|(x, y): (&DVec3, &DVec3)| x.lerp(*y, t))
-                        .collect(),
-                );
-                out.rotation_dofs.push(Vec::new());
-                if let (Some(faces), Some(fa)) = (out.face.as_mut(), face_a) {
-                    let fb = face_of(first);
-                    let mut w = fa;
-                    for (c, v) in w.iter_mut().enumerate() {
-                        *v += (fb[c] - *v) * t as f32;
-                    }
-                    faces.push(w);
-                }
-            }
-        }
-        let start = out.rotations.len();
-        for f in from..=to {
+        let skip = usize::from(k > 0);
+        let at = out.rotations.len();
+        for f in skip..clip.frame_count() {
             let mut pose = clip.rotations[f].clone();
             keep_continuous(&out.rotations, &mut pose);
             out.rotations.push(pose);
@@ -135,12 +37,61 @@ pub fn join_parts(
             out.rotation_dofs
                 .push(clip.rotation_dofs.get(f).cloned().unwrap_or_default());
             if let Some(faces) = out.face.as_mut() {
-                faces.push(face_of(f));
+                let w: FaceWeights = clip.face.as_ref().map_or(NEUTRAL_FACE, |c| c[f]);
+                faces.push(w);
             }
         }
-        spans.push((start + (first - from), start + (to.min(last) - from)));
+        spans.push((at + first - skip, at + last - skip));
     }
     (out, spans)
+}
+
+/// The most a joint turns between two frames of [`straight_way`] (radians): below the
+/// generator's soundness bound, with a margin for smoothstep's peak.
+pub const MAX_STRAIGHT_STEP_RAD: f64 = 0.2;
+
+/// The frames between the pose `a` (a part's end hold) and `b` (the next part's start hold),
+/// each joint turning straight (SLERP) from one to the other, eased by smoothstep, as the
+/// planner's transition between two words: as many frames as its rule gives for the elbows'
+/// and wrists' travel ([`signrt::plan::transition_frames`] at `fps`), more where a joint would
+/// otherwise turn more than [`MAX_STRAIGHT_STEP_RAD`] in one; every arm joint kept in its range.
+/// Neither end is included.
+pub fn straight_way(rig: &super::Rig, a: &[DQuat], b: &[DQuat], fps: f64) -> Vec<Vec<DQuat>> {
+    use super::Side;
+    use signrt::plan::{
+        transition_distance_cm, transition_frames, MAX_TRANSITION_FRAMES, TRANSITION_FPS,
+    };
+    let joints = |pose: &[DQuat]| {
+        let world = rig.fk(pose);
+        let p = |j: usize| world[j].1.as_vec3();
+        let (l, r) = (rig.arm(Side::Left), rig.arm(Side::Right));
+        [p(l.lowerarm), p(l.hand), p(r.lowerarm), p(r.hand)]
+    };
+    let d = transition_distance_cm(&joints(a), &joints(b));
+    let by_travel =
+        (transition_frames(d, MAX_TRANSITION_FRAMES) as f64 * fps / TRANSITION_FPS as f64).round();
+    let largest = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| x.angle_between(*y))
+        .fold(0.0, f64::max);
+    let by_step = (1.5 * largest / MAX_STRAIGHT_STEP_RAD).ceil() - 1.0;
+    let n = by_travel.max(by_step).max(0.0) as usize;
+    let limits = [
+        super::limits::limited_joints(rig, Side::Left),
+        super::limits::limited_joints(rig, Side::Right),
+    ];
+    (1..=n)
+        .map(|i| {
+            let t = i as f64 / (n + 1) as f64;
+            let t = t * t * (3.0 - 2.0 * t);
+            let mut pose: Vec<DQuat> = a.iter().zip(b).map(|(x, y)| x.slerp(*y, t)).collect();
+            for joints in &limits {
+                super::limits::clamp_arm(rig, joints, &mut pose);
+            }
+            pose
+        })
+        .collect()
 }
 
 /// Each rotation on the same hemisphere as the previous frame's (the tracks stay sign-continuous,
@@ -188,10 +139,11 @@ duration = 0.5
 "#;
 
     /// A compound plays its parts in order: the first part's frames unchanged up to its end
-    /// hold, a transition with no joint turning more than the bound in a frame, then the second
-    /// part's frames from its start hold, unchanged.
+    /// hold, then the second part's way in from there (no joint turning more than the
+    /// generator's bound in a frame) and its frames to the end; its span as long as the part
+    /// alone.
     #[test]
-    fn parts_are_joined_in_order_with_a_bounded_transition() {
+    fn parts_are_joined_in_order_the_second_coming_from_the_first() {
         let rig = rig();
         let lib = HandshapeLibrary::builtin();
         let signs = parse_signs(SIGNS, "t").unwrap();
@@ -206,37 +158,27 @@ duration = 0.5
         let same =
             |x: &[DQuat], y: &[DQuat]| x.iter().zip(y).all(|(p, q)| p.angle_between(*q) < 1e-6);
         for f in 0..=span_a.1 {
-            let worst = joined.rotations[f]
-                .iter()
-                .zip(&clip_a.rotations[f])
-                .map(|(p, q)| p.angle_between(*q))
-                .fold(0.0, f64::max);
             assert!(
                 same(&joined.rotations[f], &clip_a.rotations[f]),
-                "frame {f}: {worst}"
-            );
-        }
-        let gap = spans[1].0 - spans[0].1;
-        assert!(gap > 1, "a transition between the parts");
-        for (k, f) in (span_b2.0..clip_b2.frame_count()).enumerate() {
-            assert!(
-                same(&joined.rotations[spans[1].0 + k], &clip_b2.rotations[f]),
                 "frame {f}"
             );
         }
+        assert!(spans[1].0 > spans[0].1 + 1, "a way in between the parts");
         assert_eq!(spans[1].1 - spans[1].0, span_b2.1 - span_b2.0);
+        // The second part's holds are where it holds alone (its plan does not depend on where it
+        // comes from).
+        assert!(same(
+            &joined.rotations[spans[1].0],
+            &clip_b2.rotations[span_b2.0]
+        ));
         for w in joined.rotations.windows(2) {
             let step = w[0]
                 .iter()
                 .zip(&w[1])
                 .map(|(p, q)| p.angle_between(*q))
                 .fold(0.0, f64::max);
-            assert!(
-                step <= MAX_PART_STEP_RAD * 1.5 + 1e-6 || step < 0.22,
-                "step {step}"
-            );
+            assert!(step < 0.25, "step {step}");
         }
-        // And the whole is what generate_spanned gives for the compound.
         let (whole, span) = generate_spanned(b, &rig, &lib, 30.0).unwrap();
         assert_eq!(span, (spans[0].0, spans[1].1));
         assert_eq!(whole.frame_count(), joined.frame_count());

@@ -62,9 +62,36 @@ impl ArmState {
             wanted: None,
         }
     }
+
+    /// The state before the first frame of a way in from another pose: the elbow there.
+    pub(super) fn at(elbow: DVec3) -> ArmState {
+        ArmState {
+            elbow,
+            hand: None,
+            wanted: None,
+        }
+    }
 }
 
-/// Pose of one hand on the arm at a phase: writes the arm, hand and finger locals.
+/// The pose a sign's transition in starts from where it is not rest: the end hold of the part
+/// before it, in a sign in parts ([`super::parts`]).
+#[derive(Clone, Debug)]
+pub struct FromPose {
+    pub local: Vec<DQuat>,
+    pub world: World,
+}
+
+impl FromPose {
+    pub fn new(rig: &Rig, local: &[DQuat]) -> FromPose {
+        FromPose {
+            local: local.to_vec(),
+            world: rig.fk(local),
+        }
+    }
+}
+
+/// Pose of one hand on the arm at a phase: writes the arm, hand and finger locals. The way in
+/// comes from rest, or from `from` (the part before's end hold).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pose_hand(
     plan: &HandPlan,
@@ -75,19 +102,29 @@ pub(super) fn pose_hand(
     body: &Body,
     state: &mut ArmState,
     local: &mut [DQuat],
+    from: Option<&FromPose>,
 ) -> f64 {
     let arm = rig.arm(plan.side);
     let shoulder = world_rest[arm.upperarm].1;
     let rest_wrist = world_rest[arm.hand].1;
     let rest_orient = world_rest[arm.hand].0;
+    let (in_wrist, in_orient) = match from {
+        Some(f) => (f.world[arm.hand].1, f.world[arm.hand].0),
+        None => (rest_wrist, rest_orient),
+    };
     let (wrist, orient, angles, wiggle) = match phase {
         Phase::In(u) => {
             let s = min_jerk(u);
             (
-                arc_lerp(shoulder, rest_wrist, plan.wrist_start, s)
+                arc_lerp(shoulder, in_wrist, plan.wrist_start, s)
                     + plan.part * (std::f64::consts::PI * s).sin(),
-                rest_orient.slerp(plan.orientation, s),
-                plan.start.scaled(s),
+                in_orient.slerp(plan.orientation, s),
+                // From another part the fingers blend from its shape below.
+                if from.is_some() {
+                    plan.start
+                } else {
+                    plan.start.scaled(s)
+                },
                 0.0,
             )
         }
@@ -147,7 +184,9 @@ pub(super) fn pose_hand(
         local[arm.hand] = match phase {
             // On the way in and out the wrist turns from its rest angle to the sign's (relative
             // to the forearm), so it stays within its range when both ends are.
-            Phase::In(u) => rig.rest_rotation[arm.hand].slerp(plan.hand_local.0, min_jerk(u)),
+            Phase::In(u) => from
+                .map_or(rig.rest_rotation[arm.hand], |f| f.local[arm.hand])
+                .slerp(plan.hand_local.0, min_jerk(u)),
             Phase::Out(u) => plan
                 .hand_local
                 .1
@@ -185,6 +224,15 @@ pub(super) fn pose_hand(
             }
         };
         plan.axes.apply(rig, plan.side, &angles, local);
+        if let (Some(f), Phase::In(u)) = (from, phase) {
+            // The arm leaves the pose it comes from smoothly: the IK's elbow for the same wrist
+            // may lie elsewhere on its circle, so the arm's joints blend from the pose too.
+            let s = min_jerk(u);
+            let chain = [arm.clavicle, arm.upperarm, arm.lowerarm];
+            for &j in arm.fingers.iter().flatten().chain(&chain) {
+                local[j] = f.local[j].slerp(local[j], s);
+            }
+        }
         // Every joint within its anatomical range: an orientation the forearm cannot give the
         // hand is met as nearly as the wrist allows.
         clamp_arm(rig, &plan.limits, local);
