@@ -257,6 +257,12 @@ pub struct SentenceCheck {
     pub seconds_per_han: Option<f64>,
     /// Share of the signing time spent on fingerspelled letters and the transitions between them.
     pub spelling_share: f64,
+    /// Of the Han characters, the shares signed (a sign or a synonym's), fingerspelled, and
+    /// omitted (function words), by the items the planner made of them (`signrt plan --json`'s
+    /// items, each character counted in the item whose source holds it).
+    pub han_signed_share: f64,
+    pub han_spelled_share: f64,
+    pub han_omitted_share: f64,
     pub frames: usize,
     pub frames_elbow_above_shoulder: usize,
     pub upper_arm_rise_median: f64,
@@ -688,6 +694,7 @@ fn check_sentences(
     let options = PlanOptions::default();
     let dt = 1.0 / SENTENCE_FPS as f64;
     let (mut seconds, mut spelling, mut han, mut chars) = (0.0f64, 0.0f64, 0usize, 0usize);
+    let (mut han_signed, mut han_spelled, mut han_omitted) = (0usize, 0usize, 0usize);
     let (mut frames, mut above) = (0usize, 0usize);
     let mut ua = Vec::new();
     let (mut seam_speed, mut sign_speed, mut seam_jerk, mut sign_jerk) =
@@ -700,6 +707,17 @@ fn check_sentences(
         let tp = plan_text(&mut player, &lexicon, archive, m, &options)?;
         let plan = &tp.plan;
         seconds += plan.duration as f64;
+        for it in &plan.items {
+            let n = m
+                .get(it.src.clone())
+                .map_or(0, |t| t.chars().filter(|&c| is_han(c)).count());
+            match it.kind {
+                ItemKind::Sign | ItemKind::Synonym => han_signed += n,
+                ItemKind::Spell => han_spelled += n,
+                ItemKind::Omit => han_omitted += n,
+                _ => {}
+            }
+        }
         // Letters, and the transitions between letters of one word.
         let items = &plan.items;
         let signed = |i: usize| items[i].dur > 0.0;
@@ -785,6 +803,9 @@ fn check_sentences(
         seconds,
         seconds_per_han: (han > 0 && 2 * han >= chars).then(|| seconds / han as f64),
         spelling_share: spelling / seconds.max(1e-9),
+        han_signed_share: han_signed as f64 / han.max(1) as f64,
+        han_spelled_share: han_spelled as f64 / han.max(1) as f64,
+        han_omitted_share: han_omitted as f64 / han.max(1) as f64,
         frames,
         frames_elbow_above_shoulder: above,
         upper_arm_rise_median: quantile(&ua, 0.5),
@@ -1167,6 +1188,19 @@ impl Check {
             );
             if let Some(v) = s.seconds_per_han {
                 at_most!(format!("{}: seconds per Han character", s.corpus), v, 0.75);
+                // Issue #22: the dictionary signs the corpus' characters rather than spells them.
+                out.push(Target {
+                    name: format!("{}: share of Han characters signed (a sign or a synonym)", s.corpus),
+                    value: s.han_signed_share,
+                    relation: ">=",
+                    bound: 0.85,
+                    met: s.han_signed_share >= 0.85,
+                });
+                at_most!(
+                    format!("{}: share of Han characters fingerspelled", s.corpus),
+                    s.han_spelled_share,
+                    0.08,
+                );
             }
             if let Some(v) = s.letter_seconds_max {
                 at_most!(
@@ -1355,12 +1389,15 @@ impl Check {
         }
         for c in &self.sentences {
             s += &format!(
-                "sentences {}: {} messages, {:.0} s; {} per Han character ({} characters); spelling {:.0} % of the time; {} of {} frames ({:.2} %) with an elbow above the shoulder; right upper-arm rise median {:.2}; wrist speed p95/max in transitions {:.2}/{:.2} m/s, inside signs {:.2}/{:.2} m/s; jerk p95 in transitions {:.0} m/s³, inside signs {:.0} m/s³; letters after a letter: {}, with the transition into them median {} s, mean {} s, max {} s; shortest letter {} s; elbow travel between letters median {} cm\n",
+                "sentences {}: {} messages, {:.0} s; {} per Han character ({} characters: {:.1} % signed, {:.1} % spelled, {:.1} % omitted); spelling {:.0} % of the time; {} of {} frames ({:.2} %) with an elbow above the shoulder; right upper-arm rise median {:.2}; wrist speed p95/max in transitions {:.2}/{:.2} m/s, inside signs {:.2}/{:.2} m/s; jerk p95 in transitions {:.0} m/s³, inside signs {:.0} m/s³; letters after a letter: {}, with the transition into them median {} s, mean {} s, max {} s; shortest letter {} s; elbow travel between letters median {} cm\n",
                 c.corpus,
                 c.messages,
                 c.seconds,
                 f(c.seconds_per_han, 3),
                 c.han_characters,
+                c.han_signed_share * 100.0,
+                c.han_spelled_share * 100.0,
+                c.han_omitted_share * 100.0,
                 c.spelling_share * 100.0,
                 c.frames_elbow_above_shoulder,
                 c.frames,

@@ -52,6 +52,7 @@ fn the_default_archive_meets_the_motion_targets() {
         header: true,
         max_sentences: Some(2000),
         real_pose: real_pose.clone(),
+        reference: None,
     };
     let c = check(&bytes, &options).unwrap();
     println!("{}", c.to_table());
