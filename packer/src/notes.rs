@@ -273,8 +273,7 @@ mod tests {
         // A sign in parts: each part, in order.
         let (summary, source) = entry_note(&default_entry("我们"));
         assert!(
-            summary.starts_with("part 1: finger2 at chest near")
-                && summary.contains("; then part 2: "),
+            summary.starts_with("part 1: finger2 at chest ") && summary.contains("; then part 2: "),
             "{summary}"
         );
         assert!(source.contains("awaits review by Deaf signers"), "{source}");

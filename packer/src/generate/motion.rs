@@ -29,6 +29,10 @@ const MAX_STEP_RAD: f64 = 0.07;
 /// Seconds of each hold before and after a sign's movement unless its description says.
 const HOLD_S: f64 = 0.1;
 const MIN_TRANSITION_S: f64 = 0.25;
+/// The fastest a joint turns on the way from one part of a compound to the next (radians per
+/// second, at the way's peak): the way is made as a way in from rest is, paced for a rise from
+/// the relaxed arms (1.6 s from 你's end hold to 好's start hold), and is then quickened to this.
+const PART_WAY_PEAK_RAD_PER_S: f64 = 4.5;
 
 /// Seconds of each of the sign's holds, before and after its movement: the description's
 /// `hold`, else [`HOLD_S`]; none for a static sign, whose whole duration is its hold.
@@ -113,10 +117,6 @@ pub fn generate_parts(
     lib: &HandshapeLibrary,
     fps: f64,
 ) -> Result<(SourceClip, Vec<(usize, usize)>), GenerateError> {
-    if sign.next.is_empty() {
-        let (clip, span) = generate_part(sign, rig, lib, fps, None)?;
-        return Ok((clip, vec![span]));
-    }
     let parts = chained_parts(sign, rig, lib, fps)?;
     let n = parts.len();
     // Every part but the last ends at its end hold, where the next one's way in starts.
@@ -134,6 +134,9 @@ pub fn generate_parts(
     Ok(super::parts::join_parts(cut))
 }
 
+/// A clip with the span of its useful frames (first and last, inclusive).
+type SpannedClip = (SourceClip, (usize, usize));
+
 /// Each part's clip with its span, the first from rest, each later one coming from the end
 /// hold of the one before (its way in is the transition between them: around the shoulder,
 /// out of the body, as the way in from rest is).
@@ -142,10 +145,10 @@ fn chained_parts(
     rig: &Rig,
     lib: &HandshapeLibrary,
     fps: f64,
-) -> Result<Vec<(SourceClip, (usize, usize))>, GenerateError> {
+) -> Result<Vec<SpannedClip>, GenerateError> {
     let world_rest = rig.fk(&rig.rest_rotation);
     let body = Body::new(rig, &world_rest);
-    let mut out: Vec<(SourceClip, (usize, usize))> = Vec::with_capacity(sign.part_count());
+    let mut out: Vec<SpannedClip> = Vec::with_capacity(sign.part_count());
     for part in sign.parts() {
         let part = part.first_part();
         let Some((before, (_, before_last))) = out.last() else {
@@ -197,7 +200,102 @@ fn chained_parts(
         clip.rotations = rotations;
         out.push((clip, (ahead, ahead + last - first)));
     }
+    for (clip, span) in out.iter_mut().skip(1) {
+        quicken_way_in(rig, clip, span, fps);
+    }
+    // Every frame's arm joints within their ranges, whichever path made them: the base hand's
+    // wrist, turned to take the other hand on it, went up to 10° past its range (打字, 报警).
+    let limits = [
+        super::limits::limited_joints(rig, Side::Left),
+        super::limits::limited_joints(rig, Side::Right),
+    ];
+    for (clip, _) in &mut out {
+        for pose in &mut clip.rotations {
+            for joints in &limits {
+                super::limits::clamp_arm(rig, joints, pose);
+            }
+        }
+    }
     Ok(out)
+}
+
+/// A later part's way in (frames `0..=span.0`, from the part before's end hold to this part's
+/// start hold) made as fast as [`PART_WAY_PEAK_RAD_PER_S`] allows the arms (the fingers at most
+/// [`super::parts::MAX_STRAIGHT_STEP_RAD`] a frame), and no shorter than [`MIN_TRANSITION_S`]:
+/// resampled in time, so the path and its easing stay (each pose lies between two poses that
+/// were checked, as the runtime's samples do); the span moves with it.
+fn quicken_way_in(rig: &Rig, clip: &mut SourceClip, span: &mut (usize, usize), fps: f64) {
+    let n = span.0;
+    let arm_joints: Vec<usize> = [Side::Left, Side::Right]
+        .iter()
+        .flat_map(|&side| {
+            let a = rig.arm(side);
+            [a.clavicle, a.upperarm, a.lowerarm, a.hand]
+        })
+        .collect();
+    let every_joint: Vec<usize> = (0..clip.rotations[0].len()).collect();
+    let arm_limit = PART_WAY_PEAK_RAD_PER_S / fps;
+    // The largest turn of any of `joints` between consecutive frames of `frames`.
+    let largest_step = |frames: &[usize], joints: &[usize]| {
+        frames
+            .windows(2)
+            .flat_map(|w| {
+                let (a, b) = (&clip.rotations[w[0]], &clip.rotations[w[1]]);
+                joints.iter().map(move |&j| a[j].angle_between(b[j]))
+            })
+            .fold(0.0f64, f64::max)
+    };
+    let way: Vec<usize> = (0..=n).collect();
+    // How many times faster the way may go: the slower of the arms' and the fingers' limits.
+    let faster = (arm_limit / largest_step(&way, &arm_joints))
+        .min(super::parts::MAX_STRAIGHT_STEP_RAD / largest_step(&way, &every_joint));
+    let fewest = ((MIN_TRANSITION_S * fps).ceil() as usize).min(n);
+    let m = ((n as f64 / faster).ceil() as usize).clamp(fewest.max(1), n);
+    if m >= n {
+        return;
+    }
+    // The way resampled at m + 1 evenly spaced times: each pose between the two frames around
+    // it (as the runtime samples a clip), so every step is at most n / m of the largest before.
+    let mut rotations = Vec::with_capacity(clip.frame_count() - (n - m));
+    let mut translations = Vec::with_capacity(rotations.capacity());
+    let mut nearest = Vec::with_capacity(m + 1);
+    for i in 0..=m {
+        let t = i as f64 * n as f64 / m as f64;
+        let f0 = (t.floor() as usize).min(n);
+        let f1 = (f0 + 1).min(n);
+        let a = t - f0 as f64;
+        rotations.push(
+            clip.rotations[f0]
+                .iter()
+                .zip(&clip.rotations[f1])
+                .map(|(p, q)| p.slerp(*q, a))
+                .collect::<Vec<_>>(),
+        );
+        translations.push(
+            clip.translations[f0]
+                .iter()
+                .zip(&clip.translations[f1])
+                .map(|(p, q)| p.lerp(*q, a))
+                .collect::<Vec<_>>(),
+        );
+        nearest.push(t.round() as usize);
+    }
+    rotations.extend(clip.rotations.drain(n + 1..));
+    translations.extend(clip.translations.drain(n + 1..));
+    clip.rotations = rotations;
+    clip.translations = translations;
+    let kept: Vec<usize> = nearest
+        .into_iter()
+        .chain(n + 1..clip.rotation_dofs.len())
+        .collect();
+    clip.rotation_dofs = kept
+        .iter()
+        .map(|&f| clip.rotation_dofs[f].clone())
+        .collect();
+    if let Some(face) = &clip.face {
+        clip.face = Some(kept.iter().map(|&f| face[f]).collect());
+    }
+    *span = (m, span.1 - (n - m));
 }
 
 /// The clip of an entry as the archive stores it: its useful span only (the planner plays
