@@ -34,7 +34,10 @@ const NEGATORS: [&str; 13] = [
     "未",
 ];
 /// Words beginning with 不 or 没 that are lexicalised, not a negation of what follows.
-const NOT_NEGATION: [&str; 20] = [
+const NOT_NEGATION: [&str; 23] = [
+    "不一样",
+    "不要紧",
+    "不得了",
     "不过",
     "不错",
     "不久",
@@ -71,11 +74,17 @@ fn is_wh(word: &str) -> bool {
 }
 
 fn is_negator(word: &str) -> bool {
-    if NOT_NEGATION.contains(&word) {
+    if NOT_NEGATION.contains(&word) || is_a_not_a_word(word) {
         return false;
     }
     NEGATORS.contains(&word)
-        || (word.chars().count() == 2 && (word.starts_with('不') || word.starts_with('没')))
+        || (word.chars().count() >= 2 && (word.starts_with('不') || word.starts_with('没')))
+}
+
+/// A negated predicate signed as one word (不喜欢, 没想到: three characters or more beginning
+/// with 不 or 没, not lexicalised): its predicate is inside it, so the shake ends with it.
+fn negates_itself(word: &str) -> bool {
+    word.chars().count() >= 3 && !NEGATORS.contains(&word) && is_negator(word)
 }
 
 /// A-not-A across words (去 不 去, 喜 不 喜欢; 有 没有, 要 不要 where the lexicon joins the
@@ -131,9 +140,10 @@ struct Pause {
 ///    mark's pause): a wh-question (brows down) when that clause holds a question word (or 多
 ///    before an adjective: 多高) and there is neither 吗 nor A-not-A, else a yes/no question
 ///    (brows up and head forward).
-/// 2. A negator (不, 没, 没有, 别, 不要, … and two-character words beginning with 不 or 没 that are
-///    not lexicalised) shakes the head from its start to the end of the predicate it negates: the
-///    next signed word of its clause, and the one after when that is a modal or auxiliary. The
+/// 2. A negator (不, 没, 没有, 别, 不要, … and words beginning with 不 or 没 that are not
+///    lexicalised) shakes the head from its start to the end of the predicate it negates: the
+///    next signed word of its clause, and the one after when that is a modal or auxiliary; a word
+///    of three characters or more that carries its predicate (不喜欢, 没想到) only over itself. The
 ///    不 of an A-not-A question is not a negation.
 /// 3. An affirmation (是, 对, 好的, 可以, …) that is the only word of the first clause of a
 ///    statement is an answer: a nod over it and the pause after it.
@@ -275,7 +285,9 @@ fn sentence_spans(sentence: &[Word], spans: &mut Vec<NonManualSpan>) {
                 continue;
             };
             let mut after = idx[k + 1..].iter().copied().filter(|&j| sentence[j].signed);
-            if let Some(p) = after.next() {
+            if negates_itself(w.text) {
+                // The predicate is this word's own end.
+            } else if let Some(p) = after.next() {
                 let through = if AUXILIARIES.contains(&sentence[p].text) {
                     after.next().unwrap_or(p)
                 } else {
@@ -329,8 +341,25 @@ mod tests {
         for w in ["不", "没有", "别", "不要", "不好", "没去"] {
             assert!(is_negator(w), "{w}");
         }
-        for w in ["不错", "不客气", "不同", "没关系", "不过", "好"] {
+        for w in [
+            "不错",
+            "不客气",
+            "不同",
+            "没关系",
+            "不过",
+            "好",
+            "不一样",
+            "不好意思",
+        ] {
             assert!(!is_negator(w), "{w}");
+        }
+        // A negated predicate signed as one word carries its predicate; a negator before a
+        // modal or a verb does not.
+        for w in ["不喜欢", "没想到", "不明白"] {
+            assert!(is_negator(w) && negates_itself(w), "{w}");
+        }
+        for w in ["不", "不要", "不可以", "不好", "不一样"] {
+            assert!(!negates_itself(w), "{w}");
         }
         assert!(is_a_not_a("去", "不", "去"));
         assert!(is_a_not_a("有", "没", "有"));

@@ -120,12 +120,18 @@ fn spans_cover_what_they_scope() {
             "to the end of the ？"
         );
         // A head shake over the negator and its predicate, not the object after it.
-        let text = "我不喜欢吃肉。";
+        let text = "我不去学校。";
         let tp = plan(archive, lexicon, player, text);
         let shake = tp.plan.nonmanual[0];
         assert_eq!(shake.start, item_time(&tp, text, "不").0);
         // A span's end is its start plus its length (f32): the verb's end to the last bit or so.
-        assert_close(shake.end(), item_time(&tp, text, "喜欢").1);
+        assert_close(shake.end(), item_time(&tp, text, "去").1);
+        // A negated predicate the dictionary signs as one word (不喜欢): over that word only.
+        let text = "我不喜欢吃肉。";
+        let tp = plan(archive, lexicon, player, text);
+        let shake = tp.plan.nonmanual[0];
+        assert_eq!(shake.start, item_time(&tp, text, "不喜欢").0);
+        assert_close(shake.end(), item_time(&tp, text, "不喜欢").1);
         // Through a modal to the verb it carries.
         let text = "我不会游泳。";
         let tp = plan(archive, lexicon, player, text);
