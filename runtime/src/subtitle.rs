@@ -202,12 +202,19 @@ mod tests {
             "我  (SIGNED)",
             "明天  (SIGNED)",
             "去  (SIGNED)",
+            "北京  (SIGNED)",
         ] {
             assert!(got.iter().any(|l| l == want), "{want:?} not in {got:?}");
         }
-        // 北京 is spelled: the pinyin letters, during every letter of the word.
-        assert!(got.iter().any(|l| l == "B-E-I  (SPELLED)"), "{got:?}");
-        assert!(got.iter().any(|l| l == "J-I-NG  (SPELLED)"), "{got:?}");
+        // A name's character the dictionary lacks is spelled: the character (the font has it,
+        // from 明天) and its pinyin letters, during every letter of the word.
+        let got = lines("我叫王小明。");
+        assert!(got.iter().any(|l| l == "明 M-I-NG  (SPELLED)"), "{got:?}");
+        for l in &got {
+            for c in l.chars() {
+                assert!(has_glyph(c), "{c:?} in {l:?} has no glyph");
+            }
+        }
         assert!(has_glyph('明'));
     }
 
@@ -246,9 +253,9 @@ mod tests {
         assert_eq!(
             marked,
             [
-                "[ZH]-A-NG  (SPELLED)",
-                "ZH-[A]-NG  (SPELLED)",
-                "ZH-A-[NG]  (SPELLED)"
+                "张 [ZH]-A-NG  (SPELLED)",
+                "张 ZH-[A]-NG  (SPELLED)",
+                "张 ZH-A-[NG]  (SPELLED)"
             ],
             "{marked:?}"
         );

@@ -4,7 +4,7 @@
 //!
 //! - `fonts/subtitle-latin.ttf`: DejaVu Sans Bold, printable ASCII (18.6 KB);
 //! - `fonts/subtitle-cjk.ttf`: Droid Sans Fallback (Apache-2.0), the Han characters of the
-//!   default dictionary (99.6 KB).
+//!   default dictionary (310 KB).
 //!
 //! Characters with neither are not drawn as such: the subtitle code shows their pinyin or the
 //! gloss instead (see [`has_glyph`]).
@@ -35,8 +35,10 @@ mod atlas {
     use super::*;
 
     /// The em size (pixels) glyphs are rasterised at; the strip scales them with linear
-    /// filtering (the text is 40 px high in a 800 px high picture). 32 px keeps the RGBA atlas
-    /// at 1024 × 684 (2.8 MB of texture).
+    /// filtering (the text is 40 px high in a 800 px high picture). At 32 px the RGBA atlas of
+    /// the 1,921 Han characters of the dictionary (issue #22) and ASCII is 1024 × 2008 (8.2 MB of
+    /// texture; 684 rows for the 581-entry dictionary before it): within the 2048 rows that
+    /// the weakest GLES 2 GPU this runs on allows (the Raspberry Pi's VideoCore IV).
     pub const ATLAS_PX: f32 = 32.0;
     const ATLAS_W: usize = 1024;
 
@@ -159,8 +161,8 @@ mod tests {
         assert!(CJK_CHARS.iter().all(|c| !c.is_ascii()));
         assert!(has_glyph('你') && has_glyph('a') && has_glyph('Z'));
         assert!(!has_glyph('é'));
-        // 北 is not a dictionary word (it is spelled B-E-I).
-        assert!(!has_glyph('北'));
+        // 琳 is in no dictionary word (a name's character: spelled L-I-N).
+        assert!(!has_glyph('琳'));
     }
 
     /// Every character rasterises with ink (a space without), anti-aliased (partial coverage
@@ -171,7 +173,8 @@ mod tests {
         let a = Atlas::build();
         assert_eq!(a.alpha.len(), a.width * a.height);
         println!("atlas {} x {}", a.width, a.height);
-        assert!(a.height <= 1024, "{}", a.height);
+        // GL_MAX_TEXTURE_SIZE of the weakest GPU targeted (VideoCore IV, the Pi builds).
+        assert!(a.height <= 2048, "{}", a.height);
         let mut partial = 0usize;
         for c in all_chars() {
             let g = a.glyph(c).unwrap_or_else(|| panic!("{c:?} missing"));
