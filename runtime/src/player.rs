@@ -25,8 +25,12 @@ use crate::skeleton::{skinning_palette, Skeleton, Transform, MAX_JOINTS};
 use glam::Vec3;
 
 /// Budget of decoded clips held, by [`Clip::heap_bytes`]. A 1.5 s sign on a 53-joint rig with
-/// all frames kept and 20 animated tracks is about 20 KiB, so a sentence fits many times over.
-pub const CLIP_CACHE_BYTES: usize = 512 * 1024;
+/// all frames kept and 20 animated tracks is about 20 KiB, so a message of 16 such signs
+/// fits whole. 512 KiB until issue #22: the 2,204-entry dictionary's
+/// resident tables (index, inflated lexicon and anchors: 470 KB against the 581 entries' 168 KB)
+/// took the difference within [`crate::CORE_HEAP_BUDGET_BYTES`]; a clip evicted is decoded
+/// again when a later message needs it (about 0.1 ms), in [`Player::prepare`], not per frame.
+pub const CLIP_CACHE_BYTES: usize = 320 * 1024;
 
 #[derive(Debug, thiserror::Error)]
 pub enum PlayerError {

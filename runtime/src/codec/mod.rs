@@ -45,10 +45,12 @@ pub const MAX_QUANT: i32 = 1 << 26;
 /// The most bytes of key data (kept-frame list, animated rotations and translations, face weights)
 /// a clip stream may decode into per byte of stream: a stream of `n` bytes never makes the decoder
 /// allocate more than `MAX_DECODE_EXPANSION · n + DECODE_SLACK_BYTES`, however its counts read.
-/// Real clips stay far below it (the default dictionary's worst is 15.5, see
-/// `real_clips_stay_within_the_decode_bound`); a stream claiming more is refused as corrupt before
+/// Real clips stay well below it (the default dictionary's worst is 40.2, 糖尿病: three parts with
+/// the face tracks animated, key by key, through all of them, where they hold still; 15.5
+/// for the 581-entry dictionary, when the bound was 64), see
+/// `real_clips_stay_within_the_decode_bound`; a stream claiming more is refused as corrupt before
 /// anything is allocated, and the archive writer, which decodes every clip, refuses to write one.
-pub const MAX_DECODE_EXPANSION: usize = 64;
+pub const MAX_DECODE_EXPANSION: usize = 96;
 /// What a clip's decoding may allocate whatever its length: the per-joint base pose (at most
 /// [`crate::MAX_JOINTS`] transforms), the kept-frame list of up to [`MAX_CLIP_FRAMES`] frames,
 /// the decoder's copy of the stream and the track lists.
