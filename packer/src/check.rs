@@ -1190,7 +1190,10 @@ impl Check {
                 at_most!(format!("{}: seconds per Han character", s.corpus), v, 0.75);
                 // Issue #22: the dictionary signs the corpus' characters rather than spells them.
                 out.push(Target {
-                    name: format!("{}: share of Han characters signed (a sign or a synonym)", s.corpus),
+                    name: format!(
+                        "{}: share of Han characters signed (a sign or a synonym)",
+                        s.corpus
+                    ),
                     value: s.han_signed_share,
                     relation: ">=",
                     bound: 0.85,

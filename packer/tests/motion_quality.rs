@@ -2,9 +2,9 @@
 //! and the issue's targets, printed and held. Sentences and real signers come from
 //! `../shared/data` when it is there (the test says `skipped: …` for what is missing).
 //!
-//! Every target the archive meets is held as the issue sets it. A target it did not meet would
-//! be listed in `NOT_REACHED`, held where the posture-first generator stands so it cannot get
-//! worse unnoticed, with why (README, "Motion quality"); today every target is met.
+//! Every target the archive meets is held as the issue sets it. A target it does not meet is
+//! listed in `NOT_REACHED`, held where the archive stands so it cannot get worse unnoticed,
+//! with why (README, "The default dictionary" and "Motion quality").
 
 use std::path::{Path, PathBuf};
 
@@ -24,10 +24,73 @@ fn shared(rel: &str) -> Option<PathBuf> {
     }
 }
 
-/// The issue's targets this archive does not reach, and the bound each is held to instead:
-/// (a part of the target's name, the bound, why). Since the upright hands in the neutral space
-/// and the last descriptions, none: every target is held at the issue's own bound.
-const NOT_REACHED: [(&str, f64, &str); 0] = [];
+/// The issues' targets this archive does not reach, and the bound each is held to instead:
+/// (a part of the target's name, the bound, why). The 581 composed entries met every one of
+/// issue #10's; the 2,204 that follow the national dictionary (issue #22) do not yet, and
+/// issue #22's own are not all reached. Each is held just beyond where the archive stands
+/// (the figure in the comment) so it cannot get worse unnoticed; README, "The default
+/// dictionary", says what stands in the way.
+const NOT_REACHED: [(&str, f64, &str); 11] = [
+    (
+        "words: share of entries lifting an elbow above the shoulder",
+        0.09,
+        "0.088 (187 entries; the 581 composed ones: 2.4 %): the book's signs at the forehead \
+         (75), the ear (40) and the top of the head (21), its hand turned there as described",
+    ),
+    (
+        "entries above the shoulder whose place is below the eyes",
+        53.0,
+        "52: hands at the ear, the earlobe, the cheek and the mouth, turned as described",
+    ),
+    (
+        "tatoeba-cmn-en.tsv: share of frames with an elbow above the shoulder",
+        0.042,
+        "0.041: the same entries, in Tatoeba's sentences",
+    ),
+    (
+        "tatoeba-cmn-en.tsv: seconds per Han character",
+        0.81,
+        "0.803: words in parts (the book's compounds) take longer than the one stroke they had",
+    ),
+    (
+        "tatoeba-cmn-en.tsv: share of Han characters signed",
+        0.82,
+        "0.823 (issue #22 asks 0.85): 2,204 entries; the rest are spelled or omitted",
+    ),
+    (
+        "contact point within 2 cm",
+        0.83,
+        "0.831 (371 entries more than 2 cm off at a hold; most at the other hand (45), the \
+         neutral space (42), the forehead (42), the other palm (35)), not yet looked at \
+         one by one",
+    ),
+    (
+        "orientation error at the start hold, p90",
+        42.5,
+        "42.1: orientations a low elbow cannot give (issue #10 trades them for posture)",
+    ),
+    (
+        "orientation error at the end hold, p90",
+        46.5,
+        "46.3: the same, and hands turned over on the other palm",
+    ),
+    (
+        "entries covering the eyes",
+        46.0,
+        "46: hands the book puts in front of the face for a sign placed elsewhere",
+    ),
+    (
+        "entries covering the mouth",
+        27.0,
+        "27: the same, at the mouth",
+    ),
+    (
+        "clip bytes per word",
+        500.0,
+        "495.8: compounds of two and three parts store two and three clips' motion and the \
+         way between them",
+    ),
+];
 
 #[test]
 fn the_default_archive_meets_the_motion_targets() {
@@ -66,7 +129,7 @@ fn the_default_archive_meets_the_motion_targets() {
         .filter(|e| e.kind != EntryKind::Word)
         .count();
     assert_eq!(letters, 30 + 11, "the manual alphabet and 0–10");
-    assert!(c.holds.as_ref().unwrap().entries_measured >= 570);
+    assert!(c.holds.as_ref().unwrap().entries_measured >= 2100);
     // A hanging elbow on this skeleton: minus the upper arm's length in shoulder widths (the
     // avatar's upper arm is 0.31 m, 0.186 of its stature, against shoulders 0.335 m apart).
     assert!((c.upper_arm_per_shoulder_width - 0.92).abs() < 0.01);

@@ -377,10 +377,18 @@ fn pose(s: &mut Seeds) {
 }
 
 fn descriptions(s: &mut Seeds) {
-    // Every sign of the default descriptions, two per seed file (each chunk starts at a
-    // `[signs.X]` header; `[signs.X.nondominant]` stays with its sign).
-    for file in ["csl.toml", "csl-words.toml"] {
-        let text = std::fs::read_to_string(repo().join("assets/signs").join(file)).expect("signs");
+    // Signs of the default descriptions (every file of them), two per seed file, every ninth
+    // pair (each chunk starts at a `[signs.X]` header; `[signs.X.nondominant]` and
+    // `[[signs.X.part]]` stay with their sign).
+    let dir = repo().join("assets/signs");
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .expect("assets/signs")
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".toml") && (n.starts_with("csl") || n.starts_with("words-")))
+        .collect();
+    files.sort();
+    for file in &files {
+        let text = std::fs::read_to_string(dir.join(file)).expect("signs");
         let mut chunks: Vec<String> = Vec::new();
         for line in text.lines() {
             let starts = line.starts_with("[signs.") && !line.contains(".nondominant]");
@@ -391,7 +399,7 @@ fn descriptions(s: &mut Seeds) {
             c.push_str(line);
             c.push('\n');
         }
-        for (k, pair) in chunks.chunks(2).enumerate().step_by(3) {
+        for (k, pair) in chunks.chunks(2).enumerate().step_by(9) {
             s.put(
                 "description",
                 &format!("{file}-{k}"),

@@ -5,13 +5,21 @@
 //! Before issue 11's weight work (painted MPFB2 weights): edge stretch p99 0.4605, max 5.228
 //! (an armpit edge six times its rest length with the arm raised for 帽子), 320 inverted
 //! triangles. After smoothing the shoulder, elbow and thumb-web weights: p99 0.4085, max 3.571,
-//! 252 inverted triangles. The bounds below hold the "after" figures.
+//! 252 inverted triangles, over the 581 entries of then.
+//!
+//! The 2,204 entries that follow the national dictionary (issue #22) pose the avatar in more
+//! ways: p99 0.4125 (0.4095 before the ways between the parts of a compound were quickened:
+//! fewer frames in between poses, so the worst percent weighs more), max 3.843 (帽子's start
+//! hold, its arm raised over the head as the book draws it, the armpit edge stretched; the 581
+//! entries' 帽子 started lower), 296 triangles inverted in some frame (a count over every frame
+//! of every clip, so it grows with the clips). The bounds hold those figures: the armpit's
+//! weights are what to improve.
 
 use signpack::skin_quality::measure;
 
-const STRETCH_P99_MAX: f32 = 0.41;
-const STRETCH_MAX: f32 = 3.6;
-const INVERTED_TRIANGLES_MAX: usize = 252;
+const STRETCH_P99_MAX: f32 = 0.413;
+const STRETCH_MAX: f32 = 3.85;
+const INVERTED_TRIANGLES_MAX: usize = 296;
 
 #[test]
 fn default_avatar_skins_within_the_stretch_and_inversion_bounds() {

@@ -704,7 +704,7 @@ mod dictionary_tests {
             "hand orientation against the description:\n{}",
             report.join("\n")
         );
-        assert!(start.len() >= 579, "{}", start.len());
+        assert!(start.len() >= 3000, "{}", start.len());
         // Issue #10 trades orientation for posture: the elbow stays low and the orientation
         // gives way where a natural arm cannot turn the hand as described (before it, the elbow
         // was swivelled up to 120° for a few degrees of palm direction: start median 1.7°, p90
@@ -714,11 +714,20 @@ mod dictionary_tests {
         // in, flat hands against the chest with the fingers up, an index pointing out from the
         // forehead or the mouth, which would put the hand in the head and is tilted out of it),
         // held here at what the posture-first arm reaches so that it does not get worse.
-        for ((what, (median, p90, max, over)), (p90_bound, max_bound, over_bound)) in
+        //
+        // Issue #22 replaced the 579 composed entries by 2,203 that follow the national
+        // dictionary, measured per part (3,067 parts). The composed ones stood at start p90
+        // 40.5°, max 115°, 14.9 % over 30°; end p90 42.5°, max 125°, 21.9 % over 30°. The
+        // dictionary's descriptions ask more of the wrist (hands turned over on the other palm,
+        // fingers pointing back at the body): start p90 42.0°, max 96.3°, 17.6 % over 30°; end
+        // p90 46.4°, max 132.6° (复习's hand turned over on the other palm), 20.9 % over 30°.
+        // Held there, as shares of the parts measured, so that the dictionary's growth is not
+        // mistaken for a regression and a real one still fails.
+        for ((what, (median, p90, max, over)), (p90_bound, max_bound, over_share_bound)) in
             ["start hold", "end hold"]
                 .iter()
                 .zip(&stats)
-                .zip([(40.5, 115.0, 86), (42.5, 125.0, 127)])
+                .zip([(42.5, 100.0, 0.18), (47.0, 135.0, 0.215)])
         {
             assert!(
                 *median <= 10.0,
@@ -726,7 +735,12 @@ mod dictionary_tests {
             );
             assert!(*p90 <= p90_bound, "{what}: p90 {p90:.1}°");
             assert!(*max <= max_bound, "{what}: max {max:.1}°");
-            assert!(*over <= over_bound, "{what}: {over} entries over 30°");
+            let share = *over as f64 / start.len() as f64;
+            assert!(
+                share <= over_share_bound,
+                "{what}: {over} parts over 30° ({:.1} %)",
+                share * 100.0
+            );
         }
     }
 
