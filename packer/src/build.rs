@@ -233,8 +233,8 @@ pub fn build_archive(
     };
     // What only making the clips finds; once there is one, the rest are made (to find theirs)
     // but not compressed: the archive will not be written.
-    let mut results: Vec<Option<Result<(Skeleton, Option<Made>), BuildError>>> =
-        (0..total).map(|_| None).collect();
+    type EntryResult = Result<(Skeleton, Option<Made>), BuildError>;
+    let mut results: Vec<Option<EntryResult>> = (0..total).map(|_| None).collect();
     let Some(first) = dict.entries.first() else {
         return Err(BuildError::Dictionary(DictionaryError::Empty {
             path: String::new(),

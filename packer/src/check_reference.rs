@@ -41,8 +41,7 @@ pub fn citations(source: &str) -> Vec<Citation> {
     let rest = &source[at + "ref = ".len()..];
     let mut out = Vec::new();
     let mut words = rest.split_whitespace().peekable();
-    loop {
-        let Some(w) = words.next() else { break };
+    while let Some(w) = words.next() {
         let digits: String = w.chars().take_while(char::is_ascii_digit).collect();
         let Ok(id) = digits.parse::<u32>() else { break };
         let mut part = None;

@@ -269,8 +269,8 @@ fn form_facing(form: Form, right: bool) -> (Dir, Dir) {
         Form::Upright => (Dir::UP, Dir::OUT),
         Form::Sideways => (Dir::OUT, across),
         Form::AcrossUpright => (across, Dir::IN),
-        Form::Slanting => (Dir::OUT.add(across), Dir::DOWN),
-        Form::SlantingUp => (Dir::UP.add(Dir::OUT), across),
+        Form::Slanting => (Dir::OUT.and(across), Dir::DOWN),
+        Form::SlantingUp => (Dir::UP.and(Dir::OUT), across),
         Form::Hanging => (Dir::DOWN, Dir::IN),
     }
 }
@@ -418,7 +418,7 @@ fn facing(h: &HandFacts, shape: &str, right: bool) -> (Dir, Dir, (bool, bool)) {
             Dir::OUT
         } else if m.2 != 0 {
             if fist_like(shape) {
-                across.neg().neg()
+                across.opposite().opposite()
             } else {
                 Dir::UP
             }
@@ -505,7 +505,7 @@ pub enum PlaceClass {
 fn away_from(place: &str, right: bool) -> Dir {
     let side = if right { Dir::RIGHT } else { Dir::LEFT };
     match place {
-        "forehead" | "cheek" => Dir::OUT.add(side),
+        "forehead" | "cheek" => Dir::OUT.and(side),
         "ear" | "earlobe" | "side" | "shoulder" => side,
         "head-top" => Dir::UP,
         // Two hands meeting (互碰): each off to its own side and back.
@@ -852,12 +852,12 @@ fn end_orientation(h: &HandFacts, right: bool, tips: Dir, palm: Dir) -> (Option<
                 palm.cross(tips)
             };
             if quarter.is_zero() {
-                (Some(palm.neg()), None)
+                (Some(palm.opposite()), None)
             } else {
                 (Some(quarter), None)
             }
         }
-        (None, None) => (Some(palm.neg()), None),
+        (None, None) => (Some(palm.opposite()), None),
     }
 }
 
@@ -967,7 +967,11 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                         if h.turn {
                             match facet {
                                 Facet::Palm | Facet::Back if h.end_palm.is_none() || h.end_soft => {
-                                    let p = if *facet == Facet::Back { d.neg() } else { d };
+                                    let p = if *facet == Facet::Back {
+                                        d.opposite()
+                                    } else {
+                                        d
+                                    };
                                     h.end_palm = Some(p);
                                     if h.end_tips.is_some_and(|t| parallel(t, p)) {
                                         h.end_tips = None;
@@ -986,10 +990,10 @@ fn compose(clauses: &[ReadClause]) -> DraftPart {
                         }
                         match facet {
                             Facet::Palm => h.palm = Some(d),
-                            Facet::Back => h.palm = Some(d.neg()),
+                            Facet::Back => h.palm = Some(d.opposite()),
                             Facet::Tips => h.tips = Some(d),
                             Facet::Web => h.web = Some(d),
-                            Facet::Edge => h.web = Some(d.neg()),
+                            Facet::Edge => h.web = Some(d.opposite()),
                         }
                     }
                 }
@@ -1561,11 +1565,11 @@ fn apply_composition(
             for (h, r) in [(&mut *right, true), (&mut *left, false)] {
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
                 h.shape = h.shape.or(h.part_shape).or(Some("flat"));
-                h.tips = Some(Dir::UP.add(side.neg()));
+                h.tips = Some(Dir::UP.and(side.opposite()));
                 // Flat hands lean their palms down onto the roof; fingers (人) hold their palms
                 // as is natural.
                 if fist_like(h.shape.unwrap_or("flat")) || h.shape == Some("flat") {
-                    h.palm = Some(Dir::DOWN.add(side.neg()));
+                    h.palm = Some(Dir::DOWN.and(side.opposite()));
                 }
                 h.place = Some(("other-hand", true));
             }
@@ -1575,7 +1579,7 @@ fn apply_composition(
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
                 h.shape = h.shape.or(h.part_shape).or(Some("finger2"));
                 if h.tips.is_none() {
-                    h.tips = Some(Dir::UP.add(side.neg()));
+                    h.tips = Some(Dir::UP.and(side.opposite()));
                 }
                 h.place = Some(("other-hand", true));
             }
@@ -1584,7 +1588,7 @@ fn apply_composition(
             for (h, r) in [(&mut *right, true), (&mut *left, false)] {
                 let side = if r { Dir::RIGHT } else { Dir::LEFT };
                 h.shape = h.shape.or(h.part_shape).or(Some("finger2"));
-                h.tips = Some(Dir::UP.add(side));
+                h.tips = Some(Dir::UP.and(side));
                 h.place = Some(("other-hand", true));
             }
         }
@@ -2145,14 +2149,12 @@ pub fn coverage_report(reference: &crate::reference::Reference, top: usize) -> S
         }
         let mut list: Vec<(String, usize)> = unread.into_iter().collect();
         list.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-        out.push_str(&format!(
-            "most frequent unread phrases (first 6 characters):\n"
-        ));
+        out.push_str("most frequent unread phrases (first 6 characters):\n");
         for (k, n) in list.into_iter().take(top) {
             out.push_str(&format!("{n:6}  {k}\n"));
         }
         let mut list: Vec<(String, usize)> = unplaced.into_iter().collect();
-        list.sort_by(|a, b| b.1.cmp(&a.1));
+        list.sort_by_key(|e| std::cmp::Reverse(e.1));
         for (k, n) in list {
             out.push_str(&format!("{n:6}  not expressed: {k}\n"));
         }

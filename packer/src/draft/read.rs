@@ -25,14 +25,16 @@ impl Dir {
     pub const RIGHT: Dir = Dir(-1, 0, 0);
     pub const ZERO: Dir = Dir(0, 0, 0);
 
-    pub fn neg(self) -> Dir {
+    /// The opposite direction.
+    pub fn opposite(self) -> Dir {
         Dir(-self.0, -self.1, -self.2)
     }
     /// Mirrored across the midline (left ↔ right).
     pub fn mirror(self) -> Dir {
         Dir(-self.0, self.1, self.2)
     }
-    pub fn add(self, o: Dir) -> Dir {
+    /// Both directions at once (`OUT.and(LEFT)` = out-left), each axis kept within −1 … 1.
+    pub fn and(self, o: Dir) -> Dir {
         let c = |a: i8, b: i8| (a + b).clamp(-1, 1);
         Dir(c(self.0, o.0), c(self.1, o.1), c(self.2, o.2))
     }
@@ -119,8 +121,8 @@ impl Toward {
         let side = if right { Dir::RIGHT } else { Dir::LEFT };
         match self {
             Toward::Abs(d) => d,
-            Toward::Own(d) => side.add(d),
-            Toward::Mid(d) => side.neg().add(d),
+            Toward::Own(d) => side.and(d),
+            Toward::Mid(d) => side.opposite().and(d),
             Toward::Fingers => tips,
             Toward::Away => Dir::OUT,
         }
@@ -128,9 +130,9 @@ impl Toward {
     /// The opposite direction (从上…: the movement goes the other way).
     pub fn opposite(self) -> Toward {
         match self {
-            Toward::Abs(d) => Toward::Abs(d.neg()),
-            Toward::Own(d) => Toward::Mid(d.neg()),
-            Toward::Mid(d) => Toward::Own(d.neg()),
+            Toward::Abs(d) => Toward::Abs(d.opposite()),
+            Toward::Own(d) => Toward::Mid(d.opposite()),
+            Toward::Mid(d) => Toward::Own(d.opposite()),
             Toward::Fingers => Toward::Fingers,
             Toward::Away => Toward::Abs(Dir::IN),
         }
@@ -163,7 +165,7 @@ impl Toward {
         } else {
             (kb, b)
         };
-        let sum = a.add(b);
+        let sum = a.and(b);
         Some(match (ka, kb) {
             (0, 0) => Toward::Abs(sum),
             (1, 0) | (0, 1) | (1, 1) => Toward::Own(sum),
@@ -1381,7 +1383,7 @@ fn direction(c: &mut Cur) -> Option<Toward> {
                 return None;
             }
             match c.eat_table(DIRECTION_WORDS)? {
-                Toward::Abs(a) if a.2 == 0 && a.1 != 0 => Some(Toward::Abs(a.add(Dir::OUT))),
+                Toward::Abs(a) if a.2 == 0 && a.1 != 0 => Some(Toward::Abs(a.and(Dir::OUT))),
                 d => Some(d),
             }
         });

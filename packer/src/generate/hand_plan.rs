@@ -807,7 +807,6 @@ fn place_on_base(rig: &Rig, d: &mut HandPlan, nd: &HandPlan, world_rest: &World,
             .copied()
             .filter(|n| n.length_squared() > 0.5)
             .enumerate()
-            .map(|(k, n)| (k, n))
             .max_by(|a, b| {
                 // The place's own side first unless another faces the dominant hand clearly more.
                 let score =
