@@ -18,13 +18,15 @@ const HOW_ADJECTIVES: [&str; 12] = [
 /// Words that begin with a question word but ask nothing.
 const NOT_WH: [&str; 5] = ["几乎", "哪怕", "怎么办法", "什么都", "谁都"];
 /// Negators: head shake over them and the predicate they negate.
-const NEGATORS: [&str; 13] = [
+const NEGATORS: [&str; 14] = [
     "不",
     "没",
     "没有",
     "别",
     "不要",
     "不用",
+    // Signed as one word since the dictionary has it; as 不用, it negates what follows.
+    "不必",
     "不是",
     "不会",
     "不能",
@@ -34,7 +36,7 @@ const NEGATORS: [&str; 13] = [
     "未",
 ];
 /// Words beginning with 不 or 没 that are lexicalised, not a negation of what follows.
-const NOT_NEGATION: [&str; 23] = [
+const NOT_NEGATION: [&str; 22] = [
     "不一样",
     "不要紧",
     "不得了",
@@ -56,7 +58,6 @@ const NOT_NEGATION: [&str; 23] = [
     "没关系",
     "不一定",
     "不停",
-    "不必",
     "没事",
 ];
 /// After a negator, a modal or auxiliary: the predicate is the word after it too.
@@ -338,7 +339,7 @@ mod tests {
         for w in ["几乎", "哪怕", "他", "吗", "好"] {
             assert!(!is_wh(w), "{w}");
         }
-        for w in ["不", "没有", "别", "不要", "不好", "没去"] {
+        for w in ["不", "没有", "别", "不要", "不好", "没去", "不必"] {
             assert!(is_negator(w), "{w}");
         }
         for w in [
