@@ -188,7 +188,7 @@ impl Reference {
 pub struct SplitDescription {
     /// The parts signed one after the other (（一）…（二）…); one part for a simple sign.
     pub parts: Vec<String>,
-    /// Bracketed lines about the sign's use (（此为国外聋人手语）, （可根据实际…）).
+    /// Bracketed lines about the sign's use (a sign from another country's signers, 可根据实际…).
     pub notes: Vec<String>,
 }
 
@@ -258,9 +258,9 @@ mod tests {
         let s = split_description(d);
         assert_eq!(s.parts, ["一手甲。", "一手乙，然后丙。"]);
         assert_eq!(s.notes, ["可根据实际表示"]);
-        let s = split_description("双手丁。\n（此为国外聋人手语）");
+        let s = split_description("双手丁。\n（另一种用法）");
         assert_eq!(s.parts, ["双手丁。"]);
-        assert_eq!(s.notes, ["此为国外聋人手语"]);
+        assert_eq!(s.notes, ["另一种用法"]);
         assert_eq!(split_description(""), SplitDescription::default());
     }
 

@@ -425,15 +425,15 @@ fn dictionaries(s: &mut Seeds) {
     }
 }
 
-/// Descriptions in the national dictionary's words: a few made up here (always), and every
+/// Descriptions in the national dictionary's vocabulary: a few made up here (always), and every
 /// 25th sign of the shared reference (read at run time, never copied in).
 fn drafts(s: &mut Seeds) {
     let made_up = [
-        "一手伸食指，指尖朝上，点两下太阳穴。",
-        "左手横伸；右手伸拇、小指，从上向下移至左手掌心。",
-        "（一）双手平伸，掌心向下，同时向下按动一下。\n（二）双手搭成“∧”形。\n（可根据实际表示）",
-        "双手握拳，一上一下，右拳向下砸一下左拳，面露思考的表情，头微偏。",
-        "一手五指撮合，指尖朝前，置于嘴部，边向前移动边张开，然后向下做弧形移动。",
+        "一手伸食指，以指尖点太阳穴两下，指尖朝上。",
+        "右手伸拇、小指；左手横伸；右手由上往下移到左手掌心。",
+        "（一）双手掌心向下平伸，同时按动一下。\n（二）双手搭成“∨”形。\n（可根据实际表示）",
+        "右拳向下砸左拳一下，双手握拳，头微偏，面露思考表情。",
+        "指尖朝前，一手五指撮合置于嘴部，边张开边向前移动，再做弧形移动向下。",
         "，，；。（（））“”",
     ];
     for (k, t) in made_up.iter().enumerate() {

@@ -715,7 +715,7 @@ fn hand_of(
     if end_location.as_deref() == Some(location.as_str()) {
         end_location = None;
     }
-    // A movement onto a place with no start said (从上向下移至左手掌心): it starts off that place,
+    // A movement onto a place with no start said (down onto the other palm): it starts off that place,
     // out from it where the hand comes from, not wherever the default place is.
     let mut location = location;
     if h.place.is_none() {
@@ -1857,7 +1857,11 @@ mod tests {
     #[test]
     fn drafts_are_descriptions_of_the_format() {
         let ctx = DraftContext::default();
-        let d = draft("x", &sign(1, "一手伸食指，指尖朝上，点两下太阳穴。"), &ctx);
+        let d = draft(
+            "x",
+            &sign(1, "一手伸食指，以指尖点太阳穴两下，指尖朝上。"),
+            &ctx,
+        );
         assert!(d.is_whole(), "{:?}", d.parts[0].clauses);
         let toml = d.to_toml(false);
         let signs =
@@ -1870,7 +1874,7 @@ mod tests {
 
         let d = draft(
             "x",
-            &sign(2, "左手横伸；右手伸拇、小指，从上向下移至左手掌心。"),
+            &sign(2, "右手伸拇、小指；左手横伸；右手由上往下移到左手掌心。"),
             &ctx,
         );
         let toml = d.to_toml(false);
@@ -1889,7 +1893,7 @@ mod tests {
             "x",
             &sign(
                 3,
-                "（一）一手伸食指，指一下自己。\n（二）双手平伸，掌心向下，同时向下按动一下。",
+                "（一）食指指向自己。\n（二）双手掌心向下平伸，同时按动一下。",
             ),
             &ctx,
         );
@@ -1915,7 +1919,7 @@ mod tests {
     #[test]
     fn what_is_read_is_composed() {
         // Wrists crossed, then the hands swap places: touching at the wrists, alternating.
-        let (s, d) = parsed("双手伸拇指，手腕交叉相搭，再互换位置。");
+        let (s, d) = parsed("两手伸拇指，腕部交叉相搭，再互换位置。");
         assert!(d.is_whole());
         let p = &d.parts[0];
         assert_eq!(p.dominant.location, "other-hand touch");
@@ -1925,13 +1929,13 @@ mod tests {
         assert_eq!(p.dominant.movement, "straight left medium");
         assert_eq!(nd.movement, "straight left medium alternating");
 
-        // A pinch at the earlobe.
-        let (s, _) = parsed("一手拇、食指捏一下鼻尖。");
+        // A pinch at the nose.
+        let (s, _) = parsed("一手拇、食指捏鼻尖一下。");
         assert_eq!(s.dominant.handshape, "pinch");
         assert_eq!(s.dominant.location.place, "nose");
 
         // Into the other hand's thumb web.
-        let (s, _) = parsed("左手握拳；右手指尖朝下，插入左手虎口内。");
+        let (s, _) = parsed("左手握拳，右手指尖朝下插入左手的虎口。");
         assert_eq!(
             s.dominant.end_location.as_ref().unwrap().place,
             "other-thumb"
@@ -1949,7 +1953,7 @@ mod tests {
         assert_eq!(s.dominant.movement.repeat, 2);
 
         // The wrist turns the fingers down: the palm comes in.
-        let (_, d) = parsed("一手平伸，掌心向下，向下转腕。");
+        let (_, d) = parsed("掌心向下，一手平伸，向下转腕。");
         let h = &d.parts[0].dominant;
         assert_eq!(h.end_direction.as_deref(), Some("down"));
         assert_eq!(h.end_palm.as_deref(), Some("in"));
@@ -1961,20 +1965,20 @@ mod tests {
         assert_eq!(h.end_palm.as_deref(), Some("up"));
 
         // 然后 and a form, a facing: where the hand ends.
-        let (_, d) = parsed("一手伸食指，指尖抵于颏部，然后手直立，掌心贴于耳部。");
+        let (_, d) = parsed("一手伸食指抵颏部，然后手直立并贴耳部，掌心向内。");
         let h = &d.parts[0].dominant;
         assert_eq!(h.end_handshape.as_deref(), Some("flat"));
         assert_eq!(h.end_location.as_deref(), Some("ear touch"));
-        assert_eq!(h.end_palm.as_deref(), Some("left"));
+        assert_eq!(h.end_palm.as_deref(), Some("in"));
 
         // One hand's fingers forming a character: that hand's, not two hands'.
-        let (s, d) = parsed("一手拇、食指搭成“十”字形，置于胸前。");
+        let (s, d) = parsed("拇、食指搭成“丁”字形，一手放在胸前。");
         assert_eq!(s.hands, crate::generate::Hands::Dominant);
         assert_eq!(s.dominant.location.place, "neutral");
         assert!(!d.is_whole());
 
         // The movement large.
-        let (_, d) = parsed("一手伸食指，向前移动，幅度要大些。");
+        let (_, d) = parsed("一手伸食指，向前移动，幅度大些。");
         assert_eq!(d.parts[0].dominant.movement, "straight out large");
     }
 
@@ -1984,7 +1988,7 @@ mod tests {
         let (_, d) = parsed("右手按一下左肩。");
         assert!(!d.is_whole());
         assert!(d.parts[0].unplaced.iter().any(|u| u.contains("other side")));
-        let (_, d) = parsed("一手伸食指，点一下太阳穴，闭眼。");
+        let (_, d) = parsed("闭眼，一手伸食指点太阳穴一下。");
         assert!(!d.is_whole());
         assert!(!d.to_toml(false).contains("unread"));
     }
@@ -1994,13 +1998,13 @@ mod tests {
     #[test]
     fn odd_text_drafts() {
         let texts = [
-            "在前额转动两下，重复一次",
-            "打手指字母“A”“B”“C”的指式",
-            "双手搭成“∧”形，然后互换位置",
+            "在头顶转动两下，重复一次",
+            "打手指字母“C”“B”“A”的指式",
+            "双手搭成“∨”形，再互换位置",
             "从左手掌心下抽出，指向左手拇指",
-            "一手拇、食指捏一下鼻尖，再弹动两下，头同时微抬",
-            "左手握住右手腕，右手向下转腕，边左右晃动边向前移动",
-            "（一）一手食指直立，绕脸部转动一圈。\n（二）双手打数字“1、2”的手势。",
+            "拇、食指捏鼻尖一下，再弹动两下，头同时微抬",
+            "左手握住右手腕，右手向下转腕，边晃动边向前移",
+            "（一）食指直立，一手绕脸部转动一圈。\n（二）双手打数字“1、2”的手势。",
         ];
         for t in texts {
             let chars: Vec<char> = t.chars().collect();

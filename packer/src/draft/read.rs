@@ -1781,7 +1781,7 @@ pub fn read_clause(text: &str) -> (Vec<Fact>, String) {
 
 const AT_ONCE: &str = "two movements made at once (边…边…)";
 
-/// 边左右晃动边向前移动: two paths at the same time, which a description makes one after the
+/// 边 A 边 B (边晃动边移动): two paths at the same time, which a description makes one after the
 /// other (a path and a change of shape or a wiggle at once it can make).
 fn at_once(text: &str, facts: &[Fact]) -> bool {
     let paths = facts
@@ -2504,7 +2504,7 @@ fn composition(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
     c.pos += end + '”'.len_utf8();
     c.eat("字");
     c.eat("形");
-    // 搭成“民”字的一部分: a part of the character, which the description cannot compose.
+    // …的一部分 after a character: a part of it, which the description cannot compose.
     let partial = c.eat("的一部分");
     facts.push(Fact::Compose(if partial {
         "other"
@@ -3057,7 +3057,7 @@ fn swap(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
     ]) else {
         return false;
     };
-    // 从两侧向中间交错移动: the hands, moving as said, cross.
+    // 交错移动 (moving past each other): the hands, moving as said, cross.
     if w.starts_with('交')
         && w.ends_with("移动")
         && facts.iter().any(|f| matches!(f, Fact::Move(_)))
@@ -3204,7 +3204,7 @@ fn flick(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
 }
 
 fn wiggle(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
-    // 拇指在食指中部划一下: the thumb rubs along the index.
+    // A thumb stroking (划) along the index: the thumb rubs along it.
     if c.eat("拇指在食指") {
         c.eat_any(&["中部", "上", "侧", "根部"]);
         if c.eat_any(&["划", "搓", "捻", "蹭"]) {
@@ -3346,7 +3346,7 @@ fn to_and_fro(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
     false
 }
 
-/// Circles: 顺时针平行转动一圈, 转动两圈, 划一大圈, 在头一侧上方转动一圈.
+/// Circles: 顺时针转动一圈, 转动两圈, 划一大圈, 在头上方转动一圈.
 fn circle(c: &mut Cur, facts: &mut Vec<Fact>) -> bool {
     let clockwise = if c.eat("顺时针") {
         Some(true)
@@ -4242,7 +4242,7 @@ mod tests {
             [Fact::Subject(Who::Left), Fact::Form(Form::Across)]
         );
         assert_eq!(
-            facts("从上向下移至左手掌心"),
+            facts("由上往下移到左手掌心"),
             [
                 Fact::Move(Motion::Straight(Toward::Abs(Dir::DOWN), Extent::Medium)),
                 Fact::EndPlace {
@@ -4260,7 +4260,7 @@ mod tests {
     #[test]
     fn finger_groups_act_and_pinch() {
         // The fingers as the subject of a movement: the hand's fingers flex.
-        let f = facts("食、中、无名、小指弯动三下");
+        let f = facts("食、中、无名、小指一起弯动三下");
         assert!(
             matches!(
                 f[0],
@@ -4273,7 +4273,7 @@ mod tests {
         );
         assert!(f.contains(&Fact::Flex("bend")), "{f:?}");
         // Fingertips on the other hand's wrist: contact there.
-        let f = facts("食、中指指尖按于左手腕的脉门处");
+        let f = facts("食、中指指尖按住左手的脉门");
         assert!(f.contains(&Fact::Place {
             place: "other-wrist",
             touch: true
@@ -4285,7 +4285,7 @@ mod tests {
             place: "nose",
             touch: true
         }));
-        let f = facts("拇、食、中指捏住左手小指尖");
+        let f = facts("拇、食、中指捏着左手小指");
         assert!(f.contains(&Fact::Grip("pinch3")), "{f:?}");
         // A flick: pinch, then open.
         assert!(facts("拇、食指先相捏").contains(&Fact::Grip("pinch")));
@@ -4500,7 +4500,7 @@ mod tests {
             [Fact::Subject(Who::Right), Fact::Note]
         );
         assert_eq!(
-            facts("一手打数字“九”的手势"),
+            facts("一手打数字“九”手势"),
             [Fact::Subject(Who::One), Fact::Shape("hook2")]
         );
     }
@@ -4516,18 +4516,18 @@ mod tests {
             Fact::Facing(Facet::Tips, Toward::Abs(Dir::OUT))
         );
         // A composition of the two hands is not an explanation.
-        assert!(facts("左手食指与右手食指搭成“十”字形").contains(&Fact::Compose("cross")));
+        assert!(facts("右手食指与左手拇指搭成“十”字形").contains(&Fact::Compose("cross")));
     }
 
     #[test]
     fn alternatives_and_uses_are_left_out() {
         assert_eq!(
-            strip_alternatives("一手伸食指（或一手斜伸，掌心向上），指向对方。"),
-            "一手伸食指，指向对方。"
+            strip_alternatives("一手伸拇指（或一手斜伸），指向自己。"),
+            "一手伸拇指，指向自己。"
         );
         assert_eq!(
-            strip_alternatives("一手食指直立，掌心向外；也可以一手食指横伸，手背向外。"),
-            "一手食指直立，掌心向外；"
+            strip_alternatives("一手拇指直立，掌心向内；也可以一手拇指横伸，手背向内。"),
+            "一手拇指直立，掌心向内；"
         );
     }
 
