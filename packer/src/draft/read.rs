@@ -4294,7 +4294,7 @@ mod tests {
             [Fact::Then, Fact::Flex("open"), Fact::Repeat(2)]
         );
         // A finger against another of the same hand is the shape's detail.
-        assert_eq!(facts("拇指尖按于食指根部"), [Fact::Note]);
+        assert_eq!(facts("拇指尖按于中指根部"), [Fact::Note]);
         assert_eq!(facts("拇指张开"), [Fact::Note]);
     }
 
@@ -4387,7 +4387,7 @@ mod tests {
             ))]
         );
         assert_eq!(
-            facts("然后向两侧上方移动"),
+            facts("然后向两侧上方移开"),
             [
                 Fact::Then,
                 Fact::Move(Motion::Straight(Toward::Own(Dir::UP), Extent::Medium))
