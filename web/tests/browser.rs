@@ -423,14 +423,26 @@ fn review_page(chromium: &Path, dir: &Path, work: &Path) -> PathBuf {
 fn build_with_review(review: &Path, work: &Path) {
     let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
     let q = |p: PathBuf| format!("{:?}", p.display().to_string());
+    // The sign files are those of the default dictionary, so the test follows it when they move.
+    let default = std::fs::read_to_string(assets.join("default.toml")).unwrap();
+    let signs_line = default
+        .lines()
+        .find(|l| l.starts_with("signs = "))
+        .expect("assets/default.toml names its sign files on one `signs = [...]` line");
+    let signs: Vec<String> = signs_line
+        .split('"')
+        .skip(1)
+        .step_by(2)
+        .map(|file| q(assets.join(file)))
+        .collect();
+    assert!(!signs.is_empty(), "no sign file in {signs_line}");
     let dict_path = work.join("dict.toml");
     std::fs::write(
         &dict_path,
         format!(
-            "avatar = {}\nsigns = [{}, {}]\nreview = {}\n",
+            "avatar = {}\nsigns = [{}]\nreview = {}\n",
             q(assets.join("avatar/mpfb2-body.srav")),
-            q(assets.join("signs/csl.toml")),
-            q(assets.join("signs/csl-words.toml")),
+            signs.join(", "),
             q(review.to_path_buf())
         ),
     )
