@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use signrt::format::{Archive, ArchiveError};
 use signrt::kiosk::Kiosk;
+use signrt::mouthing::MouthingMode;
 use signrt::plan::{ItemKind, Plan};
 use signrt::signer::SignerError;
 use signrt::skeleton::Transform;
@@ -88,6 +89,15 @@ impl Signer {
         self.inner.plan_glossed(text, speed)
     }
 
+    /// How much the mouth says in the plans made from now on.
+    pub fn mouthing(&self) -> MouthingMode {
+        self.inner.text_options.mouthing
+    }
+
+    pub fn set_mouthing(&mut self, mode: MouthingMode) {
+        self.inner.text_options.mouthing = mode;
+    }
+
     /// Skinning palette of the avatar at `t` seconds into `plan`.
     pub fn pose(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], SignerError> {
         self.inner.pose(plan, t)
@@ -121,24 +131,27 @@ pub enum Control {
     PauseResume,
     Faster,
     Mirror,
+    /// The mouthing setting, in turn full → reduced → off → full (`signrt --mouthing`).
+    Mouth,
 }
 
-/// The touch layout: a bar of five buttons along the bottom, the picture above it.
+/// The touch layout: a bar of six buttons along the bottom, the picture above it.
 pub mod controls {
     use super::Control;
 
-    pub const BUTTONS: [(Control, &str); 5] = [
+    pub const BUTTONS: [(Control, &str); 6] = [
         (Control::Replay, "REPLAY"),
         (Control::Slower, "SLOWER"),
         (Control::PauseResume, "PAUSE"),
         (Control::Faster, "FASTER"),
         (Control::Mirror, "MIRROR"),
+        (Control::Mouth, "MOUTH"),
     ];
 
     /// Font pixel scale for a `w`×`h` screen: the longest label (6 characters of 6 px) and
-    /// its margins fit a fifth of the width; no more than the height allows.
+    /// its margins fit a button's share of the width; no more than the height allows.
     pub fn scale(w: f32, h: f32) -> u32 {
-        let by_width = (w / 5.0 / 44.0).floor();
+        let by_width = (w / BUTTONS.len() as f32 / 44.0).floor();
         let by_height = (h / 160.0).floor();
         by_width.min(by_height).max(1.0) as u32
     }
@@ -324,6 +337,22 @@ impl App {
             Control::Faster => self.kiosk.step_speed(1),
             Control::PauseResume => self.kiosk.toggle_pause(),
             Control::Mirror => self.kiosk.toggle_mirror(),
+            Control::Mouth => {
+                let next = match self.signer.mouthing() {
+                    MouthingMode::Full => MouthingMode::Reduced,
+                    MouthingMode::Reduced => MouthingMode::Off,
+                    MouthingMode::Off => MouthingMode::Full,
+                };
+                self.signer.set_mouthing(next);
+                // The part playing is planned again, from its start, with the new setting.
+                // (play_now empties the kiosk's queue: the later parts follow as after a replay.)
+                let part = self.chunk().0.saturating_sub(1);
+                if let Some(cur) = self.current.as_mut() {
+                    let part = part.min(cur.chunks.len() - 1);
+                    let _ = self.kiosk.play_now(&cur.chunks[part]);
+                    cur.pushed = part + 1;
+                }
+            }
         }
     }
 
@@ -398,6 +427,13 @@ impl App {
         }
         if self.kiosk.mirror {
             out.push_str("  MIRROR");
+        }
+        if self.signer.mouthing() != MouthingMode::Full {
+            let _ = write!(
+                out,
+                "  MOUTH {}",
+                self.signer.mouthing().name().to_uppercase()
+            );
         }
         if inbox.overflowed() > 0 {
             let _ = write!(out, "  {} NOT QUEUED", inbox.overflowed());
@@ -570,13 +606,15 @@ pub(crate) mod tests {
         let (w, h) = (1080.0, 2340.0);
         let bar = controls::bar_height(w, h);
         let y = h - bar / 2.0;
-        let tap = |i: usize| controls::hit((i as f32 + 0.5) * w / 5.0, y, w, h);
+        let n = controls::BUTTONS.len() as f32;
+        let tap = |i: usize| controls::hit((i as f32 + 0.5) * w / n, y, w, h);
         assert_eq!(tap(0), Some(Control::Replay));
         assert_eq!(tap(1), Some(Control::Slower));
         assert_eq!(tap(2), Some(Control::PauseResume));
         assert_eq!(tap(3), Some(Control::Faster));
         assert_eq!(tap(4), Some(Control::Mirror));
-        assert_eq!(controls::hit(w, h, w, h), Some(Control::Mirror), "edge");
+        assert_eq!(tap(5), Some(Control::Mouth));
+        assert_eq!(controls::hit(w, h, w, h), Some(Control::Mouth), "edge");
         assert_eq!(
             controls::hit(w / 2.0, h / 3.0, w, h),
             Some(Control::PauseResume)
@@ -613,6 +651,19 @@ pub(crate) mod tests {
         let mut s = String::new();
         app.status(&inbox, &mut s);
         assert_eq!(s, "FROM +1  x0.75  MIRROR");
+        // MOUTH: full -> reduced -> off, each planned again at once, then full again.
+        for (want, said) in [("  MOUTH REDUCED", 1), ("  MOUTH OFF", 0)] {
+            app.control(Control::Mouth);
+            app.update(0.0, &mut inbox);
+            app.status(&inbox, &mut s);
+            assert_eq!(s, format!("FROM +1  x0.75  MIRROR{want}"));
+            let plan = &app.plan.as_ref().unwrap().plan;
+            assert!(plan.mouthing.syllables.len() <= said * plan.items.len());
+            assert_eq!(plan.mouthing.is_empty(), said == 0);
+        }
+        app.control(Control::Mouth);
+        app.update(0.0, &mut inbox);
+        assert_eq!(app.signer.mouthing(), MouthingMode::Full);
         app.update(0.5, &mut inbox);
         let mark = app.subtitle(&mut s);
         assert!(s.ends_with("(SIGNED)") || s.ends_with("(SPELLED)"), "{s:?}");

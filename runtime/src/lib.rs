@@ -31,6 +31,7 @@ pub mod joints;
 pub mod kiosk;
 pub mod life;
 pub mod mesh;
+pub mod mouthing;
 pub mod nonmanual;
 pub mod output;
 pub mod plan;

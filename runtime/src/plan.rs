@@ -216,6 +216,9 @@ pub struct Plan {
     /// ([`crate::nonmanual`]). [`plan`] leaves it empty; [`crate::text::plan_text`] fills it
     /// from the words of the message ([`crate::grammar`]).
     pub nonmanual: Vec<crate::nonmanual::NonManualSpan>,
+    /// The mouth saying the signed words ([`crate::mouthing`]): empty from [`plan`]; filled by
+    /// [`crate::text::plan_text`] from the words' pinyin as its options ask.
+    pub mouthing: crate::mouthing::Mouthing,
 }
 
 impl Plan {
@@ -227,6 +230,7 @@ impl Plan {
             speed: 1.0,
             truncated: false,
             nonmanual: Vec::new(),
+            mouthing: Default::default(),
         }
     }
 
@@ -590,6 +594,7 @@ pub fn plan<S: ClipSource>(
         speed,
         truncated,
         nonmanual: Vec::new(),
+        mouthing: Default::default(),
     })
 }
 

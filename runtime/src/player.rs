@@ -1,8 +1,8 @@
 //! Time → local pose and face, over a bounded cache of decoded clips: the sampling step.
 //!
 //! One frame is: the manual motion sampled from the plan's clips (joints by SLERP, face weights
-//! linearly, transitions blending both), then the plan's non-manual layer
-//! ([`crate::nonmanual::apply`]), then — with [`Player::pose_live`] — the life layer
+//! linearly, transitions blending both), then the plan's mouthing
+//! ([`crate::mouthing::Mouthing::apply`]) and non-manual layer ([`crate::nonmanual::apply`]), then — with [`Player::pose_live`] — the life layer
 //! ([`crate::life`]). That local pose is the output; the face comes out in [`Player::face`],
 //! clamped to 0 … 1. Playback retargets the local pose onto the avatar's rig and runs forward
 //! kinematics and skinning there ([`crate::signer`]), so the player does neither by itself:
@@ -220,7 +220,7 @@ impl<'a> Player<'a> {
 
     /// Samples `plan` at `t` seconds (clamped to the plan: before 0 the first pose, after the
     /// end the last) into the local pose, which it returns, and the face, with the plan's
-    /// non-manual layer. Allocates nothing when the clips are cached. No life layer: the
+    /// mouthing and non-manual layer. Allocates nothing when the clips are cached. No life layer: the
     /// message's motion only. Model space is a further step: [`Player::local_to_model`].
     pub fn pose_at(&mut self, plan: &Plan, t: f32) -> Result<&[Transform], ArchiveError> {
         self.pose(plan, t, None)
@@ -257,6 +257,8 @@ impl<'a> Player<'a> {
         let n = self.joints;
         let t = if t.is_finite() { t } else { 0.0 };
         self.sample_manual(plan, t)?;
+        // The mouth under the grammar markers: both raise channels, the markers the brows and head.
+        plan.mouthing.apply(t, &mut self.face);
         crate::nonmanual::apply(
             &plan.nonmanual,
             t,

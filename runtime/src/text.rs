@@ -34,6 +34,7 @@ use std::ops::Range;
 
 use crate::format::Archive;
 use crate::lexicon::{Letter, Lexicon, Overflow, Segment, Strength, Unit, Verdict};
+use crate::mouthing::{MouthWord, Mouthing, MouthingMode};
 use crate::plan::{plan, ClipSource, ItemKind, Plan, PlanError, PlanInput, PlanOptions, SignKind};
 
 #[derive(Debug, thiserror::Error)]
@@ -49,6 +50,8 @@ pub enum TextError {
 pub struct TextOptions {
     /// Spell a word whose sign reviewers judged wrong instead of signing it.
     pub spell_rejected: bool,
+    /// How much the mouth says of the signed words ([`crate::mouthing`]; full by default).
+    pub mouthing: MouthingMode,
 }
 
 /// What the display needs of an input beyond the [`PlanInput`].
@@ -279,11 +282,85 @@ pub fn plan_text_with<S: ClipSource>(
     let mut plan = plan(source, &inputs, options)?;
     let (glosses, letters, item_input) = glosses(archive, text, &inputs, &meta, &plan);
     plan.nonmanual = crate::grammar::grammar_spans(text, &inputs, &plan, &item_input);
+    if text_options.mouthing != MouthingMode::Off {
+        let words = mouth_words(lexicon, text, &inputs, &meta, &plan, &item_input);
+        plan.mouthing = Mouthing::build(&words, text_options.mouthing);
+    }
     Ok(TextPlan {
         plan,
         glosses,
         letters,
     })
+}
+
+/// The reading of each number sign, 0 … 10 (`Letter::N0` …), as the mouth says it.
+const NUMBER_READINGS: [&str; 11] = [
+    "ling", "yi", "er", "san", "si", "wu", "liu", "qi", "ba", "jiu", "shi",
+];
+
+/// The words the mouth says, in plan order, with the stroke times of their items: a sign's Han
+/// characters over its sign, a spelled character's syllable over its letters, each number sign's
+/// reading over its own letter (see [`crate::mouthing`]). Latin words, omitted words, pauses and
+/// skipped text are not mouthed.
+fn mouth_words(
+    lexicon: &Lexicon,
+    text: &str,
+    inputs: &[PlanInput],
+    meta: &[Meta],
+    plan: &Plan,
+    item_input: &[Option<usize>],
+) -> Vec<MouthWord> {
+    // Each input's own items, in order (transitions belong to none).
+    let mut per_input: Vec<Vec<usize>> = vec![Vec::new(); inputs.len()];
+    for (k, input) in item_input.iter().enumerate() {
+        if let Some(items) = input.and_then(|i| per_input.get_mut(i)) {
+            items.push(k);
+        }
+    }
+    let mut words = Vec::new();
+    for (i, own) in per_input.iter().enumerate() {
+        let src = src_text(text, inputs[i].src());
+        let han: Vec<(char, String)> = src
+            .chars()
+            .filter(|&c| crate::lexicon::is_han(c))
+            .filter_map(|c| lexicon.pinyin(c).map(|p| (c, p.to_string())))
+            .collect();
+        let span = |items: &[usize]| match (items.first(), items.last()) {
+            (Some(&a), Some(&b)) => Some((plan.items[a].start, plan.items[b].end())),
+            _ => None,
+        };
+        match (&inputs[i], &meta[i]) {
+            (PlanInput::Sign { .. }, _) | (PlanInput::Spell { .. }, _) if !han.is_empty() => {
+                if let Some(window) = span(own) {
+                    words.push(MouthWord {
+                        chars: han.iter().map(|h| h.0).collect(),
+                        syllables: han.into_iter().map(|h| h.1).collect(),
+                        windows: vec![window],
+                    });
+                }
+            }
+            (PlanInput::Spell { .. }, Meta::Spell(letters)) => {
+                let mut word = MouthWord {
+                    chars: Vec::new(),
+                    syllables: Vec::new(),
+                    windows: Vec::new(),
+                };
+                for (letter, &item) in letters.iter().zip(own) {
+                    let number = (*letter as usize).checked_sub(Letter::N0 as usize);
+                    if let Some(reading) = number.and_then(|d| NUMBER_READINGS.get(d)) {
+                        word.syllables.push(reading.to_string());
+                        let it = &plan.items[item];
+                        word.windows.push((it.start, it.end()));
+                    }
+                }
+                if !word.syllables.is_empty() {
+                    words.push(word);
+                }
+            }
+            _ => {}
+        }
+    }
+    words
 }
 
 fn clip_gloss<'a>(archive: &'a Archive, clip: Option<usize>) -> &'a str {
@@ -522,6 +599,7 @@ mod tests {
         let text = "大家好，AB棒 hello学习";
         let spell = TextOptions {
             spell_rejected: true,
+            ..TextOptions::default()
         };
         let mut signed = Vec::new();
         plan_inputs(&lexicon, &archive, text, &mut signed).unwrap();

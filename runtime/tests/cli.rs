@@ -329,6 +329,95 @@ fn export_writes_the_face_beside_the_bvh() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// Issue 26: `plan --json` lists the syllables the mouth says (`"mouthing"`), the table shows
+/// them, `--mouthing off` says none, and `export` writes them into the face CSV's mouth channels.
+#[test]
+fn mouthing_in_plan_json_table_and_face_csv() {
+    let dir = scratch("mouthing");
+    let dict = demo_dict(&dir);
+    let run = |args: &[&str]| {
+        let out = Command::new(BIN)
+            .args(args)
+            .arg("--dict")
+            .arg(&dict)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    // 学习 is signed, 张三 spelled (the demo lexicon has their pinyin).
+    let json = run(&["plan", "--json", "学习，张三。"]);
+    let start = json.find("\"mouthing\":[").expect("a mouthing field") + 12;
+    let list = &json[start..start + json[start..].find(']').unwrap()];
+    assert_eq!(
+        strings_of(list, "syllable"),
+        ["xue", "xi", "zhang", "san"],
+        "{json}"
+    );
+    let dur: f64 = strings_of(&json, "duration_s")
+        .last()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let mut last_end = 0.0;
+    for (start, len) in strings_of(list, "start_s")
+        .iter()
+        .zip(strings_of(list, "dur_s"))
+    {
+        let (start, len): (f64, f64) = (start.parse().unwrap(), len.parse().unwrap());
+        assert!(
+            start + 1e-6 >= last_end && len > 0.0 && start + len <= dur + 1e-4,
+            "{json}"
+        );
+        last_end = start + len;
+    }
+    assert!(run(&["plan", "--json", "--mouthing", "off", "学习"]).contains("\"mouthing\":[]"));
+    let reduced = run(&["plan", "--json", "--mouthing", "reduced", "学习，张三。"]);
+    assert_eq!(
+        strings_of(&reduced, "syllable"),
+        ["xi", "zhang", "san"],
+        "{reduced}"
+    );
+    let table = run(&["plan", "学习"]);
+    assert!(
+        table.contains("mouthing") && table.contains("xue"),
+        "{table}"
+    );
+    let o = Command::new(BIN)
+        .args(["plan", "--mouthing", "loud", "学习"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("full, reduced or off"));
+    // The face CSV: the jaw opens for the a of zhang and san with mouthing, and stays where the
+    // letters put it without.
+    let jaw_max = |extra: &[&str]| {
+        let bvh = dir.join("m.bvh");
+        run(&[
+            &["export", "张三", "--no-life", "-o", bvh.to_str().unwrap()][..],
+            extra,
+        ]
+        .concat());
+        let csv = std::fs::read_to_string(dir.join("m.face.csv")).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == "jawOpen").unwrap();
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(col).unwrap().parse::<f32>().unwrap())
+            .fold(0.0f32, f32::max)
+    };
+    let (on, off) = (jaw_max(&[]), jaw_max(&["--mouthing", "off"]));
+    assert!(
+        on > 0.4 && off < on - 0.3,
+        "jaw {on} with mouthing, {off} without"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 /// The demo archive with 学习 (sign 3) judged wrong by its reviewers.
 fn rejected_dict(dir: &std::path::Path) -> PathBuf {
     let (s, clips) = signrt::testkit::demo_clips();
@@ -470,8 +559,8 @@ fn bad_dictionaries_fail_with_one_line() {
 #[test]
 fn help_explains_each_subcommand() {
     for (sub, needle) in [
-        ("plan", "--json"),
-        ("export", "--fps"),
+        ("plan", "--mouthing"),
+        ("export", "--mouthing"),
         ("play", "Usage"),
         ("bench", "Usage"),
     ] {

@@ -59,6 +59,23 @@ fn pose_at_allocates_nothing_per_frame() {
             dur: p.duration - 0.2 * k as f32,
         })
         .collect();
+    // The mouth saying every syllable over the whole sentence, so the mouthing layer runs each
+    // frame too (co-articulation blends included).
+    let words: Vec<signrt::mouthing::MouthWord> =
+        [("大家", &["da", "jia"][..]), ("好我", &["hao", "wo"])]
+            .iter()
+            .enumerate()
+            .map(|(k, (chars, syllables))| signrt::mouthing::MouthWord {
+                chars: chars.chars().collect(),
+                syllables: syllables.iter().map(|s| s.to_string()).collect(),
+                windows: vec![(
+                    0.5 * p.duration * k as f32,
+                    0.5 * p.duration * (k + 1) as f32,
+                )],
+            })
+            .collect();
+    p.mouthing = signrt::mouthing::Mouthing::build(&words, signrt::mouthing::MouthingMode::Full);
+    assert_eq!(p.mouthing.syllables.len(), 4);
     let prepared = player.prepare(&p).unwrap();
     assert!(prepared.all_cached);
     let frames = (p.duration * 60.0).ceil() as usize + 30;

@@ -328,6 +328,10 @@ impl Tests {
             "non-manuals on screen: 你去吗？ moves head and brows against 你去。, nothing else",
             || question_face(ctx),
         );
+        self.case(
+            "mouthing on screen: 爸爸 opens and closes the mouth against --mouthing off, nothing else",
+            || mouthing_face(ctx),
+        );
         if let Some(dir) = std::env::var_os("SIGNRT_GPU_PREVIEW") {
             // Not a test: larger pictures to look at.
             for (name, cam) in [
@@ -873,6 +877,156 @@ fn question_face(ctx: &mut Ctx) -> CaseResult {
         if face_in < 20 {
             failures.push(format!("t {t}: the brows changed only {face_in} px"));
         }
+    }
+    target.delete(ctx);
+    r.delete(ctx);
+    if failures.is_empty() {
+        Ok(details.join("; "))
+    } else {
+        Err(format!("{}; {}", failures.join("; "), details.join("; ")))
+    }
+}
+
+/// Issue 26 on screen. 爸爸 (b, a, b, a) with its mouthing against the same plan with mouthing
+/// off, the real avatar, front view, the avatar's own clock fixed:
+///
+/// 1. inside each syllable's vowel the jaw is open and inside the second b the lips press with
+///    the jaw nearer closed than in the a before it (the face's weights);
+/// 2. at the vowels, mouthing vs off: the pose is the same, only mouth and jaw channels differ,
+///    enough pixels change inside the box round the vertices of those shapes (and their
+///    triangles), and not one outside it;
+/// 3. the closure and the vowel before it are different pictures of the mouth.
+///
+/// The pictures are in `target/tmp/gpu/mouthing_*.png`.
+fn mouthing_face(ctx: &mut Ctx) -> CaseResult {
+    use signrt::mouthing::MouthingMode;
+    const SIZE: (u32, u32) = (360, 600);
+    const CLOCK_S: f32 = 1.0;
+    const MARGIN: i32 = 2;
+    let (w, h) = SIZE;
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
+    let mut signer = signrt::signer::Signer::new(&archive).map_err(|e| e.to_string())?;
+    signer.text_options.mouthing = MouthingMode::Off;
+    let off = signer
+        .plan_glossed("爸爸", 1.0)
+        .map_err(|e| e.to_string())?;
+    signer.text_options.mouthing = MouthingMode::Full;
+    let on = signer
+        .plan_glossed("爸爸", 1.0)
+        .map_err(|e| e.to_string())?;
+    let said: Vec<&str> = on
+        .plan
+        .mouthing
+        .syllables
+        .iter()
+        .map(|m| m.syllable.as_str())
+        .collect();
+    if said != ["ba", "ba"] || !off.plan.mouthing.is_empty() {
+        return Err(format!(
+            "爸爸 mouths {said:?}; off mouths {:?}",
+            off.plan.mouthing.syllables
+        ));
+    }
+    let syl = &on.plan.mouthing.syllables;
+    // The vowel's middle: a follows b's first 0.36 of the syllable; the second b's middle.
+    let vowel_times = [0, 1].map(|k| syl[k].start + 0.7 * syl[k].dur);
+    let closure = syl[1].start + 0.18 * syl[1].dur;
+    let mesh = signer.avatar.mesh.clone();
+    let cam = Camera::preset(View::Front);
+    let vp = cam.view_proj(w as f32 / h as f32);
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, w, h, 1);
+    let mut draw = |ctx: &mut Ctx, pal: &[Transform], face: &signrt::face::FaceWeights| {
+        r.set_face(face);
+        target.render(ctx, &mut r, pal, &cam, BG, None).to_vec()
+    };
+    let ch = |n: &str| signrt::face::face_channel(n).expect("channel");
+    let frame = |signer: &mut signrt::signer::Signer, plan: &signrt::plan::Plan, t: f32| {
+        signer.set_clock(CLOCK_S);
+        signer
+            .frame(plan, t)
+            .map(|(pal, face)| (pal.to_vec(), *face))
+            .map_err(|e| e.to_string())
+    };
+    let (mut details, mut failures) = (Vec::new(), Vec::new());
+    let mut vowel_pictures: Vec<(Vec<u8>, PixelBox)> = Vec::new();
+    for t in vowel_times {
+        let (pal_on, face_on) = frame(&mut signer, &on.plan, t)?;
+        let (pal_off, face_off) = frame(&mut signer, &off.plan, t)?;
+        if pal_on != pal_off {
+            failures.push(format!("t {t}: mouthing moved a joint"));
+        }
+        let moved: Vec<usize> = (0..face_on.len())
+            .filter(|&c| face_on[c] != face_off[c])
+            .collect();
+        let names: Vec<&str> = moved
+            .iter()
+            .map(|&c| signrt::face::FACE_CHANNEL_NAMES[c])
+            .collect();
+        if let Some(n) = names
+            .iter()
+            .find(|n| !n.starts_with("mouth") && !n.starts_with("jaw"))
+        {
+            failures.push(format!("t {t}: mouthing moved {n}"));
+        }
+        if face_on[ch("jawOpen")] < 0.4 {
+            failures.push(format!(
+                "t {t}: the a opens the jaw only {}",
+                face_on[ch("jawOpen")]
+            ));
+        }
+        let img_on = draw(ctx, &pal_on, &face_on);
+        let img_off = draw(ctx, &pal_off, &face_off);
+        for (name, img) in [("on", &img_on), ("off", &img_off)] {
+            let path = out_dir().join(format!("mouthing_{name}_{t:.2}s.png"));
+            if let Ok(f) = std::fs::File::create(path) {
+                let _ = output::write_png(std::io::BufWriter::new(f), w, h, img);
+            }
+        }
+        let vertices: Vec<usize> = mesh
+            .face
+            .shapes
+            .iter()
+            .filter(|s| moved.contains(&(s.channel as usize)))
+            .flat_map(|s| s.vertices.iter().map(|&v| v as usize))
+            .collect();
+        let vertices = with_triangles(&mesh, &vertices);
+        let mouth_box = skinned_box(&mesh, &pal_on, vertices.into_iter(), vp, SIZE, MARGIN);
+        let (inside, outside) = changed_in_and_out(&img_off, &img_on, w, mouth_box);
+        details.push(format!(
+            "t {t:.2}: {inside} px changed in the mouth box {mouth_box:?}, {outside} outside ({})",
+            names.join(" ")
+        ));
+        if outside > 0 {
+            failures.push(format!("t {t}: {outside} px changed outside the mouth box"));
+        }
+        if inside < 40 {
+            failures.push(format!("t {t}: only {inside} px of the mouth changed"));
+        }
+        vowel_pictures.push((img_on, mouth_box));
+    }
+    let (pal_b, face_b) = frame(&mut signer, &on.plan, closure)?;
+    let face_a = frame(&mut signer, &on.plan, vowel_times[0])?.1;
+    let (jaw_a, jaw_b) = (face_a[ch("jawOpen")], face_b[ch("jawOpen")]);
+    if !(face_b[ch("mouthPressLeft")] > 0.3 && jaw_b < 0.5 * jaw_a) {
+        failures.push(format!(
+            "t {closure}: b presses the lips {} with the jaw at {jaw_b} (a: {jaw_a})",
+            face_b[ch("mouthPressLeft")]
+        ));
+    }
+    let img_b = draw(ctx, &pal_b, &face_b);
+    if let Ok(f) = std::fs::File::create(out_dir().join(format!("mouthing_b_{closure:.2}s.png"))) {
+        let _ = output::write_png(std::io::BufWriter::new(f), w, h, &img_b);
+    }
+    // The same pose with the vowel's face: the closure against the open mouth, face alone.
+    let img_a = draw(ctx, &pal_b, &face_a);
+    let (closed_vs_open, elsewhere) = changed_in_and_out(&img_a, &img_b, w, vowel_pictures[0].1);
+    details.push(format!(
+        "b vs a: {closed_vs_open} px of the mouth box differ, {elsewhere} outside"
+    ));
+    if closed_vs_open < 40 {
+        failures.push("the closure looks like the vowel".into());
     }
     target.delete(ctx);
     r.delete(ctx);

@@ -133,7 +133,10 @@ fn verdicts_flow_from_the_review_file_into_the_archive_and_the_planner() {
             &archive,
             "你我",
             &PlanOptions::default(),
-            &TextOptions { spell_rejected },
+            &TextOptions {
+                spell_rejected,
+                ..TextOptions::default()
+            },
         )
         .unwrap()
         .glosses

@@ -32,6 +32,8 @@ pub enum Command {
     Replay,
     /// Spell words whose sign reviewers judged wrong; the message playing is planned again.
     SpellRejected(bool),
+    /// How much the mouth says (`full`, `reduced`, `off`); the message playing is planned again.
+    Mouthing(signrt::mouthing::MouthingMode),
     /// A key or drag of the desktop player's map (orbit, view presets, speed steps, …).
     Action(Action),
 }
@@ -39,16 +41,17 @@ pub enum Command {
 /// The commands of one JSON object from the page, in a fixed order (settings before playing, so
 /// that `{"speed": 0.5, "play": "你好"}` plays at half speed): `speed` (number), `view` (`front`,
 /// `three-quarter`, `side`), `mirror`, `subtitles`, `loop`, `spell_rejected`, `pause` (booleans),
-/// `toggle_pause`, `replay` (true), `sign` (clip index), `play` (text). Unknown keys are errors.
+/// `mouthing` (`full`, `reduced`, `off`), `toggle_pause`, `replay` (true), `sign` (clip index), `play` (text). Unknown keys are errors.
 pub fn parse_commands(v: &Value) -> Result<Vec<Command>, String> {
     let map = v.as_object().ok_or("a command is a JSON object")?;
-    const KEYS: [&str; 11] = [
+    const KEYS: [&str; 12] = [
         "speed",
         "view",
         "mirror",
         "subtitles",
         "loop",
         "spell_rejected",
+        "mouthing",
         "pause",
         "toggle_pause",
         "replay",
@@ -84,6 +87,11 @@ pub fn parse_commands(v: &Value) -> Result<Vec<Command>, String> {
             "subtitles" => Command::Subtitles(flag(k, x)?),
             "loop" => Command::Loop(flag(k, x)?),
             "spell_rejected" => Command::SpellRejected(flag(k, x)?),
+            "mouthing" => Command::Mouthing(
+                x.as_str()
+                    .and_then(signrt::mouthing::MouthingMode::from_name)
+                    .ok_or_else(|| format!("mouthing: expected full, reduced or off, got {x}"))?,
+            ),
             "pause" => Command::Pause(flag(k, x)?),
             "toggle_pause" => Command::TogglePause,
             "replay" => Command::Replay,
@@ -185,17 +193,27 @@ impl WebPlayer {
             Command::SpellRejected(s) => {
                 if self.signer.text_options.spell_rejected != s {
                     self.signer.text_options.spell_rejected = s;
-                    if let (Some(text), None) =
-                        (self.kiosk.current().map(str::to_string), self.sign)
-                    {
-                        self.kiosk.play_now(&text);
-                    }
+                    self.replan();
+                }
+            }
+            Command::Mouthing(m) => {
+                if self.signer.text_options.mouthing != m {
+                    self.signer.text_options.mouthing = m;
+                    self.replan();
                 }
             }
             // Quit means nothing in a page; fullscreen is the stage's to apply.
             Command::Action(a) => {
                 self.kiosk.apply(a);
             }
+        }
+    }
+
+    /// The message playing (not a single sign of the review page) planned again with the new
+    /// text options.
+    fn replan(&mut self) {
+        if let (Some(text), None) = (self.kiosk.current().map(str::to_string), self.sign) {
+            self.kiosk.play_now(&text);
         }
     }
 
@@ -331,6 +349,7 @@ impl WebPlayer {
             "subtitles": self.subtitles,
             "loop": self.looping,
             "spell_rejected": self.signer.text_options.spell_rejected,
+            "mouthing": self.signer.text_options.mouthing.name(),
             "started": self.kiosk.started,
             "line": self.line,
             "glosses": self.plan.as_ref().map(|p| {
@@ -444,6 +463,7 @@ mod tests {
         assert!(err(r#"{"speed": 3}"#).contains("0.5 to 2"));
         assert!(err(r#"{"view": "top"}"#).contains("front, three-quarter or side"));
         assert!(err(r#"{"mirror": 1}"#).contains("true or false"));
+        assert!(err(r#"{"mouthing": "loud"}"#).contains("full, reduced or off"));
         assert!(err(r#"{"jump": 1}"#).contains("unknown command"));
         assert!(err(r#"[1]"#).contains("JSON object"));
     }
@@ -463,5 +483,30 @@ mod tests {
         assert!(
             parse_view("three-quarter") == Some(View::ThreeQuarter) && parse_view("x").is_none()
         );
+    }
+
+    #[test]
+    fn mouthing_replans_the_message() {
+        use signrt::mouthing::MouthingMode;
+        let mut p = player();
+        p.apply(Command::Play("你好".into()));
+        run(&mut p, 0.1);
+        let said = |p: &WebPlayer| p.plan.as_ref().unwrap().plan.mouthing.syllables.len();
+        assert_eq!(
+            (p.status()["mouthing"].as_str(), said(&p)),
+            (Some("full"), 2)
+        );
+        let v: Value = serde_json::from_str(r#"{"mouthing": "off"}"#).unwrap();
+        assert_eq!(
+            parse_commands(&v).unwrap(),
+            vec![Command::Mouthing(MouthingMode::Off)]
+        );
+        p.apply(Command::Mouthing(MouthingMode::Off));
+        run(&mut p, 0.1);
+        assert_eq!(
+            (p.status()["mouthing"].as_str(), said(&p)),
+            (Some("off"), 0)
+        );
+        assert_eq!(p.status()["started"], 2, "planned again");
     }
 }

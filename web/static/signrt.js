@@ -78,7 +78,8 @@ const signrt = (() => {
     },
     // One JSON object of commands: {play: "text"}, {sign: index}, {speed: 1.5}, {view: "side"},
     // {mirror: true}, {subtitles: false}, {loop: true}, {pause: true}, {toggle_pause: true},
-    // {replay: true}, {spell_rejected: true}; several keys at once apply settings first.
+    // {replay: true}, {spell_rejected: true}, {mouthing: "reduced"}; several keys at once apply
+    // settings first.
     command(obj) {
       call("signrt_command", JSON.stringify(obj));
     },

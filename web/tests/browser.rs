@@ -226,6 +226,10 @@ fn player_page(chromium: &Path, dir: &Path, work: &Path) {
     );
     click(&mut b, "spell-rejected");
     assert_eq!(status(&mut b)["spell_rejected"], true);
+    // Mouthing is full at load and follows the page's choice.
+    assert_eq!(status(&mut b)["mouthing"], "full");
+    set_value(&mut b, "mouthing", "reduced");
+    assert_eq!(status(&mut b)["mouthing"], "reduced");
     // The desktop player's keys, on the focused canvas: M mirror, 1 front view.
     for code in ["KeyM", "Digit1"] {
         b.eval(&format!(
@@ -481,6 +485,7 @@ fn build_with_review(review: &Path, work: &Path) {
         &signrt::plan::PlanOptions::default(),
         &signrt::text::TextOptions {
             spell_rejected: true,
+            ..Default::default()
         },
     )
     .unwrap();

@@ -63,6 +63,9 @@ struct Json<'a> {
     signrt_version: &'a str,
     /// The sizes after the first (the phone's screen), each with its own loops.
     other_sizes: Vec<Size<'a>>,
+    // Added with mouthing (issue 26).
+    /// `full`, `reduced` or `off`.
+    mouthing: &'a str,
 }
 
 #[derive(serde::Serialize)]
@@ -179,6 +182,7 @@ pub fn to_json(f: &Figures) -> String {
         avatar_joints: f.avatar_joints,
         joints_retargeted: f.joints_matched,
         profile: f.profile.name.as_str(),
+        mouthing: f.profile.mouthing.name(),
         paced_hz: f.profile.pacing.hz(),
         msaa_runs: f.profile.msaa,
         pinned_cpu: f.pinned_cpu,

@@ -71,6 +71,8 @@ pub struct Profile {
     /// Run on one CPU core (the desktop front end pins the process before the GL context
     /// exists, so the driver's threads share that core too).
     pub one_core: bool,
+    /// How much the avatar's mouth says (`--mouthing`): full by default.
+    pub mouthing: crate::mouthing::MouthingMode,
 }
 
 impl Profile {
@@ -83,6 +85,7 @@ impl Profile {
             pacing: Pacing::Unpaced,
             frames,
             one_core: false,
+            mouthing: Default::default(),
         }
     }
 
@@ -95,6 +98,7 @@ impl Profile {
             pacing: Pacing::Vsync { hz: PHONE_VSYNC_HZ },
             frames,
             one_core: true,
+            mouthing: Default::default(),
         }
     }
 
@@ -108,6 +112,7 @@ impl Profile {
             pacing: Pacing::Vsync { hz: PHONE_VSYNC_HZ },
             frames,
             one_core: false,
+            mouthing: Default::default(),
         };
         p.add_size(screen);
         p

@@ -50,6 +50,7 @@ impl Bench {
         profile: Profile,
     ) -> Result<Bench, BenchError> {
         let mut signer = Signer::new(archive)?;
+        signer.text_options.mouthing = profile.mouthing;
         let (text, sentence_words) = sentence(archive);
         let tp = signer.plan_glossed(&text, 1.0)?;
         let motion = measure_motion(archive, &mut signer, &tp)?;

@@ -38,6 +38,10 @@ pub struct BenchArgs {
     /// Also measure at WxH (repeatable), after 480x800: a kiosk's screen, say `1920x1080`.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Vec<(u32, u32)>,
+    /// How much the avatar's mouth says while the benchmark sentence plays: full, reduced or off
+    /// (compare the face blend's cost with and without it).
+    #[arg(long, default_value = "full", value_name = "full|reduced|off")]
+    pub mouthing: signrt::mouthing::MouthingMode,
 }
 
 impl BenchArgs {
@@ -50,6 +54,7 @@ impl BenchArgs {
         for &s in &self.size {
             p.add_size(s);
         }
+        p.mouthing = self.mouthing;
         p
     }
 }

@@ -20,6 +20,7 @@ use clap::{Parser, Subcommand};
 use signrt::export::{export_plan, face_csv_path};
 use signrt::format::Archive;
 use signrt::lexicon::Lexicon;
+use signrt::mouthing::MouthingMode;
 use signrt::plan::{ItemKind, PlanOptions};
 use signrt::player::Player;
 use signrt::text::{plan_text_with, TextOptions, TextPlan};
@@ -65,15 +66,20 @@ struct PlanArgs {
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     speed: f32,
     /// One JSON object per message: {"text", "items": [{"kind", "gloss", "src", "start_s",
-    /// "dur_s"}], "nonmanual": [{"kind", "start_s", "dur_s"}], "duration_s"}; the items' "src"
-    /// concatenate to "text". Non-manual kinds: brows-up, brows-down, head-forward, head-shake,
-    /// head-nod.
+    /// "dur_s"}], "nonmanual": [{"kind", "start_s", "dur_s"}], "mouthing": [{"syllable",
+    /// "start_s", "dur_s"}], "duration_s"}; the items' "src" concatenate to "text". Non-manual
+    /// kinds: brows-up, brows-down, head-forward, head-shake, head-nod. Mouthing: the pinyin
+    /// syllables the mouth says, each inside its sign's stroke.
     #[arg(long)]
     json: bool,
     /// Spell words whose sign Deaf reviewers judged wrong (the archive's review verdicts)
     /// instead of signing them.
     #[arg(long)]
     spell_rejected: bool,
+    /// How much the mouth says of the signed words (口型, from their pinyin): full (every
+    /// syllable), reduced (each word's stressed syllable at half amplitude) or off.
+    #[arg(long, default_value = "full", value_name = "full|reduced|off")]
+    mouthing: MouthingMode,
 }
 
 #[derive(clap::Args, Debug)]
@@ -100,6 +106,10 @@ struct ExportArgs {
     /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
     #[arg(long)]
     spell_rejected: bool,
+    /// How much the mouth says of the signed words (口型, from their pinyin): full (every
+    /// syllable), reduced (each word's stressed syllable at half amplitude) or off.
+    #[arg(long, default_value = "full", value_name = "full|reduced|off")]
+    mouthing: MouthingMode,
 }
 
 fn main() -> ExitCode {
@@ -172,6 +182,7 @@ fn cmd_plan(args: PlanArgs, dict: &[u8], name: &str) -> Result<(), String> {
     let opts = options(args.speed)?;
     let text_opts = TextOptions {
         spell_rejected: args.spell_rejected,
+        mouthing: args.mouthing,
     };
     with_dict(dict, name, |archive, lexicon, player| {
         let stdout = std::io::stdout();
@@ -210,6 +221,7 @@ fn cmd_export(args: ExportArgs, dict: &[u8], name: &str) -> Result<(), String> {
     let opts = options(args.speed)?;
     let text_opts = TextOptions {
         spell_rejected: args.spell_rejected,
+        mouthing: args.mouthing,
     };
     let exported = with_dict(dict, name, |archive, lexicon, player| {
         let tp = plan_text_with(player, lexicon, archive, &args.text, &opts, &text_opts)
@@ -279,6 +291,12 @@ fn table(text: &str, tp: &TextPlan) -> String {
             let _ = writeln!(s, "{:>8.3} {:>7.3}  {}", nm.start, nm.dur, nm.kind.name());
         }
     }
+    if !tp.plan.mouthing.syllables.is_empty() {
+        let _ = writeln!(s, "{:>8} {:>7}  mouthing", "start_s", "dur_s");
+        for m in &tp.plan.mouthing.syllables {
+            let _ = writeln!(s, "{:>8.3} {:>7.3}  {}", m.start, m.dur, m.syllable);
+        }
+    }
     let _ = writeln!(
         s,
         "duration {:.3} s, {} items{}",
@@ -325,6 +343,7 @@ struct MessageJson<'a> {
     text: &'a str,
     items: Vec<ItemJson<'a>>,
     nonmanual: Vec<NonManualJson>,
+    mouthing: Vec<MouthingJson<'a>>,
     duration_s: f32,
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     truncated: bool,
@@ -337,6 +356,13 @@ struct ItemJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     letter: Option<&'static str>,
     src: &'a str,
+    start_s: f32,
+    dur_s: f32,
+}
+
+#[derive(serde::Serialize)]
+struct MouthingJson<'a> {
+    syllable: &'a str,
     start_s: f32,
     dur_s: f32,
 }
@@ -374,6 +400,17 @@ fn json_line(text: &str, tp: &TextPlan) -> String {
                 kind: nm.kind.name(),
                 start_s: nm.start,
                 dur_s: nm.dur,
+            })
+            .collect(),
+        mouthing: tp
+            .plan
+            .mouthing
+            .syllables
+            .iter()
+            .map(|m| MouthingJson {
+                syllable: &m.syllable,
+                start_s: m.start,
+                dur_s: m.dur,
             })
             .collect(),
         duration_s: tp.plan.duration,

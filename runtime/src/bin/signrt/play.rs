@@ -75,6 +75,10 @@ pub struct PlayArgs {
     /// Spell words whose sign Deaf reviewers judged wrong instead of signing them.
     #[arg(long)]
     pub spell_rejected: bool,
+    /// How much the mouth says of the signed words (口型, from their pinyin): full (every
+    /// syllable), reduced (each word's stressed syllable at half amplitude) or off.
+    #[arg(long, default_value = "full", value_name = "full|reduced|off")]
+    pub mouthing: signrt::mouthing::MouthingMode,
     /// Hold face channels at fixed weights over the motion's, e.g. `jawOpen=1,eyeBlinkLeft=0.5`
     /// (ARKit names, see `runtime/src/face.rs`): to look at the avatar's face shapes.
     #[arg(long, value_parser = parse_face, default_value = "")]
@@ -246,6 +250,7 @@ pub fn run(args: PlayArgs, dict: &[u8]) -> Result<(), String> {
             move |mut ctx| {
                 let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
                 signer.text_options.spell_rejected = args.spell_rejected;
+                signer.text_options.mouthing = args.mouthing;
                 let renderer = Renderer::new(&mut *ctx, &signer.avatar.mesh)
                     .map_err(|e| format!("renderer: {e}"))?;
                 let mut plans = Vec::new();
@@ -334,6 +339,7 @@ fn kiosk_playback(
 ) -> Result<KioskPlayback<'static>, String> {
     let mut signer = Signer::new(archive).map_err(|e| e.to_string())?;
     signer.text_options.spell_rejected = args.spell_rejected;
+    signer.text_options.mouthing = args.mouthing;
     let mut kiosk = Kiosk::new();
     kiosk.mirror = args.mirror;
     kiosk.view = args.view;
