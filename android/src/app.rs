@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use signrt::format::{Archive, ArchiveError};
 use signrt::kiosk::Kiosk;
 use signrt::mouthing::MouthingMode;
-use signrt::plan::{ItemKind, Plan};
+use signrt::plan::Plan;
 use signrt::signer::SignerError;
 use signrt::skeleton::Transform;
 use signrt::text::TextPlan;
@@ -375,8 +375,9 @@ impl App {
         }
     }
 
-    /// The subtitle: the gloss of the sign playing and whether it is signed or spelt.
-    /// Returns the byte range of the letter on the hands while a word is spelled (to highlight).
+    /// The subtitle: the part of the message playing, as the window and the browser show it
+    /// (`signrt::subtitle`): the text itself with the word on the hands marked, a spelled word's
+    /// letters after it. Returns the byte range of the mark (to highlight).
     pub fn subtitle(&self, out: &mut String) -> Option<std::ops::Range<usize>> {
         out.clear();
         if let Some(e) = &self.error {
@@ -385,21 +386,14 @@ impl App {
             return None;
         }
         let tp = self.plan.as_ref()?;
-        let plan = &tp.plan;
-        let t = self.kiosk.time();
-        let mut i = plan.item_at(t.min(plan.duration - 1e-4))?;
-        while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
-            i += 1;
-        }
-        let how = match plan.items[i].kind {
-            ItemKind::Sign | ItemKind::Synonym => "SIGNED",
-            ItemKind::Spell => "SPELLED",
-            _ => return None,
-        };
-        use std::fmt::Write;
-        let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
-        let _ = write!(out, "{}  ({how})", gloss.to_uppercase());
-        signrt::subtitle::spelled_mark(plan, i, out, 0)
+        let text = self.kiosk.current()?;
+        signrt::subtitle::subtitle_line_marked(
+            out,
+            text,
+            tp,
+            &self.signer.inner.lexicon,
+            self.kiosk.time(),
+        )
     }
 
     /// The status strip: sender, part, waiting messages, speed, pause, mirror, overflow.
@@ -666,9 +660,9 @@ pub(crate) mod tests {
         assert_eq!(app.signer.mouthing(), MouthingMode::Full);
         app.update(0.5, &mut inbox);
         let mark = app.subtitle(&mut s);
-        assert!(s.ends_with("(SIGNED)") || s.ends_with("(SPELLED)"), "{s:?}");
+        assert!(s.starts_with("我明天去北京"), "the message itself: {s:?}");
         if let Some(m) = mark {
-            assert!(s.ends_with("(SPELLED)") && !s[m].contains('-'), "{s:?}");
+            assert!(!s[m.clone()].is_empty() && !s[m].contains('-'), "{s:?}");
         }
         assert!(app.pose().is_ok());
         let (palette, face) = app.frame().unwrap();

@@ -1,29 +1,65 @@
 //! The subtitle line at a moment of a plan, GL-free: what the strip under the avatar says.
 //!
-//! - A signed word shows its text as written (upper case for Latin letters) when the strip has
-//!   a glyph for every character — always the case for the default dictionary's words (a test
-//!   in `render::font` holds that); otherwise its gloss, and failing that each character's pinyin.
-//! - A fingerspelled word shows its characters where the strip can draw them, then the spelled
-//!   letters (`北京` → `B-E-I  (SPELLED)`, the letters being the pinyin), so a reader sees what is
-//!   spelled during every letter, not only the first.
-//! - Pauses and omitted words show nothing; a transition shows the word coming next.
+//! The line is **the message itself**, with the word on the hands marked (a byte range of the
+//! line that the strip draws in its highlight colour): viewers read the whole sentence, see
+//! where the signing is and what comes next. The renderer scrolls a line too long for the strip
+//! so the mark stays in view (`render::gpu::subtitle`).
 //!
-//! No character the strip cannot draw is written: nothing comes out as `?`.
+//! - Each character is written as the strip can draw it: ASCII and the font's Han characters as
+//!   they are; full-width punctuation as its ASCII form and a space (`，` → `, `); a Han character the font
+//!   lacks as its pinyin (upper case, between spaces); anything else (emoji) is left out, so
+//!   nothing comes out as `?`.
+//! - A signed word is marked while it is signed, and during the transition into it (a signed
+//!   word whose text the strip cannot draw shows its gloss when the gloss can be drawn).
+//! - A fingerspelled word shows its spelled letters after it while it is spelled (`张` →
+//!   `张 ZH-A-NG`, the letters being the pinyin, a viewer's cue that it is spelled), with the
+//!   letter on the hands marked.
+//! - Pauses, omitted function words and skipped text are shown as written and never marked.
+//!
+//! Allocates nothing once `out` has grown to the message's length (the per-frame path).
 
 use crate::lexicon::Lexicon;
-use crate::plan::ItemKind;
+use crate::plan::{ItemKind, Plan};
 use crate::render::font::has_glyph;
 use crate::text::TextPlan;
-use std::fmt::Write;
 
-/// Write `s` with every drawable character kept (Latin upper-cased) and each other Han character
-/// replaced by its pinyin (upper case, space-separated); characters with neither are dropped.
-fn push_readable(out: &mut String, s: &str, lexicon: &Lexicon) {
+/// The ASCII form of a full-width or CJK punctuation mark the strip has no glyph for.
+fn ascii_punctuation(c: char) -> Option<char> {
+    let u = c as u32;
+    if (0xFF01..=0xFF5E).contains(&u) {
+        return char::from_u32(u - 0xFEE0);
+    }
+    Some(match c {
+        '。' | '｡' => '.',
+        '、' | '､' => ',',
+        '“' | '”' | '「' | '」' | '『' | '』' => '"',
+        '‘' | '’' => '\'',
+        '…' => '.',
+        '—' | '–' => '-',
+        '《' | '〈' => '<',
+        '》' | '〉' => '>',
+        '\u{3000}' => ' ',
+        _ => return None,
+    })
+}
+
+/// Writes `s` as the strip can draw it (see the module docs): whitespace runs as one space.
+fn push_display(out: &mut String, s: &str, lexicon: &Lexicon) {
     for c in s.chars() {
-        let u = c.to_ascii_uppercase();
-        if has_glyph(u) {
-            out.push(u);
-        } else if let Some(p) = lexicon.pinyin(c) {
+        let c = if has_glyph(c) {
+            c
+        } else if let Some(a) = ascii_punctuation(c).filter(|&a| has_glyph(a)) {
+            // A CJK mark takes a character's width; its ASCII form is narrow, so a space follows
+            // a comma or full stop as in Latin text.
+            out.push(a);
+            if matches!(a, ',' | '.' | '?' | '!' | ':' | ';') {
+                out.push(' ');
+            }
+            continue;
+        } else if let Some(p) = crate::lexicon::is_han(c)
+            .then(|| lexicon.pinyin(c))
+            .flatten()
+        {
             if !out.is_empty() && !out.ends_with(' ') {
                 out.push(' ');
             }
@@ -34,10 +70,17 @@ fn push_readable(out: &mut String, s: &str, lexicon: &Lexicon) {
                 }
             }
             out.push(' ');
+            continue;
+        } else {
+            continue;
+        };
+        if c.is_whitespace() {
+            if !out.is_empty() && !out.ends_with(' ') {
+                out.push(' ');
+            }
+        } else {
+            out.push(c);
         }
-    }
-    while out.ends_with(' ') {
-        out.pop();
     }
 }
 
@@ -46,9 +89,35 @@ pub fn subtitle_line(out: &mut String, text: &str, tp: &TextPlan, lexicon: &Lexi
     subtitle_line_marked(out, text, tp, lexicon, t);
 }
 
-/// [`subtitle_line`], also giving the byte range in `out` of the letter on the hands while a
-/// word is fingerspelled (`ZH-A-NG` during the second letter: the range of `A`), for the strip
-/// to highlight; `None` otherwise.
+/// The item whose word is on the hands at `t`: the item playing (a transition: the one it leads
+/// to), `t` clamped into the plan.
+fn current_item(plan: &Plan, t: f32) -> Option<usize> {
+    let mut i = plan.item_at(t.clamp(0.0, plan.duration - 1e-4))?;
+    while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
+        i += 1;
+    }
+    Some(i)
+}
+
+/// The first letter item of the spelled word that item `i` is a letter of (it carries the word's
+/// source text).
+fn first_letter(plan: &Plan, i: usize) -> usize {
+    let mut first = i;
+    while first > 0
+        && plan.items[first].src.is_empty()
+        && matches!(
+            plan.items[first - 1].kind,
+            ItemKind::Spell | ItemKind::Transition
+        )
+    {
+        first -= 1;
+    }
+    first
+}
+
+/// [`subtitle_line`], also giving the byte range in `out` of what is on the hands: the word being
+/// signed, or while a word is fingerspelled the letter being spelled (`张 ZH-A-NG` during the
+/// second letter: the range of `A`); `None` during pauses, before and after the message.
 pub fn subtitle_line_marked(
     out: &mut String,
     text: &str,
@@ -58,58 +127,70 @@ pub fn subtitle_line_marked(
 ) -> Option<std::ops::Range<usize>> {
     out.clear();
     let plan = &tp.plan;
-    let mut i = plan.item_at(t.min(plan.duration - 1e-4))?;
-    // During a transition show the word coming next.
-    while plan.items[i].kind == ItemKind::Transition && i + 1 < plan.items.len() {
-        i += 1;
-    }
-    let it = &plan.items[i];
-    match it.kind {
-        ItemKind::Sign | ItemKind::Synonym => {
-            let word = text.get(it.src.clone()).unwrap_or("");
-            if word.chars().all(|c| has_glyph(c.to_ascii_uppercase())) {
-                push_readable(out, word, lexicon);
-            } else {
-                let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
-                if !gloss.is_empty() && gloss.chars().all(|c| has_glyph(c.to_ascii_uppercase())) {
-                    push_readable(out, gloss, lexicon);
+    let current = current_item(plan, t);
+    let (word_item, letter_item) = match current.map(|i| (i, plan.items[i].kind)) {
+        Some((i, ItemKind::Sign | ItemKind::Synonym)) => (Some(i), None),
+        Some((i, ItemKind::Spell)) => (Some(first_letter(plan, i)), Some(i)),
+        _ => (None, None),
+    };
+    let mut mark = None;
+    for (k, it) in plan.items.iter().enumerate() {
+        if it.src.is_empty() {
+            continue;
+        }
+        let word = text.get(it.src.clone()).unwrap_or("");
+        let start = out.len();
+        match it.kind {
+            ItemKind::Sign | ItemKind::Synonym
+                if !word.chars().all(|c| c.is_whitespace() || has_glyph(c)) =>
+            {
+                // A word the strip cannot draw: its gloss when that can be drawn.
+                let gloss = tp.glosses.get(k).map(String::as_str).unwrap_or("");
+                if !gloss.is_empty() && gloss.chars().all(has_glyph) {
+                    out.push_str(gloss);
+                    // Keep the word's trailing space (Latin text).
+                    if word.ends_with(char::is_whitespace) {
+                        out.push(' ');
+                    }
                 } else {
-                    push_readable(out, word, lexicon);
+                    push_display(out, word, lexicon);
                 }
             }
-            out.push_str("  (SIGNED)");
+            _ => push_display(out, word, lexicon),
         }
-        ItemKind::Spell => {
-            // The spelled word's source is on the first letter of its run.
-            let mut first = i;
-            while first > 0
-                && plan.items[first].src.is_empty()
-                && matches!(
-                    plan.items[first - 1].kind,
-                    ItemKind::Spell | ItemKind::Transition
-                )
-            {
-                first -= 1;
-            }
-            let word = text.get(plan.items[first].src.clone()).unwrap_or("");
-            let shown: String = word
-                .chars()
-                .filter(|c| !c.is_ascii() && has_glyph(*c))
-                .collect();
-            if !shown.is_empty() {
-                out.push_str(&shown);
-                out.push(' ');
-            }
-            let gloss = tp.glosses.get(i).map(String::as_str).unwrap_or("");
-            let at = out.len();
-            push_readable(out, gloss, lexicon);
-            let mark = spelled_mark(plan, i, out, at);
-            let _ = write!(out, "  (SPELLED)");
-            return mark;
+        if Some(k) != word_item {
+            continue;
         }
-        _ => {}
+        let trimmed = out[start..].trim_end().len();
+        let lead = out[start..].len() - out[start..].trim_start().len();
+        match letter_item {
+            None => {
+                mark = (trimmed > lead).then(|| start + lead..start + trimmed);
+            }
+            Some(letter) => {
+                // The spelled letters after the word, before any space that follows it.
+                let tail_space = out.len() - (start + trimmed);
+                out.truncate(start + trimmed);
+                if !out.is_empty() && !out.ends_with(' ') {
+                    out.push(' ');
+                }
+                let at = out.len();
+                let letters = tp.glosses.get(letter).map(String::as_str).unwrap_or("");
+                for c in letters.chars().filter(|&c| has_glyph(c)) {
+                    out.push(c);
+                }
+                mark = spelled_mark(plan, letter, out, at);
+                if tail_space > 0 {
+                    out.push(' ');
+                }
+            }
+        }
     }
-    None
+    // The line ends where the message does, without a trailing space.
+    while out.ends_with(' ') {
+        out.pop();
+    }
+    mark.filter(|m| m.end <= out.len())
 }
 
 /// While item `item` of `plan` is a fingerspelled letter: the byte range, in `line`, of that
@@ -125,16 +206,7 @@ pub fn spelled_mark(
         return None;
     }
     // The word's letters run back to the item whose source is the word.
-    let mut first = item;
-    while first > 0
-        && plan.items[first].src.is_empty()
-        && matches!(
-            plan.items[first - 1].kind,
-            ItemKind::Spell | ItemKind::Transition
-        )
-    {
-        first -= 1;
-    }
+    let first = first_letter(plan, item);
     let k = plan.items[first..item]
         .iter()
         .filter(|it| it.kind == ItemKind::Spell)
@@ -162,7 +234,8 @@ mod tests {
         "/../assets/default.sign"
     ));
 
-    fn lines(text: &str) -> Vec<String> {
+    /// Each distinct line of `text` played at 60 frames a second, the mark in brackets.
+    fn marked_lines(text: &str) -> Vec<String> {
         let archive = Archive::open(DEFAULT).expect("archive");
         let lexicon = Lexicon::parse(archive.lexicon_bytes().expect("lexicon")).expect("parse");
         let mut player = Player::new(&archive, None).expect("player");
@@ -174,97 +247,89 @@ mod tests {
             &crate::plan::PlanOptions::default(),
         )
         .expect("plan");
-        let mut out = Vec::new();
+        let mut out: Vec<String> = Vec::new();
         let mut line = String::new();
-        let mut t = 0.0;
-        while t < tp.plan.duration {
-            subtitle_line(&mut line, text, &tp, &lexicon, t);
-            if out.last() != Some(&line) {
-                out.push(line.clone());
+        let mut t = -0.1;
+        while t < tp.plan.duration + 0.1 {
+            let mark = subtitle_line_marked(&mut line, text, &tp, &lexicon, t);
+            for c in line.chars() {
+                assert!(has_glyph(c), "{c:?} in {line:?} has no glyph");
             }
-            t += 1.0 / 30.0;
+            let shown = match mark {
+                Some(m) => format!(
+                    "{}[{}]{}",
+                    &line[..m.start],
+                    &line[m.clone()],
+                    &line[m.end..]
+                ),
+                None => line.clone(),
+            };
+            if out.last() != Some(&shown) {
+                out.push(shown);
+            }
+            t += 1.0 / 60.0;
         }
         out
     }
 
     #[test]
-    fn chinese_sentence_shows_characters_and_spelled_pinyin_without_placeholders() {
-        let got = lines("你好，我明天去北京。");
-        let all = got.join("|");
-        assert!(!all.contains('?'), "{all}");
-        for l in &got {
-            for c in l.chars() {
-                assert!(has_glyph(c), "{c:?} in {l:?} has no glyph");
-            }
-        }
-        for want in [
-            "你好  (SIGNED)",
-            "我  (SIGNED)",
-            "明天  (SIGNED)",
-            "去  (SIGNED)",
-            "北京  (SIGNED)",
-        ] {
-            assert!(got.iter().any(|l| l == want), "{want:?} not in {got:?}");
-        }
-        // A name's character the dictionary lacks is spelled: the character (the font has it,
-        // from 明天) and its pinyin letters, during every letter of the word.
-        let got = lines("我叫王小明。");
-        assert!(got.iter().any(|l| l == "明 M-I-NG  (SPELLED)"), "{got:?}");
-        for l in &got {
-            for c in l.chars() {
-                assert!(has_glyph(c), "{c:?} in {l:?} has no glyph");
-            }
-        }
-        assert!(has_glyph('明'));
-    }
-
-    /// While 张 is spelled ZH-A-NG, the mark moves over the letters in order, one per letter.
-    #[test]
-    fn the_spelled_letter_on_the_hands_is_marked() {
-        let text = "我叫张。";
-        let archive = Archive::open(DEFAULT).expect("archive");
-        let lexicon = Lexicon::parse(archive.lexicon_bytes().expect("lexicon")).expect("parse");
-        let mut player = Player::new(&archive, None).expect("player");
-        let tp = crate::text::plan_text(
-            &mut player,
-            &lexicon,
-            &archive,
-            text,
-            &crate::plan::PlanOptions::default(),
-        )
-        .expect("plan");
-        let mut marked: Vec<String> = Vec::new();
-        let mut line = String::new();
-        let mut t = 0.0;
-        while t < tp.plan.duration {
-            if let Some(m) = subtitle_line_marked(&mut line, text, &tp, &lexicon, t) {
-                let shown = format!(
-                    "{}[{}]{}",
-                    &line[..m.start],
-                    &line[m.clone()],
-                    &line[m.end..]
-                );
-                if marked.last() != Some(&shown) {
-                    marked.push(shown);
-                }
-            }
-            t += 1.0 / 60.0;
-        }
+    fn the_message_is_shown_whole_with_each_signed_word_marked_in_turn() {
+        let got = marked_lines("你好，我明天去北京。");
+        let marked: Vec<&String> = got.iter().filter(|l| l.contains('[')).collect();
         assert_eq!(
             marked,
             [
-                "张 [ZH]-A-NG  (SPELLED)",
-                "张 ZH-[A]-NG  (SPELLED)",
-                "张 ZH-A-[NG]  (SPELLED)"
+                "[你好], 我明天去北京.",
+                "你好, [我]明天去北京.",
+                "你好, 我[明天]去北京.",
+                "你好, 我明天[去]北京.",
+                "你好, 我明天去[北京].",
             ],
-            "{marked:?}"
+            "{got:?}"
         );
+        // Before, between (the comma's pause) and after: the message unmarked.
+        assert!(
+            got.iter()
+                .all(|l| l.contains('[') || l == "你好, 我明天去北京."),
+            "{got:?}"
+        );
+        // No label is written.
+        assert!(!got
+            .iter()
+            .any(|l| l.contains("SIGNED") || l.contains("SPELLED")));
+    }
+
+    /// While 张 is spelled ZH-A-NG, its letters follow it and the mark moves over them in order.
+    #[test]
+    fn a_spelled_word_shows_its_letters_with_the_one_on_the_hands_marked() {
+        let got = marked_lines("我叫张。");
+        let marked: Vec<&String> = got.iter().filter(|l| l.contains('[')).collect();
+        assert_eq!(
+            marked,
+            [
+                "[我]叫张.",
+                "我[叫]张.",
+                "我叫张 [ZH]-A-NG.",
+                "我叫张 ZH-[A]-NG.",
+                "我叫张 ZH-A-[NG].",
+            ],
+            "{got:?}"
+        );
+        // A name's character the font lacks is shown as its pinyin, then spelled.
+        let got = marked_lines("我叫王小明。");
+        assert!(got.iter().any(|l| l.ends_with("明 M-I-[NG].")), "{got:?}");
     }
 
     #[test]
-    fn latin_text_is_upper_case() {
-        let got = lines("AB");
-        assert!(got.iter().all(|l| !l.contains('?')), "{got:?}");
-        assert!(got.iter().any(|l| l.ends_with("(SPELLED)")), "{got:?}");
+    fn latin_text_keeps_its_words_and_spaces() {
+        let got = marked_lines("Hello, AB ab!");
+        assert!(got.iter().any(|l| l.starts_with("Hello, AB ab")), "{got:?}");
+        assert!(got.iter().any(|l| l.contains("[A]-B")), "{got:?}");
+        // Emoji are left out; nothing becomes '?'.
+        let got = marked_lines("你好😀");
+        assert!(
+            got.iter().all(|l| !l.contains('?') && l.contains("你好")),
+            "{got:?}"
+        );
     }
 }

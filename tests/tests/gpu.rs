@@ -307,6 +307,10 @@ impl Tests {
         self.case("subtitle draws Chinese glyphs (not '?')", || {
             cjk_subtitle(ctx)
         });
+        self.case(
+            "subtitle: the whole message, the word on the hands marked, a long one scrolled to it",
+            || marked_subtitle(ctx),
+        );
         self.case("headless export: N frames in y4m, gif, png", || {
             export(ctx, 12)
         });
@@ -1280,6 +1284,111 @@ fn cjk_subtitle(ctx: &mut Ctx) -> CaseResult {
         return Err(format!("different characters draw the same: {detail}"));
     }
     Ok(detail)
+}
+
+/// Issue 24 on screen: the strip under the real avatar at 480×800 (the phone's and the browser's
+/// size) shows the message, with the word on the hands in the highlight colour.
+///
+/// 1. 你好，我明天去北京。 at a moment in 你好 and one in 北京: highlight pixels in the strip at
+///    both, their centre further right in 北京, and white text pixels beside them (the rest of the
+///    message is shown);
+/// 2. a message too long for the strip, at its last word: the highlight is still on screen, near
+///    the right (the line scrolled), and at its first word near the left.
+///
+/// The pictures are in `target/tmp/gpu/subtitle_*.png`.
+fn marked_subtitle(ctx: &mut Ctx) -> CaseResult {
+    const SIZE: (u32, u32) = (480, 800);
+    let (w, h) = SIZE;
+    let bytes = include_bytes!("../../assets/default.sign");
+    let archive = signrt::format::Archive::open(bytes).map_err(|e| e.to_string())?;
+    let mut signer = signrt::signer::Signer::new(&archive).map_err(|e| e.to_string())?;
+    let mesh = signer.avatar.mesh.clone();
+    let cam = Camera::preset(View::Front);
+    let style = SubtitleStyle::default();
+    let mut r = Renderer::new(ctx, &mesh).map_err(|e| e.to_string())?;
+    let mut target = Offscreen::new(ctx, w, h, 1);
+    // Pixels of the strip (the bottom 60 rows: 40 px text in a 60 px band): highlight (yellow)
+    // and text (white), with the mean x of the highlight.
+    let strip = |img: &[u8]| {
+        let (mut hi, mut white, mut sum_x) = (0usize, 0usize, 0f64);
+        for y in h - 60..h {
+            for x in 0..w {
+                let p = &img[((y * w + x) * 4) as usize..][..4];
+                if p[0] > 200 && (150..235).contains(&p[1]) && p[2] < 90 {
+                    hi += 1;
+                    sum_x += x as f64;
+                } else if p[0] > 200 && p[1] > 200 && p[2] > 200 {
+                    white += 1;
+                }
+            }
+        }
+        (hi, white, if hi > 0 { sum_x / hi as f64 } else { -1.0 })
+    };
+    let mut shot = |ctx: &mut Ctx,
+                    signer: &mut signrt::signer::Signer,
+                    text: &str,
+                    word: &str,
+                    name: &str|
+     -> Result<(usize, usize, f64, String), String> {
+        let tp = signer.plan_glossed(text, 1.0).map_err(|e| e.to_string())?;
+        let item = tp
+            .plan
+            .items
+            .iter()
+            .position(|it| text.get(it.src.clone()) == Some(word))
+            .ok_or_else(|| format!("{word} is not an item of {text}"))?;
+        let t = tp.plan.items[item].start + 0.5 * tp.plan.items[item].dur;
+        let mut line = String::new();
+        let mark = signrt::subtitle::subtitle_line_marked(&mut line, text, &tp, &signer.lexicon, t)
+            .ok_or_else(|| format!("nothing marked at {t} ({word})"))?;
+        if &line[mark.clone()] != word {
+            return Err(format!("{line:?} marks {:?} during {word}", &line[mark]));
+        }
+        let (pal, face) = signer.frame(&tp.plan, t).map_err(|e| e.to_string())?;
+        let pal = pal.to_vec();
+        r.set_face(face);
+        let img = target
+            .render_marked(ctx, &mut r, &pal, &cam, BG, Some((&line, mark, &style)))
+            .to_vec();
+        if let Ok(f) = std::fs::File::create(out_dir().join(format!("subtitle_{name}.png"))) {
+            let _ = output::write_png(std::io::BufWriter::new(f), w, h, &img);
+        }
+        let (hi, white, x) = strip(&img);
+        Ok((hi, white, x, line))
+    };
+    let text = "你好，我明天去北京。";
+    let (hi_a, white_a, x_a, line) = shot(ctx, &mut signer, text, "你好", "first")?;
+    let (hi_b, white_b, x_b, _) = shot(ctx, &mut signer, text, "北京", "last")?;
+    let mut details = vec![format!(
+        "{line:?}: 你好 marked {hi_a} px at x {x_a:.0} with {white_a} px of text, 北京 {hi_b} px at x {x_b:.0} with {white_b}"
+    )];
+    let mut failures = Vec::new();
+    if hi_a < 100 || hi_b < 100 || white_a < 300 || white_b < 300 {
+        failures.push("too few marked or text pixels".to_string());
+    }
+    if x_b < x_a + 100.0 {
+        failures.push("the mark did not move along the line".to_string());
+    }
+    let long = "我明天去北京看朋友，你想一起去吗？我们坐火车去，早上八点出发，晚上回家。";
+    let (hi_s, _, x_s, line) = shot(ctx, &mut signer, long, "我", "long_first")?;
+    let (hi_e, _, x_e, _) = shot(ctx, &mut signer, long, "回家", "long_last")?;
+    details.push(format!(
+        "{} characters: the first word marked {hi_s} px at x {x_s:.0}, the last {hi_e} px at x {x_e:.0}",
+        line.chars().count()
+    ));
+    if hi_s < 50 || hi_e < 50 {
+        failures.push("a word of the long message is not on screen".to_string());
+    }
+    if !(x_s < 0.3 * w as f64 && x_e > 0.5 * w as f64) {
+        failures.push("the long line did not scroll to its end".to_string());
+    }
+    target.delete(ctx);
+    r.delete(ctx);
+    if failures.is_empty() {
+        Ok(details.join("; "))
+    } else {
+        Err(format!("{}; {}", failures.join("; "), details.join("; ")))
+    }
 }
 
 fn transparent(ctx: &mut Ctx) -> CaseResult {

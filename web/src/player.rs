@@ -9,7 +9,7 @@ use signrt::kiosk::{Action, Kiosk, HOLD_AFTER, SPEEDS};
 use signrt::plan::{self, Plan, PlanInput, PlanOptions, SignKind};
 use signrt::render::View;
 use signrt::signer::{Signer, SignerError};
-use signrt::subtitle::subtitle_line;
+use signrt::subtitle::subtitle_line_marked;
 use signrt::text::TextPlan;
 use signrt::Transform;
 
@@ -132,6 +132,16 @@ pub fn view_name(v: View) -> &'static str {
 /// kiosk's own hold).
 pub const LOOP_PAUSE: f32 = 0.3;
 
+/// What the stage draws of one frame.
+pub struct WebFrame<'a> {
+    pub palette: &'a [Transform],
+    pub face: &'a signrt::face::FaceWeights,
+    /// The subtitle line (empty when subtitles are off or no message plays).
+    pub line: &'a str,
+    /// The byte range of `line` on the hands (the word signed, or the letter spelled).
+    pub mark: std::ops::Range<usize>,
+}
+
 pub struct WebPlayer {
     pub signer: Signer<'static>,
     pub kiosk: Kiosk,
@@ -143,6 +153,8 @@ pub struct WebPlayer {
     /// Seconds the kiosk has been idle at the end of the message (for looping).
     idle_for: f32,
     line: String,
+    /// The mark of `line` at the last frame (the status reports it).
+    mark: std::ops::Range<usize>,
     /// The last planning error, shown by the page.
     pub error: Option<String>,
     empty: Plan,
@@ -159,6 +171,7 @@ impl WebPlayer {
             looping: false,
             idle_for: 0.0,
             line: String::new(),
+            mark: 0..0,
             error: None,
             empty: Plan::empty(),
         })
@@ -301,21 +314,23 @@ impl WebPlayer {
         })
     }
 
-    /// The avatar's skinning palette now, and the subtitle line (empty when subtitles are off or
-    /// nothing is signed at this moment).
-    pub fn frame(&mut self) -> Result<(&[Transform], &str), String> {
+    /// The frame now ([`WebFrame`]: the avatar's skinning palette and face, the subtitle line and
+    /// its mark).
+    pub fn frame(&mut self) -> Result<WebFrame<'_>, String> {
         self.frame_at(self.kiosk.time())
     }
 
     /// [`WebPlayer::frame`] at `t` seconds into the message instead of the playback time (the
     /// benchmark samples the plan at its own pace).
-    pub fn frame_at(&mut self, t: f32) -> Result<(&[Transform], &str), String> {
+    pub fn frame_at(&mut self, t: f32) -> Result<WebFrame<'_>, String> {
         self.line.clear();
+        let mut mark = 0..0;
         let plan = match &self.plan {
             Some(p) if self.kiosk.current().is_some() => {
                 if self.subtitles {
                     let text = self.kiosk.current().unwrap_or("");
-                    subtitle_line(&mut self.line, text, p, &self.signer.lexicon, t);
+                    mark = subtitle_line_marked(&mut self.line, text, p, &self.signer.lexicon, t)
+                        .unwrap_or(0..0);
                 }
                 &p.plan
             }
@@ -324,8 +339,14 @@ impl WebPlayer {
         if self.subtitles && self.kiosk.paused && !self.line.is_empty() {
             self.line.push_str("  [PAUSED]");
         }
-        let palette = self.signer.pose(plan, t).map_err(|e| e.to_string())?;
-        Ok((palette, &self.line))
+        self.mark = mark.clone();
+        let (palette, face) = self.signer.frame(plan, t).map_err(|e| e.to_string())?;
+        Ok(WebFrame {
+            palette,
+            face,
+            line: &self.line,
+            mark,
+        })
     }
 
     /// Seconds of the message planned (0 before a plan).
@@ -352,6 +373,8 @@ impl WebPlayer {
             "mouthing": self.signer.text_options.mouthing.name(),
             "started": self.kiosk.started,
             "line": self.line,
+            // The part of the line on the hands, as the line's text (empty when none).
+            "line_mark": self.line.get(self.mark.clone()).unwrap_or(""),
             "glosses": self.plan.as_ref().map(|p| {
                 p.plan
                     .items
@@ -397,17 +420,22 @@ mod tests {
         let duration = s["duration"].as_f64().unwrap();
         assert!(duration > 2.0, "{s}");
         assert!(s["playing"].as_bool().unwrap());
-        assert!(p.frame().unwrap().1.contains("(SIGNED)"), "{s}");
+        let f = p.frame().unwrap();
+        assert!(
+            f.line.starts_with("你好, 我明天去北京") && !f.mark.is_empty(),
+            "{s}"
+        );
+        assert!(f.palette.len() > 10 && f.face.len() == 52);
         let t0 = p.kiosk.time();
         p.apply(Command::Pause(true));
         run(&mut p, 0.5);
         assert_eq!(p.kiosk.time(), t0, "paused");
-        assert!(p.frame().unwrap().1.ends_with("[PAUSED]"));
+        assert!(p.frame().unwrap().line.ends_with("[PAUSED]"));
         p.apply(Command::TogglePause);
         p.apply(Command::Subtitles(false));
         run(&mut p, 0.2);
         assert!(p.kiosk.time() > t0);
-        assert_eq!(p.frame().unwrap().1, "", "subtitles off");
+        assert_eq!(p.frame().unwrap().line, "", "subtitles off");
         p.apply(Command::Replay);
         assert_eq!(p.kiosk.time(), 0.0);
         p.apply(Command::View(View::Side));

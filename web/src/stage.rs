@@ -70,10 +70,17 @@ impl Stage {
             None => player.frame(),
         };
         match frame {
-            Ok((palette, line)) => {
-                renderer.draw(ctx, palette, &camera, vp);
-                if !line.is_empty() {
-                    renderer.draw_subtitle(ctx, line, vp, &SubtitleStyle::default());
+            Ok(f) => {
+                renderer.set_face(f.face);
+                renderer.draw(ctx, f.palette, &camera, vp);
+                if !f.line.is_empty() {
+                    renderer.draw_subtitle_marked(
+                        ctx,
+                        f.line,
+                        f.mark,
+                        vp,
+                        &SubtitleStyle::default(),
+                    );
                 }
             }
             Err(e) => player.error = Some(e),

@@ -209,11 +209,41 @@ fn player_page(chromium: &Path, dir: &Path, work: &Path) {
     click(&mut b, "replay");
     assert!(status(&mut b)["t"].as_f64().unwrap() < 0.5);
     click(&mut b, "subtitles");
-    b.wait_for(
-        "signrt.status().line.includes('(SIGNED)') || signrt.status().line.includes('(SPELLED)')",
-        30,
-    )
-    .unwrap();
+    // The strip shows the message, the part on the hands marked (the line's `line_mark`), in
+    // the highlight colour on the canvas.
+    let s = b
+        .wait_for(
+            "(() => { const s = signrt.status(); return s.line_mark.length > 0 ? s : null; })()",
+            30,
+        )
+        .unwrap();
+    let line = s["line"].as_str().unwrap();
+    assert!(
+        line.contains("你好") && line.contains(s["line_mark"].as_str().unwrap()),
+        "{s}"
+    );
+    let highlighted = |img: &[u8]| {
+        img.chunks_exact(4)
+            .filter(|p| p[0] > 200 && (140..235).contains(&p[1]) && p[2] < 90)
+            .count()
+    };
+    let mut most = 0;
+    for _ in 0..20 {
+        let (_, _, strip) = b.screenshot(x, y, w, h).unwrap();
+        most = most.max(highlighted(&strip));
+        if most > 30 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    assert!(
+        most > 30,
+        "no marked word on the canvas ({most} highlight pixels)"
+    );
+    assert!(
+        highlighted(&first) == 0,
+        "highlight colour without subtitles"
+    );
     // A new message typed into the text box.
     set_value(&mut b, "text", "谢谢");
     click(&mut b, "play");

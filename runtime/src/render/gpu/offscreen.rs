@@ -108,6 +108,26 @@ impl Offscreen {
         self.finish(ctx)
     }
 
+    /// [`Offscreen::render`] with the subtitle's `mark` (a byte range of its text, what
+    /// `subtitle::subtitle_line_marked` gives) in the style's highlight colour.
+    pub fn render_marked(
+        &mut self,
+        ctx: &mut dyn RenderingBackend,
+        renderer: &mut Renderer,
+        palette: &[Transform],
+        camera: &Camera,
+        clear: [f32; 4],
+        subtitle: Option<(&str, std::ops::Range<usize>, &SubtitleStyle)>,
+    ) -> &[u8] {
+        self.begin(ctx, clear);
+        let vp = self.viewport();
+        renderer.draw(ctx, palette, camera, vp);
+        if let Some((text, mark, style)) = subtitle {
+            renderer.draw_subtitle_marked(ctx, text, mark, vp, style);
+        }
+        self.finish(ctx)
+    }
+
     pub fn delete(self, ctx: &mut dyn RenderingBackend) {
         ctx.delete_render_pass(self.pass);
         ctx.delete_texture(self.color);

@@ -1,7 +1,12 @@
 //! The subtitle strip: one line of text across the bottom of the viewport, anti-aliased glyphs of
 //! the embedded font atlas ([`super::super::font`]) on a translucent band, the marked part (the
-//! letter on the hands while a word is spelled) in the highlight colour. The [`Renderer`] owns one
-//! and draws it after the avatar, in the same pass.
+//! word or letter on the hands, [`crate::subtitle`]) in the highlight colour. The [`Renderer`]
+//! owns one and draws it after the avatar, in the same pass.
+//!
+//! A line that fits is centred. A longer one first shrinks, to [`MIN_SHRINK`] of the size the
+//! style asks for, and then scrolls: the strip shows the part of the line around the mark, the
+//! mark at about [`MARK_AT`] of the width so the next words are in view, and glyphs cut by an
+//! edge are left out.
 
 use super::{new_program, RenderError, Renderer, Viewport};
 use crate::render::font;
@@ -36,8 +41,14 @@ impl Default for SubtitleStyle {
     }
 }
 
-/// Most characters one subtitle line shows; longer text is cut.
+/// Most glyphs the strip draws at once (the visible part of a longer line).
 pub const MAX_SUBTITLE_CHARS: usize = 96;
+
+/// A long line shrinks to this share of the wanted text size, no further: beyond, it scrolls.
+pub const MIN_SHRINK: f32 = 0.75;
+
+/// Where the mark's start sits in a scrolled strip, as a share of its width.
+pub const MARK_AT: f32 = 0.3;
 
 #[repr(C)]
 #[derive(Clone, Copy)]
@@ -47,32 +58,58 @@ struct SubVertex {
     color: [u8; 4],
 }
 
-/// The subtitle's text size in pixels: the style's, or else the viewport height's (1/20),
-/// shrunk until the whole line fits the width (a long spelled word and its tag shrink rather
-/// than lose their end), never below 8 px.
+/// The wanted text size: the style's, or else the viewport height's (1/20), 8 … 96 px.
+fn wanted_px(vp: Viewport, style: &SubtitleStyle) -> f32 {
+    if style.scale > 0 {
+        8.0 * style.scale as f32
+    } else {
+        (vp.height.max(1) as f32 / 20.0).clamp(8.0, 96.0)
+    }
+}
+
+/// The width of the strip that text may use, px.
+fn room(vp: Viewport) -> f32 {
+    vp.width.max(1) as f32 * 0.96
+}
+
+/// The subtitle's text size in pixels: the wanted size ([`wanted_px`]), shrunk until the whole
+/// line fits the width but not below [`MIN_SHRINK`] of it (the line scrolls beyond) nor 8 px.
 pub(crate) fn subtitle_px(
     text: &str,
     vp: Viewport,
     style: &SubtitleStyle,
     atlas: &font::Atlas,
 ) -> f32 {
-    let want = if style.scale > 0 {
-        8.0 * style.scale as f32
-    } else {
-        (vp.height.max(1) as f32 / 20.0).clamp(8.0, 96.0)
-    };
-    let em: f32 = text
-        .chars()
-        .take(MAX_SUBTITLE_CHARS)
-        .map(|c| atlas.advance(c))
-        .sum::<f32>()
-        / font::ATLAS_PX;
-    let room = vp.width.max(1) as f32 * 0.96;
+    let want = wanted_px(vp, style);
+    let em: f32 = text.chars().map(|c| atlas.advance(c)).sum::<f32>() / font::ATLAS_PX;
+    let room = room(vp);
     if em * want <= room {
         want
     } else {
-        (room / em.max(1e-3)).floor().max(8.0)
+        (room / em.max(1e-3))
+            .floor()
+            .max((want * MIN_SHRINK).floor())
+            .max(8.0)
     }
+}
+
+/// The horizontal shift of a line `width` px wide in a strip of `room` px, so that the mark
+/// (from `mark_x0` to `mark_x1` px into the line) is in view: 0 when the line fits (it is
+/// centred), else the mark's start at [`MARK_AT`] of the room, clamped to the line's ends; a
+/// mark wider than the room shows its start.
+pub(crate) fn scroll_offset(width: f32, room: f32, mark: Option<(f32, f32)>) -> f32 {
+    if width <= room {
+        return 0.0;
+    }
+    let Some((x0, x1)) = mark else {
+        return 0.0;
+    };
+    let wanted = if x1 - x0 > room * (1.0 - MARK_AT) {
+        x0
+    } else {
+        x0 - room * MARK_AT
+    };
+    wanted.clamp(0.0, width - room)
 }
 
 pub(super) struct Subtitle {
@@ -238,8 +275,8 @@ impl Subtitle {
         }
     }
 
-    /// One quad for the strip, one per glyph that fits, centred; the characters of `mark`
-    /// (a byte range of `text`) in the highlight colour.
+    /// One quad for the strip, one per glyph in view (centred, or scrolled to the mark: see the
+    /// module docs); the characters of `mark` (a byte range of `text`) in the highlight colour.
     fn layout(
         &mut self,
         text: &str,
@@ -251,45 +288,60 @@ impl Subtitle {
         let px = subtitle_px(text, vp, style, &self.atlas);
         let k = px / font::ATLAS_PX;
         let (aw, ah) = (self.atlas.width as f32, self.atlas.height as f32);
-        let (mut count, mut width) = (0usize, 0.0f32);
-        for c in text.chars().take(MAX_SUBTITLE_CHARS) {
+        // The line's width and the mark's extent in it, px.
+        let (mut width, mut mark_x) = (0.0f32, None::<(f32, f32)>);
+        for (at, c) in text.char_indices() {
             let adv = self.atlas.advance(c) * k;
-            if width + adv > w * 0.98 {
-                break;
+            if mark.contains(&at) {
+                let (x0, _) = mark_x.unwrap_or((width, width));
+                mark_x = Some((x0, width + adv));
             }
             width += adv;
-            count += 1;
         }
+        let room = room(vp);
+        let left = if width <= room {
+            ((w - width) * 0.5).floor()
+        } else {
+            ((w - room) * 0.5 - scroll_offset(width, room, mark_x)).floor()
+        };
+        let (edge0, edge1) = ((w - room) * 0.5, (w + room) * 0.5);
         let strip_h = (px * 1.5).round();
         self.verts.clear();
         let solid = [1.5 / aw, 1.5 / ah, 2.5 / aw, 2.5 / ah];
         self.quad(0.0, h - strip_h, w, h, solid, style.background);
         // Capitals and Han characters centred vertically in the strip.
         let baseline = (h - strip_h * 0.5 + self.atlas.cap_height * k * 0.5).round();
-        let mut x = ((w - width) * 0.5).floor();
-        for (at, c) in text.char_indices().take(count) {
+        let mut x = left;
+        let mut glyphs = 0;
+        for (at, c) in text.char_indices() {
             let Some(g) = self.atlas.glyph(c).copied() else {
                 x += self.atlas.advance(c) * k;
                 continue;
             };
-            if g.w > 0 && g.h > 0 {
-                let uv = [
-                    g.x as f32 / aw,
-                    g.y as f32 / ah,
-                    (g.x + g.w) as f32 / aw,
-                    (g.y + g.h) as f32 / ah,
-                ];
-                let x0 = x + g.xmin * k;
-                let y1 = baseline - g.ymin * k;
-                let y0 = y1 - g.h as f32 * k;
-                let color = if mark.contains(&at) {
-                    style.highlight
-                } else {
-                    style.text
-                };
-                self.quad(x0, y0, x0 + g.w as f32 * k, y1, uv, color);
-            }
+            let (x0, x1) = (x + g.xmin * k, x + g.xmin * k + g.w as f32 * k);
             x += g.advance * k;
+            // Only whole glyphs inside the strip's text room.
+            if g.w == 0 || g.h == 0 || x0 < edge0 - 0.5 || x1 > edge1 + 0.5 {
+                continue;
+            }
+            if glyphs == MAX_SUBTITLE_CHARS {
+                break;
+            }
+            glyphs += 1;
+            let uv = [
+                g.x as f32 / aw,
+                g.y as f32 / ah,
+                (g.x + g.w) as f32 / aw,
+                (g.y + g.h) as f32 / ah,
+            ];
+            let y1 = baseline - g.ymin * k;
+            let y0 = y1 - g.h as f32 * k;
+            let color = if mark.contains(&at) {
+                style.highlight
+            } else {
+                style.text
+            };
+            self.quad(x0, y0, x1, y1, uv, color);
         }
         self.viewport = vp;
     }
@@ -323,22 +375,57 @@ mod tests {
     use super::*;
 
     #[test]
-    fn long_lines_shrink_to_fit_and_short_ones_keep_the_height_size() {
+    fn long_lines_shrink_a_little_then_scroll_and_short_ones_keep_the_height_size() {
         let atlas = font::Atlas::build();
         let vp = Viewport::full(480, 800);
         let style = SubtitleStyle::default();
         let width = |text: &str, px: f32| -> f32 {
             text.chars().map(|c| atlas.advance(c)).sum::<f32>() * px / font::ATLAS_PX
         };
-        let short = subtitle_px("你好  (SIGNED)", vp, &style, &atlas);
+        let short = subtitle_px("你好,我明天去北京.", vp, &style, &atlas);
         assert_eq!(short, 40.0, "800 px height picks 40 px text");
-        let long = "ZH-A-NG  (SPELLED) ZH-A-NG  (SPELLED)";
+        let longer = "你好,我明天去北京看朋友.";
+        let px = subtitle_px(longer, vp, &style, &atlas);
+        assert!(
+            px < short && px >= 30.0 && width(longer, px) <= 480.0,
+            "{px}"
+        );
+        let long = "你好,我明天去北京看朋友,你想一起去吗? 我们坐火车去,早上八点出发.";
         let px = subtitle_px(long, vp, &style, &atlas);
-        assert!(px < short && width(long, px) <= 480.0, "{px}");
+        assert_eq!(px, 30.0, "shrunk to 3/4, no further: it scrolls");
+        assert!(width(long, px) > 480.0);
         // Nothing fits a 10 px strip: the floor is 8 px.
         assert_eq!(
-            subtitle_px(long, Viewport::full(10, 800), &style, &atlas),
+            subtitle_px(long, Viewport::full(10, 8), &style, &atlas),
             8.0
         );
+    }
+
+    #[test]
+    fn a_scrolled_line_keeps_the_mark_in_view() {
+        let room = 460.0;
+        // Fits: centred, no shift.
+        assert_eq!(scroll_offset(300.0, room, Some((250.0, 290.0))), 0.0);
+        // Too long: no mark, the start; a mark at the start, the start; a mark further on, at
+        // MARK_AT of the room; near the end, the end of the line at the strip's end.
+        let width = 1500.0;
+        assert_eq!(scroll_offset(width, room, None), 0.0);
+        assert_eq!(scroll_offset(width, room, Some((20.0, 60.0))), 0.0);
+        let s = scroll_offset(width, room, Some((800.0, 880.0)));
+        assert!((800.0 - s - MARK_AT * room).abs() < 1e-3, "{s}");
+        assert_eq!(
+            scroll_offset(width, room, Some((1450.0, 1500.0))),
+            width - room
+        );
+        for x0 in (0..1500).step_by(37) {
+            let (x0, x1) = (x0 as f32, (x0 as f32 + 90.0).min(width));
+            let s = scroll_offset(width, room, Some((x0, x1)));
+            assert!(
+                x0 - s >= 0.0 && x1 - s <= room + 1e-3,
+                "mark {x0}..{x1} shifted {s}"
+            );
+        }
+        // A mark wider than the room shows its start.
+        assert_eq!(scroll_offset(width, room, Some((500.0, 1100.0))), 500.0);
     }
 }
