@@ -13,7 +13,7 @@ use signpack::stats::{stats, StatsOptions};
 #[command(
     name = "signpack",
     version,
-    about = "Builds signrt sign-dictionary archives from motion capture"
+    about = "Builds signrt sign-dictionary archives from sign descriptions and recordings"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -30,8 +30,16 @@ enum ReductionArg {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build an archive from a dictionary file (TOML) or a folder of .bvh / .pose files (one word
-    /// per file; .pose landmarks are solved onto the avatar).
+    /// Build an archive from a dictionary file (TOML) or a folder of .bvh / .pose files.
+    ///
+    /// Input: a dictionary TOML (sign descriptions, the avatar, the lexicon; assets/signs/README.md)
+    /// or a folder of recordings, one word per file named by the word (.pose landmarks are solved
+    /// onto the avatar). Output: one .sign archive (-o), with a line per clip on stderr and the
+    /// totals and build time at the end.
+    #[command(
+        after_help = "Examples:\n  signpack build assets/default.toml -o assets/default.sign\n  \
+                            signpack build assets/default.toml --only 明天,知道 -o /tmp/preview.sign"
+    )]
     Build {
         /// Dictionary TOML file, or a folder of .bvh and .pose files named by word.
         source: PathBuf,
@@ -58,8 +66,12 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
     },
-    /// Per clip and in total: frames kept, bytes, bytes per second, ratio against raw, and the
-    /// error against the source when --source is given.
+    /// Sizes of an archive: per clip and in total, frames kept, bytes, ratio against raw.
+    ///
+    /// Input: an archive (and with --source the dictionary it was built from). Output, on
+    /// stdout: per clip and in total, frames kept, bytes, bytes per second, ratio against raw,
+    /// and the error against the source when --source is given; --json for one JSON object.
+    #[command(after_help = "Example:\n  signpack stats assets/default.sign")]
     Stats {
         archive: PathBuf,
         /// The dictionary the archive was built from, to measure errors against.
@@ -69,8 +81,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Skinning quality over every frame of every clip: the skinned triangles' edge stretch
-    /// against rest (p99, max) and the count of inverted triangles (see `skin_quality.rs`).
+    /// How the avatar's skin deforms over every frame of every clip.
+    ///
+    /// Input: an archive (and optionally another avatar). Output, on stdout: the skinned
+    /// triangles' edge stretch against rest (p99, max) and the count of inverted triangles (see
+    /// `skin_quality.rs`); --json for one JSON object.
+    #[command(after_help = "Example:\n  signpack skinning assets/default.sign")]
     Skinning {
         archive: PathBuf,
         /// Measure this avatar (`.srav`) instead of the archive's own.
@@ -80,13 +96,22 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// How the archive's signing looks, measured (issue #10): per entry and in total, the elbow's
+    /// How the archive's signing looks, measured; and, with --reference, against the national
+    /// dictionary.
+    ///
+    /// Input: an archive, and optionally its source dictionary (--source), sentences to plan
+    /// (--sentences), real signers' .pose files (--real-pose) and the national dictionary's
+    /// database (--reference). Per entry and in total: the elbow's
     /// rise (median, max), the contact point's distance from its place and the hand's orientation
     /// error at the holds (with --source), joint-limit violations; over planned sentences (with
     /// --sentences), frames with an elbow above the shoulder, wrist speed and jerk at the
     /// planner's seams against inside signs, seconds per Han character and per spelled letter;
     /// real signers' figures beside them (with --real-pose). Ends with issue #10's targets, each
-    /// met or not; exits non-zero when one is not met and --strict is given.
+    /// met or not; exits non-zero when one is not met and --strict is given. Output, on stdout:
+    /// tables, or one JSON object with --json.
+    #[command(
+        after_help = "Example:\n  signpack check assets/default.sign --source assets/default.toml"
+    )]
     Check {
         archive: PathBuf,
         /// The dictionary the archive was built from: where each hand should be and how it
@@ -121,12 +146,16 @@ enum Command {
         #[arg(long)]
         strict: bool,
     },
-    /// Draft sign descriptions from the national CSL dictionary (《国家通用手语词典》): read each
-    /// WORD's official description (打法) and print a description in this project's TOML format
+    /// Draft sign descriptions from the national CSL dictionary's descriptions.
+    ///
+    /// Input: words, and the dictionary's database (../shared/data/reference, or --reference).
+    /// Output, on stdout: for each WORD, read from its official description (打法) in
+    /// 《国家通用手语词典》, a description in this project's TOML format
     /// (assets/signs/README.md), with every clause the reader could not read marked by a comment
     /// that quotes it. A draft is where an entry starts: look at the dictionary's drawing and
     /// the rendered sign, correct it, and delete the marks (they quote the book, which must never
-    /// be committed). Example: `signpack draft 明天 知道`.
+    /// be committed).
+    #[command(after_help = "Example:\n  signpack draft 明天 知道")]
     Draft {
         /// Words of the dictionary to draft; `WORD/2` drafts the word's second sign (②).
         words: Vec<String>,
@@ -153,8 +182,12 @@ enum Command {
         #[arg(long)]
         coverage: bool,
     },
-    /// Write one word's decoded clip as BVH, with the source's frame count and frame time; a clip
-    /// with a face also gets OUT.face.csv beside it (a row per frame, the 52 face weights).
+    /// Write one word's decoded clip as BVH (and its face as CSV).
+    ///
+    /// Input: an archive and a word. Output: OUT.bvh with the source's frame count and frame
+    /// time; a clip with a face also gets OUT.face.csv beside it (a row per frame, the 52 face
+    /// weights).
+    #[command(after_help = "Example:\n  signpack export assets/default.sign 你好 -o nihao.bvh")]
     Export {
         archive: PathBuf,
         word: String,
@@ -163,7 +196,21 @@ enum Command {
     },
 }
 
+/// What `signpack` with no arguments prints: the most common commands.
+const SHORT_USAGE: &str = "signpack: builds signrt dictionary archives (sign descriptions or recordings in, one .sign out)
+
+  signpack build assets/default.toml -o assets/default.sign   build the default dictionary
+  signpack build recordings/ -o mine.sign                     a folder of .pose/.bvh files, one word each
+  signpack check assets/default.sign                          how the signing looks, measured
+
+Commands: build, stats, skinning, check, draft, export. `signpack COMMAND --help` says more.
+";
+
 fn main() -> ExitCode {
+    if std::env::args_os().len() <= 1 {
+        eprint!("{SHORT_USAGE}");
+        return ExitCode::from(2);
+    }
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

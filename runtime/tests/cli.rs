@@ -568,5 +568,19 @@ fn help_explains_each_subcommand() {
         assert!(out.status.success());
         let s = String::from_utf8(out.stdout).unwrap();
         assert!(s.contains(needle) && s.contains("--dict"), "{sub}: {s}");
+        // What it does, its input and output, and an example of it.
+        assert!(
+            s.contains("Input:") && s.contains("Output") && s.contains(&format!("signrt {sub}")),
+            "{sub}: {s}"
+        );
+        assert!(s.contains("Example"), "{sub}: {s}");
     }
+    // With no arguments: a short usage with the most common command, not the whole help.
+    let out = Command::new(BIN).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let usage = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        usage.contains("signrt play \"") && usage.lines().count() <= 12,
+        "{usage}"
+    );
 }

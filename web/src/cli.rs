@@ -22,9 +22,13 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Build the wasm (wasm32-unknown-unknown, profile wasm-release, then wasm-opt -Oz when
-    /// binaryen is installed) and assemble the site: index.html, review.html, signrt.js,
-    /// style.css, gl.js, signrt-web.wasm, default.sign. Prints each file's size, raw and gzipped.
+    /// Build the browser player and review page as a static site.
+    ///
+    /// Input: this repository (the wasm is built for wasm32-unknown-unknown, profile
+    /// wasm-release, then shrunk by wasm-opt -Oz when binaryen is installed) and the default
+    /// dictionary. Output: the site folder (index.html, review.html, signrt.js, style.css,
+    /// gl.js, signrt-web.wasm, default.sign), with each file's size, raw and gzipped.
+    #[command(after_help = "Example:\n  cargo run -p signrt-web --bin signrt-site -- build")]
     Build {
         /// Output folder.
         #[arg(long, default_value_os_t = default_out())]
@@ -36,17 +40,26 @@ enum Cmd {
         #[arg(short, long)]
         verbose: bool,
     },
-    /// Serve a built site on http://127.0.0.1:PORT/ until interrupted (any static file server
-    /// does as well).
+    /// Serve a built site on http://127.0.0.1:PORT/ until interrupted.
+    ///
+    /// Input: a built site folder. Output: the site over HTTP on 127.0.0.1 (any static file
+    /// server does as well).
+    #[command(after_help = "Example:\n  cargo run -p signrt-web --bin signrt-site -- serve")]
     Serve {
         #[arg(long, default_value_os_t = default_out())]
         dir: PathBuf,
         #[arg(long, default_value_t = 8080)]
         port: u16,
     },
-    /// Frames per second of the player at 480×800 in headless Chromium's software WebGL: the
-    /// benchmark sentence of `signrt bench` (20 words), drawn back to back with a one-pixel
-    /// read-back after each frame, with and without the canvas's antialiasing.
+    /// Frames per second of the player in headless Chromium.
+    ///
+    /// Input: a built site and Chromium. Output, on stdout: frames per second at 480×800 in
+    /// Chromium's software WebGL for the benchmark sentence of `signrt bench` (20 words), drawn
+    /// back to back with a one-pixel read-back after each frame, with and without the canvas's
+    /// antialiasing; --json for one JSON object.
+    #[command(
+        after_help = "Example:\n  cargo run -p signrt-web --bin signrt-site -- bench --build"
+    )]
     Bench {
         #[arg(long, default_value_os_t = default_out())]
         dir: PathBuf,

@@ -48,15 +48,45 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Segment and plan text; print the timeline of signs, letters, pauses and transitions.
+    ///
+    /// Input: the message (or each line of stdin). Output, on stdout: a table of the plan's items
+    /// (start, duration, kind, gloss, source text), its non-manual markers and the syllables the
+    /// mouth says; with --json one JSON object per message.
+    #[command(after_help = "Examples:\n  signrt plan \"你好，我明天去北京。\"\n  \
+                            echo \"你好\" | signrt plan --json")]
     Plan(PlanArgs),
     /// Plan text and write the composed motion as BVH, and the face's weights as CSV beside it.
+    ///
+    /// Input: the message. Output: OUT.bvh (the avatar's joints, frame by frame at --fps) and
+    /// OUT.face.csv (a row per frame: time and the 52 face weights), for Blender or another
+    /// animation tool.
+    #[command(after_help = "Example:\n  signrt export \"谢谢\" -o thanks.bvh")]
     Export(ExportArgs),
-    /// Play text on the avatar.
+    /// Play text on the avatar, in a window or to files.
+    ///
+    /// Input: the message (or, with no TEXT, each line of stdin in turn: a kiosk). Output: a
+    /// window; with --headless, frames or a video (--out frames/ | out.mp4 | out.gif | out.y4m).
+    #[command(after_help = "Examples:\n  signrt play \"你好\"\n  \
+                            xvfb-run -a signrt play --headless --out hello.gif \"你好\"")]
     Play(play::PlayArgs),
     /// Benchmark the runtime: archive size, decode and pose times, CPU per frame, offscreen
     /// frames per second, peak heap (the same bench and JSON as the phone app's bench mode).
+    ///
+    /// Input: the dictionary (--dict or the built-in one). Output, on stdout: a table, or one
+    /// JSON object with --json.
+    #[command(after_help = "Example:\n  xvfb-run -a signrt bench --json --profile low-end")]
     Bench(bench_command::BenchArgs),
 }
+
+/// What `signrt` with no arguments prints: the most common commands.
+const SHORT_USAGE: &str = "signrt: offline sign-language synthesis (text in, a signing avatar out)
+
+  signrt play \"你好，我明天去北京。\"        sign a message in a window
+  signrt play --headless --out out.mp4 \"你好\"   … to a video (under xvfb-run without a display)
+  signrt plan \"你好\"                        print the timeline of signs
+
+Commands: plan, export, play, bench. `signrt COMMAND --help` says more; `signrt --help` lists all.
+";
 
 #[derive(clap::Args, Debug)]
 struct PlanArgs {
@@ -113,6 +143,10 @@ struct ExportArgs {
 }
 
 fn main() -> ExitCode {
+    if std::env::args_os().len() <= 1 {
+        eprint!("{SHORT_USAGE}");
+        return ExitCode::from(2);
+    }
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
