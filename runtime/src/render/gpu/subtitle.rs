@@ -120,6 +120,11 @@ pub(super) struct Subtitle {
     ibuf: BufferId,
     verts: Vec<SubVertex>,
     viewport: Viewport,
+    /// What `verts` were laid out for: the line changes only when the word on the hands does,
+    /// so most frames reuse the layout (the text is compared, not laid out again).
+    laid_text: String,
+    laid_mark: std::ops::Range<usize>,
+    laid_for: Option<(Viewport, SubtitleStyle)>,
 }
 
 impl Renderer {
@@ -260,6 +265,9 @@ impl Subtitle {
             ibuf,
             verts: Vec::with_capacity(quads * 4),
             viewport: Viewport::full(1, 1),
+            laid_text: String::with_capacity(4 * MAX_SUBTITLE_CHARS),
+            laid_mark: 0..0,
+            laid_for: None,
         })
     }
 
@@ -284,6 +292,13 @@ impl Subtitle {
         vp: Viewport,
         style: &SubtitleStyle,
     ) {
+        if self.laid_for == Some((vp, *style)) && self.laid_mark == mark && self.laid_text == text {
+            return;
+        }
+        self.laid_text.clear();
+        self.laid_text.push_str(text);
+        self.laid_mark = mark.clone();
+        self.laid_for = Some((vp, *style));
         let (w, h) = (vp.width.max(1) as f32, vp.height.max(1) as f32);
         let px = subtitle_px(text, vp, style, &self.atlas);
         let k = px / font::ATLAS_PX;
