@@ -52,7 +52,7 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// Issue #12's measure: every shared sample solved onto the avatar and compared with its source
 /// frame by frame in the front view (shoulder widths; fingers by their knuckle → end joint
-/// direction, degrees). Prints the table the README quotes.
+/// direction, degrees). Prints the table docs/recordings.md quotes.
 #[test]
 fn solved_samples_match_their_source_in_the_front_view() {
     let Some(dir) = shared("") else { return };
@@ -101,7 +101,7 @@ fn solved_samples_match_their_source_in_the_front_view() {
         }
         // Each clip's wrists within the issue's bound on their own, against the wrist the solve
         // aims at: the hand model's where the hand is seen (the body model's wrist is 0.05
-        // shoulder widths from it at the median, 0.2 in one file: see the README).
+        // shoulder widths from it at the median, 0.2 in one file: see docs/recordings.md).
         assert!(wh <= 0.12, "{}: wrist median {wh:.3}", path.display());
         all.extend(e);
     }
@@ -325,4 +325,97 @@ fn a_malformed_pose_file_fails_the_build_with_its_name_and_offset() {
         .to_string();
     assert!(e.contains("two files for one word"), "{e}");
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// Issue #23: an arm that a file never shows (its wrist out of the picture in every frame, or its
+/// points missing) hangs at rest with the hand relaxed, the summary says which, and the other arm
+/// is solved as well as when both are seen; neither wrist seen is an error naming the file. The
+/// files are made from a shared sample: the resting hand's wrist at confidence 0 in every frame,
+/// and only one arm's points kept (the other's elbow, wrist and hand gone).
+#[test]
+fn an_arm_never_seen_rests_and_the_other_is_solved_as_before() {
+    use signpack::import::pose::mediapipe;
+    let Some(path) = shared("dummy-lexicon/sgg-essen.pose") else {
+        return;
+    };
+    let rig = rig();
+    let pose = PoseFile::read(&path).unwrap();
+    let full = solve(&pose, &path, &rig).unwrap();
+    let ix = pose
+        .point_indices(mediapipe::BODY, mediapipe::ARM_POINTS)
+        .unwrap();
+    // The signing hand is the one the hand model sees more often; the other one rests.
+    let seen = |s: usize| {
+        full.source.hands[s]
+            .as_ref()
+            .map_or(0, |h| h.present_frames())
+    };
+    let rest = if seen(1) >= seen(0) { 0 } else { 1 };
+    let name = ["left", "right"][rest];
+    let hand = [mediapipe::LEFT_HAND, mediapipe::RIGHT_HAND][rest];
+    // The hand component's points, in the frame's flat list of every component's points.
+    let mut hand_points = Vec::new();
+    let mut at = 0;
+    for c in &pose.components {
+        if c.name == hand {
+            hand_points.extend(at..at + c.points.len());
+        }
+        at += c.points.len();
+    }
+    let mut wrist_hidden = pose.clone();
+    let mut one_arm = pose.clone();
+    for f in 0..pose.frame_count() {
+        wrist_hidden.frames[f][ix[4 + rest]].confidence = 0.0;
+        for &i in [ix[2 + rest], ix[4 + rest]].iter().chain(&hand_points) {
+            let l = &mut one_arm.frames[f][i];
+            (l.x, l.y, l.z, l.confidence) = (f32::NAN, f32::NAN, f32::NAN, 0.0);
+        }
+    }
+    let idle = rig.idle_rotation();
+    let side = [
+        signpack::generate::Side::Left,
+        signpack::generate::Side::Right,
+    ][rest];
+    let arm = rig.arm(side);
+    let (full_w, full_e, _) = full.errors.medians();
+    for (case, pose) in [
+        ("wrist at confidence 0", &wrist_hidden),
+        ("one arm's points", &one_arm),
+    ] {
+        let solved = solve(pose, &path, &rig).unwrap_or_else(|e| panic!("{case}: {e}"));
+        let summary = solved.summary();
+        assert!(
+            summary.contains(&format!("the {name} arm is never seen: it rests")),
+            "{case}: {summary}"
+        );
+        assert_eq!(solved.source.unseen_arm, Some(rest));
+        for (f, local) in solved.clip.rotations.iter().enumerate() {
+            for j in [arm.clavicle, arm.upperarm, arm.lowerarm, arm.hand] {
+                assert!(
+                    local[j].dot(idle[j]).abs() > 1.0 - 1e-9,
+                    "{case}: frame {f}, joint {j} is not at rest"
+                );
+            }
+        }
+        // The signing arm, alone in the measure now, within the error the whole solve has.
+        let (w, e, fingers) = solved.errors.medians();
+        println!("{case}: {summary}");
+        println!(
+            "  signing arm: wrist {w:.3}, elbow {e:.3} shoulder widths, fingers {fingers:.1}° \
+             (both seen: wrist {full_w:.3}, elbow {full_e:.3})"
+        );
+        assert!(
+            w <= full_w.max(0.075) * 1.25 && e <= full_e.max(0.066) * 1.25,
+            "{case}"
+        );
+    }
+    let mut neither = wrist_hidden.clone();
+    for f in 0..pose.frame_count() {
+        neither.frames[f][ix[4 + (1 - rest)]].confidence = 0.0;
+    }
+    let e = solve(&neither, &path, &rig).unwrap_err().to_string();
+    assert!(
+        e.contains("sgg-essen.pose") && e.contains("neither wrist"),
+        "{e}"
+    );
 }

@@ -92,6 +92,10 @@ pub fn measure(source: &Signer, rig: &Rig, clip: &SourceClip) -> FrontViewErrors
         if source.arms.present[f] {
             let pts = &source.arms.points[f];
             for (s, &side) in sides.iter().enumerate() {
+                if source.unseen_arm == Some(s) {
+                    // An arm the file never shows rests: there is nothing to follow.
+                    continue;
+                }
                 let arm = rig.arm(side);
                 let w = front(arm.hand).distance(pts[wrist(s)].truncate());
                 let e = front(arm.lowerarm).distance(pts[elbow(s)].truncate());

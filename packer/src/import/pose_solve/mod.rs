@@ -100,9 +100,14 @@ impl Solved {
             None => "-",
         };
         let (w, e, f) = self.errors.medians();
+        let unseen = match self.source.unseen_arm {
+            Some(0) => "; the left arm is never seen: it rests",
+            Some(_) => "; the right arm is never seen: it rests",
+            None => "",
+        };
         format!(
-            "{frames} frames at {:.2} fps, {}; depth: arms {}, hands {} / {}; against the source \
-             (front view, median): wrist {w:.3}, elbow {e:.3} shoulder widths, fingers {f:.1}°",
+            "{frames} frames at {:.2} fps, {}{unseen}; depth: arms {}, hands {} / {}; against the \
+             source (front view, median): wrist {w:.3}, elbow {e:.3} shoulder widths, fingers {f:.1}°",
             self.source.fps,
             hands.join(", "),
             method(Some(self.depth.arms)),
@@ -147,11 +152,22 @@ pub fn solve_signer(signer: &Signer, rig: &Rig, path: &Path) -> Result<SourceCli
     let mut arm_solvers = sides.map(|s| ArmSolver::new(rig, &avatar, s));
     let mut hand_solvers = sides.map(|s| HandSolver::new(rig, s));
     let turns = head::head_turns(signer);
+    let idle = rig.idle_rotation();
     let mut rotations: Vec<Vec<DQuat>> = Vec::with_capacity(signer.frames);
     for (f, turn) in turns.iter().enumerate() {
         let mut local = rig.rest_rotation.clone();
         head::pose_head(rig, *turn, &mut local);
         for s in 0..2 {
+            if signer.unseen_arm == Some(s) {
+                // Never seen: the arm hangs beside the body and the hand relaxes, as the
+                // generator's idle pose has them.
+                let arm = rig.arm(sides[s]);
+                for j in [arm.clavicle, arm.upperarm, arm.lowerarm, arm.hand] {
+                    local[j] = idle[j];
+                }
+                hand_solvers[s].rest_fingers(rig, &mut local);
+                continue;
+            }
             let shift = face_contact_shift(signer, f, s, &avatar, *turn);
             let (mut wrist, elbow) = arm_targets(signer, f, s, &avatar, shift);
             let hand = signer.hands[s].as_ref().map(|h| h.points[f].as_slice());

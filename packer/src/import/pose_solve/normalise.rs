@@ -126,6 +126,22 @@ pub struct Signer {
     pub head: Option<Track>,
     /// The unit: the clip's median shoulder distance in the picture, pixels.
     pub unit_px: f64,
+    /// The side (0 left, 1 right) whose wrist no frame shows (out of the picture, or not in the
+    /// file): that arm hangs at rest and its hand relaxes for the whole clip; its points in
+    /// [`Signer::arms`] are a resting arm's ([`RESTING_ELBOW`], [`RESTING_WRIST`]), never seen.
+    pub unseen_arm: Option<usize>,
+}
+
+/// Where a resting arm's elbow and wrist are, from its shoulder, in the front view's unit (the
+/// shoulder width; X toward the signer's left, Y up, Z toward the camera), for the side `s`
+/// (0 left, 1 right): the upper arm (about 0.8 shoulder widths) hanging down and a little out
+/// and forward, the forearm (about 0.7) a little further forward, as the generator's idle pose.
+pub const RESTING_ELBOW: [f64; 3] = [0.1, -0.78, 0.1];
+pub const RESTING_WRIST: [f64; 3] = [0.12, -1.45, 0.3];
+
+fn resting(point: [f64; 3], s: usize) -> DVec3 {
+    let out = if s == 0 { 1.0 } else { -1.0 };
+    DVec3::new(point[0] * out, point[1], point[2])
 }
 
 /// The front view of one frame: origin, axes and unit in picture coordinates.
@@ -241,6 +257,28 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         );
         (l.present() && r.present() && xy(&l) != xy(&r)).then(|| (xy(&l), xy(&r)))
     };
+    // An arm whose wrist is never in the file or the picture (most one-handed recordings) rests.
+    let wrist_ever = |s: usize| {
+        (0..frames).any(|f| {
+            let l = pose.frames[f][ix.arms[wrist(s)]];
+            l.present()
+                && (0.0..=pose.width as f32).contains(&l.x)
+                && (0.0..=pose.height as f32).contains(&l.y)
+        })
+    };
+    let unseen_arm = match (wrist_ever(0), wrist_ever(1)) {
+        (true, true) => None,
+        (false, true) => Some(0),
+        (true, false) => Some(1),
+        (false, false) => {
+            return Err(SolveError::Layout {
+                path: path.to_path_buf(),
+                what: "neither wrist is seen in any frame (both out of the picture or not in \
+                       the file): nothing is signed"
+                    .into(),
+            })
+        }
+    };
     let mut widths: Vec<f64> = (0..frames)
         .filter_map(shoulders)
         .map(|(l, r)| l.distance(r))
@@ -274,9 +312,25 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         let shoulder_z = 0.5 * (z_px(&row[ix.arms[0]]) + z_px(&row[ix.arms[1]]));
         let arm = ix.arms.map(|i| row[i]);
         arms_seen[f] = arm.map(|l| l.present() && l.confidence >= SEEN && in_picture(&l));
-        if arm.iter().all(Landmark::present) {
-            arms.points[f] = arm.iter().map(|l| map(l, shoulder_z)).collect();
-            arms.present[f] = true;
+        match unseen_arm {
+            None if arm.iter().all(Landmark::present) => {
+                arms.points[f] = arm.iter().map(|l| map(l, shoulder_z)).collect();
+                arms.present[f] = true;
+            }
+            Some(u) => {
+                let seen = 1 - u;
+                let needed = [shoulder(0), shoulder(1), elbow(seen), wrist(seen)];
+                if needed.iter().all(|&k| arm[k].present()) {
+                    let mut pts: Vec<DVec3> = arm.iter().map(|l| map(l, shoulder_z)).collect();
+                    pts[elbow(u)] = pts[shoulder(u)] + resting(RESTING_ELBOW, u);
+                    pts[wrist(u)] = pts[shoulder(u)] + resting(RESTING_WRIST, u);
+                    arms.points[f] = pts;
+                    arms.present[f] = true;
+                }
+                arms_seen[f][elbow(u)] = false;
+                arms_seen[f][wrist(u)] = false;
+            }
+            None => {}
         }
         if let (Some(w), Some(scale), Some(out)) = (ix.world, world_scale, world_z.as_mut()) {
             let z = w.map(|i| row[i].z as f64);
@@ -327,10 +381,20 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
     if arms.present_frames() == 0 {
         return Err(SolveError::Layout {
             path: path.to_path_buf(),
-            what: "no frame shows both arms (shoulders, elbows and wrists)".into(),
+            what: match unseen_arm {
+                None => "no frame shows both arms (shoulders, elbows and wrists)".into(),
+                Some(u) => format!(
+                    "no frame shows the shoulders and the {} arm (elbow and wrist)",
+                    if u == 0 { "right" } else { "left" }
+                ),
+            },
         });
     }
     let keep = |t: Option<Track>| t.filter(|t| t.present_frames() > 0);
+    if let Some(u) = unseen_arm {
+        // The hand of an arm at rest relaxes: whatever the hand model guessed is not used.
+        hands[u] = None;
+    }
     let [left, right] = hands;
     Ok(Signer {
         fps: pose.fps as f64,
@@ -346,6 +410,7 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         face: keep(face),
         head: keep(head),
         unit_px,
+        unseen_arm,
     })
 }
 
