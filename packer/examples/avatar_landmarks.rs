@@ -74,6 +74,7 @@ fn write(out: &str, pose: &str) {
         function_words: Vec::new(),
         review_path: None,
         reviews: Default::default(),
+        recording_notes: Vec::new(),
     };
     writer.lexicon = Some(signpack::lexicon_build::build_lexicon(&dict).expect("lexicon"));
     writer.avatar = Some(bytes);

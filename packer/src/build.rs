@@ -417,7 +417,22 @@ pub fn build_only(
     options: &BuildOptions,
     only: Option<&[String]>,
 ) -> Result<BuildReport, BuildError> {
-    let mut dict = Dictionary::load(source)?;
+    build_recordings(source, out, options, only, &Default::default())
+}
+
+/// [`build_only`] with the choices for a folder of recordings ([`crate::recordings`]: an index,
+/// the signer, progress while videos are read); what was read and chosen is printed on stderr.
+pub fn build_recordings(
+    source: &Path,
+    out: &Path,
+    options: &BuildOptions,
+    only: Option<&[String]>,
+    recording: &crate::recordings::RecordingOptions,
+) -> Result<BuildReport, BuildError> {
+    let mut dict = Dictionary::load_with(source, recording)?;
+    for note in &dict.recording_notes {
+        eprintln!("{note}");
+    }
     if let Some(words) = only {
         let missing = dict.retain_words(words);
         if !missing.is_empty() {

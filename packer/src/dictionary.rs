@@ -52,6 +52,8 @@ pub enum DictionaryError {
         path: String,
         source: signrt::review::ReviewError,
     },
+    #[error(transparent)]
+    Recordings(#[from] crate::recordings::RecordingsError),
     #[error(
         "{path}: {} problems:\n{}",
         problems.len(),
@@ -161,6 +163,9 @@ pub struct Dictionary {
     /// The review file the dictionary names, if any, and its verdicts (empty without one).
     pub review_path: Option<PathBuf>,
     pub reviews: signrt::review::ReviewFile,
+    /// For a folder of recordings: the report's lines on what was read (each word's recording
+    /// and why it was chosen, files left out; [`crate::recordings`]). Empty for a TOML file.
+    pub recording_notes: Vec<String>,
 }
 
 impl Dictionary {
@@ -193,47 +198,47 @@ impl Dictionary {
 }
 
 impl Dictionary {
-    /// Reads a TOML dictionary file, or every `.bvh` file of a folder (one word per file, named by
-    /// the file stem).
+    /// Reads a TOML dictionary file, or a folder of recordings (`.bvh`, `.pose`, videos: one
+    /// word per file, named by the file stem; [`crate::recordings`]).
     pub fn load(path: &Path) -> Result<Dictionary, DictionaryError> {
+        Self::load_with(path, &crate::recordings::RecordingOptions::default())
+    }
+
+    /// [`Dictionary::load`] with the choices for a folder of recordings (an index of the
+    /// dataset's names, the signer to take, progress while videos are read).
+    pub fn load_with(
+        path: &Path,
+        recording: &crate::recordings::RecordingOptions,
+    ) -> Result<Dictionary, DictionaryError> {
         let io = |source| DictionaryError::Io {
             path: path.display().to_string(),
             source,
         };
         let dict = if path.is_dir() {
+            let (choices, mut recording_notes) = crate::recordings::collect(path, recording)?;
             let mut entries = Vec::new();
-            for e in std::fs::read_dir(path).map_err(io)? {
-                let p = e.map_err(io)?.path();
-                let is = |ext: &str| p.extension().is_some_and(|x| x.eq_ignore_ascii_case(ext));
-                let pose = is("pose");
-                if is("bvh") || pose {
-                    let gloss = p
-                        .file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_default();
-                    if let Some(other) = entries.iter().find(|e: &&Entry| e.gloss == gloss) {
-                        return Err(DictionaryError::Entry {
-                            path: path.display().to_string(),
-                            word: gloss,
-                            what: format!(
-                                "two files for one word: {} and {}",
-                                other.bvh.display(),
-                                p.display()
-                            ),
-                        });
-                    }
-                    entries.push(Entry {
-                        gloss,
-                        bvh: p,
-                        pose,
-                        generated: None,
-                        edits: Vec::new(),
-                        start: None,
-                        end: None,
-                        part_of_speech: String::new(),
-                        synonyms: Vec::new(),
-                    });
+            for c in choices {
+                let r = c.recording;
+                if c.of > 1 {
+                    recording_notes.push(format!(
+                        "{}: {} of {} recordings, {}",
+                        r.word,
+                        r.found.display(),
+                        c.of,
+                        c.why
+                    ));
                 }
+                entries.push(Entry {
+                    gloss: r.word,
+                    bvh: r.path,
+                    pose: r.pose,
+                    generated: None,
+                    edits: Vec::new(),
+                    start: None,
+                    end: None,
+                    part_of_speech: String::new(),
+                    synonyms: Vec::new(),
+                });
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
             // Landmarks are solved onto an avatar's rig: the built-in one (a folder names none).
@@ -245,6 +250,7 @@ impl Dictionary {
                 function_words: Vec::new(),
                 review_path: None,
                 reviews: Default::default(),
+                recording_notes,
             }
         } else {
             let text = std::fs::read_to_string(path).map_err(io)?;
@@ -462,6 +468,7 @@ impl Dictionary {
             function_words,
             review_path,
             reviews,
+            recording_notes: Vec::new(),
         })
     }
 }

@@ -21,6 +21,7 @@ pub mod notes;
 pub mod posture;
 pub mod preflight;
 pub mod quantize;
+pub mod recordings;
 pub mod reduce;
 pub mod reference;
 pub mod skin_quality;

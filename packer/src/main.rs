@@ -38,10 +38,12 @@ enum Command {
     /// totals and build time at the end.
     #[command(
         after_help = "Examples:\n  signpack build assets/default.toml -o assets/default.sign\n  \
-                            signpack build assets/default.toml --only 明天,知道 -o /tmp/preview.sign"
+                            signpack build assets/default.toml --only 明天,知道 -o /tmp/preview.sign\n  \
+                            signpack build recordings/ --index recordings/index.csv -o mine.sign"
     )]
     Build {
-        /// Dictionary TOML file, or a folder of .bvh and .pose files named by word.
+        /// Dictionary TOML file, or a folder of recordings (.bvh, .pose, or .mp4 / .mov / .webm
+        /// videos read with pose-format's video_to_pose), one word per file named by its stem.
         source: PathBuf,
         /// Archive to write (replaced atomically).
         #[arg(short, long)]
@@ -65,6 +67,15 @@ enum Command {
         /// to look at (`--only 明天,知道`); the archive is not the dictionary's.
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
+        /// For a folder of recordings: a CSV naming each recording's word (columns file or file
+        /// stem, word, and optionally signer, view, variant), so a dataset named by ids builds
+        /// without renaming.
+        #[arg(long, value_name = "FILE.csv")]
+        index: Option<PathBuf>,
+        /// For a folder with several recordings of a word: take this signer's (a name from the
+        /// index) or the N-th (1-based, in file-name order) instead of the steadiest.
+        #[arg(long, value_name = "NAME|N")]
+        signer: Option<String>,
     },
     /// Sizes of an archive: per clip and in total, frames kept, bytes, ratio against raw.
     ///
@@ -231,6 +242,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             quiet,
             jobs,
             only,
+            index,
+            signer,
         } => {
             if !(tolerance_mm.is_finite() && tolerance_mm > 0.0) {
                 return Err("--tolerance-mm must be a positive number".into());
@@ -251,7 +264,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 jobs,
             };
             let only = (!only.is_empty()).then_some(only.as_slice());
-            let report = signpack::build::build_only(&source, &output, &options, only)?;
+            let recording = signpack::recordings::RecordingOptions {
+                index,
+                signer,
+                progress: !quiet,
+            };
+            let report =
+                signpack::build::build_recordings(&source, &output, &options, only, &recording)?;
             if !report.unmatched_reviews.is_empty() {
                 eprintln!(
                     "warning: the review file judges {} gloss(es) the dictionary does not have (not stored): {}",

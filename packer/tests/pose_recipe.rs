@@ -1,5 +1,6 @@
-//! The README's recipe, end to end: a video → `video_to_pose` (pose-format with MediaPipe
-//! Holistic) → `signpack build` → the archive's clip, exported and measured against the landmarks.
+//! The recording recipe of docs/recordings.md, end to end: a video in a folder → `signpack build` (which runs
+//! `video_to_pose`, pose-format with MediaPipe Holistic, and caches the landmarks beside it) → the archive's clip,
+//! exported and measured against the landmarks.
 //!
 //! Needs `video_to_pose` (`pip install pose-format "mediapipe==0.10.21"`, Python 3.11): found as
 //! `$VIDEO_TO_POSE`, or on the `PATH`. Without it, or without the shared sample video, the test
@@ -37,19 +38,10 @@ fn a_recorded_video_becomes_a_sign_in_an_archive() {
     let dir = std::env::temp_dir().join(format!("signpack-recipe-{}", std::process::id()));
     let words = dir.join("words");
     std::fs::create_dir_all(&words).unwrap();
-    let pose = words.join("wave.pose");
-    let run = Command::new(&tool)
-        .arg("-i")
-        .arg(&video)
-        .args(["--format", "mediapipe", "-o"])
-        .arg(&pose)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success() && pose.exists(),
-        "video_to_pose failed: {}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    // The video itself goes into the folder: `signpack build` runs video_to_pose on it and
+    // caches the landmarks beside it.
+    std::fs::copy(&video, words.join("wave.mp4")).unwrap();
+    let pose = words.join("wave.mp4.pose");
 
     let archive = dir.join("recorded.sign");
     let run = Command::new(env!("CARGO_BIN_EXE_signpack"))
@@ -57,12 +49,14 @@ fn a_recorded_video_becomes_a_sign_in_an_archive() {
         .arg(&words)
         .arg("-o")
         .arg(&archive)
+        .env("VIDEO_TO_POSE", &tool)
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
     println!("{stderr}");
     assert!(run.status.success(), "{stderr}");
     assert!(stderr.contains("] wave: "), "{stderr}");
+    assert!(pose.exists(), "the landmarks are cached beside the video");
 
     let landmarks = signpack::import::pose::PoseFile::read(&pose).unwrap();
     let bvh = dir.join("wave.bvh");

@@ -228,6 +228,7 @@ fn archives(s: &mut Seeds) {
             function_words: Vec::new(),
             review_path: None,
             reviews: Default::default(),
+            recording_notes: Vec::new(),
         };
         let options = signpack::build::BuildOptions {
             compress: Default::default(),
