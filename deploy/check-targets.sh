@@ -6,7 +6,7 @@
 # feature (`--out x.mp4`): its openh264 is C++ built by a build script, which would need the
 # board's C++ cross compiler; a kiosk shows the signing, it does not export it. Skips a target
 # whose std rustup cannot install, with a message.
-# The README's cross build uses the same features.
+# The cross build of docs/kiosks.md uses the same features.
 KIOSK_FEATURES="render,export,cli,bench"
 exec bash "$(dirname "$0")/../.ci/cargo-check-targets.sh" signrt \
   aarch64-unknown-linux-gnu armv7-unknown-linux-gnueabihf \

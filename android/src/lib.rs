@@ -30,6 +30,6 @@ pub fn run() {
     #[cfg(not(target_os = "android"))]
     eprintln!(
         "signrt-android: this binary is the phone app's entry point; build it with \
-         `cargo quad-apk build` (see README, Phones). On a desktop use `signrt play`."
+         `cargo quad-apk build` (see docs/phones.md). On a desktop use `signrt play`."
     );
 }

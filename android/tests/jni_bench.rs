@@ -2,7 +2,7 @@
 //! javac, OpenJDK started in this process, the Rust function bound with RegisterNatives, and
 //! `BenchBridge.onIntent` called with the extras `am start --ez bench true --ei frames N` gives:
 //! the request reaches the stage's queue with its frames and folder. (The intent itself is read
-//! in MainActivityInject.java, which needs android.jar; see the README.)
+//! in MainActivityInject.java, which needs android.jar; see docs/phones.md.)
 //! Prints "skipped: no JVM" when no JDK is installed (CI installs default-jdk-headless).
 
 mod common;
@@ -96,7 +96,7 @@ fn bench_intent_reaches_the_stage_through_a_real_jvm() {
     env.register_native_methods("org/signrt/bench/BenchBridge", &natives)
         .expect("RegisterNatives: the Java declaration matches the Rust function");
 
-    // The extras' names are the ones the README's adb command uses.
+    // The extras' names are the ones docs/phones.md's adb command uses.
     let extras = env
         .call_static_method("BenchDriver", "extras", "()Ljava/lang/String;", &[])
         .and_then(|v| v.l())

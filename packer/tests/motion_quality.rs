@@ -4,7 +4,7 @@
 //!
 //! Every target the archive meets is held as the issue sets it. A target it does not meet is
 //! listed in `NOT_REACHED`, held where the archive stands so it cannot get worse unnoticed,
-//! with why (README, "The default dictionary" and "Motion quality").
+//! with why (docs/dictionary.md and docs/motion-quality.md).
 
 use std::path::{Path, PathBuf};
 
@@ -28,8 +28,8 @@ fn shared(rel: &str) -> Option<PathBuf> {
 /// (a part of the target's name, the bound, why). The 581 composed entries met every one of
 /// issue #10's; the 2,204 that follow the national dictionary (issue #22) do not yet, and
 /// issue #22's own are not all reached. Each is held just beyond where the archive stands
-/// (the figure in the comment) so it cannot get worse unnoticed; README, "The default
-/// dictionary", says what stands in the way.
+/// (the figure in the comment) so it cannot get worse unnoticed; docs/motion-quality.md
+/// ("Targets not met") says what stands in the way.
 const NOT_REACHED: [(&str, f64, &str); 11] = [
     (
         "words: share of entries lifting an elbow above the shoulder",

@@ -1,7 +1,7 @@
 //! The non-manual grammar rules: from the words of a message and its plan, the spans of time over
 //! which a face or head marker is held ([`grammar_spans`]; a yes/no question raises the brows over
-//! its clause, a negation shakes the head over the negator and its predicate, …). The README
-//! lists each rule with its source; they await review by Deaf signers. What each marker looks like
+//! its clause, a negation shakes the head over the negator and its predicate, …).
+//! docs/face-and-grammar.md lists each rule with its source; they await review by Deaf signers. What each marker looks like
 //! and how it is layered over the pose is [`crate::nonmanual`]'s; this module only decides where.
 
 use crate::nonmanual::{NonManualKind, NonManualSpan};
@@ -135,7 +135,7 @@ struct Pause {
 
 /// The non-manual spans of a planned message, sorted by start: `inputs` are the planner's inputs
 /// for `text` and `item_input[k]` says which input produced plan item `k` (`None` for
-/// transitions and the truncation item). The rules (README, "Grammar on the face"):
+/// transitions and the truncation item). The rules (docs/face-and-grammar.md, "Grammar on the face"):
 /// 1. A sentence ending in `？` or in the particle 吗, or holding an A-not-A form (去不去), is a
 ///    question over its last clause (from the clause's first word to the end of the question
 ///    mark's pause): a wh-question (brows down) when that clause holds a question word (or 多

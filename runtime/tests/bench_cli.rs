@@ -1,7 +1,7 @@
 //! `signrt bench` end to end under Xvfb (llvmpipe): the JSON of each profile parses and says
 //! what it measured: the default profile every loop at 480×800, `--profile low-end` one core, no
 //! MSAA loop and frames paced at 60 Hz, `--size` one more size. Few frames: this checks what is
-//! reported, not how fast (the README's table has the figures). Skips when there is neither a
+//! reported, not how fast (docs/performance.md has the figures). Skips when there is neither a
 //! display nor xvfb-run.
 
 use std::process::Command;

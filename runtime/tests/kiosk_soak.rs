@@ -1,4 +1,4 @@
-//! The kiosk soak, short (the long one is the README's command, "Kiosk soak"): `signrt play
+//! The kiosk soak, short (the long one is docs/robustness.md's command, "Kiosk soak"): `signrt play
 //! --simulate` reads hundreds of real messages (Tatoeba's Chinese sentences and English SMS from
 //! `../shared/data/text`, or a fixed mix of messages when it is absent) from stdin through the
 //! kiosk's queue, plans, poses, faces and subtitles every frame on a simulated clock, and

@@ -27,7 +27,7 @@ pub struct OneEuro {
 }
 
 impl OneEuro {
-    /// Chosen on the shared samples' arms (`cargo run --example` in the README's figures):
+    /// Chosen on the shared samples' arms (`cargo run --example` in docs/recordings.md's figures):
     /// of the settings tried (cutoff 1–3 Hz, β 0–3) this one smooths most for how far it moves
     /// the points from the source: frame-to-frame roughness (the second difference's median) down
     /// to 30 %, the points moved by 0.010 shoulder widths (median; 0.042 at the 90th percentile).

@@ -32,7 +32,7 @@ pub struct BenchArgs {
     /// profiling loops), over three rounds.
     #[arg(long, default_value_t = signrt::bench::profile::DESKTOP_FRAMES)]
     pub frames: usize,
-    /// `low-end` makes the figures comparable with a phone's (see the README's table).
+    /// `low-end` makes the figures comparable with a phone's (see docs/performance.md).
     #[arg(long, value_enum, default_value = "default")]
     pub profile: ProfileArg,
     /// Also measure at WxH (repeatable), after 480x800: a kiosk's screen, say `1920x1080`.
