@@ -242,7 +242,7 @@ impl Mouthing {
             return;
         }
         let key = &self.keys[i - 1];
-        if !(t < key.end) {
+        if t >= key.end {
             return;
         }
         let table = VisemeTable::builtin();
