@@ -126,8 +126,8 @@ pub struct Signer {
     pub head: Option<Track>,
     /// The unit: the clip's median shoulder distance in the picture, pixels.
     pub unit_px: f64,
-    /// The side (0 left, 1 right) whose wrist no frame shows (out of the picture, or not in the
-    /// file): that arm hangs at rest and its hand relaxes for the whole clip; its points in
+    /// The side (0 left, 1 right) whose wrist no frame has (confidence 0: out of the picture,
+    /// or not in the file): that arm hangs at rest and its hand relaxes for the whole clip; its points in
     /// [`Signer::arms`] are a resting arm's ([`RESTING_ELBOW`], [`RESTING_WRIST`]), never seen.
     pub unseen_arm: Option<usize>,
 }
@@ -257,15 +257,9 @@ pub fn normalise(pose: &PoseFile, path: &std::path::Path) -> Result<Signer, Solv
         );
         (l.present() && r.present() && xy(&l) != xy(&r)).then(|| (xy(&l), xy(&r)))
     };
-    // An arm whose wrist is never in the file or the picture (most one-handed recordings) rests.
-    let wrist_ever = |s: usize| {
-        (0..frames).any(|f| {
-            let l = pose.frames[f][ix.arms[wrist(s)]];
-            l.present()
-                && (0.0..=pose.width as f32).contains(&l.x)
-                && (0.0..=pose.height as f32).contains(&l.y)
-        })
-    };
+    // An arm whose wrist no frame has (confidence 0 throughout: out of the picture in most
+    // one-handed recordings, or not in the file) rests.
+    let wrist_ever = |s: usize| (0..frames).any(|f| pose.frames[f][ix.arms[wrist(s)]].present());
     let unseen_arm = match (wrist_ever(0), wrist_ever(1)) {
         (true, true) => None,
         (false, true) => Some(0),
