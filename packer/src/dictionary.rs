@@ -129,6 +129,9 @@ struct RawEntry {
     palm: Option<String>,
     rotate: Option<String>,
     location: Option<String>,
+    /// For a word that is both recorded here and described in a sign file: which to use,
+    /// `recording` (the default) or `description`.
+    prefer: Option<String>,
 }
 
 /// One word of the dictionary.
@@ -163,8 +166,9 @@ pub struct Dictionary {
     /// The review file the dictionary names, if any, and its verdicts (empty without one).
     pub review_path: Option<PathBuf>,
     pub reviews: signrt::review::ReviewFile,
-    /// For a folder of recordings: the report's lines on what was read (each word's recording
-    /// and why it was chosen, files left out; [`crate::recordings`]). Empty for a TOML file.
+    /// The report's lines on the recordings read: for a folder, each word's recording and why it
+    /// was chosen, files left out ([`crate::recordings`]); for a dictionary file, each word both
+    /// recorded and described and which of the two is used.
     pub recording_notes: Vec<String>,
 }
 
@@ -279,6 +283,10 @@ impl Dictionary {
         let mut entries = Vec::new();
         // Edited words, resolved once every captured and described word is known.
         let mut pending: Vec<(String, String, crate::edit::Edit, RawEntry)> = Vec::new();
+        // Words recorded here whose description (in a sign file) is to be used instead.
+        let mut prefer_description: std::collections::BTreeSet<String> = Default::default();
+        // What was decided for words both recorded and described (the build prints it).
+        let mut notes: Vec<String> = Vec::new();
         for (gloss, raw) in file.words {
             let bad = |what: &str| DictionaryError::Entry {
                 path: path.display().to_string(),
@@ -302,6 +310,18 @@ impl Dictionary {
                 rotate: raw.rotate.as_deref(),
                 location: raw.location.as_deref(),
             };
+            match raw.prefer.as_deref() {
+                None | Some("recording") => {}
+                Some("description") => {
+                    prefer_description.insert(gloss.clone());
+                }
+                Some(other) => {
+                    problems.push(bad(&format!(
+                        "prefer = {other:?}: give \"recording\" or \"description\""
+                    )));
+                    continue;
+                }
+            }
             let (captured, pose) = match (&raw.bvh, &raw.pose) {
                 (Some(_), Some(_)) => {
                     problems.push(bad("give bvh or pose, not both"));
@@ -387,9 +407,27 @@ impl Dictionary {
                         )));
                         continue;
                     }
-                    if entries.iter().any(|e| e.gloss == gloss) {
-                        problems.push(twice("both captured and described".into()));
-                        continue;
+                    if let Some(k) = entries.iter().position(|e: &Entry| e.gloss == gloss) {
+                        // Recorded and described: the recording is what a signer made, so it is
+                        // used unless the word's table says otherwise.
+                        if !prefer_description.contains(&gloss) {
+                            notes.push(format!(
+                                "{gloss}: recorded ({}) and described (in {}): the recording is \
+                                 used (prefer = \"description\" in [words.\"{gloss}\"] for the \
+                                 description)",
+                                entries[k].bvh.display(),
+                                signs.display()
+                            ));
+                            described.insert(gloss.clone(), signs.clone());
+                            continue;
+                        }
+                        notes.push(format!(
+                            "{gloss}: recorded ({}) and described (in {}): the description is \
+                             used (prefer = \"description\")",
+                            entries[k].bvh.display(),
+                            signs.display()
+                        ));
+                        entries.remove(k);
                     }
                     if pending.iter().any(|p| p.0 == gloss) {
                         problems.push(twice("both edited and described".into()));
@@ -410,6 +448,24 @@ impl Dictionary {
                 }
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
+            for gloss in prefer_description
+                .iter()
+                .filter(|g| !described.contains_key(*g))
+            {
+                problems.push(DictionaryError::Entry {
+                    path: path.display().to_string(),
+                    word: gloss.clone(),
+                    what: "prefer = \"description\", but no sign file describes it".into(),
+                });
+            }
+        } else {
+            for gloss in &prefer_description {
+                problems.push(DictionaryError::Entry {
+                    path: path.display().to_string(),
+                    word: gloss.clone(),
+                    what: "prefer = \"description\", but the dictionary names no sign file".into(),
+                });
+            }
         }
         let resolved = resolve_edits(&entries, &pending, path, &mut problems);
         entries.extend(resolved);
@@ -468,7 +524,7 @@ impl Dictionary {
             function_words,
             review_path,
             reviews,
-            recording_notes: Vec::new(),
+            recording_notes: notes,
         })
     }
 }
@@ -657,6 +713,59 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("missing.toml"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// Issue #23: a word both recorded and described is signed from the recording unless its
+    /// table prefers the description; either way the report says which.
+    #[test]
+    fn a_recording_beside_a_description_is_used_unless_the_description_is_preferred() {
+        let d = temp_dir("recorded-and-described");
+        std::fs::write(
+            d.join("a.toml"),
+            format!("[signs.\"你\"]\n{SIGN}[signs.\"我\"]\n{SIGN}"),
+        )
+        .unwrap();
+        let dict = d.join("dict.toml");
+        let recorded = Dictionary::parse(
+            "signs = \"a.toml\"\n[words.\"你\"]\npose = \"rec/ni.pose\"\n",
+            &dict,
+        )
+        .unwrap();
+        let ni = recorded.entries.iter().find(|e| e.gloss == "你").unwrap();
+        assert!(ni.pose && ni.generated.is_none() && ni.bvh.ends_with("rec/ni.pose"));
+        assert_eq!(recorded.entries.len(), 2, "one entry a word");
+        assert!(
+            recorded.recording_notes.len() == 1
+                && recorded.recording_notes[0].contains("the recording is used"),
+            "{:?}",
+            recorded.recording_notes
+        );
+        let described = Dictionary::parse(
+            "signs = \"a.toml\"\n[words.\"你\"]\npose = \"rec/ni.pose\"\nprefer = \"description\"\n",
+            &dict,
+        )
+        .unwrap();
+        let ni = described.entries.iter().find(|e| e.gloss == "你").unwrap();
+        assert!(!ni.pose && ni.generated.is_some());
+        assert!(described.recording_notes[0].contains("the description is used"));
+        for (text, what) in [
+            (
+                "signs = \"a.toml\"\n[words.x]\npose = \"x.pose\"\nprefer = \"description\"\n",
+                "no sign file describes it",
+            ),
+            (
+                "[words.x]\npose = \"x.pose\"\nprefer = \"description\"\n",
+                "names no sign file",
+            ),
+            (
+                "[words.x]\npose = \"x.pose\"\nprefer = \"both\"\n",
+                "give \"recording\" or \"description\"",
+            ),
+        ] {
+            let e = Dictionary::parse(text, &dict).unwrap_err().to_string();
+            assert!(e.contains(what), "{e}");
+        }
         std::fs::remove_dir_all(&d).unwrap();
     }
 

@@ -12,6 +12,20 @@ use crate::generate::description::{
 /// Longest summary or source stored, in bytes (cut at a character boundary with `…`).
 pub const MAX_NOTE_BYTES: usize = 600;
 
+/// How a captured entry's summary and source begin (BVH motion capture).
+pub const CAPTURED: &str = "motion capture";
+/// How a recorded entry's summary and source begin (a signer's `.pose` landmarks or video).
+pub const RECORDED: &str = "recording of a signer";
+
+/// Whether a sign's note says it comes from a capture or a recording (its own, or that of the
+/// word it is edited from) rather than a description: what `signpack stats` and the review page
+/// call captured and generated.
+pub fn is_captured(source: &str) -> bool {
+    // An edit's source is `edited from X (signpack edit); ` and its base's.
+    let root = source.rsplit("; ").next().unwrap_or(source);
+    root.starts_with(&format!("{CAPTURED} (")) || root.starts_with(&format!("{RECORDED} ("))
+}
+
 /// (summary of the description, source) for one dictionary entry.
 pub fn entry_note(entry: &Entry) -> (String, String) {
     let (mut summary, mut source) = match &entry.generated {
@@ -30,10 +44,17 @@ pub fn entry_note(entry: &Entry) -> (String, String) {
                     e.map_or("end".into(), |e| e.to_string())
                 ),
             };
-            (
-                format!("motion capture {file}{span}"),
-                format!("motion capture ({file})"),
-            )
+            if entry.pose {
+                (
+                    format!("{RECORDED} {file}{span}"),
+                    format!("{RECORDED} ({file})"),
+                )
+            } else {
+                (
+                    format!("{CAPTURED} {file}{span}"),
+                    format!("{CAPTURED} ({file})"),
+                )
+            }
         }
     };
     if let Some(first) = entry.edits.first() {
@@ -244,6 +265,34 @@ mod tests {
     use super::*;
     use crate::dictionary::Dictionary;
     use std::path::Path;
+
+    #[test]
+    fn captured_and_recorded_notes_are_told_from_descriptions() {
+        assert!(is_captured("motion capture (hello.bvh)"));
+        assert!(is_captured("recording of a signer (essen.pose)"));
+        assert!(is_captured(
+            "edited from 天 (signpack edit); recording of a signer (tian.pose)"
+        ));
+        assert!(!is_captured(
+            "edited from 天 (signpack edit); ref = 3608, looked at"
+        ));
+        assert!(!is_captured(
+            "ref = 5 (follows the motion capture of a signer)"
+        ));
+        let (summary, source) = entry_note(&Entry {
+            gloss: "essen".into(),
+            bvh: "rec/essen.pose".into(),
+            pose: true,
+            generated: None,
+            edits: Vec::new(),
+            start: None,
+            end: None,
+            part_of_speech: String::new(),
+            synonyms: Vec::new(),
+        });
+        assert_eq!(summary, "recording of a signer essen.pose");
+        assert!(is_captured(&source), "{source}");
+    }
 
     fn default_entry(gloss: &str) -> Entry {
         let d =

@@ -65,6 +65,10 @@ pub struct Totals {
     pub face_shapes: usize,
     pub face_offsets: usize,
     pub review: ReviewCounts,
+    /// Entries made from motion capture or a signer's recording, and generated from
+    /// descriptions, by the archive's sign notes (`None` without notes).
+    pub captured: Option<usize>,
+    pub generated: Option<usize>,
 }
 
 #[derive(Serialize, Clone, Debug)]
@@ -168,8 +172,21 @@ pub fn stats(bytes: &[u8], options: &StatsOptions) -> Result<Stats, StatsError> 
         face_shapes: 0,
         face_offsets: 0,
         review,
+        captured: None,
+        generated: None,
     };
     let mut total = total;
+    if let Some(notes) = archive.notes()? {
+        let captured = (0..notes.len())
+            .filter(|&i| {
+                notes
+                    .get(i)
+                    .is_some_and(|n| crate::notes::is_captured(n.source))
+            })
+            .count();
+        total.captured = Some(captured);
+        total.generated = Some(notes.len() - captured);
+    }
     if let Some(a) = archive.avatar_bytes()? {
         total.avatar_bytes = a.len();
         if let Ok(avatar) = signrt::Avatar::decode(&a) {
@@ -217,6 +234,9 @@ impl Stats {
             t.words, t.joints, t.seconds, t.frames, t.frames_kept, t.clip_bytes, t.archive_bytes,
             t.archive_bytes_per_second, t.archive_bytes_per_word, t.ratio, mm(t.max_error_mm), mm(t.p99_error_mm)
         );
+        if let (Some(c), Some(g)) = (t.captured, t.generated) {
+            s += &format!("entries: {c} captured or recorded, {g} generated from descriptions\n");
+        }
         let r = &t.review;
         s += &format!(
             "review: {} of {} signs reviewed by Deaf signers: {} right, {} wrong, {} unsure\n",

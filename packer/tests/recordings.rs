@@ -93,6 +93,24 @@ fn an_index_names_the_words_and_the_steadiest_take_is_chosen() {
         err.contains("0004.pose: a side view (left), not used yet"),
         "{err}"
     );
+    // Recordings, not descriptions: stats counts them so, and the review page's note says so.
+    let stats = Command::new(BIN).arg("stats").arg(&out).output().unwrap();
+    let table = String::from_utf8_lossy(&stats.stdout);
+    assert!(
+        table.contains("entries: 2 captured or recorded, 0 generated from descriptions"),
+        "{table}"
+    );
+    let bytes = std::fs::read(&out).unwrap();
+    let archive = signrt::format::Archive::open(&bytes).unwrap();
+    let notes = archive.notes().unwrap().expect("notes");
+    for i in 0..notes.len() {
+        let n = notes.get(i).unwrap();
+        assert!(
+            n.source.starts_with("recording of a signer ("),
+            "{}",
+            n.source
+        );
+    }
     // The steadiest of the two takes, by the measure the report states.
     let steady = |p: &Path| {
         signpack::recordings::steadiness(&signpack::import::pose::PoseFile::read(p).unwrap())
