@@ -58,17 +58,11 @@ fn write(out: &str, pose: &str) {
         data: coded.bytes,
     }];
     let dict = signpack::dictionary::Dictionary {
-        entries: vec![signpack::dictionary::Entry {
-            gloss: "idle".into(),
-            bvh: Default::default(),
-            pose: false,
-            generated: None,
-            edits: Vec::new(),
-            start: None,
-            end: None,
-            part_of_speech: String::new(),
-            synonyms: Vec::new(),
-        }],
+        entries: vec![signpack::dictionary::Entry::recorded(
+            "idle",
+            std::path::PathBuf::new(),
+            false,
+        )],
         avatar: None,
         synonyms: Vec::new(),
         function_words: Vec::new(),

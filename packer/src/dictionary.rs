@@ -155,6 +155,35 @@ pub struct Entry {
     pub synonyms: Vec<String>,
 }
 
+impl Entry {
+    /// A word made from a recording: `path` is a `.bvh` capture, or `.pose` landmarks when
+    /// `pose`; every frame used, no edit, no part of speech or synonym.
+    pub fn recorded(gloss: impl Into<String>, path: impl Into<PathBuf>, pose: bool) -> Entry {
+        Entry {
+            gloss: gloss.into(),
+            bvh: path.into(),
+            pose,
+            generated: None,
+            edits: Vec::new(),
+            start: None,
+            end: None,
+            part_of_speech: String::new(),
+            synonyms: Vec::new(),
+        }
+    }
+
+    /// A word generated from its description.
+    pub fn described(
+        gloss: impl Into<String>,
+        description: crate::generate::SignDescription,
+    ) -> Entry {
+        Entry {
+            generated: Some(description),
+            ..Entry::recorded(gloss, PathBuf::new(), false)
+        }
+    }
+}
+
 /// The words in a stable order (sorted by gloss), whatever order the source listed them in.
 #[derive(Clone, Debug)]
 pub struct Dictionary {
@@ -232,17 +261,7 @@ impl Dictionary {
                         c.why
                     ));
                 }
-                entries.push(Entry {
-                    gloss: r.word,
-                    bvh: r.path,
-                    pose: r.pose,
-                    generated: None,
-                    edits: Vec::new(),
-                    start: None,
-                    end: None,
-                    part_of_speech: String::new(),
-                    synonyms: Vec::new(),
-                });
+                entries.push(Entry::recorded(r.word, r.path, r.pose));
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));
             // Landmarks are solved onto an avatar's rig: the built-in one (a folder names none).
@@ -361,15 +380,11 @@ impl Dictionary {
                 continue;
             }
             entries.push(Entry {
-                bvh: base.join(&bvh),
-                pose,
-                generated: None,
-                edits: Vec::new(),
                 start: raw.start,
                 end: raw.end,
                 part_of_speech: raw.pos.unwrap_or_default(),
                 synonyms: raw.synonyms,
-                gloss,
+                ..Entry::recorded(gloss, base.join(&bvh), pose)
             });
         }
         let mut synonyms: Vec<(String, String)> = file.lexicon.synonyms.into_iter().collect();
@@ -434,17 +449,7 @@ impl Dictionary {
                         continue;
                     }
                     described.insert(gloss.clone(), signs.clone());
-                    entries.push(Entry {
-                        gloss,
-                        bvh: PathBuf::new(),
-                        pose: false,
-                        generated: Some(desc),
-                        edits: Vec::new(),
-                        start: None,
-                        end: None,
-                        part_of_speech: String::new(),
-                        synonyms: Vec::new(),
-                    });
+                    entries.push(Entry::described(gloss, desc));
                 }
             }
             entries.sort_by(|a, b| a.gloss.cmp(&b.gloss));

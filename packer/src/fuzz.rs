@@ -121,17 +121,7 @@ pub fn description(data: &[u8]) {
     };
     let skeleton = avatar_skeleton();
     for (gloss, desc) in signs.into_iter().take(MAX_GENERATED) {
-        let entry = Entry {
-            gloss,
-            bvh: Default::default(),
-            pose: false,
-            generated: Some(desc),
-            edits: Vec::new(),
-            start: None,
-            end: None,
-            part_of_speech: String::new(),
-            synonyms: Vec::new(),
-        };
+        let entry = Entry::described(gloss, desc);
         if let Ok((s, clip)) = crate::build::load_source(&entry, Some(skeleton)) {
             assert_eq!(&s, skeleton);
             assert!(clip.frame_count() >= 1);

@@ -279,17 +279,7 @@ mod tests {
         assert!(!is_captured(
             "ref = 5 (follows the motion capture of a signer)"
         ));
-        let (summary, source) = entry_note(&Entry {
-            gloss: "essen".into(),
-            bvh: "rec/essen.pose".into(),
-            pose: true,
-            generated: None,
-            edits: Vec::new(),
-            start: None,
-            end: None,
-            part_of_speech: String::new(),
-            synonyms: Vec::new(),
-        });
+        let (summary, source) = entry_note(&Entry::recorded("essen", "rec/essen.pose", true));
         assert_eq!(summary, "recording of a signer essen.pose");
         assert!(is_captured(&source), "{source}");
     }

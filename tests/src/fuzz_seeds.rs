@@ -209,17 +209,7 @@ fn archives(s: &mut Seeds) {
     if let Some(dir) = shared("bvh/bandai-ds1") {
         // Two real motion captures (22 joints, no fingers), packed as `signpack build` packs them.
         let entries = ["dataset-1_bow_normal_001", "dataset-1_bye_childish_001"]
-            .map(|g| Entry {
-                gloss: g.into(),
-                bvh: dir.join(format!("{g}.bvh")),
-                pose: false,
-                generated: None,
-                edits: Vec::new(),
-                start: None,
-                end: None,
-                part_of_speech: String::new(),
-                synonyms: Vec::new(),
-            })
+            .map(|g| Entry::recorded(g, dir.join(format!("{g}.bvh")), false))
             .to_vec();
         let dict = Dictionary {
             entries,
