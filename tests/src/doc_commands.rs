@@ -439,6 +439,42 @@ pub fn check(
     Ok(Checked::Ran(t0.elapsed().as_secs_f64()))
 }
 
+/// Every command of `repo`'s documents that calls `program`, checked against the binary `bin`
+/// ([`check`], each one's reason not to run from `not_run`, ten minutes at most for each run) with
+/// a line each on stdout; `/tmp/` paths go to a scratch folder removed afterwards. Returns how
+/// many there were, how many ran, and the failures.
+pub fn check_program(
+    repo: &Path,
+    program: &str,
+    bin: &Path,
+    not_run: impl Fn(&DocCommand) -> Option<&'static str>,
+) -> (usize, usize, Vec<String>) {
+    let commands: Vec<DocCommand> = all_commands(repo)
+        .into_iter()
+        .filter(|c| c.program == program)
+        .collect();
+    let scratch =
+        std::env::temp_dir().join(format!("{program}-doc-commands-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&scratch);
+    let (mut ran, mut flags_only, mut failures) = (0, 0, Vec::new());
+    for c in &commands {
+        match check(c, bin, repo, &scratch, not_run(c), 600) {
+            Ok(Checked::Ran(s)) => {
+                ran += 1;
+                println!("ran ({s:.1} s): {}", c.describe());
+            }
+            Ok(Checked::FlagsOnly(why)) => {
+                flags_only += 1;
+                println!("flags checked, not run ({why}): {}", c.describe());
+            }
+            Err(e) => failures.push(e),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    println!("{ran} run, {flags_only} checked for their flags");
+    (commands.len(), ran, failures)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -99,13 +99,8 @@ impl Offscreen {
         clear: [f32; 4],
         subtitle: Option<(&str, &SubtitleStyle)>,
     ) -> &[u8] {
-        self.begin(ctx, clear);
-        let vp = self.viewport();
-        renderer.draw(ctx, palette, camera, vp);
-        if let Some((text, style)) = subtitle {
-            renderer.draw_subtitle(ctx, text, vp, style);
-        }
-        self.finish(ctx)
+        let subtitle = subtitle.map(|(text, style)| (text, 0..0, style));
+        self.render_marked(ctx, renderer, palette, camera, clear, subtitle)
     }
 
     /// [`Offscreen::render`] with the subtitle's `mark` (a byte range of its text, what
